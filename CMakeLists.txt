@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(tiltops VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TILTOPS_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(TILTOPS_WERROR "Treat warnings as errors" OFF)
+
+include(CTest)
+
+# Dependencies: Debian packages only, imported targets only, never downloaded.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
+set(CURSES_NEED_NCURSES TRUE)
+set(CURSES_NEED_WIDE TRUE)
+find_package(Curses REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(tiltops_warnings INTERFACE)
+target_compile_options(tiltops_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${TILTOPS_WERROR}>:-Werror>)
+if(TILTOPS_SANITIZE)
+  target_compile_options(tiltops_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(tiltops_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# Where the executable finds procedures/ when it runs from the build tree or is installed.
+set(TILTOPS_SOURCE_PROCEDURES "${CMAKE_CURRENT_SOURCE_DIR}/procedures")
+
+add_subdirectory(sim)
+add_subdirectory(control)
+add_subdirectory(scripting)
+add_subdirectory(console)
+
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,66 @@
+// Reference attitudes of an inclined geostationary orbit (paper Sec. II).
+//   Eq. 1  sin δlat = sin i sin ω0t           Eq. 3  δlat = i sin ω0t
+//   Eq. 2  cos i = tan(ω0t + δlon) cot ω0t    Eq. 4  δlon = −(i²/4) sin 2ω0t
+//   Eq. 5  Δφ = asin[re sin δlat / √(re² + a² − 2 a re cos δlat)]
+//   Eq. 6  Δθ = asin[re sin δlon / √(re² + a² − 2 a re cos δlon)]
+//   Eq. 7  Δψ = i cos ω0t
+//   Eq. 8  t = (ω + ν)/ω0 (time since the ascending node)
+//   φ_ref = −Δφ, θ_ref = −Δθ, ψ_ref = −Δψ.
+// Plus the exact geometric reference: −x at the fixed ground target, z in the plane of the
+// boresight and the Earth's axis (polarization fixed), as 3-2-1 angles from the orbit frame.
+#pragma once
+
+#include "sim/orbit.hpp"
+#include "sim/scenario.hpp"
+
+namespace tiltops::control {
+
+struct Attitude321 {
+  double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
+};
+
+// The small-angle and exact building blocks, as free functions of ω0t (the argument of
+// latitude measured from the ascending node) so that tests can compare them directly.
+double DeltaLatExact(double i_rad, double u_rad);   // Eq. 1
+double DeltaLonExact(double i_rad, double u_rad);   // Eq. 2, continuous in u
+double DeltaLatSmall(double i_rad, double u_rad);   // Eq. 3
+double DeltaLonSmall(double i_rad, double u_rad);   // Eq. 4
+double DeltaRollEq5(double dlat_rad, double a_m, double re_m = kEarthRadius_m);
+double DeltaPitchEq6(double dlon_rad, double a_m, double re_m = kEarthRadius_m);
+double DeltaYawEq7(double i_rad, double u_rad);
+
+// 3-2-1 angles (θ about z, then φ about y, then ψ about x) of a body frame given by the
+// matrix whose rows are the body axes in orbit-frame components (C_bo).
+Attitude321 EulerFromDcm(const Eigen::Matrix3d& C_body_from_orbit);
+Eigen::Matrix3d DcmFromEuler(const Attitude321& a);
+
+struct ReferenceSample {
+  double t_s = 0.0;        // since the scenario epoch
+  double t_node_s = 0.0;   // Eq. 8 on the propagated osculating elements
+  double u_rad = 0.0;      // ω0 · t_node
+  double dlat_rad = 0.0, dlon_rad = 0.0;  // Eqs. 1–2
+  Attitude321 paper;       // −Eqs. 5, 6 (with Eqs. 1–2) and −Eq. 7: what the control uses
+  Attitude321 small;       // −Eqs. 5, 6 with the small-angle Eqs. 3–4, and −Eq. 7
+  Attitude321 geometric;   // exact geometric reference
+  // Time derivative of `paper` (for θ̇_ref of Eq. 20), by central difference.
+  Attitude321 paper_rate;
+};
+
+class ReferenceModel {
+ public:
+  ReferenceModel(const sim::OrbitParams& orbit, double omega0_rad_s = kEarthRate_rad_s);
+
+  ReferenceSample At(double t_s) const;
+  double TimeSinceNode(double t_s) const;       // seconds since the last ascending node
+  double NextAscendingNode(double t_s) const;   // scenario time of the next node after t_s
+  double NextDescendingNode(double t_s) const;
+  sim::CartesianState StateAt(double t_s) const;
+  sim::OrbitElements ElementsAt(double t_s) const;
+  double omega0() const { return omega0_; }
+
+ private:
+  sim::OrbitParams orbit_;
+  double omega0_;
+};
+
+}  // namespace tiltops::control

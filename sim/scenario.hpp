@@ -1,0 +1,144 @@
+// A scenario: everything a run is built from. It is parsed once (scripting/scenario_loader)
+// from a Lua table and is immutable during the run (the Drake "model" side; the evolving
+// values live in sim::TruthState, control::EkfState, ...). All values SI, angles in rad.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace tiltops::sim {
+
+struct SpacecraftParams {
+  // Principal moments of inertia about body x (yaw), y (roll), z (pitch), kg·m².
+  double Ix = 0.0, Iy = 0.0, Iz = 0.0;
+  // Momentum wheel: nominal axial momentum, allowed range, torque limit.
+  double h_nominal_Nms = 0.0;
+  double h_min_Nms = 0.0, h_max_Nms = 0.0;
+  double wheel_torque_max_Nm = 0.0;
+  // Pivot (wheel axis rotated about body y toward x): travel and rate limits.
+  double pivot_max_rad = 0.0;
+  double pivot_rate_max_rad_s = 0.0;
+  // Skewed magnetic torquer (Eq. 17): dipole magnitude and skew angle β.
+  double torquer_dipole_Am2 = 0.0;
+  double torquer_skew_rad = 0.0;
+};
+
+struct OrbitElements {
+  double a_m = 0.0;       // semimajor axis
+  double e = 0.0;         // eccentricity
+  double i_rad = 0.0;     // inclination
+  double raan_rad = 0.0;  // right ascension of the ascending node Ω
+  double argp_rad = 0.0;  // argument of perigee ω
+  double nu_rad = 0.0;    // true anomaly ν at the epoch
+};
+
+struct OrbitParams {
+  std::string epoch_utc;       // ISO 8601, e.g. "2000-03-21T00:00:00Z"
+  double epoch_unix_s = 0.0;   // the same instant, seconds since 1970-01-01T00:00:00Z
+  OrbitElements elements;
+  // Target longitude offset is implicit: the target is the sub-satellite point of the
+  // equatorial (i = 0) station the satellite is kept at.
+};
+
+enum class MagneticModel { kConstantPitchField, kTiltedDipole };
+
+struct EnvironmentParams {
+  MagneticModel magnetic_model = MagneticModel::kConstantPitchField;
+  double field_Bz_T = 0.0;  // Eq. 16: B ≈ Bz b3
+  double dipole_tilt_rad = 0.0;  // only for kTiltedDipole
+  bool gravity_gradient = false;
+  bool solar_pressure = false;
+  double solar_torque_Nm = 0.0;  // amplitude of a body-fixed-sun SRP torque model
+};
+
+struct SensorParams {
+  double earth_sensor_noise_var_rad2 = 0.0;  // roll and pitch telemetry noise variance
+  double wheel_noise_var_Nms2 = 0.0;         // wheel momentum telemetry noise variance
+  double telemetry_period_s = 2.0;
+};
+
+struct InitialState {
+  double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
+  // Body-rate deviations from the rate of the orbit frame, rad/s.
+  double wx_rad_s = 0.0, wy_rad_s = 0.0, wz_rad_s = 0.0;
+  double h_Nms = 0.0;
+  double pivot_rad = 0.0;
+};
+
+struct EstimatorParams {
+  bool enabled = true;
+  // State [ψ, φ, θ, ωx, ωy, ωz, h]; SI (rad, rad/s, N·m·s).
+  std::array<double, 7> P0_diag{};
+  std::array<double, 7> Q_diag{};  // per telemetry step (discrete)
+  std::array<double, 3> R_diag{};  // measurements [θ, φ, h]
+  std::array<double, 7> x0{};      // initial estimate
+};
+
+enum class FeedbackSource { kEstimate, kTruth };
+
+struct PitchControlParams {
+  bool enabled = true;          // ground updates of the pitch reference (Eq. 20–21)
+  double Kp_Nm_rad = 0.0;       // onboard loop, Eq. 19
+  double Kd_s = 0.0;
+  double update_s = 20.0;       // ground reference update interval
+};
+
+struct PivotControlParams {
+  bool enabled = true;
+  double interval_s = 1800.0;   // one pulse pair every half hour
+  double first_s = 0.0;         // time of the first pair after the run start
+  double tau_s = 10.0;          // pulse duration τ
+  // Aim each pair at the roll reference this far ahead (and at the predicted natural
+  // roll drift over the same lead). 0 reproduces the paper's Eq. 30/37 exactly.
+  double lead_s = 0.0;
+};
+
+struct TorquerControlParams {
+  bool enabled = true;
+  double update_s = 16.0;
+  double threshold_rad = 0.0;
+  double delay_s = 0.0;         // t_d; 0 means "half the nutation period"
+};
+
+struct ControlParams {
+  FeedbackSource feedback = FeedbackSource::kEstimate;
+  double uplink_delay_s = 0.0;
+  PitchControlParams pitch;
+  PivotControlParams pivot;
+  TorquerControlParams torquer;
+};
+
+struct IntegratorParams {
+  double rtol = 1e-10;
+  double atol_angle_rad = 1e-12;
+  double atol_rate_rad_s = 1e-14;
+  double atol_h_Nms = 1e-10;
+};
+
+// Pointing tolerances that procedures check against (the daily plan's acceptance).
+struct Tolerances {
+  double roll_max_rad = 0.0;
+  double pitch_rms_rad = 0.0;
+  double yaw_max_rad = 0.0;
+  double settle_s = 0.0;  // checks start this long after the run starts
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string source_path;   // the file it came from, for messages
+  std::uint64_t seed = 1;
+  double default_duration_s = 86400.0;
+  SpacecraftParams spacecraft;
+  OrbitParams orbit;
+  EnvironmentParams environment;
+  SensorParams sensors;
+  InitialState initial;
+  EstimatorParams estimator;
+  ControlParams control;
+  IntegratorParams integrator;
+  Tolerances tolerances;
+};
+
+}  // namespace tiltops::sim
