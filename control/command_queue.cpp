@@ -1,0 +1,63 @@
+#include "control/command_queue.hpp"
+
+#include <algorithm>
+
+#include "sim/actuators.hpp"
+
+namespace tiltops::control {
+
+int CommandQueue::Add(Command c) {
+  c.id = static_cast<int>(commands_.size()) + 1;
+  commands_.push_back(std::move(c));
+  if (commands_.back().is_open()) open_.push_back(commands_.back().id);
+  return commands_.back().id;
+}
+
+void CommandQueue::Transition(int id, CommandState state, double t, std::string reason) {
+  Command* c = Find(id);
+  if (c == nullptr) return;
+  c->state = state;
+  switch (state) {
+    case CommandState::kPlanned: break;
+    case CommandState::kArmed: c->t_armed = t; break;
+    case CommandState::kSent: c->t_sent = t; break;
+    case CommandState::kExecuted: c->t_executed = t; c->t_closed = t; break;
+    case CommandState::kCancelled:
+    case CommandState::kRejected: c->t_closed = t; break;
+  }
+  if (!reason.empty()) c->reason = std::move(reason);
+  if (!c->is_open()) std::erase(open_, id);
+}
+
+Command* CommandQueue::Find(int id) {
+  if (id < 1 || id > static_cast<int>(commands_.size())) return nullptr;
+  return &commands_[static_cast<size_t>(id - 1)];
+}
+
+const Command* CommandQueue::Find(int id) const {
+  return const_cast<CommandQueue*>(this)->Find(id);
+}
+
+std::vector<const Command*> CommandQueue::Upcoming() const {
+  std::vector<const Command*> out;
+  for (int id : open_) out.push_back(Find(id));
+  std::stable_sort(out.begin(), out.end(), [](const Command* a, const Command* b) {
+    return a->t_tag < b->t_tag || (a->t_tag == b->t_tag && a->id < b->id);
+  });
+  return out;
+}
+
+double CommandQueue::NextEventTime(double uplink_delay_s) const {
+  double next = sim::kNever;
+  for (int id : open_) {
+    const Command& c = commands_[static_cast<size_t>(id - 1)];
+    if (c.state == CommandState::kPlanned || c.state == CommandState::kArmed) {
+      next = std::min(next, c.t_tag);
+    } else if (c.state == CommandState::kSent) {
+      next = std::min(next, c.t_sent + uplink_delay_s);
+    }
+  }
+  return next;
+}
+
+}  // namespace tiltops::control

@@ -1,0 +1,106 @@
+#include "control/ekf.hpp"
+
+#include <unsupported/Eigen/AutoDiff>
+
+#include <algorithm>
+
+namespace tiltops::control {
+namespace {
+
+using Ad = Eigen::AutoDiffScalar<EkfVector>;
+
+// The seven estimated states as the truth's eight (γ appended: a known input).
+template <typename T>
+sim::Vector8<T> Augment(const Eigen::Matrix<T, kEkfStateSize, 1>& x, double pivot) {
+  sim::Vector8<T> y;
+  y.template head<kEkfStateSize>() = x;
+  y(sim::kPivot) = T(pivot);
+  return y;
+}
+
+}  // namespace
+
+Ekf::Ekf(const sim::Scenario& s, const sim::RigidBodyModel& model, const sim::Environment& environment)
+    : model_(model), environment_(&environment), telemetry_period_(s.sensors.telemetry_period_s) {
+  for (int i = 0; i < kEkfStateSize; ++i) x_(i) = s.estimator.x0[static_cast<size_t>(i)];
+  P_ = EkfVector(s.estimator.P0_diag.data()).asDiagonal();
+  Q_ = EkfVector(s.estimator.Q_diag.data()).asDiagonal();
+  R_ = Eigen::Vector3d(s.estimator.R_diag.data()).asDiagonal();
+  pivot_ = s.initial.pivot_rad;
+}
+
+EkfVector Ekf::CalcDerivative(const EkfVector& x, const sim::PiecewiseInputs& u, double pivot) const {
+  const sim::Vector8<double> y = Augment<double>(x, pivot);
+  const Eigen::Vector3d torque = environment_->Torque(t_, y, u.torquer_polarity);
+  return sim::CalcStateDerivative<double>(model_, y, u, torque, pivot, u.pivot_rate)
+      .head<kEkfStateSize>();
+}
+
+EkfMatrix Ekf::CalcJacobian(const EkfVector& x, const sim::PiecewiseInputs& u, double pivot) const {
+  Eigen::Matrix<Ad, kEkfStateSize, 1> xa;
+  for (int i = 0; i < kEkfStateSize; ++i) xa(i) = Ad(x(i), kEkfStateSize, i);
+  // The external torque (≈ 3e-5 N·m) enters as a constant: its attitude sensitivity is
+  // below anything the filter can resolve.
+  const Eigen::Vector3d torque = environment_->Torque(t_, Augment<double>(x, pivot), u.torquer_polarity);
+  const sim::Vector8<Ad> fa = sim::CalcStateDerivative<Ad>(
+      model_, Augment<Ad>(xa, pivot), u, torque.cast<Ad>(), pivot, u.pivot_rate);
+  EkfMatrix F;
+  for (int i = 0; i < kEkfStateSize; ++i) F.row(i) = fa(i).derivatives().transpose();
+  return F;
+}
+
+void Ekf::PropagatePiece(double dt, const sim::PiecewiseInputs& u) {
+  // Covariance first, with F at the start of the piece.
+  const EkfMatrix F = CalcJacobian(x_, u, pivot_) * dt;
+  const EkfMatrix F2 = F * F;
+  const EkfMatrix Phi = EkfMatrix::Identity() + F + 0.5 * F2 + (1.0 / 6.0) * F2 * F;
+  P_ = Phi * P_ * Phi.transpose() + Q_ * (dt / telemetry_period_);
+  // State by classical RK4; γ moves linearly at the commanded rate within the piece.
+  const double g0 = pivot_, gr = u.pivot_rate;
+  const EkfVector k1 = CalcDerivative(x_, u, g0);
+  const EkfVector k2 = CalcDerivative(x_ + 0.5 * dt * k1, u, g0 + 0.5 * dt * gr);
+  const EkfVector k3 = CalcDerivative(x_ + 0.5 * dt * k2, u, g0 + 0.5 * dt * gr);
+  const EkfVector k4 = CalcDerivative(x_ + dt * k3, u, g0 + dt * gr);
+  x_ += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  pivot_ = std::clamp(g0 + dt * gr, -model_.pivot_max, model_.pivot_max);
+  t_ += dt;
+}
+
+void Ekf::Predict(double t, const sim::ActuatorTimeline& timeline) {
+  // Split at every input edge, and keep pieces no longer than one telemetry period so
+  // RK4 stays far inside its accuracy for the 220-s nutation.
+  while (t_ < t) {
+    const double edge = timeline.NextEdgeAfter(t_);
+    const double t_end = std::min({t, edge, t_ + telemetry_period_});
+    const sim::PiecewiseInputs u = timeline.At(t_);
+    const double t_start = t_;
+    PropagatePiece(t_end - t_start, u);
+    t_ = t_end;  // exactly, not t_start + dt rounded
+  }
+}
+
+void Ekf::Update(const Eigen::Vector3d& z) {
+  // h(x) = [θ, φ, h]
+  Eigen::Matrix<double, 3, kEkfStateSize> H = Eigen::Matrix<double, 3, kEkfStateSize>::Zero();
+  H(0, sim::kPitch) = 1.0;
+  H(1, sim::kRoll) = 1.0;
+  H(2, sim::kH) = 1.0;
+  innovation_ = z - H * x_;
+  const Eigen::Matrix3d S = H * P_ * H.transpose() + R_;
+  const Eigen::LDLT<Eigen::Matrix3d> S_ldlt(S);
+  const Eigen::Matrix<double, kEkfStateSize, 3> L = S_ldlt.solve(H * P_).transpose();
+  nis_ = innovation_.dot(S_ldlt.solve(innovation_));
+  x_ += L * innovation_;
+  // Joseph form: keeps P symmetric positive definite with the paper's tiny Q.
+  const EkfMatrix IKH = EkfMatrix::Identity() - L * H;
+  P_ = IKH * P_ * IKH.transpose() + L * R_ * L.transpose();
+  P_ = 0.5 * (P_ + P_.transpose());
+}
+
+void Ekf::ProcessFrame(const sim::TelemetryFrame& frame, const sim::ActuatorTimeline& timeline) {
+  Predict(frame.t_s, timeline);
+  pivot_ = frame.pivot_rad;
+  Update(Eigen::Vector3d(frame.pitch_meas_rad, frame.roll_meas_rad, frame.h_meas_Nms));
+}
+
+}  // namespace tiltops::control

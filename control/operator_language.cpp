@@ -1,0 +1,350 @@
+#include "control/operator_language.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "sim/units.hpp"
+
+namespace tiltops::control {
+namespace {
+
+std::vector<std::string> Split(const std::string& line) {
+  std::string text = line.substr(0, line.find('#'));
+  std::istringstream in(text);
+  std::vector<std::string> words;
+  for (std::string w; in >> w;) words.push_back(w);
+  return words;
+}
+
+double ParseNumber(const std::string& s, const char* what) {
+  size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != s.size() || !std::isfinite(v)) {
+    throw std::invalid_argument(std::string(what) + " must be a number, got '" + s + "'");
+  }
+  return v;
+}
+
+double ParseDurationText(const std::string& s) {
+  // "5400", "90s", "90m", "1.5h", "2d", "HH:MM:SS", "NdHH:MM:SS"
+  if (s.empty()) throw std::invalid_argument("empty time");
+  if (s.find(':') != std::string::npos) {
+    double days = 0.0;
+    std::string rest = s;
+    if (auto d = rest.find('d'); d != std::string::npos) {
+      days = ParseNumber(rest.substr(0, d), "days");
+      rest = rest.substr(d + 1);
+    }
+    int h = 0, m = 0;
+    double sec = 0.0;
+    char c1 = 0, c2 = 0;
+    std::istringstream in(rest);
+    if (!(in >> h >> c1 >> m >> c2 >> sec) || c1 != ':' || c2 != ':' || !in.eof() || m >= 60 || sec >= 60.0 || h < 0 ||
+        m < 0 || sec < 0.0) {
+      throw std::invalid_argument("time '" + s + "' must be HH:MM:SS or NdHH:MM:SS");
+    }
+    return days * 86400.0 + h * 3600.0 + m * 60.0 + sec;
+  }
+  const char unit = s.back();
+  double scale = 1.0;
+  std::string number = s;
+  switch (unit) {
+    case 's': scale = 1.0; number.pop_back(); break;
+    case 'm': scale = 60.0; number.pop_back(); break;
+    case 'h': scale = 3600.0; number.pop_back(); break;
+    case 'd': scale = 86400.0; number.pop_back(); break;
+    default: break;
+  }
+  const double v = ParseNumber(number, "time") * scale;
+  if (v < 0.0) throw std::invalid_argument("time '" + s + "' must not be negative");
+  return v;
+}
+
+std::string Fmt(const char* fmt, auto... args) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+// A parsed line: what it does, without doing it.
+struct Parsed {
+  enum class Verb { kHold, kRelease, kCommand, kTorquerMode, kCancel, kSchedule, kAck, kProc, kNote } verb;
+  std::vector<Axis> axes;
+  CommandRequest request;
+  bool torquer_auto = false;
+  int cancel_id = 0;
+  bool schedule_on = false;
+  std::string text;  // proc verb, note text
+};
+
+std::vector<Axis> ParseAxes(const std::vector<std::string>& w, size_t i) {
+  if (i >= w.size()) throw std::invalid_argument(w[0] + " needs an axis: pivot, pitch, torquer or all");
+  if (i + 1 < w.size()) throw std::invalid_argument("unexpected '" + w[i + 1] + "' after " + w[0] + " " + w[i]);
+  if (w[i] == "all") return {Axis::kPitch, Axis::kPivot, Axis::kTorquer};
+  if (auto a = ParseAxis(w[i])) return {*a};
+  throw std::invalid_argument("unknown axis '" + w[i] + "' (pivot, pitch, torquer or all)");
+}
+
+// Options "at TIME", "rate X|auto", "tau S" from position i on.
+void ParseOptions(const std::vector<std::string>& w, size_t i, CommandRequest& r, double now, bool allow_rate) {
+  for (; i < w.size(); i += 2) {
+    if (i + 1 >= w.size()) throw std::invalid_argument("'" + w[i] + "' needs a value");
+    const std::string& key = w[i];
+    const std::string& val = w[i + 1];
+    if (key == "at") {
+      r.t_tag = ParseTimeTag(val, now);
+    } else if (allow_rate && key == "rate") {
+      if (val == "auto") {
+        r.closed_loop = true;
+      } else {
+        r.rate = ParseNumber(val, "rate") * kDegToRad;
+        r.closed_loop = false;
+      }
+    } else if (allow_rate && key == "tau") {
+      r.tau = ParseNumber(val, "tau");
+    } else {
+      throw std::invalid_argument("unknown option '" + key + "'");
+    }
+  }
+}
+
+Parsed Parse(const std::string& line, double now) {
+  const std::vector<std::string> w = Split(line);
+  if (w.empty()) throw std::invalid_argument("empty command");
+  Parsed p{};
+  p.request.source = CommandSource::kOperator;
+  p.request.origin = "operator";
+  const std::string& v = w[0];
+  if (v == "hold" || v == "release") {
+    p.verb = v == "hold" ? Parsed::Verb::kHold : Parsed::Verb::kRelease;
+    p.axes = ParseAxes(w, 1);
+  } else if (v == "pivot" || v == "pivot_step" || v == "pivot_pair") {
+    std::string what = v == "pivot" ? (w.size() > 1 ? w[1] : "") : v.substr(6);
+    const size_t next = v == "pivot" ? 2 : 1;
+    p.verb = Parsed::Verb::kCommand;
+    if (what == "step") {
+      if (w.size() <= next) throw std::invalid_argument("pivot step needs an angle in degrees, e.g. pivot step -0.1");
+      p.request.kind = CommandKind::kPivotStep;
+      p.request.value = ParseNumber(w[next], "pivot step") * kDegToRad;
+      ParseOptions(w, next + 1, p.request, now, false);
+    } else if (what == "pair") {
+      p.request.kind = CommandKind::kPivotPair;
+      p.request.closed_loop = true;
+      ParseOptions(w, next, p.request, now, true);
+    } else {
+      throw std::invalid_argument("pivot needs 'step DEG' or 'pair [rate DEG_S|auto] [tau S]'");
+    }
+  } else if (v == "torquer") {
+    if (w.size() != 2 && !(w.size() == 4 && w[2] == "at")) {
+      throw std::invalid_argument("torquer needs one of +, -, 0, auto, manual");
+    }
+    const std::string& a = w[1];
+    if (a == "auto" || a == "manual") {
+      if (w.size() != 2) throw std::invalid_argument("torquer " + a + " takes no time tag");
+      p.verb = Parsed::Verb::kTorquerMode;
+      p.torquer_auto = a == "auto";
+    } else if (a == "+" || a == "+1" || a == "-" || a == "-1" || a == "0" || a == "off") {
+      p.verb = Parsed::Verb::kCommand;
+      p.request.kind = CommandKind::kTorquer;
+      p.request.polarity = (a[0] == '+') ? 1 : (a[0] == '-') ? -1 : 0;
+      ParseOptions(w, 2, p.request, now, false);
+    } else {
+      throw std::invalid_argument("torquer needs one of +, -, 0, auto, manual; got '" + a + "'");
+    }
+  } else if (v == "pitch" || v == "pitch_bias") {
+    const size_t next = v == "pitch" ? 2 : 1;
+    if (v == "pitch" && (w.size() < 2 || w[1] != "bias")) throw std::invalid_argument("pitch needs 'bias DEG'");
+    if (w.size() <= next) throw std::invalid_argument("pitch bias needs an angle in degrees");
+    p.verb = Parsed::Verb::kCommand;
+    p.request.kind = CommandKind::kPitchBias;
+    p.request.value = ParseNumber(w[next], "pitch bias") * kDegToRad;
+    ParseOptions(w, next + 1, p.request, now, false);
+  } else if (v == "cancel") {
+    if (w.size() != 2) throw std::invalid_argument("cancel needs a command id, e.g. cancel 17");
+    const std::string id = w[1][0] == '#' ? w[1].substr(1) : w[1];
+    const double n = ParseNumber(id, "command id");
+    if (n < 1 || n != std::floor(n)) throw std::invalid_argument("command id must be a positive whole number");
+    p.verb = Parsed::Verb::kCancel;
+    p.cancel_id = static_cast<int>(n);
+  } else if (v == "insert") {
+    if (w.size() < 3) throw std::invalid_argument("insert needs a time and a command, e.g. insert +00:30:00 pivot_pair");
+    std::string rest;
+    for (size_t i = 2; i < w.size(); ++i) rest += w[i] + " ";
+    Parsed inner = Parse(rest, now);
+    if (inner.verb != Parsed::Verb::kCommand) throw std::invalid_argument("insert takes a spacecraft command (pivot, torquer, pitch)");
+    inner.request.t_tag = ParseTimeTag(w[1], now);
+    return inner;
+  } else if (v == "schedule") {
+    if (w.size() != 3 || w[1] != "pivot" || (w[2] != "auto" && w[2] != "off")) {
+      throw std::invalid_argument("schedule needs 'pivot auto' or 'pivot off'");
+    }
+    p.verb = Parsed::Verb::kSchedule;
+    p.schedule_on = w[2] == "auto";
+  } else if (v == "ack") {
+    if (w.size() != 1) throw std::invalid_argument("ack takes no arguments");
+    p.verb = Parsed::Verb::kAck;
+  } else if (v == "proc") {
+    if (w.size() != 2 || (w[1] != "pause" && w[1] != "resume" && w[1] != "step" && w[1] != "abort")) {
+      throw std::invalid_argument("proc needs pause, resume, step or abort");
+    }
+    p.verb = Parsed::Verb::kProc;
+    p.text = w[1];
+  } else if (v == "note") {
+    p.verb = Parsed::Verb::kNote;
+    p.text = line.substr(line.find("note") + 4);
+    if (p.text.find_first_not_of(' ') == std::string::npos) throw std::invalid_argument("note needs a text");
+    p.text = p.text.substr(p.text.find_first_not_of(' '));
+  } else {
+    throw std::invalid_argument("unknown command '" + v + "' (type ? or help for the list)");
+  }
+  return p;
+}
+
+}  // namespace
+
+double ParseTimeTag(const std::string& text, double now) {
+  if (!text.empty() && text[0] == '+') return now + ParseDurationText(text.substr(1));
+  return ParseDurationText(text);
+}
+
+void ValidateOperatorLine(const std::string& line) { (void)Parse(line, 0.0); }
+
+OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, ProcedureControl* procedures) {
+  Parsed p;
+  try {
+    p = Parse(line, session.time());
+    if (p.verb == Parsed::Verb::kProc && procedures == nullptr) throw std::invalid_argument("no procedure is running");
+  } catch (const std::invalid_argument& e) {
+    return {false, e.what()};
+  }
+  session.RecordOperatorInput(line);
+  const CommandSource op = CommandSource::kOperator;
+  switch (p.verb) {
+    case Parsed::Verb::kHold:
+      for (Axis a : p.axes) session.Hold(a, op, "operator");
+      return {true, "held " + std::string(p.axes.size() == 3 ? "all axes" : ToString(p.axes[0]))};
+    case Parsed::Verb::kRelease:
+      for (Axis a : p.axes) session.Release(a, op, "operator");
+      return {true, "released " + std::string(p.axes.size() == 3 ? "all axes" : ToString(p.axes[0]))};
+    case Parsed::Verb::kCommand: {
+      if (p.request.kind == CommandKind::kTorquer) {
+        // A forced polarity takes the torquer out of the automatic logic.
+        session.SetTorquerAuto(false, op, "operator");
+      }
+      const SubmitResult r = session.Submit(p.request);
+      return {r.ok, r.ok ? r.message : "rejected: " + r.message};
+    }
+    case Parsed::Verb::kTorquerMode:
+      session.SetTorquerAuto(p.torquer_auto, op, "operator");
+      return {true, p.torquer_auto ? "torquer automatic" : "torquer manual"};
+    case Parsed::Verb::kCancel: {
+      const SubmitResult r = session.Cancel(p.cancel_id, op, "operator");
+      return {r.ok, r.message};
+    }
+    case Parsed::Verb::kSchedule:
+      session.SetPivotAutoschedule(p.schedule_on, op, "operator");
+      return {true, p.schedule_on ? "ground loop schedules pivot pairs" : "ground loop pivot schedule off"};
+    case Parsed::Verb::kAck: {
+      const int n = session.AcknowledgeAlarms();
+      return {true, Fmt("%d alarm(s) acknowledged", n)};
+    }
+    case Parsed::Verb::kProc:
+      try {
+        return {true, procedures->ControlProcedure(p.text)};
+      } catch (const std::invalid_argument& e) {
+        session.Log(EventKind::kError, "operator", std::string("proc ") + p.text + ": " + e.what());
+        return {false, e.what()};
+      }
+    case Parsed::Verb::kNote:
+      session.Log(EventKind::kOperator, "operator", "note: " + p.text);
+      return {true, "noted"};
+  }
+  return {false, "unhandled"};
+}
+
+std::string ConfirmationNeeded(const Session& session, const std::string& line, const ProcedureControl* procedures) {
+  Parsed p;
+  try {
+    p = Parse(line, session.time());
+  } catch (const std::invalid_argument&) {
+    return {};
+  }
+  if (p.verb == Parsed::Verb::kCommand && p.request.kind == CommandKind::kPivotStep) {
+    // In family: no bigger than the largest step the daily plan makes (≈ 0.3°).
+    if (std::abs(p.request.value) > 0.5 * kDegToRad) {
+      return Fmt("pivot step %+.2f deg is out of family (plan steps are < 0.5 deg). Send it?", p.request.value * kRadToDeg);
+    }
+  }
+  if (p.verb == Parsed::Verb::kCommand && p.request.kind == CommandKind::kTorquer && session.torquer_auto() &&
+      p.request.polarity != session.torquer_logic().polarity()) {
+    return Fmt("torquer %+d is against the automatic yaw logic (which wants %+d). Force it?", p.request.polarity,
+               session.torquer_logic().polarity());
+  }
+  if (p.verb == Parsed::Verb::kRelease && procedures != nullptr && procedures->procedure_paused()) {
+    return "a procedure is paused: releasing lets automatic commands run without it. Release?";
+  }
+  return {};
+}
+
+std::vector<std::string> OperatorCommandWords() {
+  return {"hold", "release", "pivot", "torquer", "pitch", "cancel", "insert", "schedule", "ack", "proc", "note"};
+}
+
+std::string OperatorLanguageHelp() {
+  return "hold pivot|pitch|torquer|all     suspend automatic commands on an axis\n"
+         "release pivot|pitch|torquer|all  resume them\n"
+         "pivot step DEG [at TIME]         one pivot pulse at the rate limit\n"
+         "pivot pair [rate DEG_S|auto] [tau S] [at TIME]   a pulse pair (auto: Eq. 37)\n"
+         "torquer +|-|0                    force the polarity (automatic logic off)\n"
+         "torquer auto|manual              the Eq. 32 yaw logic on or off\n"
+         "pitch bias DEG [at TIME]         bias the pitch reference\n"
+         "cancel ID                        cancel a planned command\n"
+         "insert TIME COMMAND              a time-tagged command (TIME: +HH:MM:SS, 5400, 1.5h)\n"
+         "schedule pivot auto|off          the ground loop's own pivot schedule\n"
+         "ack                              acknowledge alarms\n"
+         "proc pause|resume|step|abort     control the running procedure\n"
+         "note TEXT                        write a note into the log\n";
+}
+
+std::vector<TimedOperatorLine> LoadOperatorFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("operator file " + path + ": cannot open");
+  std::vector<TimedOperatorLine> lines;
+  std::string text;
+  int n = 0;
+  double last = -1.0;
+  while (std::getline(in, text)) {
+    ++n;
+    const size_t b = text.find_first_not_of(" \t\r");
+    if (b == std::string::npos || text[b] == '#') continue;
+    text = text.substr(b);
+    while (!text.empty() && (text.back() == '\r' || text.back() == ' ')) text.pop_back();
+    const size_t sp = text.find_first_of(" \t");
+    if (sp == std::string::npos) throw std::invalid_argument(Fmt("operator %s:%d: expected 'TIME COMMAND'", path.c_str(), n));
+    TimedOperatorLine l;
+    l.line_no = n;
+    const std::string tag = text.substr(0, sp);
+    l.line = text.substr(text.find_first_not_of(" \t", sp));
+    try {
+      if (tag[0] == '+') throw std::invalid_argument("relative time tags are not allowed in a file");
+      l.t_s = ParseTimeTag(tag, 0.0);
+      ValidateOperatorLine(l.line);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(Fmt("operator %s:%d: %s", path.c_str(), n, e.what()));
+    }
+    if (l.t_s < last) throw std::invalid_argument(Fmt("operator %s:%d: time tags must not go backwards", path.c_str(), n));
+    last = l.t_s;
+    lines.push_back(l);
+  }
+  return lines;
+}
+
+}  // namespace tiltops::control

@@ -1,0 +1,62 @@
+// The operator command language: one parser for the console's `:` line and for headless
+// `--operator` files. Every line goes through the session's one command path.
+//
+//   hold pivot|pitch|torquer|all          release pivot|pitch|torquer|all
+//   pivot step DEG [at TIME]              pivot pair [rate DEG_S|auto] [tau S] [at TIME]
+//   torquer +|-|0                         (forces the polarity; the Eq. 32 logic goes manual)
+//   torquer auto|manual                   pitch bias DEG [at TIME]
+//   cancel ID                             insert TIME COMMAND...   (= COMMAND ... at TIME)
+//   schedule pivot auto|off               ack
+//   proc pause|resume|step|abort          note TEXT
+// TIME: seconds since the run start ("5400"), a duration since the start ("1.5h", "90m"),
+// "[Nd]HH:MM:SS", or "+HH:MM:SS" / "+90m" relative to now.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "control/session.hpp"
+
+namespace tiltops::control {
+
+// What the language needs from the procedure engine (scripting/ implements it).
+class ProcedureControl {
+ public:
+  virtual ~ProcedureControl() = default;
+  // verb: "pause", "resume", "step", "abort". Returns a message; throws
+  // std::invalid_argument when it cannot be done ("no procedure is running").
+  virtual std::string ControlProcedure(const std::string& verb) = 0;
+  virtual bool procedure_paused() const = 0;
+};
+
+struct OperatorResult {
+  bool ok = false;
+  std::string message;
+};
+
+// Runs one line at the session's current time. Parse errors change nothing and return
+// ok = false with the reason; lines that reach the session are recorded for replay.
+OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, ProcedureControl* procedures);
+// Throws std::invalid_argument with the reason if the line does not parse (no effect).
+void ValidateOperatorLine(const std::string& line);
+// The prompt to confirm before a line that could harm the spacecraft or surprise the
+// plan, empty when none is needed: out-of-family pivot steps, a torquer polarity forced
+// against the automatic logic, a release while a procedure is paused.
+std::string ConfirmationNeeded(const Session& session, const std::string& line, const ProcedureControl* procedures);
+
+std::vector<std::string> OperatorCommandWords();  // first words, for completion
+std::string OperatorLanguageHelp();
+
+// TIME as above; `now` for the "+" form.
+double ParseTimeTag(const std::string& text, double now);
+
+struct TimedOperatorLine {
+  double t_s = 0.0;
+  std::string line;
+  int line_no = 0;
+};
+// "TIME COMMAND..." per line, '#' comments, blank lines ignored. Throws
+// std::invalid_argument "operator FILE:LINE: ..." on a bad time or command.
+std::vector<TimedOperatorLine> LoadOperatorFile(const std::string& path);
+
+}  // namespace tiltops::control

@@ -1,0 +1,31 @@
+#include "control/pivot_control.hpp"
+
+#include <cmath>
+
+namespace tiltops::control {
+
+PivotPairCommand PivotController::Compute(double t, double roll_rad, double yaw_rad,
+                                          double pivot_rad, const ReferenceModel& reference) const {
+  PivotPairCommand c;
+  c.tau_s = tau_s_;
+  c.gap_s = gap_s_;
+  c.roll_now_rad = roll_rad;
+  // Natural roll at t + L: the momentum tilt (a, b) turns by −ω0 L in the orbit frame.
+  const double a = roll_rad + pivot_rad, b = -yaw_rad;
+  const double wl = omega0_ * lead_s_;
+  const double a_lead = a * std::cos(wl) + b * std::sin(wl);
+  c.roll_predicted_rad = a_lead - pivot_rad;
+  c.roll_target_rad = reference.At(t + lead_s_).paper.roll_rad;
+  // A pivot change Δγ moves the roll by −Δγ (Eq. 27 with h_g ≈ h).
+  c.delta_rad = c.roll_predicted_rad - c.roll_target_rad;
+  c.rate_rad_s = c.delta_rad / (2.0 * tau_s_);  // Eq. 37 when L = 0
+  return c;
+}
+
+PivotPairCommand PivotController::Predict(double t, double pivot_rad,
+                                          const ReferenceModel& reference) const {
+  const ReferenceSample r = reference.At(t);
+  return Compute(t, r.paper.roll_rad, r.paper.yaw_rad, pivot_rad, reference);
+}
+
+}  // namespace tiltops::control

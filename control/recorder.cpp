@@ -1,0 +1,179 @@
+#include "control/recorder.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+#include <system_error>
+
+#include "control/session.hpp"
+#include "sim/units.hpp"
+
+namespace tiltops::control {
+namespace {
+
+std::FILE* OpenOrThrow(const std::string& path, const char* mode) {
+  std::FILE* f = std::fopen(path.c_str(), mode);
+  if (f == nullptr) {
+    throw std::invalid_argument("cannot write " + path + ": " + std::error_code(errno, std::generic_category()).message());
+  }
+  return f;
+}
+
+void WriteFile(const std::string& path, const std::string& text) {
+  std::FILE* f = OpenOrThrow(path, "w");
+  std::fwrite(text.data(), 1, text.size(), f);
+  std::fclose(f);
+}
+
+std::string Num(double v, int decimals) {
+  std::string s;
+  AppendFixed(s, v, decimals);
+  return s;
+}
+
+}  // namespace
+
+void AppendFixed(std::string& out, double v, int decimals) {
+  static constexpr double kPow10[] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+  if (!std::isfinite(v)) {
+    out += std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+    return;
+  }
+  const double scale = kPow10[decimals];
+  if (std::abs(v) * scale > 9e15) {  // too large for fixed point: general format
+    char buf[32];
+    auto res = std::to_chars(buf, buf + sizeof buf, v);
+    out.append(buf, res.ptr);
+    return;
+  }
+  long long q = std::llround(v * scale);
+  if (q < 0) {
+    out += '-';
+    q = -q;
+  }
+  const long long p = static_cast<long long>(scale);
+  char buf[24];
+  auto res = std::to_chars(buf, buf + sizeof buf, q / p);
+  out.append(buf, res.ptr);
+  if (decimals > 0) {
+    out += '.';
+    long long frac = q % p;
+    char digits[12];
+    for (int k = decimals - 1; k >= 0; --k) {
+      digits[k] = static_cast<char>('0' + frac % 10);
+      frac /= 10;
+    }
+    out.append(digits, static_cast<size_t>(decimals));
+  }
+}
+
+std::string CsvQuote(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c == '\n' ? ' ' : c;
+  }
+  return q + "\"";
+}
+
+std::string JsonQuote(const std::string& s) {
+  std::string q = "\"";
+  for (unsigned char c : s) {
+    switch (c) {
+      case '"': q += "\\\""; break;
+      case '\\': q += "\\\\"; break;
+      case '\n': q += "\\n"; break;
+      case '\t': q += "\\t"; break;
+      default:
+        if (c < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          q += buf;
+        } else {
+          q += static_cast<char>(c);
+        }
+    }
+  }
+  return q + "\"";
+}
+
+Recorder::Recorder(const std::string& dir) : dir_(dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw std::invalid_argument("cannot create output folder " + dir + ": " + (ec ? ec.message() : "not a folder"));
+  }
+  telemetry_ = OpenOrThrow(dir + "/telemetry.csv", "w");
+  std::setvbuf(telemetry_, nullptr, _IOFBF, 1 << 20);
+  events_ = OpenOrThrow(dir + "/events.csv", "w");
+  operator_ = OpenOrThrow(dir + "/operator.txt", "w");
+  std::string header;
+  for (int i = 0; i < kChannelCount; ++i) {
+    if (i > 0) header += ',';
+    header += InfoOf(static_cast<Channel>(i)).name;
+  }
+  header += '\n';
+  std::fputs(header.c_str(), telemetry_);
+  std::fputs("seq,t_s,kind,source,command_id,text\n", events_);
+  std::fputs("# tiltops operator inputs: simulated time (s since the run start) and the line as typed.\n"
+             "# Replay: tiltops run PROCEDURE --scenario S --seed N --operator operator.txt\n",
+             operator_);
+  std::fflush(operator_);
+}
+
+Recorder::~Recorder() {
+  for (std::FILE* f : {telemetry_, events_, operator_}) {
+    if (f != nullptr) std::fclose(f);
+  }
+}
+
+void Recorder::WriteFrame(const FrameRecord& r) {
+  line_.clear();
+  for (int i = 0; i < kChannelCount; ++i) {
+    if (i > 0) line_ += ',';
+    AppendFixed(line_, r[static_cast<size_t>(i)], InfoOf(static_cast<Channel>(i)).decimals);
+  }
+  line_ += '\n';
+  std::fwrite(line_.data(), 1, line_.size(), telemetry_);
+}
+
+void Recorder::WriteEvent(const Event& e) {
+  std::fprintf(events_, "%ld,%.3f,%s,%s,%d,%s\n", e.seq, e.t_s, std::string(ToString(e.kind)).c_str(),
+               CsvQuote(e.source).c_str(), e.command_id, CsvQuote(e.text).c_str());
+  if (e.kind != EventKind::kCommand) std::fflush(events_);
+}
+
+void Recorder::WriteOperatorInput(double t, const std::string& line) {
+  std::fprintf(operator_, "%.17g %s\n", t, line.c_str());
+  std::fflush(operator_);
+}
+
+void Recorder::Flush() {
+  for (std::FILE* f : {telemetry_, events_, operator_}) std::fflush(f);
+}
+
+void Recorder::Finish(const Session& session, const std::string& summary_json) {
+  Flush();
+  std::string out =
+      "id,kind,source,origin,state,t_created_s,t_tag_s,t_armed_s,t_sent_s,t_executed_s,t_closed_s,"
+      "unit,planned,final,closed_loop,tau_s,gap_s,args,why,reason\n";
+  for (const Command& c : session.queue().all()) {
+    const bool pivot_rate = c.kind == CommandKind::kPivotPair;
+    const bool angle = c.kind == CommandKind::kPitchReference || c.kind == CommandKind::kPitchBias ||
+                       c.kind == CommandKind::kPivotStep;
+    const double scale = (pivot_rate || angle) ? kRadToDeg : 1.0;
+    out += std::to_string(c.id) + ',' + std::string(ToString(c.kind)) + ',' + std::string(ToString(c.source)) + ',' +
+           CsvQuote(c.origin) + ',' + std::string(ToString(c.state)) + ',' + Num(c.t_created, 3) + ',' +
+           Num(c.t_tag, 3) + ',' + Num(c.t_armed, 3) + ',' + Num(c.t_sent, 3) + ',' + Num(c.t_executed, 3) + ',' +
+           Num(c.t_closed, 3) + ',' + (pivot_rate ? "deg/s" : angle ? "deg" : "polarity") + ',' +
+           Num(c.planned * scale, 7) + ',' + Num(c.final_value * scale, 7) + ',' + (c.closed_loop ? "1" : "0") + ',' +
+           Num(c.tau, 3) + ',' + Num(c.gap, 3) + ',' + CsvQuote(DescribeArgs(c)) + ',' + CsvQuote(c.why) + ',' +
+           CsvQuote(c.reason) + '\n';
+  }
+  WriteFile(dir_ + "/commands.csv", out);
+  WriteFile(dir_ + "/summary.json", summary_json);
+}
+
+}  // namespace tiltops::control

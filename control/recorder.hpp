@@ -1,0 +1,48 @@
+// The run folder: everything a session did, as files a user can read, plot and replay.
+//   telemetry.csv  one row per telemetry frame (streamed as it happens)
+//   events.csv     every command transition, operator action, procedure event (streamed)
+//   operator.txt   every operator input with its simulated time tag: an --operator file
+//   commands.csv   every command with its times, source, state and arguments (at finish)
+//   summary.json   tracking, estimation, actuator use, checks, performance (at finish)
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+#include "control/event_log.hpp"
+#include "control/telemetry_history.hpp"
+
+namespace tiltops::control {
+
+class Session;
+
+class Recorder {
+ public:
+  // Creates `dir` (and parents). Throws std::invalid_argument naming the folder.
+  explicit Recorder(const std::string& dir);
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  void WriteFrame(const FrameRecord& r);
+  void WriteEvent(const Event& e);
+  void WriteOperatorInput(double t, const std::string& line);
+  // Writes commands.csv and summary.json and flushes everything (callable repeatedly).
+  void Finish(const Session& session, const std::string& summary_json);
+  void Flush();
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+  std::FILE* telemetry_ = nullptr;
+  std::FILE* events_ = nullptr;
+  std::FILE* operator_ = nullptr;
+  std::string line_;
+};
+
+// Fixed-point text of v with `decimals` digits (fast, exact for |v| < 9e12 / 10^decimals).
+void AppendFixed(std::string& out, double v, int decimals);
+std::string CsvQuote(const std::string& s);
+std::string JsonQuote(const std::string& s);
+
+}  // namespace tiltops::control

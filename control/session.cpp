@@ -1,0 +1,589 @@
+#include "control/session.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "control/recorder.hpp"
+#include "sim/units.hpp"
+
+namespace tiltops::control {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// Accumulates wall time into a counter for the lifetime of the scope.
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double& sink) : sink_(sink), start_(Clock::now()) {}
+  ~ScopedTimer() { sink_ += Seconds(start_, Clock::now()); }
+  ScopedTimer(const ScopedTimer&) = delete;
+  ScopedTimer& operator=(const ScopedTimer&) = delete;
+
+ private:
+  double& sink_;
+  Clock::time_point start_;
+};
+
+std::string Format(const char* fmt, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+constexpr double kPivotScheduleHorizon_s = 6 * 3600.0;
+constexpr double kPitchBiasLimit_rad = 1.0 * kDegToRad;
+constexpr double kPitchReferenceLimit_rad = 2.0 * kDegToRad;
+
+}  // namespace
+
+Session::Session(sim::Scenario scenario)
+    : scenario_(std::move(scenario)),
+      sim_(scenario_),
+      reference_(scenario_.orbit, kEarthRate_rad_s),
+      ekf_(scenario_, sim_.model(), sim_.environment()),
+      half_nutation_s_(kPi / sim::CalcNutationFrequency(sim_.model(), scenario_.spacecraft.h_nominal_Nms)),
+      pitch_(scenario_.control.pitch.update_s),
+      pivot_(scenario_.control.pivot.tau_s, scenario_.control.pivot.lead_s, half_nutation_s_, kEarthRate_rad_s),
+      torquer_(scenario_.control.torquer.threshold_rad,
+               scenario_.control.torquer.delay_s > 0.0 ? scenario_.control.torquer.delay_s : half_nutation_s_) {
+  next_pivot_slot_ = scenario_.control.pivot.first_s;
+  if (!scenario_.estimator.enabled) scenario_.control.feedback = sim::FeedbackSource::kTruth;
+  Log(EventKind::kInfo, "session",
+      Format("scenario %s: half nutation period %.1f s, torquer delay %.1f s, feedback on %s",
+             scenario_.name.c_str(), half_nutation_s_, torquer_.delay_s(),
+             scenario_.control.feedback == sim::FeedbackSource::kTruth ? "truth" : "estimate"));
+}
+
+Session::~Session() = default;
+
+void Session::AttachRecorder(std::unique_ptr<Recorder> recorder) {
+  recorder_ = std::move(recorder);
+  for (const Event& e : events_.events()) recorder_->WriteEvent(e);
+  for (size_t i = 0; i < history_.size(); ++i) recorder_->WriteFrame(history_[i]);
+}
+
+void Session::Log(EventKind kind, const std::string& source, const std::string& text, int command_id) {
+  const Event& e = events_.Add(t_, kind, source, text, command_id);
+  if (recorder_) recorder_->WriteEvent(e);
+}
+
+void Session::RecordOperatorInput(const std::string& line) {
+  operator_inputs_.emplace_back(t_, line);
+  Log(EventKind::kOperator, "operator", line);
+  if (recorder_) recorder_->WriteOperatorInput(t_, line);
+}
+
+void Session::RecordCheck(const std::string& procedure, bool passed, const std::string& text, bool fatal) {
+  checks_.push_back({t_, procedure, text, passed, fatal});
+  Log(EventKind::kCheck, procedure, std::string(passed ? "PASS " : "FAIL ") + text);
+}
+
+int Session::failed_checks() const {
+  return static_cast<int>(std::count_if(checks_.begin(), checks_.end(), [](const CheckRecord& c) { return !c.passed; }));
+}
+
+int Session::unacknowledged_alarms() const {
+  return static_cast<int>(std::count_if(alarms_.begin(), alarms_.end(), [](const Alarm& a) { return !a.acknowledged; }));
+}
+
+int Session::AcknowledgeAlarms() {
+  int n = 0;
+  for (Alarm& a : alarms_) {
+    if (!a.acknowledged) {
+      a.acknowledged = true;
+      ++n;
+    }
+  }
+  std::erase_if(alarms_, [](const Alarm& a) { return a.acknowledged && !a.active; });
+  if (n > 0) Log(EventKind::kOperator, "operator", Format("acknowledged %d alarm(s)", n));
+  return n;
+}
+
+void Session::UpdateAlarm(const std::string& key, bool condition, const std::string& text) {
+  auto it = std::find_if(alarms_.begin(), alarms_.end(), [&](const Alarm& a) { return a.key == key; });
+  if (condition) {
+    if (it == alarms_.end()) {
+      alarms_.push_back({next_alarm_id_++, t_, key, text, true, false});
+      Log(EventKind::kAlarm, "session", text);
+    } else if (!it->active) {
+      it->active = true;
+      if (it->acknowledged) {  // came back after acknowledgement: alarm again
+        it->acknowledged = false;
+        it->t_raised = t_;
+        it->text = text;
+        Log(EventKind::kAlarm, "session", text);
+      }
+    }
+  } else if (it != alarms_.end() && it->active) {
+    it->active = false;
+    Log(EventKind::kInfo, "session", "cleared: " + it->text);
+    if (it->acknowledged) alarms_.erase(it);
+  }
+}
+
+void Session::RequestHalt(std::string why) {
+  halt_ = true;
+  halt_why_ = std::move(why);
+}
+
+double Session::NextCommandTime() const {
+  for (const Command* c : queue_.Upcoming()) {
+    if (c->kind != CommandKind::kPitchReference) return c->t_tag;
+  }
+  return sim::kNever;
+}
+
+Eigen::Vector3d Session::FeedbackAttitude() const {
+  if (scenario_.control.feedback == sim::FeedbackSource::kTruth) {
+    return sim_.state().head<3>();
+  }
+  return ekf_.x().head<3>();
+}
+
+double Session::ProjectedPivot() const {
+  // The pivot now, plus what running or scheduled pulses and sent commands still add.
+  double pivot = sim_.state()(sim::kPivot) + sim_.timeline().RemainingPivotChange(t_);
+  for (const Command* c : queue_.Upcoming()) {
+    if (c->state == CommandState::kSent) pivot += c->pivot_delta();
+  }
+  return pivot;
+}
+
+// --------------------------------------------------------------------------- clock
+
+AdvanceResult Session::AdvanceTo(double t_end) {
+  halt_ = false;
+  const double frame_dt = scenario_.sensors.telemetry_period_s;
+  const double pitch_dt = scenario_.control.pitch.update_s;
+  const double torquer_dt = scenario_.control.torquer.update_s;
+  try {
+    while (t_ <= t_end) {
+      const double t_frame = static_cast<double>(frame_index_) * frame_dt;
+      const double t_pitch = static_cast<double>(pitch_index_) * pitch_dt;
+      const double t_torquer = static_cast<double>(torquer_index_) * torquer_dt;
+      double t_next = std::min({t_frame, t_pitch, t_torquer, queue_.NextEventTime(scenario_.control.uplink_delay_s)});
+      if (host_ != nullptr) t_next = std::min(t_next, host_->NextWakeTime());
+      t_next = std::max(t_next, t_);
+      if (t_next > t_end) {
+        ScopedTimer timer(timing_.sim_s);
+        sim_.AdvanceTo(t_end);
+        t_ = t_end;
+        break;
+      }
+      {
+        ScopedTimer timer(timing_.sim_s);
+        sim_.AdvanceTo(t_next);
+      }
+      t_ = t_next;
+      if (t_ == t_frame) {
+        ProcessFrame();
+        ++frame_index_;
+      }
+      {
+        ScopedTimer timer(timing_.control_s);
+        if (t_ == t_pitch) {
+          PitchCycle();
+          ++pitch_index_;
+        }
+        if (t_ == t_torquer) {
+          TorquerCycle();
+          ++torquer_index_;
+        }
+        TopUpPivotSchedule();
+        ProcessDueCommands();
+      }
+      if (host_ != nullptr && host_->NextWakeTime() <= t_) {
+        ScopedTimer timer(timing_.procedure_s);
+        host_->Wake(t_);
+        ScopedTimer control_timer(timing_.control_s);
+        ProcessDueCommands();  // what the procedure commanded for now
+      }
+      if (halt_) return {AdvanceResult::Status::kHalted, halt_why_};
+      if (t_ == t_end && t_next == t_end) {
+        // Everything due at t_end has been handled; stop unless more is due right now.
+        const double t_again = std::min({static_cast<double>(frame_index_) * frame_dt,
+                                         static_cast<double>(pitch_index_) * pitch_dt,
+                                         static_cast<double>(torquer_index_) * torquer_dt,
+                                         queue_.NextEventTime(scenario_.control.uplink_delay_s),
+                                         host_ ? host_->NextWakeTime() : sim::kNever});
+        if (t_again > t_end) break;
+      }
+    }
+  } catch (const std::exception& e) {
+    Log(EventKind::kError, "session", std::string("simulation stopped: ") + e.what());
+    return {AdvanceResult::Status::kFailed, e.what()};
+  }
+  return {};
+}
+
+// --------------------------------------------------------------------------- frame
+
+void Session::ProcessFrame() {
+  const sim::TelemetryFrame f = sim_.SampleTelemetry();
+  if (scenario_.estimator.enabled) {
+    ScopedTimer timer(timing_.ekf_s);
+    ekf_.ProcessFrame(f, sim_.timeline());
+  }
+  ScopedTimer timer(timing_.record_s);
+  const ReferenceSample ref = reference_.At(t_);
+  const EkfVector& xe = ekf_.x();
+  FrameRecord r{};
+  r[kChT] = t_;
+  r[kChTNode] = ref.t_node_s;
+  r[kChRoll] = deg(f.truth(sim::kRoll));
+  r[kChPitch] = deg(f.truth(sim::kPitch));
+  r[kChYaw] = deg(f.truth(sim::kYaw));
+  r[kChRollMeas] = deg(f.roll_meas_rad);
+  r[kChPitchMeas] = deg(f.pitch_meas_rad);
+  r[kChRollEst] = deg(xe(sim::kRoll));
+  r[kChPitchEst] = deg(xe(sim::kPitch));
+  r[kChYawEst] = deg(xe(sim::kYaw));
+  r[kChRollRef] = deg(ref.paper.roll_rad);
+  r[kChPitchRef] = deg(ref.paper.pitch_rad);
+  r[kChYawRef] = deg(ref.paper.yaw_rad);
+  r[kChRollErr] = r[kChRoll] - r[kChRollRef];
+  r[kChPitchErr] = r[kChPitch] - r[kChPitchRef];
+  r[kChYawErr] = r[kChYaw] - r[kChYawRef];
+  r[kChRollEstErr] = r[kChRollEst] - r[kChRollRef];
+  r[kChPitchEstErr] = r[kChPitchEst] - r[kChPitchRef];
+  r[kChYawEstErr] = r[kChYawEst] - r[kChYawRef];
+  r[kChRollEkfErr] = r[kChRollEst] - r[kChRoll];
+  r[kChPitchEkfErr] = r[kChPitchEst] - r[kChPitch];
+  r[kChYawEkfErr] = r[kChYawEst] - r[kChYaw];
+  r[kChRollSigma] = deg(ekf_.sigma(sim::kRoll));
+  r[kChPitchSigma] = deg(ekf_.sigma(sim::kPitch));
+  r[kChYawSigma] = deg(ekf_.sigma(sim::kYaw));
+  r[kChH] = f.truth(sim::kH);
+  r[kChHMeas] = f.h_meas_Nms;
+  r[kChHEst] = xe(sim::kH);
+  r[kChHSigma] = ekf_.sigma(sim::kH);
+  r[kChWheelTorque] = f.wheel_torque_Nm;
+  r[kChPivot] = deg(f.pivot_rad);
+  r[kChPivotRate] = deg(sim_.inputs().pivot_rate);
+  r[kChTorquer] = f.torquer;
+  r[kChNis] = ekf_.nis();
+  history_.Append(r);
+  if (recorder_) recorder_->WriteFrame(r);
+
+  // Alarms: limits approached, estimator health. They stay until acknowledged.
+  const auto& sc = scenario_.spacecraft;
+  UpdateAlarm("pivot_limit", std::abs(f.pivot_rad) > 0.9 * sc.pivot_max_rad,
+              Format("pivot %+.2f deg within 10%% of its limit ±%.2f deg", deg(f.pivot_rad), deg(sc.pivot_max_rad)));
+  const double margin = 0.1 * (sc.h_max_Nms - sc.h_min_Nms);
+  UpdateAlarm("wheel_range", f.h_meas_Nms > sc.h_max_Nms - margin || f.h_meas_Nms < sc.h_min_Nms + margin,
+              Format("wheel momentum %.2f N·m·s near its range [%.2f, %.2f]", f.h_meas_Nms, sc.h_min_Nms, sc.h_max_Nms));
+  if (scenario_.estimator.enabled && history_.size() >= 30) {
+    const double mean_nis = history_.Stats(kChNis, 60.0).mean;
+    UpdateAlarm("ekf_divergence", mean_nis > 12.0 || !std::isfinite(mean_nis),
+                Format("estimator innovations too large (mean NIS %.1f over 60 s, expected 3)", mean_nis));
+  }
+  if (host_ != nullptr) {
+    ScopedTimer proc_timer(timing_.procedure_s);
+    host_->OnFrame(r);
+  }
+}
+
+// --------------------------------------------------------------------------- ground loop
+
+void Session::PitchCycle() {
+  if (!scenario_.control.pitch.enabled || queue_.held(Axis::kPitch)) return;
+  const PitchReferenceCommand p = pitch_.Compute(t_, reference_, pitch_bias_);
+  CommandRequest r;
+  r.kind = CommandKind::kPitchReference;
+  r.source = CommandSource::kGroundLoop;
+  r.origin = "ground loop";
+  r.value = p.ref_rad;
+  r.rate = p.rate_rad_s;
+  Submit(r);
+}
+
+void Session::TorquerCycle() {
+  if (!scenario_.control.torquer.enabled || !torquer_auto_ || queue_.held(Axis::kTorquer)) return;
+  const double yaw = FeedbackAttitude()(0);
+  const double error = reference_.At(t_).paper.yaw_rad - yaw;  // Eq. 32
+  const int p = torquer_.Update(t_, error);
+  if (p == commanded_polarity_) return;
+  CommandRequest r;
+  r.kind = CommandKind::kTorquer;
+  r.source = CommandSource::kGroundLoop;
+  r.origin = "ground loop";
+  r.polarity = p;
+  r.why = p == 0 ? Format("yaw error %+.3f deg changed sign %.0f s ago", deg(error), torquer_.delay_s())
+                 : Format("yaw error %+.3f deg beyond %.3f deg for %.0f s", deg(error), deg(torquer_.threshold_rad()),
+                          torquer_.delay_s());
+  Submit(r);
+}
+
+void Session::TopUpPivotSchedule() {
+  if (!scenario_.control.pivot.enabled || !pivot_autoschedule_) return;
+  while (next_pivot_slot_ <= t_ + kPivotScheduleHorizon_s) {
+    if (next_pivot_slot_ >= t_) {
+      CommandRequest r;
+      r.kind = CommandKind::kPivotPair;
+      r.source = CommandSource::kGroundLoop;
+      r.origin = "ground loop";
+      r.t_tag = next_pivot_slot_;
+      r.closed_loop = true;
+      Submit(r);
+    }
+    next_pivot_slot_ += scenario_.control.pivot.interval_s;
+  }
+}
+
+void Session::SetPivotAutoschedule(bool on, CommandSource source, const std::string& origin) {
+  if (on == pivot_autoschedule_) return;
+  pivot_autoschedule_ = on;
+  Log(source == CommandSource::kOperator ? EventKind::kOperator : EventKind::kProcedure, origin,
+      on ? "ground loop schedules the pivot pairs" : "ground loop pivot schedule off (pairs come from a plan)");
+  if (!on) {
+    for (const Command* c : queue_.Upcoming()) {
+      if (c->source == CommandSource::kGroundLoop && c->kind == CommandKind::kPivotPair &&
+          c->state == CommandState::kPlanned) {
+        Transition(*queue_.Find(c->id), CommandState::kCancelled, "superseded by " + origin);
+      }
+    }
+  } else {
+    // Resume on the scenario's cadence from now.
+    const double interval = scenario_.control.pivot.interval_s;
+    const double first = scenario_.control.pivot.first_s;
+    next_pivot_slot_ = first + std::ceil(std::max(0.0, t_ - first) / interval) * interval;
+  }
+}
+
+void Session::SetTorquerAuto(bool on, CommandSource source, const std::string& origin) {
+  if (on == torquer_auto_) return;
+  torquer_auto_ = on;
+  torquer_.Reset(commanded_polarity_);
+  Log(source == CommandSource::kOperator ? EventKind::kOperator : EventKind::kProcedure, origin,
+      on ? "torquer automatic (Eq. 32 yaw logic)" : "torquer manual");
+}
+
+void Session::Hold(Axis axis, CommandSource source, const std::string& origin) {
+  if (queue_.held(axis)) return;
+  queue_.Hold(axis, true);
+  Log(source == CommandSource::kOperator ? EventKind::kOperator : EventKind::kProcedure, origin,
+      Format("hold %s: automatic %s commands suspended", std::string(ToString(axis)).c_str(),
+             std::string(ToString(axis)).c_str()));
+}
+
+void Session::Release(Axis axis, CommandSource source, const std::string& origin) {
+  if (!queue_.held(axis)) return;
+  queue_.Hold(axis, false);
+  if (axis == Axis::kTorquer) torquer_.Reset(commanded_polarity_);
+  Log(source == CommandSource::kOperator ? EventKind::kOperator : EventKind::kProcedure, origin,
+      Format("release %s: automatic commands resume", std::string(ToString(axis)).c_str()));
+}
+
+// --------------------------------------------------------------------------- commands
+
+std::string Session::ValidateStatic(const Command& c) const {
+  const auto& sc = scenario_.spacecraft;
+  if (!std::isfinite(c.t_tag)) return "time tag is not a number";
+  if (c.t_tag < t_ - 1e-9) return Format("time tag %.1f s is in the past (now %.1f s)", c.t_tag, t_);
+  switch (c.kind) {
+    case CommandKind::kPitchReference:
+      if (!std::isfinite(c.value) || std::abs(c.value) > kPitchReferenceLimit_rad)
+        return Format("pitch reference %+.4f deg beyond ±%.1f deg", deg(c.value), deg(kPitchReferenceLimit_rad));
+      break;
+    case CommandKind::kPitchBias:
+      if (!std::isfinite(c.value) || std::abs(c.value) > kPitchBiasLimit_rad)
+        return Format("pitch bias %+.4f deg beyond ±%.1f deg", deg(c.value), deg(kPitchBiasLimit_rad));
+      break;
+    case CommandKind::kPivotPair:
+      if (!(c.tau > 0.0) || c.tau >= c.gap) return Format("pulse duration %.1f s must be in (0, %.1f) s", c.tau, c.gap);
+      if (!c.closed_loop && (!std::isfinite(c.rate) || std::abs(c.rate) > sc.pivot_rate_max_rad_s))
+        return Format("pivot rate %+.4f deg/s beyond the limit ±%.4f deg/s", deg(c.rate), deg(sc.pivot_rate_max_rad_s));
+      break;
+    case CommandKind::kPivotStep:
+      if (!std::isfinite(c.value) || c.value == 0.0 || std::abs(c.value) > 2.0 * sc.pivot_max_rad)
+        return Format("pivot step %+.3f deg must be non-zero and within ±%.2f deg", deg(c.value), deg(2.0 * sc.pivot_max_rad));
+      break;
+    case CommandKind::kTorquer:
+      if (c.polarity < -1 || c.polarity > 1) return Format("torquer polarity %d must be -1, 0 or +1", c.polarity);
+      break;
+  }
+  return {};
+}
+
+std::string Session::ValidateAtSend(const Command& c) const {
+  if (std::string e = ValidateStatic(c); !e.empty()) return e;
+  if (AxisOf(c.kind) == Axis::kPivot) {
+    const auto& sc = scenario_.spacecraft;
+    const double busy = sim_.timeline().PivotBusyUntil();
+    if (busy > t_) return Format("pivot busy until t=%.1f s (a pulse is still running)", busy);
+    const double end = ProjectedPivot() + c.pivot_delta();
+    if (std::abs(end) > sc.pivot_max_rad + 1e-12)
+      return Format("pivot would reach %+.3f deg, beyond its limit ±%.2f deg", deg(end), deg(sc.pivot_max_rad));
+  }
+  return {};
+}
+
+SubmitResult Session::Submit(const CommandRequest& r) {
+  Command c;
+  c.kind = r.kind;
+  c.source = r.source;
+  c.origin = r.origin;
+  c.t_tag = std::isnan(r.t_tag) ? t_ : r.t_tag;
+  c.t_created = t_;
+  c.value = r.value;
+  c.polarity = r.polarity;
+  c.closed_loop = r.closed_loop;
+  c.why = r.why;
+  if (c.kind == CommandKind::kPivotPair) {
+    c.tau = std::isnan(r.tau) ? scenario_.control.pivot.tau_s : r.tau;
+    c.gap = half_nutation_s_;
+    if (c.closed_loop) {
+      // What the plan expects the pair to be if the attitude is on its reference.
+      const PivotPairCommand p = pivot_.Predict(c.t_tag, ProjectedPivot(), reference_);
+      c.planned = p.rate_rad_s;
+      c.rate = p.rate_rad_s;
+    } else {
+      c.rate = r.rate;
+      c.planned = r.rate;
+    }
+  } else if (c.kind == CommandKind::kTorquer) {
+    c.planned = c.polarity;
+  } else {
+    c.rate = std::isnan(r.rate) ? 0.0 : r.rate;
+    c.planned = c.value;
+  }
+  const std::string error = ValidateStatic(c);
+  if (!error.empty()) c.state = CommandState::kRejected;
+  const int id = queue_.Add(c);
+  Command& stored = *queue_.Find(id);
+  if (!error.empty()) {
+    stored.reason = error;
+    stored.t_closed = t_;
+    Log(EventKind::kCommand, stored.origin,
+        Format("#%d %s rejected: %s", id, std::string(ToString(stored.kind)).c_str(), error.c_str()), id);
+    return {false, id, error};
+  }
+  if (stored.kind != CommandKind::kPitchReference) {
+    Log(EventKind::kCommand, stored.origin,
+        Format("#%d %s planned for t=%.1f s (%s) by %s", id, std::string(ToString(stored.kind)).c_str(), stored.t_tag,
+               DescribeArgs(stored).c_str(), std::string(ToString(stored.source)).c_str()),
+        id);
+  }
+  return {true, id, Format("#%d %s planned for t=%.1f s", id, std::string(ToString(stored.kind)).c_str(), stored.t_tag)};
+}
+
+SubmitResult Session::Cancel(int id, CommandSource source, const std::string& origin, const std::string& why) {
+  Command* c = queue_.Find(id);
+  if (c == nullptr) return {false, id, Format("no command #%d", id)};
+  if (!c->is_open()) return {false, id, Format("command #%d is already %s", id, std::string(ToString(c->state)).c_str())};
+  if (c->state == CommandState::kSent) return {false, id, Format("command #%d has been sent; it cannot be recalled", id)};
+  Transition(*c, CommandState::kCancelled,
+             "cancelled by " + origin + " (" + std::string(ToString(source)) + ")" + (why.empty() ? "" : ": " + why));
+  return {true, id, Format("#%d cancelled", id)};
+}
+
+void Session::Transition(Command& c, CommandState state, const std::string& reason) {
+  queue_.Transition(c.id, state, t_, reason);
+  // Routine pitch-reference updates are logged only when something goes wrong.
+  if (c.kind == CommandKind::kPitchReference && (state == CommandState::kArmed || state == CommandState::kSent ||
+                                                 state == CommandState::kExecuted)) {
+    return;
+  }
+  std::string text = Format("#%d %s %s", c.id, std::string(ToString(c.kind)).c_str(), std::string(ToString(state)).c_str());
+  if (state == CommandState::kArmed || state == CommandState::kExecuted) text += " " + DescribeArgs(c);
+  if (!reason.empty()) text += ": " + reason;
+  if (state == CommandState::kArmed && !c.why.empty()) text += " — " + c.why;
+  Log(EventKind::kCommand, c.origin, text, c.id);
+}
+
+bool Session::ArmAndSend(Command& c) {
+  if (c.closed_loop && c.kind == CommandKind::kPivotPair) {
+    // Eq. 37 (with the optional lead): the rate from the attitude at arming time.
+    const Eigen::Vector3d att = FeedbackAttitude();
+    const PivotPairCommand p = pivot_.Compute(t_, att(1), att(0), ProjectedPivot(), reference_);
+    c.rate = p.rate_rad_s;
+    c.why = Format("roll %s %+.3f deg, predicted %+.3f deg at +%.0f min, ref %+.3f deg",
+                   scenario_.control.feedback == sim::FeedbackSource::kTruth ? "true" : "est", deg(p.roll_now_rad),
+                   deg(p.roll_predicted_rad), pivot_.lead_s() / 60.0, deg(p.roll_target_rad));
+  }
+  switch (c.kind) {
+    case CommandKind::kPivotPair: c.final_value = c.rate; break;
+    case CommandKind::kTorquer: c.final_value = c.polarity; break;
+    default: c.final_value = c.value; break;
+  }
+  Transition(c, CommandState::kArmed);
+  if (const std::string e = ValidateAtSend(c); !e.empty()) {
+    Transition(c, CommandState::kRejected, e);
+    return false;
+  }
+  Transition(c, CommandState::kSent);
+  return true;
+}
+
+void Session::Execute(Command& c) {
+  switch (c.kind) {
+    case CommandKind::kPitchReference:
+      pitch_ref_uplinked_ = c.value;
+      pitch_rate_uplinked_ = c.rate;
+      sim_.SetPitchReference(c.value, c.rate);
+      break;
+    case CommandKind::kPitchBias: {
+      const double delta = c.value - pitch_bias_;
+      pitch_bias_ = c.value;
+      pitch_ref_uplinked_ += delta;
+      sim_.SetPitchReference(pitch_ref_uplinked_, pitch_rate_uplinked_);
+      break;
+    }
+    case CommandKind::kPivotPair:
+      sim_.AddPivotPulse({t_, t_ + c.tau, c.rate});
+      sim_.AddPivotPulse({t_ + c.gap, t_ + c.gap + c.tau, c.rate});
+      break;
+    case CommandKind::kPivotStep: {
+      const double rate_max = scenario_.spacecraft.pivot_rate_max_rad_s;
+      sim_.AddPivotPulse({t_, t_ + std::abs(c.value) / rate_max, std::copysign(rate_max, c.value)});
+      break;
+    }
+    case CommandKind::kTorquer:
+      commanded_polarity_ = c.polarity;
+      sim_.SetTorquerPolarity(c.polarity);
+      if (c.source != CommandSource::kGroundLoop) torquer_.Reset(c.polarity);
+      break;
+  }
+  Transition(c, CommandState::kExecuted);
+}
+
+void Session::ProcessDueCommands() {
+  const double delay = scenario_.control.uplink_delay_s;
+  // Commands may be added while we work (none are removed): loop until nothing is due.
+  for (bool again = true; again;) {
+    again = false;
+    for (const Command* view : queue_.Upcoming()) {
+      Command& c = *queue_.Find(view->id);
+      if ((c.state == CommandState::kPlanned || c.state == CommandState::kArmed) && c.t_tag <= t_) {
+        const Axis axis = AxisOf(c.kind);
+        if (queue_.held(axis) && c.source != CommandSource::kOperator) {
+          Transition(c, CommandState::kCancelled,
+                     Format("suspended: %s held by the operator", std::string(ToString(axis)).c_str()));
+          again = true;
+          continue;
+        }
+        if (ArmAndSend(c)) {
+          if (delay <= 0.0) Execute(c);
+        }
+        again = true;
+      } else if (c.state == CommandState::kSent && c.t_sent + delay <= t_) {
+        Execute(c);
+        again = true;
+      }
+    }
+  }
+}
+
+// --------------------------------------------------------------------------- output
+
+void Session::Finish(double wall_s, const std::string& extra_json) {
+  if (recorder_) recorder_->Finish(*this, SummaryJson(wall_s, extra_json));
+}
+
+}  // namespace tiltops::control

@@ -1,0 +1,197 @@
+// A session owns the truth simulator, the ground loop (EKF, reference, controllers), the
+// one command queue, the event log and the running procedures (through ProcedureHost),
+// and advances one simulated clock. Single-threaded and deterministic for a given
+// scenario, seed and input sequence: stopping the clock at any time (a console frame, an
+// operator input) never changes the numbers.
+//
+// Order of work at one instant: telemetry frame (EKF update, record, alarms, watchdogs) →
+// ground-loop cycles (pitch 20 s, torquer 16 s, pivot schedule) → due commands (arm →
+// validate → send → execute) → procedures whose wake-up time has come.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/command.hpp"
+#include "control/command_queue.hpp"
+#include "control/ekf.hpp"
+#include "control/event_log.hpp"
+#include "control/pitch_control.hpp"
+#include "control/pivot_control.hpp"
+#include "control/reference.hpp"
+#include "control/telemetry_history.hpp"
+#include "control/torquer_control.hpp"
+#include "sim/scenario.hpp"
+#include "sim/simulator.hpp"
+
+namespace tiltops::control {
+
+class Recorder;
+
+struct AdvanceResult {
+  enum class Status { kReached, kHalted, kFailed };
+  Status status = Status::kReached;
+  std::string message;
+  bool ok() const { return status == Status::kReached; }
+};
+
+// What an operator or a procedure asks for. Unset numbers take the scenario's values.
+struct CommandRequest {
+  CommandKind kind = CommandKind::kPivotPair;
+  CommandSource source = CommandSource::kOperator;
+  std::string origin = "operator";
+  double t_tag = kNaN;      // NaN: now
+  double value = 0.0;       // pitch_ref/pitch_bias: rad; pivot_step: Δγ rad
+  double rate = kNaN;       // pivot_pair: γ̇ rad/s; NaN with closed_loop = computed at arming
+  double tau = kNaN;        // pivot_pair: s (NaN: scenario τ)
+  int polarity = 0;         // torquer
+  bool closed_loop = false; // pivot_pair: rate from the estimate when armed (Eq. 37)
+  std::string why;
+};
+
+struct SubmitResult {
+  bool ok = false;
+  int id = 0;              // also set for a rejected command (it is logged in the queue)
+  std::string message;
+};
+
+struct CheckRecord {
+  double t_s = 0.0;
+  std::string procedure;
+  std::string text;
+  bool passed = false;
+  bool fatal = false;      // require_that: the procedure stopped
+};
+
+// Implemented by scripting/: the procedures that run in the session's clock.
+class ProcedureHost {
+ public:
+  virtual ~ProcedureHost() = default;
+  virtual double NextWakeTime() const = 0;     // sim::kNever when nothing waits on time
+  virtual void Wake(double t) = 0;             // resume every procedure due at t
+  virtual void OnFrame(const FrameRecord&) {}  // watchdogs, wait_for predicates
+};
+
+// Where the session spent its wall time (summary.json "performance").
+struct SessionTiming {
+  double sim_s = 0.0, ekf_s = 0.0, control_s = 0.0, record_s = 0.0, procedure_s = 0.0;
+};
+
+class Session {
+ public:
+  explicit Session(sim::Scenario scenario);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  // --- the clock ---
+  double time() const { return t_; }
+  AdvanceResult AdvanceTo(double t);
+  AdvanceResult AdvanceBy(double dt) { return AdvanceTo(t_ + dt); }
+  // Stop the AdvanceTo in progress after the current instant (a procedure's abort of the
+  // run, a fatal check). Cleared by the next AdvanceTo.
+  void RequestHalt(std::string why);
+  // Tag of the next open command other than routine pitch-reference updates.
+  double NextCommandTime() const;
+
+  // --- what the ground sees ---
+  const sim::Scenario& scenario() const { return scenario_; }
+  const ReferenceModel& reference() const { return reference_; }
+  const TelemetryHistory& history() const { return history_; }
+  const FrameRecord* latest() const { return history_.empty() ? nullptr : &history_.latest(); }
+  const Ekf& ekf() const { return ekf_; }
+  const sim::Simulator& truth() const { return sim_; }  // instructor view, tests
+  double half_nutation_s() const { return half_nutation_s_; }
+  const TorquerController& torquer_logic() const { return torquer_; }
+  const PivotController& pivot_controller() const { return pivot_; }
+  int commanded_polarity() const { return commanded_polarity_; }
+  double pitch_bias_rad() const { return pitch_bias_; }
+  // Pivot angle after everything executing or sent has run (rad).
+  double ProjectedPivot() const;
+
+  // --- the one command path ---
+  SubmitResult Submit(const CommandRequest& request);
+  SubmitResult Cancel(int id, CommandSource source, const std::string& origin, const std::string& why = {});
+  void Hold(Axis axis, CommandSource source, const std::string& origin);
+  void Release(Axis axis, CommandSource source, const std::string& origin);
+  bool held(Axis axis) const { return queue_.held(axis); }
+  // The ground loop's own rolling schedule of pivot pairs (off when a plan schedules them).
+  void SetPivotAutoschedule(bool on, CommandSource source, const std::string& origin);
+  bool pivot_autoschedule() const { return pivot_autoschedule_; }
+  // Automatic torquer logic (Eq. 32) on/off; off = manual polarity only.
+  void SetTorquerAuto(bool on, CommandSource source, const std::string& origin);
+  bool torquer_auto() const { return torquer_auto_; }
+  const CommandQueue& queue() const { return queue_; }
+
+  // --- the record ---
+  const EventLog& events() const { return events_; }
+  void Log(EventKind kind, const std::string& source, const std::string& text, int command_id = 0);
+  // An operator's input line, as typed, at the current time (replayable).
+  void RecordOperatorInput(const std::string& line);
+  const std::vector<std::pair<double, std::string>>& operator_inputs() const { return operator_inputs_; }
+  void RecordCheck(const std::string& procedure, bool passed, const std::string& text, bool fatal);
+  const std::vector<CheckRecord>& checks() const { return checks_; }
+  int failed_checks() const;
+  const std::vector<Alarm>& alarms() const { return alarms_; }
+  int unacknowledged_alarms() const;
+  int AcknowledgeAlarms();  // returns how many were acknowledged
+
+  void SetProcedureHost(ProcedureHost* host) { host_ = host; }
+  // Stream the run folder (telemetry.csv, events.csv; the rest at Finish).
+  void AttachRecorder(std::unique_ptr<Recorder> recorder);
+  Recorder* recorder() { return recorder_.get(); }
+  // Write commands.csv, operator.txt and summary.json. Safe to call more than once.
+  void Finish(double wall_s, const std::string& extra_json = {});
+  std::string SummaryJson(double wall_s, const std::string& extra_json = {}) const;
+  const SessionTiming& timing() const { return timing_; }
+  // The instant at which the (estimated or true) attitude the controllers use is taken.
+  Eigen::Vector3d FeedbackAttitude() const;  // (yaw, roll, pitch) rad
+
+ private:
+  void ProcessFrame();
+  void PitchCycle();
+  void TorquerCycle();
+  void TopUpPivotSchedule();
+  void ProcessDueCommands();
+  bool ArmAndSend(Command& c);
+  void Execute(Command& c);
+  std::string ValidateStatic(const Command& c) const;
+  std::string ValidateAtSend(const Command& c) const;
+  void Transition(Command& c, CommandState state, const std::string& reason = {});
+  void UpdateAlarm(const std::string& key, bool condition, const std::string& text);
+
+  sim::Scenario scenario_;
+  sim::Simulator sim_;
+  ReferenceModel reference_;
+  Ekf ekf_;
+  double half_nutation_s_;
+  PitchController pitch_;
+  PivotController pivot_;
+  TorquerController torquer_;
+  CommandQueue queue_;
+  EventLog events_;
+  TelemetryHistory history_;
+  std::vector<Alarm> alarms_;
+  std::vector<CheckRecord> checks_;
+  std::vector<std::pair<double, std::string>> operator_inputs_;
+  std::unique_ptr<Recorder> recorder_;
+  ProcedureHost* host_ = nullptr;
+
+  double t_ = 0.0;
+  long frame_index_ = 0;
+  long pitch_index_ = 0, torquer_index_ = 0;
+  double next_pivot_slot_ = 0.0;
+  bool pivot_autoschedule_ = true;
+  bool torquer_auto_ = true;
+  int commanded_polarity_ = 0;
+  double pitch_ref_uplinked_ = 0.0, pitch_rate_uplinked_ = 0.0, pitch_bias_ = 0.0;
+  bool halt_ = false;
+  std::string halt_why_;
+  int next_alarm_id_ = 1;
+  SessionTiming timing_;
+};
+
+}  // namespace tiltops::control

@@ -1,0 +1,44 @@
+#include "control/torquer_control.hpp"
+
+namespace tiltops::control {
+namespace {
+int Sign(double v) { return v > 0.0 ? 1 : (v < 0.0 ? -1 : 0); }
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
+
+void TorquerController::Reset(int polarity) {
+  polarity_ = polarity;
+  on_sign_ = -polarity;
+  exceed_since_ = kNaN;
+  change_since_ = kNaN;
+}
+
+int TorquerController::Update(double t, double e) {
+  if (polarity_ == 0) {
+    if (std::abs(e) > threshold_) {
+      if (std::isnan(exceed_since_)) exceed_since_ = t;
+      if (t - exceed_since_ >= delay_) {
+        on_sign_ = Sign(e);
+        polarity_ = -on_sign_;
+        exceed_since_ = kNaN;
+      }
+    } else {
+      exceed_since_ = kNaN;
+    }
+    return polarity_;
+  }
+  if (Sign(e) == -on_sign_) {  // the error has changed sign
+    if (std::isnan(change_since_)) change_since_ = t;
+    if (t - change_since_ >= delay_) {
+      polarity_ = 0;
+      change_since_ = kNaN;
+      // Already beyond the threshold on the other side: that delay has run too.
+      if (std::abs(e) > threshold_) exceed_since_ = t;
+    }
+  } else {
+    change_since_ = kNaN;
+  }
+  return polarity_;
+}
+
+}  // namespace tiltops::control

@@ -1,0 +1,39 @@
+// A headless run: scenario + optional procedure + optional operator file → run folder.
+// The same executor serves `tiltops run`, `tiltops test` and the replay of a console
+// session; exit codes: 0 every check passed, 1 a check failed, 2 bad input or an error.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace tiltops::scripting {
+
+struct RunOptions {
+  std::string procedure_path;   // empty: the ground loop alone
+  std::string scenario_path;    // empty: the default scenario
+  double duration_s = NAN;      // NaN: the scenario's default duration
+  std::optional<std::uint64_t> seed;
+  std::string operator_path;    // time-tagged operator lines
+  std::string out_dir;          // empty: no files
+  std::vector<std::pair<std::string, std::string>> answers;  // for ask/confirm prompts
+  bool instructor = false;      // procedures may read truth
+  bool progress = false;        // a progress line on stderr
+};
+
+struct RunOutcome {
+  int exit_code = 0;
+  std::string message;          // one line for the user
+  double wall_s = 0.0;
+  double sim_s = 0.0;
+  int checks_passed = 0, checks_failed = 0;
+};
+
+// Never throws for bad input: reports it in the outcome (exit code 2) and on `log`.
+RunOutcome RunHeadless(const RunOptions& options, std::ostream& log);
+
+}  // namespace tiltops::scripting

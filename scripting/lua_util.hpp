@@ -1,0 +1,61 @@
+// Small RAII and safety helpers shared by everything in scripting/ that runs Lua:
+//   - LuaStatePtr: owns a lua_State (lua_close on destruction), optionally with a memory cap;
+//   - ProtectedCall: lua.c's docall, with its msghandler (message + traceback);
+//   - OpenSandboxLibs: base, coroutine, table, string, math, utf8 only; no dofile/loadfile,
+//     and load() accepts source text only (crafted bytecode can crash the VM);
+//   - SetInstructionLimit: a count hook that stops code that runs too long (Redis).
+// Lua errors longjmp through C++ frames: code between a Lua API call that can raise and the
+// protected call that catches it must not own C++ objects with destructors.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include <lua.hpp>
+
+namespace tiltops::scripting {
+
+struct LuaStateDeleter {
+  void operator()(lua_State* L) const noexcept;  // lua_close, then frees the allocator budget
+};
+using LuaStatePtr = std::unique_ptr<lua_State, LuaStateDeleter>;
+
+// A fresh state with no libraries open. memory_limit_bytes = 0 means unlimited; otherwise
+// allocations beyond the limit fail and Lua raises "not enough memory". Throws
+// std::bad_alloc if the state cannot be created.
+LuaStatePtr NewLuaState(std::size_t memory_limit_bytes = 0);
+
+// lua.c's msghandler: the error object becomes a string (via __tostring if it has one) with
+// a traceback appended. A lua_CFunction; use it as the handler of lua_pcall.
+int MessageHandler(lua_State* L);
+
+// lua.c's docall: calls the function that sits below its nargs arguments, with
+// MessageHandler. Returns the lua_pcall status; on error the message (with traceback) is on
+// top of the stack in place of the function and arguments.
+// stack before: [..., f, a1..an]   after: [..., r1..rn] (LUA_OK) or [..., msg]
+int ProtectedCall(lua_State* L, int nargs, int nresults);
+
+// The string at idx, or a description of a non-string value ("(error object is a nil
+// value)"); never raises (no metamethods, no number-to-string conversion in place).
+std::string ToMessage(lua_State* L, int idx);
+
+// Opens the sandbox's libraries into the global table and removes what would reach outside
+// it or load bytecode: dofile, loadfile are removed; load() forces mode "t".
+// io, os, package and debug are never opened. Call in protected mode or right after
+// NewLuaState (memory errors here would reach the panic function).
+void OpenSandboxLibs(lua_State* L);
+
+// Loads source text only (luaL_loadbufferx with mode "t"). chunkname as for luaL_loadbufferx
+// ("@file.lua" makes messages read "file.lua:3: ..."). Returns the status; pushes the chunk
+// or the error message.
+int LoadText(lua_State* L, std::string_view source, const std::string& chunkname);
+
+// A count hook that raises "<where>: <what> exceeded <n> Lua instructions (an endless
+// loop?)" once the running code (and every coroutine created from it) has executed about
+// max_instructions VM instructions without returning. what names the code, e.g. "scenario".
+// The text is stored in the registry; call before running untrusted code.
+void SetInstructionLimit(lua_State* L, int max_instructions, const char* what);
+
+}  // namespace tiltops::scripting

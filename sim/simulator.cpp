@@ -1,0 +1,132 @@
+#include "sim/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "sim/units.hpp"
+
+namespace tiltops::sim {
+
+RigidBodyModel MakeRigidBodyModel(const Scenario& s) {
+  RigidBodyModel m;
+  m.Ix = s.spacecraft.Ix;
+  m.Iy = s.spacecraft.Iy;
+  m.Iz = s.spacecraft.Iz;
+  m.omega0 = kEarthRate_rad_s;
+  m.Kp = s.control.pitch.Kp_Nm_rad;
+  m.Kd = s.control.pitch.Kd_s;
+  m.wheel_torque_max = s.spacecraft.wheel_torque_max_Nm;
+  m.h_min = s.spacecraft.h_min_Nms;
+  m.h_max = s.spacecraft.h_max_Nms;
+  m.pivot_max = s.spacecraft.pivot_max_rad;
+  const double M = s.spacecraft.torquer_dipole_Am2, beta = s.spacecraft.torquer_skew_rad;
+  m.dipole_Am2 = Eigen::Vector3d(-M * std::sin(beta), M * std::cos(beta), 0.0);  // Eq. 17
+  return m;
+}
+
+Vector8<double> MakeInitialState(const Scenario& s, const RigidBodyModel& m) {
+  const InitialState& i = s.initial;
+  Vector8<double> x;
+  x(kYaw) = i.yaw_rad;
+  x(kRoll) = i.roll_rad;
+  x(kPitch) = i.pitch_rad;
+  const Vector3<double> w = CalcBodyRates<double>(i.yaw_rad, i.roll_rad, 0.0, 0.0, 0.0, m.omega0);
+  x(kWx) = w(0) + i.wx_rad_s;
+  x(kWy) = w(1) + i.wy_rad_s;
+  x(kWz) = w(2) + i.wz_rad_s;
+  x(kH) = i.h_Nms;
+  x(kPivot) = i.pivot_rad;
+  return x;
+}
+
+Simulator::Simulator(const Scenario& scenario)
+    : scenario_(scenario),
+      model_(MakeRigidBodyModel(scenario)),
+      environment_(scenario, model_),
+      x_(MakeInitialState(scenario, model_)),
+      rng_(scenario.seed),
+      sigma_es_(std::sqrt(scenario.sensors.earth_sensor_noise_var_rad2)),
+      sigma_h_(std::sqrt(scenario.sensors.wheel_noise_var_Nms2)) {
+  const IntegratorParams& ip = scenario.integrator;
+  const std::vector<double> atol = {ip.atol_angle_rad, ip.atol_angle_rad, ip.atol_angle_rad,
+                                    ip.atol_rate_rad_s, ip.atol_rate_rad_s, ip.atol_rate_rad_s,
+                                    ip.atol_h_Nms,      ip.atol_angle_rad};
+  integrator_ = std::make_unique<CvodeIntegrator>(kTruthStateSize, &Simulator::Rhs, this, ip.rtol, atol);
+}
+
+void Simulator::Rhs(double t, const double* y, double* ydot, void* self) {
+  const auto* me = static_cast<const Simulator*>(self);
+  const Eigen::Map<const Vector8<double>> x(y);
+  const PiecewiseInputs& u = me->segment_inputs_;
+  const double pivot_rate = CalcPivotRate(me->model_, x(kPivot), u.pivot_rate);
+  const Vector3<double> torque = me->environment_.Torque(t, x, u.torquer_polarity);
+  Eigen::Map<Vector8<double>> xdot(ydot);
+  xdot = CalcStateDerivative<double>(me->model_, x, u, torque, x(kPivot), pivot_rate);
+}
+
+void Simulator::AdvanceTo(double t_end) {
+  if (t_end < t_) throw std::logic_error("Simulator::AdvanceTo backwards in time");
+  while (t_ < t_end) {
+    if (needs_reinit_) {
+      segment_inputs_ = timeline_.At(t_);
+      integrator_->Reinitialize(t_, x_.data());
+      needs_reinit_ = false;
+    }
+    const double edge = timeline_.NextEdgeAfter(t_);
+    const double t_out = std::min(t_end, edge);
+    // With no edge ahead, a stop time far beyond the output keeps CVODE from stopping.
+    const double t_stop = edge == kNever ? t_out + 1e9 : edge;
+    integrator_->IntegrateTo(t_out, t_stop, x_.data());
+    t_ = t_out;
+    if (t_ >= edge) needs_reinit_ = true;
+  }
+  // Keep the pivot inside its stops exactly (the integrator may overshoot by its tolerance).
+  x_(kPivot) = std::clamp(x_(kPivot), -model_.pivot_max, model_.pivot_max);
+}
+
+void Simulator::SetTorquerPolarity(int polarity) {
+  if (polarity < -1 || polarity > 1) throw std::invalid_argument("torquer polarity must be -1, 0 or +1");
+  timeline_.SetTorquer(t_, polarity);
+  timeline_.Prune(t_ - 3600.0);
+  needs_reinit_ = true;
+}
+
+void Simulator::SetPitchReference(double ref_rad, double rate_rad_s) {
+  timeline_.SetPitchReference(t_, ref_rad, rate_rad_s);
+  timeline_.Prune(t_ - 3600.0);
+  needs_reinit_ = true;
+}
+
+void Simulator::AddPivotPulse(const PivotPulse& pulse) {
+  if (pulse.t_start < t_) throw std::logic_error("pivot pulse in the past");
+  timeline_.AddPivotPulse(pulse);
+  if (pulse.t_start == t_) needs_reinit_ = true;
+}
+
+double Simulator::wheel_torque() const {
+  const PiecewiseInputs u = timeline_.At(t_);
+  const Vector3<double> w = x_.segment<3>(kWx);
+  const Vector3<double> rates = CalcEulerRates<double>(x_(kYaw), x_(kRoll), w, model_.omega0);
+  return CalcWheelTorque<double>(model_, x_(kPitch), rates(2), x_(kH), u);
+}
+
+TelemetryFrame Simulator::SampleTelemetry() {
+  TelemetryFrame f;
+  f.t_s = t_;
+  f.seq = seq_++;
+  f.truth = x_;
+  f.roll_meas_rad = x_(kRoll) + sigma_es_ * normal_(rng_);
+  f.pitch_meas_rad = x_(kPitch) + sigma_es_ * normal_(rng_);
+  f.h_meas_Nms = x_(kH) + sigma_h_ * normal_(rng_);
+  f.pivot_rad = x_(kPivot);
+  f.torquer = timeline_.At(t_).torquer_polarity;
+  f.wheel_torque_Nm = wheel_torque();
+  return f;
+}
+
+IntegratorStats Simulator::stats() const {
+  return {integrator_->num_steps(), integrator_->num_rhs_evals(), integrator_->num_reinits()};
+}
+
+}  // namespace tiltops::sim

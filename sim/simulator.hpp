@@ -1,0 +1,72 @@
+// The truth simulator: exact nonlinear attitude dynamics (sim/dynamics.hpp) integrated by
+// CVODE across the actuator timeline, the onboard pitch loop, actuator limits, and the
+// telemetry the spacecraft downlinks (Earth sensor with seeded Gaussian noise).
+#pragma once
+
+#include <memory>
+#include <random>
+
+#include "sim/actuators.hpp"
+#include "sim/dynamics.hpp"
+#include "sim/environment.hpp"
+#include "sim/integrator.hpp"
+#include "sim/scenario.hpp"
+#include "sim/telemetry.hpp"
+
+namespace tiltops::sim {
+
+RigidBodyModel MakeRigidBodyModel(const Scenario& scenario);
+// Truth initial state of a scenario: its Euler angles, the orbit frame's rate plus the
+// given deviation, the wheel momentum and pivot angle.
+Vector8<double> MakeInitialState(const Scenario& scenario, const RigidBodyModel& model);
+
+struct IntegratorStats {
+  long steps = 0, rhs_evals = 0, reinits = 0;
+};
+
+class Simulator {
+ public:
+  explicit Simulator(const Scenario& scenario);
+
+  const RigidBodyModel& model() const { return model_; }
+  const Environment& environment() const { return environment_; }
+  double time() const { return t_; }
+  const Vector8<double>& state() const { return x_; }
+  const ActuatorTimeline& timeline() const { return timeline_; }
+  PiecewiseInputs inputs() const { return timeline_.At(t_); }
+  double wheel_torque() const;
+
+  // Integrates to t (>= time()), stopping exactly at every input edge on the way.
+  // Throws std::runtime_error when CVODE fails.
+  void AdvanceTo(double t);
+
+  // Input changes take effect at the current time.
+  void SetTorquerPolarity(int polarity);
+  void SetPitchReference(double ref_rad, double rate_rad_s);
+  // A pivot pulse executed by the onboard timer, starting at or after now.
+  void AddPivotPulse(const PivotPulse& pulse);
+
+  // The frame downlinked at the current time (draws the sensor noise).
+  TelemetryFrame SampleTelemetry();
+
+  IntegratorStats stats() const;
+
+ private:
+  static void Rhs(double t, const double* y, double* ydot, void* self);
+
+  Scenario scenario_;
+  RigidBodyModel model_;
+  Environment environment_;
+  ActuatorTimeline timeline_;
+  std::unique_ptr<CvodeIntegrator> integrator_;
+  PiecewiseInputs segment_inputs_;  // inputs of the segment being integrated
+  double t_ = 0.0;
+  Vector8<double> x_;
+  bool needs_reinit_ = true;
+  long seq_ = 0;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  double sigma_es_ = 0.0, sigma_h_ = 0.0;
+};
+
+}  // namespace tiltops::sim

@@ -1,0 +1,2 @@
+-- Fixture: the base scenario does not exist.
+return { extends = "no_such_base" }

@@ -1,0 +1,2 @@
+-- Fixture: returns a number instead of the scenario table.
+return 42
