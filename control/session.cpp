@@ -305,8 +305,19 @@ void Session::PitchCycle() {
 
 void Session::TorquerCycle() {
   if (!scenario_.control.torquer.enabled || !torquer_auto_ || queue_.held(Axis::kTorquer)) return;
-  const double yaw = FeedbackAttitude()(0);
-  const double error = reference_.At(t_).paper.yaw_rad - yaw;  // Eq. 32
+  const Eigen::Vector3d att = FeedbackAttitude();
+  const ReferenceSample ref = reference_.At(t_);
+  const double yaw_error = ref.paper.yaw_rad - att(0);  // Eq. 32
+  double error = yaw_error;
+  if (scenario_.control.torquer.law == sim::TorquerLaw::kMomentum) {
+    // Momentum-direction error (o1, o2): the target momentum is inertially fixed, so its o1
+    // tilt is ψ̇_ref/ω0; the actual o1 tilt is roll + pivot. Project on the torque
+    // direction of polarity +1 (Eq. 18: ∝ (cos β, sin β)); p = −sign keeps E·T < 0.
+    const double pivot = history_.empty() ? 0.0 : history_.latest()[kChPivot] * kDegToRad;  // telemetry
+    const double roll_channel = att(1) + pivot - ref.paper_rate.yaw_rad / kEarthRate_rad_s;
+    const double beta = scenario_.spacecraft.torquer_skew_rad;
+    error = std::cos(beta) * roll_channel + std::sin(beta) * yaw_error;
+  }
   const int p = torquer_.Update(t_, error);
   if (p == commanded_polarity_) return;
   CommandRequest r;
@@ -314,9 +325,11 @@ void Session::TorquerCycle() {
   r.source = CommandSource::kGroundLoop;
   r.origin = "ground loop";
   r.polarity = p;
-  r.why = p == 0 ? Format("yaw error %+.3f deg changed sign %.0f s ago", deg(error), torquer_.delay_s())
-                 : Format("yaw error %+.3f deg beyond %.3f deg for %.0f s", deg(error), deg(torquer_.threshold_rad()),
-                          torquer_.delay_s());
+  const char* what = scenario_.control.torquer.law == sim::TorquerLaw::kMomentum ? "momentum error" : "yaw error";
+  r.why = p == 0 ? Format("%s %+.3f deg back or changed sign (%.0f s delay); yaw error %+.3f deg", what, deg(error),
+                          torquer_.delay_s(), deg(yaw_error))
+                 : Format("%s %+.3f deg beyond %.3f deg for %.0f s; yaw error %+.3f deg", what, deg(error),
+                          deg(torquer_.threshold_rad()), torquer_.delay_s(), deg(yaw_error));
   Submit(r);
 }
 

@@ -27,7 +27,11 @@ int TorquerController::Update(double t, double e) {
     }
     return polarity_;
   }
-  if (Sign(e) == -on_sign_) {  // the error has changed sign
+  // Off t_d after the error has changed sign (the paper's damping), or after it has come
+  // back inside half the threshold: a body-fixed torque held on forever does not drive
+  // the momentum onto its target but circles it (it is a constant torque in the rotating
+  // orbit frame), so a sign change need never come.
+  if (Sign(e) == -on_sign_ || std::abs(e) < 0.5 * threshold_) {
     if (std::isnan(change_since_)) change_since_ = t;
     if (t - change_since_ >= delay_) {
       polarity_ = 0;

@@ -966,6 +966,8 @@ void ReadControl(Reader& top, sim::ControlParams& control) {
     control.torquer.update_s = *t.Number("update_s", "s").Positive();
     control.torquer.threshold_rad = rad(*t.Number("threshold_deg", kDeg).NonNegative());
     control.torquer.delay_s = *t.Number("delay_s", "s (0: half the nutation period)").NonNegative();
+    const auto law = t.Choice("law", {"paper", "momentum"});
+    if (law) control.torquer.law = *law == "paper" ? sim::TorquerLaw::kPaper : sim::TorquerLaw::kMomentum;
     t.Finish();
   }
   r.Finish();

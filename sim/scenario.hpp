@@ -94,8 +94,14 @@ struct PivotControlParams {
   double lead_s = 0.0;
 };
 
+// kPaper: the polarity follows the yaw error alone (Eq. 32). kMomentum: it follows the
+// projection of the momentum-direction error (roll channel φ̂ + γ − ψ̇_ref/ω0 and yaw channel
+// ψ_ref − ψ̂) on the torque direction, which is what the torque can actually reduce.
+enum class TorquerLaw { kPaper, kMomentum };
+
 struct TorquerControlParams {
   bool enabled = true;
+  TorquerLaw law = TorquerLaw::kMomentum;
   double update_s = 16.0;
   double threshold_rad = 0.0;
   double delay_s = 0.0;         // t_d; 0 means "half the nutation period"

@@ -97,6 +97,14 @@ return {
       update_s = 16.0,
       threshold_deg = 0.05,
       delay_s = 0,              -- 0: half the nutation period, as in the paper
+      -- "paper": polarity from the yaw error alone (Eq. 32). Held on, a body-fixed torque is
+      -- a constant torque in the rotating orbit frame: the momentum then circles a point
+      -- offset by T/(h ω0) ≈ 0.23° in yaw instead of reaching its target, and the error
+      -- need never change sign (measured: 0.23–0.56° yaw error for days).
+      -- "momentum": polarity from the momentum-direction error projected on the torque
+      -- direction (the roll channel φ̂ + γ − ψ̇_ref/ω0 is measured directly), which the
+      -- torque always reduces. See README, "Physics notes".
+      law = "momentum",
     },
   },
 
