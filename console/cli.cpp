@@ -13,9 +13,12 @@
 #include <string>
 #include <vector>
 
+#include "console/console_app.hpp"
+#include "console/plot.hpp"
 #include "control/reference.hpp"
 #include "control/recorder.hpp"
 #include "scripting/headless_run.hpp"
+#include "scripting/procedure_engine.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "sim/units.hpp"
 
@@ -190,6 +193,76 @@ int CmdReference(int argc, char** argv) {
   return 0;
 }
 
+int CmdPlot(int argc, char** argv) {
+  const Args a = ParseArgs(argc, argv, 2, {}, {"help"}, "plot");
+  if (a.has("help") || a.positional.size() != 1) {
+    if (!a.has("help")) throw std::invalid_argument("plot: needs one run folder, e.g. tiltops plot runs/fig9");
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  const PlotResult r = MakePlots(a.positional[0]);
+  for (const std::string& w : r.warnings) std::fprintf(stderr, "plot: %s\n", w.c_str());
+  for (const std::string& f : r.files) std::printf("%s\n", f.c_str());
+  return 0;
+}
+
+int CmdCheck(int argc, char** argv) {
+  const Args a = ParseArgs(argc, argv, 2, {}, {"help"}, "check");
+  if (a.has("help")) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (a.positional.empty()) throw std::invalid_argument("check: needs a procedure file, e.g. tiltops check procedures/daily_plan.lua");
+  int bad = 0;
+  for (const std::string& path : a.positional) {
+    const std::vector<std::string> problems = scripting::CheckProcedureFile(path);
+    for (const std::string& p : problems) std::fprintf(stderr, "%s\n", p.c_str());
+    if (problems.empty()) {
+      std::printf("%s: ok\n", path.c_str());
+    } else {
+      ++bad;
+    }
+  }
+  return bad > 0 ? 2 : 0;
+}
+
+int CmdTest(int argc, char** argv) {
+  const Args a = ParseArgs(argc, argv, 2, {"junit"}, {"help"}, "test");
+  if (a.has("help")) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  std::vector<std::string> paths = a.positional;
+  if (paths.empty()) paths.push_back(scripting::ProceduresDir() + "/tests");
+  return scripting::RunProcedureTests(paths, a.get("junit"), std::cout);
+}
+
+int CmdConsole(int argc, char** argv) {
+  const Args a = ParseArgs(argc, argv, 1, {"scenario", "procedure", "warp", "out"}, {"no-procedure", "instructor"}, "console");
+  if (!a.positional.empty()) throw std::invalid_argument("unknown command '" + a.positional[0] + "' (see tiltops --help)");
+  ConsoleOptions o;
+  o.scenario_path = scripting::ResolveScenarioPath(a.get("scenario", scripting::DefaultScenarioPath()));
+  o.no_procedure = a.has("no-procedure");
+  if (o.no_procedure && a.has("procedure")) throw std::invalid_argument("console: --procedure and --no-procedure exclude each other");
+  if (!o.no_procedure) {
+    o.procedure_path = a.get("procedure", scripting::ProceduresDir() + "/daily_plan.lua");
+    if (!std::filesystem::is_regular_file(o.procedure_path)) {
+      throw std::invalid_argument("console: procedure " + o.procedure_path + ": no such file");
+    }
+  }
+  if (a.has("warp")) {
+    const std::string v = a.get("warp");
+    char* end = nullptr;
+    o.warp = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !(o.warp >= 1.0 && o.warp <= 100000.0)) {
+      throw std::invalid_argument("console: --warp must be a number from 1 to 100000, got '" + v + "'");
+    }
+  }
+  o.out_dir = a.get("out", "runs/console-" + std::to_string(static_cast<long>(std::time(nullptr))));
+  o.instructor = a.has("instructor");
+  return RunConsole(o);
+}
+
 }  // namespace
 
 int RunCli(int argc, char** argv) {
@@ -205,11 +278,13 @@ int RunCli(int argc, char** argv) {
     }
     if (cmd == "run") return CmdRun(argc, argv);
     if (cmd == "reference") return CmdReference(argc, argv);
+    if (cmd == "plot") return CmdPlot(argc, argv);
+    if (cmd == "check") return CmdCheck(argc, argv);
+    if (cmd == "test") return CmdTest(argc, argv);
     if (!cmd.empty() && cmd[0] != '-') {
       throw std::invalid_argument("unknown command '" + cmd + "' (see tiltops --help)");
     }
-    std::fputs("tiltops: the console is not built yet; try tiltops run\n", stderr);
-    return 2;
+    return CmdConsole(argc, argv);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "tiltops %s\n", e.what());
     return 2;

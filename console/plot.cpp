@@ -105,6 +105,16 @@ std::string GpStr(std::string_view s) {
   return q + "\"";
 }
 
+// A single-quoted one: no escapes and no `backquote` substitution ('' is a quote). For paths.
+std::string GpPath(std::string_view s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') q += '\'';
+    q += c;
+  }
+  return q + "'";
+}
+
 std::string ShQuote(std::string_view s) {
   std::string q = "'";
   for (char c : s) {
@@ -143,25 +153,43 @@ std::string Join(const std::vector<std::string>& items, std::string_view sep = "
   return out;
 }
 
-// What MakePlots needs to know about one CSV without loading it: the header, the row
-// count and the time span (for decimation and the axis unit), the rows in the first 2 h.
+// What MakePlots needs to know about one CSV without loading it: the header, which
+// columns hold any number (gnuplot aborts the whole script on a curve with none), the
+// row count and time span (decimation, axis unit) and the rows in the first 2 h (Fig. 8).
 struct CsvInfo {
   std::string file;  // "telemetry.csv"
   std::string var;   // gnuplot variable holding its path: "tel", "ref"
   std::vector<std::string> columns;
+  std::vector<char> finite_any, finite_window;  // per column: some finite value (in the first 2 h)
   long rows = 0;
   double t_first = kNaN, t_last = kNaN;
   long window_rows = 0;  // leading rows with t_s <= t_first + kEstimationWindow_s
 
+  std::optional<size_t> Index(std::string_view name) const {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    if (it == columns.end()) return std::nullopt;
+    return static_cast<size_t>(it - columns.begin());
+  }
+  // The column exists and has something to plot (in the first 2 h).
   bool Has(std::string_view name) const {
-    return std::find(columns.begin(), columns.end(), name) != columns.end();
+    const std::optional<size_t> i = Index(name);
+    return i && finite_any[*i];
+  }
+  bool HasInWindow(std::string_view name) const {
+    const std::optional<size_t> i = Index(name);
+    return i && finite_window[*i];
   }
   bool HasAll(std::initializer_list<std::string_view> names) const {
     return std::all_of(names.begin(), names.end(), [this](std::string_view n) { return Has(n); });
   }
+  std::string Why(std::string_view name) const {
+    const std::optional<size_t> i = Index(name);
+    if (!i) return std::string(name) + " (no such column)";
+    return std::string(name) + (finite_any[*i] ? " (no finite value in the first 2 h)" : " (no finite value)");
+  }
   // gnuplot expression for the column's value in the current row.
   std::string Col(std::string_view name) const { return "column(" + var + "_" + Ident(name) + ")"; }
-  bool timed() const { return Has("t_s") && rows >= 2 && std::isfinite(t_first) && std::isfinite(t_last); }
+  bool timed() const { return Has("t_s") && rows >= 2 && t_last > t_first; }
   double span_s() const { return t_last - t_first; }
   bool days() const { return span_s() > kDaysAxisAbove_s; }
   long decimation() const { return std::max(1L, rows / kPointsPerCurve); }
@@ -180,23 +208,49 @@ CsvInfo ScanCsv(const fs::path& path, const std::string& var) {
   std::string line;
   bool have_header = false;
   std::optional<size_t> t_index;
+  size_t unknown_any = 0, unknown_window = 0;  // columns not yet seen finite
   while (std::getline(in, line)) {
     const std::string_view l = Trim(line);
     if (l.empty() || l.front() == '#') continue;  // gnuplot skips these too
     if (!have_header) {
       info.columns = SplitCsvLine(l);
       have_header = true;
-      const auto it = std::find(info.columns.begin(), info.columns.end(), "t_s");
-      if (it != info.columns.end()) t_index = static_cast<size_t>(it - info.columns.begin());
+      t_index = info.Index("t_s");
+      info.finite_any.assign(info.columns.size(), 0);
+      info.finite_window.assign(info.columns.size(), 0);
+      unknown_any = unknown_window = info.columns.size();
       continue;
     }
     ++info.rows;
-    if (!t_index) continue;
-    const std::optional<double> t = ParseDouble(Field(l, *t_index));
-    if (!t || !std::isfinite(*t)) continue;
-    if (!std::isfinite(info.t_first)) info.t_first = *t;
-    info.t_last = *t;
-    if (*t <= info.t_first + kEstimationWindow_s + 1e-6) info.window_rows = info.rows;
+    bool in_window = false;
+    if (t_index) {
+      const std::optional<double> t = ParseDouble(Field(l, *t_index));
+      if (t && std::isfinite(*t)) {
+        if (!std::isfinite(info.t_first)) info.t_first = *t;
+        info.t_last = *t;
+        in_window = *t <= info.t_first + kEstimationWindow_s + 1e-6;
+        if (in_window) info.window_rows = info.rows;
+      }
+    }
+    if (in_window ? unknown_window == 0 : unknown_any == 0) continue;
+    std::string_view rest = l;
+    for (size_t i = 0; i < info.columns.size(); ++i) {
+      const size_t comma = rest.find(',');
+      const std::string_view field = rest.substr(0, comma);
+      if (!info.finite_any[i] || (in_window && !info.finite_window[i])) {
+        const std::optional<double> v = ParseDouble(field);
+        if (v && std::isfinite(*v)) {
+          if (!info.finite_any[i]) --unknown_any;
+          info.finite_any[i] = 1;
+          if (in_window && !info.finite_window[i]) {
+            --unknown_window;
+            info.finite_window[i] = 1;
+          }
+        }
+      }
+      if (comma == std::string_view::npos) break;
+      rest.remove_prefix(comma + 1);
+    }
   }
   if (!have_header) {
     throw std::invalid_argument("plot " + path.string() + ": empty file, expected a header row of column names");
@@ -274,7 +328,7 @@ class ScriptBuilder {
       return;
     }
     if (!tel_->timed()) {
-      warnings_.push_back("telemetry.csv has " + std::string(tel_->Has("t_s") ? "" : "no t_s column and ") +
+      warnings_.push_back("telemetry.csv has " + std::string(tel_->Has("t_s") ? "" : "no usable t_s column and ") +
                           std::to_string(tel_->rows) +
                           " data rows: need t_s and at least 2 frames; telemetry figures skipped");
       return;
@@ -295,7 +349,7 @@ class ScriptBuilder {
     out_ << "# tiltops plots, generated by `tiltops plot` from the run folder below. Edit freely and rerun:\n"
          << "#   gnuplot " << (fs::path(dir_) / "plots.gp").string() << "\n"
          << "# Figures follow the paper's (Figs. 2, 5, 6, 8, 9). Angles in degrees.\n"
-         << "dir = " << GpStr(dir_) << "  # change this if you move the folder\n"
+         << "dir = " << GpPath(dir_) << "  # change this if you move the folder\n"
          << "set encoding utf8\n"
          << "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
          << "  set terminal pngcairo size 1200,900 font 'Sans,13' linewidth 1 noenhanced\n"
@@ -307,7 +361,7 @@ class ScriptBuilder {
       const CsvInfo& c = **csv;
       out_ << "\n# " << c.file << ": " << c.rows << " rows";
       if (c.timed()) out_ << ", t_s from " << Num(c.t_first) << " to " << Num(c.t_last) << " s";
-      out_ << "\n" << c.var << " = dir." << GpStr("/" + c.file) << "\n"
+      out_ << "\n" << c.var << " = dir." << GpPath("/" + c.file) << "\n"
            << "ev_" << c.var << " = " << c.decimation()
            << "  # plot every Nth row (~" << kPointsPerCurve << " points per curve); 1 = every row\n"
            << "ts_" << c.var << " = " << (c.days() ? "86400.0  # time axis in days" : "3600.0  # time axis in hours")
@@ -325,10 +379,11 @@ class ScriptBuilder {
          << "set datafile separator ','\n"
          << "set datafile columnheaders\n"
          << "set grid lc rgb '#d9d9d9'\n"
-         << "set key top right opaque box lc rgb '#bbbbbb' samplen 2.5 spacing 1.1\n"
+         << "set key top right horizontal opaque box lc rgb '#bbbbbb' samplen 2.5\n"
+         << "set offsets 0, 0, graph 0.22, graph 0.04  # headroom for the key\n"
          << "set autoscale xfix\n"
          << "set xzeroaxis lc rgb '#808080' lw 1\n"
-         << "set output dir." << GpStr("/" + file) << "\n";
+         << "set output dir." << GpPath("/" + file) << "\n";
   }
   void End() { out_ << "unset multiplot\nset output\n"; }
 
@@ -346,11 +401,13 @@ class ScriptBuilder {
   std::string Curve(const CsvInfo& c, const std::string& y, const std::string& style, const std::string& title,
                     const std::string& every = "") const {
     return c.var + " " + (every.empty() ? c.Every() : every) + " using " + c.X() + ":(" + y + ") " + style +
-           " title " + GpStr(title);
+           (title.empty() ? " notitle" : " title " + GpStr(title));
   }
 
   void Skip(const std::string& file, const CsvInfo& c, const std::vector<std::string>& missing) {
-    warnings_.push_back(file + " skipped: " + c.file + " has no column " + Join(missing));
+    std::vector<std::string> why;
+    for (const std::string& m : missing) why.push_back(c.Why(m));
+    warnings_.push_back(file + " skipped: " + c.file + " lacks " + Join(why));
   }
 
   // ---- Fig. 2: the a-priori reference attitudes of Eqs. 5–7, pitch × 50.
@@ -360,9 +417,9 @@ class ScriptBuilder {
       const char* label;
       int dash;
     };
-    static constexpr std::array<Variant, 3> kVariants = {{{"_ref_deg", " (paper, Eqs. 5–7)", 1},
-                                                          {"_ref_small_deg", " (small-angle, Eqs. 3–4)", 3},
-                                                          {"_ref_geo_deg", " (exact geometric)", 2}}};
+    static constexpr std::array<Variant, 3> kVariants = {{{"_ref_deg", "solid: paper, Eqs. 5–7", 1},
+                                                          {"_ref_small_deg", "dotted: small-angle, Eqs. 3–4", 3},
+                                                          {"_ref_geo_deg", "dashed: exact geometric", 2}}};
     const auto has_any = [](const CsvInfo& c) {
       for (const Variant& v : kVariants) {
         for (const char* axis : kAxisName) {
@@ -383,25 +440,40 @@ class ScriptBuilder {
       return;
     }
     const CsvInfo& c = *src;
-    std::vector<std::string> curves;
+    // Key: one colour per axis (first row), one dash pattern per variant (second row).
+    std::vector<std::string> curves, styles;
+    std::array<bool, 3> titled = {false, false, false};
     for (const Variant& v : kVariants) {
+      bool present = false;
       for (size_t a = 0; a < 3; ++a) {
         const std::string col = std::string(kAxisName[a]) + v.suffix;
         if (!c.Has(col)) continue;
+        present = true;
         const bool pitch = a == 1;
         const std::string y = pitch ? "50.0*" + c.Col(col) : c.Col(col);
-        const std::string title = std::string(kAxisName[a]) + " " + kAxisSymbol[a] + "_ref" +
-                                  (pitch ? " × 50" : "") + v.label;
+        const std::string title = titled[a] ? ""
+                                            : std::string(kAxisName[a]) + " " + kAxisSymbol[a] + "_ref" +
+                                                  (pitch ? " × 50" : "");
+        titled[a] = true;
         curves.push_back(Curve(c, y, LineStyle(kAxisColor[a], v.dash == 1 ? 2.5 : 2.0, v.dash), title));
       }
+      if (present) {
+        styles.push_back("keyentry " + LineStyle("#505050", 2.0, v.dash) + " title " + GpStr(v.label));
+      }
     }
+    for (size_t a = 0; a < 3; ++a) {
+      if (!titled[a]) curves.push_back("keyentry with lines lc rgb '#ffffff' title ' '");  // keeps the rows aligned
+    }
+    curves.insert(curves.end(), styles.begin(), styles.end());
     Begin("fig2_reference.png", "reference attitudes (paper Fig. 2), from " + c.file);
     out_ << "set title " << GpStr("Reference attitudes from the inclined orbit (cf. paper Fig. 2; pitch × 50 for "
                                   "visualisation)\nfrom " + c.file)
          << " font ',15'\n"
          << "set xlabel " << GpStr(c.TimeLabel()) << "\n"
          << "set ylabel 'reference angle [deg]   (pitch × 50)'\n"
-         << "set key below horizontal maxcols 3 box\n";
+         << "set offsets 0, 0, 0, 0\n"
+         << "set bmargin 7.5\n"
+         << "set key at screen 0.5,0.01 center bottom horizontal maxcols 3 box width 2\n";
     Plot(curves);
     End();
   }
@@ -415,8 +487,10 @@ class ScriptBuilder {
     }
     if (!missing.empty()) return Skip("fig5_attitude.png", c, missing);
     std::vector<std::string> no_ref, no_est;
+    const bool any_est = c.Has("roll_est_deg") || c.Has("pitch_est_deg") || c.Has("yaw_est_deg");
     Begin("fig5_attitude.png", "reference vs actual vs estimated attitude (paper Fig. 5)");
-    Multiplot(3, "Attitude: reference vs actual vs estimated (cf. paper Fig. 5, pitch control + pivot roll pointing)");
+    Multiplot(3, std::string("Attitude: reference vs actual") + (any_est ? " vs estimated" : "") +
+                     " (cf. paper Fig. 5, pitch control + pivot roll pointing)");
     for (size_t a = 0; a < 3; ++a) {
       const std::string axis = kAxisName[a];
       std::vector<std::string> curves;
@@ -447,7 +521,8 @@ class ScriptBuilder {
     const bool torquer = c.Has("torquer");
     Begin("fig6_pivot.png", "pivot angle and torquer polarity (paper Fig. 6)");
     if (!pivot_pairs_.empty()) {
-      out_ << "# executed pivot pairs, t_executed_s from commands.csv\n$pivot_pairs << EOD\n";
+      // With `columnheaders` on, the datablock's first line is a header too.
+      out_ << "# executed pivot pairs, t_executed_s from commands.csv\n$pivot_pairs << EOD\nt_executed_s\n";
       for (double t : pivot_pairs_) out_ << Num(t) << "\n";
       out_ << "EOD\n";
     }
@@ -486,12 +561,12 @@ class ScriptBuilder {
     std::vector<std::string> missing;
     for (size_t a = 0; a < 3; ++a) {
       const std::string axis = kAxisName[a];
-      if (c.Has(axis + "_ekf_err_deg")) {
+      if (c.HasInWindow(axis + "_ekf_err_deg")) {
         err[a] = c.Col(axis + "_ekf_err_deg");
-      } else if (c.HasAll({axis + "_est_deg", axis + "_deg"})) {
+      } else if (c.HasInWindow(axis + "_est_deg") && c.HasInWindow(axis + "_deg")) {
         err[a] = c.Col(axis + "_est_deg") + "-" + c.Col(axis + "_deg");
       } else {
-        missing.push_back(axis + "_ekf_err_deg (or " + axis + "_est_deg)");
+        missing.push_back(axis + "_ekf_err_deg");
       }
     }
     if (!missing.empty()) return Skip("fig8_estimation.png", c, missing);
@@ -509,7 +584,7 @@ class ScriptBuilder {
     for (size_t a = 0; a < 3; ++a) {
       const std::string axis = kAxisName[a];
       std::vector<std::string> curves;
-      if (c.Has(axis + "_sigma_deg")) {
+      if (c.HasInWindow(axis + "_sigma_deg")) {
         const std::string s = c.Col(axis + "_sigma_deg");
         curves.push_back("tel " + every + " using " + x + ":(-3.0*" + s + "):(3.0*" + s +
                          ") with filledcurves fc rgb '" + kBandColor + "' fs solid 1.0 noborder title '±3σ'");
@@ -538,7 +613,7 @@ class ScriptBuilder {
       } else if (c.HasAll({axis + "_deg", axis + "_ref_deg"})) {
         err[a] = c.Col(axis + "_deg") + "-" + c.Col(axis + "_ref_deg");
       } else {
-        missing.push_back(axis + "_err_deg (or " + axis + "_deg and " + axis + "_ref_deg)");
+        missing.push_back(axis + "_err_deg");
       }
     }
     if (!missing.empty()) return Skip("fig9_pointing.png", c, missing);
@@ -550,8 +625,9 @@ class ScriptBuilder {
           Curve(c, err[a], LineStyle(kAxisColor[a], 2.0), std::string(kAxisSymbol[a]) + " − " + kAxisSymbol[a] +
                                                                "_ref (actual)")};
       if (c.Has(axis + "_est_err_deg")) {
-        curves.push_back(Curve(c, c.Col(axis + "_est_err_deg"), LineStyle(kEstColor, 1.5, 2),
-                               std::string(kAxisSymbol[a]) + "̂ − " + kAxisSymbol[a] + "_ref (estimated, operator's view)"));
+        const std::string title =
+            std::string(kAxisSymbol[a]) + "̂ − " + kAxisSymbol[a] + "_ref (estimated, operator's view)";
+        curves.push_back(Curve(c, c.Col(axis + "_est_err_deg"), LineStyle(kEstColor, 1.5, 2), title));
       }
       out_ << "set ylabel " << GpStr(axis + " error [deg]") << "\n"
            << "set xlabel " << GpStr(a == 2 ? c.TimeLabel() : "") << "\n";
@@ -629,13 +705,16 @@ PlotResult MakePlots(const std::string& dir) {
 
   const std::optional<std::string> gnuplot = FindOnPath("gnuplot");
   if (!gnuplot) {
-    throw std::runtime_error("plot " + dir + ": gnuplot not found on PATH (install it, e.g. apt-get install gnuplot-nox)");
+    throw std::runtime_error("plot " + dir +
+                             ": gnuplot not found on PATH (install it, e.g. apt-get install gnuplot-nox)");
   }
 
   PlotResult result;
   std::vector<double> pivot_pairs;
   const fs::path commands_path = folder / "commands.csv";
-  if (have_tel && fs::is_regular_file(commands_path, ec)) pivot_pairs = ExecutedPivotPairs(commands_path, result.warnings);
+  if (have_tel && fs::is_regular_file(commands_path, ec)) {
+    pivot_pairs = ExecutedPivotPairs(commands_path, result.warnings);
+  }
 
   const std::string abs_dir = fs::absolute(folder, ec).lexically_normal().string();
   ScriptBuilder builder(abs_dir.empty() ? dir : abs_dir, std::move(tel), std::move(ref), std::move(pivot_pairs));

@@ -80,20 +80,24 @@ void Ekf::Predict(double t, const sim::ActuatorTimeline& timeline) {
 }
 
 void Ekf::Update(const Eigen::Vector3d& z) {
-  // h(x) = [θ, φ, h]
-  Eigen::Matrix<double, 3, kEkfStateSize> H = Eigen::Matrix<double, 3, kEkfStateSize>::Zero();
-  H(0, sim::kPitch) = 1.0;
-  H(1, sim::kRoll) = 1.0;
-  H(2, sim::kH) = 1.0;
-  innovation_ = z - H * x_;
-  const Eigen::Matrix3d S = H * P_ * H.transpose() + R_;
+  // h(x) = [θ, φ, h]: H selects three states, so H P and H P Hᵀ are rows and entries of P.
+  static constexpr int kSel[3] = {sim::kPitch, sim::kRoll, sim::kH};
+  Eigen::Matrix<double, 3, kEkfStateSize> HP;
+  for (int r = 0; r < 3; ++r) HP.row(r) = P_.row(kSel[r]);
+  Eigen::Matrix3d S;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) S(r, c) = HP(r, kSel[c]);
+  }
+  S += R_;
+  for (int r = 0; r < 3; ++r) innovation_(r) = z(r) - x_(kSel[r]);
   const Eigen::LDLT<Eigen::Matrix3d> S_ldlt(S);
-  const Eigen::Matrix<double, kEkfStateSize, 3> L = S_ldlt.solve(H * P_).transpose();
+  const Eigen::Matrix<double, kEkfStateSize, 3> L = S_ldlt.solve(HP).transpose();  // Kalman gain
   nis_ = innovation_.dot(S_ldlt.solve(innovation_));
   x_ += L * innovation_;
-  // Joseph form: keeps P symmetric positive definite with the paper's tiny Q.
-  const EkfMatrix IKH = EkfMatrix::Identity() - L * H;
-  P_ = IKH * P_ * IKH.transpose() + L * R_ * L.transpose();
+  // Joseph form, expanded for a selection H: (I−LH)P(I−LH)ᵀ + LRLᵀ = P − L HP − (L HP)ᵀ + L S Lᵀ.
+  // It keeps P symmetric positive definite with the paper's tiny Q.
+  const EkfMatrix LHP = L * HP;
+  P_ += -LHP - LHP.transpose() + L * S * L.transpose();
   P_ = 0.5 * (P_ + P_.transpose());
 }
 

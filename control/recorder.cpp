@@ -48,24 +48,23 @@ void AppendFixed(std::string& out, double v, int decimals) {
     return;
   }
   long long q = std::llround(v * scale);
-  if (q < 0) {
-    out += '-';
-    q = -q;
+  // Digits right to left into a small buffer, then one append.
+  char buf[40];
+  char* end = buf + sizeof buf;
+  char* p = end;
+  const bool negative = q < 0;
+  unsigned long long u = negative ? static_cast<unsigned long long>(-q) : static_cast<unsigned long long>(q);
+  for (int k = 0; k < decimals; ++k) {
+    *--p = static_cast<char>('0' + u % 10);
+    u /= 10;
   }
-  const long long p = static_cast<long long>(scale);
-  char buf[24];
-  auto res = std::to_chars(buf, buf + sizeof buf, q / p);
-  out.append(buf, res.ptr);
-  if (decimals > 0) {
-    out += '.';
-    long long frac = q % p;
-    char digits[12];
-    for (int k = decimals - 1; k >= 0; --k) {
-      digits[k] = static_cast<char>('0' + frac % 10);
-      frac /= 10;
-    }
-    out.append(digits, static_cast<size_t>(decimals));
-  }
+  if (decimals > 0) *--p = '.';
+  do {
+    *--p = static_cast<char>('0' + u % 10);
+    u /= 10;
+  } while (u != 0);
+  if (negative) *--p = '-';
+  out.append(p, static_cast<size_t>(end - p));
 }
 
 std::string CsvQuote(const std::string& s) {

@@ -166,6 +166,13 @@ double ReferenceModel::NextDescendingNode(double t_s) const {
   return NextCrossing(*this, t_s, kPi);
 }
 
+Attitude321 ReferenceModel::PaperAt(double t_s, double* t_node_s) const {
+  const sim::OrbitElements el = ElementsAt(t_s);
+  const double t_node = sim::NodeTimeEq8(el, omega0_);
+  if (t_node_s != nullptr) *t_node_s = t_node;
+  return PaperAttitude(el.i_rad, el.a_m, omega0_ * t_node);
+}
+
 ReferenceSample ReferenceModel::At(double t_s) const {
   const sim::OrbitElements el = ElementsAt(t_s);
   const sim::CartesianState s = sim::ElementsToState(el);

@@ -51,6 +51,9 @@ class ReferenceModel {
   ReferenceModel(const sim::OrbitParams& orbit, double omega0_rad_s = kEarthRate_rad_s);
 
   ReferenceSample At(double t_s) const;
+  // Only the paper's reference (what the control tracks) and t_node: one Kepler solve,
+  // for the per-frame hot path.
+  Attitude321 PaperAt(double t_s, double* t_node_s = nullptr) const;
   double TimeSinceNode(double t_s) const;       // seconds since the last ascending node
   double NextAscendingNode(double t_s) const;   // scenario time of the next node after t_s
   double NextDescendingNode(double t_s) const;

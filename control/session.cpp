@@ -105,19 +105,20 @@ int Session::AcknowledgeAlarms() {
   return n;
 }
 
-void Session::UpdateAlarm(const std::string& key, bool condition, const std::string& text) {
+void Session::UpdateAlarm(const std::string& key, bool condition, const std::function<std::string()>& text) {
+  if (!condition && alarms_.empty()) return;
   auto it = std::find_if(alarms_.begin(), alarms_.end(), [&](const Alarm& a) { return a.key == key; });
   if (condition) {
     if (it == alarms_.end()) {
-      alarms_.push_back({next_alarm_id_++, t_, key, text, true, false});
-      Log(EventKind::kAlarm, "session", text);
+      alarms_.push_back({next_alarm_id_++, t_, key, text(), true, false});
+      Log(EventKind::kAlarm, "session", alarms_.back().text);
     } else if (!it->active) {
       it->active = true;
       if (it->acknowledged) {  // came back after acknowledgement: alarm again
         it->acknowledged = false;
         it->t_raised = t_;
-        it->text = text;
-        Log(EventKind::kAlarm, "session", text);
+        it->text = text();
+        Log(EventKind::kAlarm, "session", it->text);
       }
     }
   } else if (it != alarms_.end() && it->active) {
@@ -170,15 +171,17 @@ AdvanceResult Session::AdvanceTo(double t_end) {
       double t_next = std::min({t_frame, t_pitch, t_torquer, queue_.NextEventTime(scenario_.control.uplink_delay_s)});
       if (host_ != nullptr) t_next = std::min(t_next, host_->NextWakeTime());
       t_next = std::max(t_next, t_);
+      // Where an input may change without a restart: the solver must not step past it.
+      const double t_hold = std::min(t_pitch, queue_.NextEventTime(scenario_.control.uplink_delay_s));
       if (t_next > t_end) {
         ScopedTimer timer(timing_.sim_s);
-        sim_.AdvanceTo(t_end);
+        sim_.AdvanceTo(t_end, t_hold);
         t_ = t_end;
         break;
       }
       {
         ScopedTimer timer(timing_.sim_s);
-        sim_.AdvanceTo(t_next);
+        sim_.AdvanceTo(t_next, t_hold);
       }
       t_ = t_next;
       if (t_ == t_frame) {
@@ -231,11 +234,12 @@ void Session::ProcessFrame() {
     ekf_.ProcessFrame(f, sim_.timeline());
   }
   ScopedTimer timer(timing_.record_s);
-  const ReferenceSample ref = reference_.At(t_);
+  double t_node = 0.0;
+  const Attitude321 ref = reference_.PaperAt(t_, &t_node);
   const EkfVector& xe = ekf_.x();
   FrameRecord r{};
   r[kChT] = t_;
-  r[kChTNode] = ref.t_node_s;
+  r[kChTNode] = t_node;
   r[kChRoll] = deg(f.truth(sim::kRoll));
   r[kChPitch] = deg(f.truth(sim::kPitch));
   r[kChYaw] = deg(f.truth(sim::kYaw));
@@ -244,9 +248,9 @@ void Session::ProcessFrame() {
   r[kChRollEst] = deg(xe(sim::kRoll));
   r[kChPitchEst] = deg(xe(sim::kPitch));
   r[kChYawEst] = deg(xe(sim::kYaw));
-  r[kChRollRef] = deg(ref.paper.roll_rad);
-  r[kChPitchRef] = deg(ref.paper.pitch_rad);
-  r[kChYawRef] = deg(ref.paper.yaw_rad);
+  r[kChRollRef] = deg(ref.roll_rad);
+  r[kChPitchRef] = deg(ref.pitch_rad);
+  r[kChYawRef] = deg(ref.yaw_rad);
   r[kChRollErr] = r[kChRoll] - r[kChRollRef];
   r[kChPitchErr] = r[kChPitch] - r[kChPitchRef];
   r[kChYawErr] = r[kChYaw] - r[kChYawRef];
@@ -271,17 +275,28 @@ void Session::ProcessFrame() {
   history_.Append(r);
   if (recorder_) recorder_->WriteFrame(r);
 
-  // Alarms: limits approached, estimator health. They stay until acknowledged.
+  // Alarms: limits approached, estimator health. They stay until acknowledged. The text is
+  // formatted only when an alarm's state changes (this runs every frame).
   const auto& sc = scenario_.spacecraft;
-  UpdateAlarm("pivot_limit", std::abs(f.pivot_rad) > 0.9 * sc.pivot_max_rad,
-              Format("pivot %+.2f deg within 10%% of its limit ±%.2f deg", deg(f.pivot_rad), deg(sc.pivot_max_rad)));
+  UpdateAlarm("pivot_limit", std::abs(f.pivot_rad) > 0.9 * sc.pivot_max_rad, [&] {
+    return Format("pivot %+.2f deg within 10%% of its limit ±%.2f deg", deg(f.pivot_rad), deg(sc.pivot_max_rad));
+  });
   const double margin = 0.1 * (sc.h_max_Nms - sc.h_min_Nms);
-  UpdateAlarm("wheel_range", f.h_meas_Nms > sc.h_max_Nms - margin || f.h_meas_Nms < sc.h_min_Nms + margin,
-              Format("wheel momentum %.2f N·m·s near its range [%.2f, %.2f]", f.h_meas_Nms, sc.h_min_Nms, sc.h_max_Nms));
-  if (scenario_.estimator.enabled && history_.size() >= 30) {
-    const double mean_nis = history_.Stats(kChNis, 60.0).mean;
-    UpdateAlarm("ekf_divergence", mean_nis > 12.0 || !std::isfinite(mean_nis),
-                Format("estimator innovations too large (mean NIS %.1f over 60 s, expected 3)", mean_nis));
+  UpdateAlarm("wheel_range", f.h_meas_Nms > sc.h_max_Nms - margin || f.h_meas_Nms < sc.h_min_Nms + margin, [&] {
+    return Format("wheel momentum %.2f N·m·s near its range [%.2f, %.2f]", f.h_meas_Nms, sc.h_min_Nms, sc.h_max_Nms);
+  });
+  if (scenario_.estimator.enabled) {
+    // Mean normalized innovation squared over the last 30 frames (χ²₃: mean 3).
+    nis_window_sum_ += ekf_.nis();
+    nis_window_.push_back(ekf_.nis());
+    if (nis_window_.size() > 30) {
+      nis_window_sum_ -= nis_window_.front();
+      nis_window_.pop_front();
+    }
+    const double mean_nis = nis_window_sum_ / static_cast<double>(nis_window_.size());
+    UpdateAlarm("ekf_divergence", nis_window_.size() == 30 && (mean_nis > 12.0 || !std::isfinite(mean_nis)), [&] {
+      return Format("estimator innovations too large (mean NIS %.1f over 60 s, expected 3)", mean_nis);
+    });
   }
   if (host_ != nullptr) {
     ScopedTimer proc_timer(timing_.procedure_s);
@@ -568,6 +583,7 @@ void Session::Execute(Command& c) {
 
 void Session::ProcessDueCommands() {
   const double delay = scenario_.control.uplink_delay_s;
+  if (queue_.NextEventTime(delay) > t_) return;
   // Commands may be added while we work (none are removed): loop until nothing is due.
   for (bool again = true; again;) {
     again = false;

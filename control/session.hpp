@@ -10,6 +10,7 @@
 #pragma once
 
 #include <chrono>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
@@ -161,7 +162,7 @@ class Session {
   std::string ValidateStatic(const Command& c) const;
   std::string ValidateAtSend(const Command& c) const;
   void Transition(Command& c, CommandState state, const std::string& reason = {});
-  void UpdateAlarm(const std::string& key, bool condition, const std::string& text);
+  void UpdateAlarm(const std::string& key, bool condition, const std::function<std::string()>& text);
 
   sim::Scenario scenario_;
   sim::Simulator sim_;
@@ -191,6 +192,8 @@ class Session {
   bool halt_ = false;
   std::string halt_why_;
   int next_alarm_id_ = 1;
+  std::deque<double> nis_window_;
+  double nis_window_sum_ = 0.0;
   SessionTiming timing_;
 };
 

@@ -115,11 +115,14 @@ struct ControlParams {
   TorquerControlParams torquer;
 };
 
+// CVODE tolerances. The defaults keep the integration error (≈ 1e-9 relative per step)
+// five orders below the Earth-sensor noise; a 4-day run's tracking figures are the same to
+// six digits at rtol 1e-8 and 1e-10. Conservation tests tighten them.
 struct IntegratorParams {
-  double rtol = 1e-10;
-  double atol_angle_rad = 1e-12;
-  double atol_rate_rad_s = 1e-14;
-  double atol_h_Nms = 1e-10;
+  double rtol = 1e-9;
+  double atol_angle_rad = 1e-11;
+  double atol_rate_rad_s = 1e-13;
+  double atol_h_Nms = 1e-9;
 };
 
 // Pointing tolerances that procedures check against (the daily plan's acceptance).

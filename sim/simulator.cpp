@@ -65,7 +65,7 @@ void Simulator::Rhs(double t, const double* y, double* ydot, void* self) {
   xdot = CalcStateDerivative<double>(me->model_, x, u, torque, x(kPivot), pivot_rate);
 }
 
-void Simulator::AdvanceTo(double t_end) {
+void Simulator::AdvanceTo(double t_end, double t_hold) {
   if (t_end < t_) throw std::logic_error("Simulator::AdvanceTo backwards in time");
   while (t_ < t_end) {
     if (needs_reinit_) {
@@ -76,9 +76,11 @@ void Simulator::AdvanceTo(double t_end) {
     const double edge = timeline_.NextEdgeAfter(t_);
     const double t_out = std::min(t_end, edge);
     // With no edge ahead, a stop time far beyond the output keeps CVODE from stopping.
-    const double t_stop = edge == kNever ? t_out + 1e9 : edge;
+    double t_stop = edge == kNever ? t_out + 1e9 : edge;
+    if (t_hold >= t_out) t_stop = std::min(t_stop, t_hold);
     integrator_->IntegrateTo(t_out, t_stop, x_.data());
     t_ = t_out;
+    landed_exactly_ = t_out == t_stop;
     if (t_ >= edge) needs_reinit_ = true;
   }
   // Keep the pivot inside its stops exactly (the integrator may overshoot by its tolerance).
@@ -95,7 +97,14 @@ void Simulator::SetTorquerPolarity(int polarity) {
 void Simulator::SetPitchReference(double ref_rad, double rate_rad_s) {
   timeline_.SetPitchReference(t_, ref_rad, rate_rad_s);
   timeline_.Prune(t_ - 3600.0);
-  needs_reinit_ = true;
+  // A reference step of ~1e-8 rad changes ḣ by ~1e-9 N·m: when the solver stands exactly
+  // at this instant, it continues with the new input under its own error control (the
+  // DESIGN's "stop exactly there"); otherwise it restarts here.
+  if (landed_exactly_ && !needs_reinit_) {
+    segment_inputs_ = timeline_.At(t_);
+  } else {
+    needs_reinit_ = true;
+  }
 }
 
 void Simulator::AddPivotPulse(const PivotPulse& pulse) {

@@ -36,9 +36,11 @@ class Simulator {
   PiecewiseInputs inputs() const { return timeline_.At(t_); }
   double wheel_torque() const;
 
-  // Integrates to t (>= time()), stopping exactly at every input edge on the way.
-  // Throws std::runtime_error when CVODE fails.
-  void AdvanceTo(double t);
+  // Integrates to t (>= time()), stopping exactly at every input edge on the way. The
+  // solver never steps past t_hold either: a caller that may change an input at t_hold
+  // (a pitch-reference update) finds the solver standing exactly there and the
+  // integration continues without a restart. Throws std::runtime_error when CVODE fails.
+  void AdvanceTo(double t, double t_hold = kNever);
 
   // Input changes take effect at the current time.
   void SetTorquerPolarity(int polarity);
@@ -63,6 +65,7 @@ class Simulator {
   double t_ = 0.0;
   Vector8<double> x_;
   bool needs_reinit_ = true;
+  bool landed_exactly_ = false;  // the solver's internal time is time() (not past it)
   long seq_ = 0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};

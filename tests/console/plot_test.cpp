@@ -88,17 +88,26 @@ std::map<std::string, double> Frame(double t) {
   return v;
 }
 
-void WriteTelemetry(const fs::path& path, int rows, bool with_estimator) {
+enum class Estimator { kOn, kNoColumns, kAllNan };
+
+void WriteTelemetry(const fs::path& path, int rows, Estimator estimator) {
   std::vector<std::string> columns;
   for (const std::string& c : Split(kTelemetryHeader)) {
-    if (with_estimator || !IsEstimatorColumn(c)) columns.push_back(c);
+    if (estimator != Estimator::kNoColumns || !IsEstimatorColumn(c)) columns.push_back(c);
   }
   std::ofstream out(path);
   for (size_t i = 0; i < columns.size(); ++i) out << (i > 0 ? "," : "") << columns[i];
   out << "\n";
   for (int k = 0; k < rows; ++k) {
     const std::map<std::string, double> v = Frame(2.0 * k);
-    for (size_t i = 0; i < columns.size(); ++i) out << (i > 0 ? "," : "") << v.at(columns[i]);
+    for (size_t i = 0; i < columns.size(); ++i) {
+      out << (i > 0 ? "," : "");
+      if (estimator == Estimator::kAllNan && IsEstimatorColumn(columns[i])) {
+        out << "nan";  // as the recorder writes a channel with no value
+      } else {
+        out << v.at(columns[i]);
+      }
+    }
     out << "\n";
   }
 }
@@ -170,7 +179,7 @@ class PlotTest : public ::testing::Test {
 
 TEST_F(PlotTest, FullRunMakesEveryFigureAsPng) {
   if (!GnuplotOnPath()) GTEST_SKIP() << "gnuplot not on PATH";
-  WriteTelemetry(dir_ / "telemetry.csv", 5000, true);  // 10,000 s: longer than Fig. 8's 2 h
+  WriteTelemetry(dir_ / "telemetry.csv", 5000, Estimator::kOn);  // 10,000 s: longer than Fig. 8's 2 h
   WriteReference(dir_ / "reference.csv", 2 * 1437);    // two sidereal days at 60 s
   WriteCommands(dir_ / "commands.csv");
   const PlotResult r = MakePlots(dir_.string());
@@ -188,7 +197,7 @@ TEST_F(PlotTest, FullRunMakesEveryFigureAsPng) {
   EXPECT_NE(script.find("last_fig8 = 3600"), std::string::npos);
   // Fig. 2 comes from reference.csv, with the geometric variant; two executed pivot pairs.
   EXPECT_NE(script.find("ref_roll_ref_geo_deg = 9"), std::string::npos);
-  EXPECT_NE(script.find("$pivot_pairs << EOD\n1800\n3600\nEOD"), std::string::npos);
+  EXPECT_NE(script.find("$pivot_pairs << EOD\nt_executed_s\n1800\n3600\nEOD"), std::string::npos);
 }
 
 TEST_F(PlotTest, ColumnsAreFoundByNameNotPosition) {
@@ -227,7 +236,7 @@ TEST_F(PlotTest, NoCsvIsInvalidArgumentNamingTheFolder) {
 
 TEST_F(PlotTest, WithoutEstimatorColumnsFig2AndFig5AreMadeAndFig8IsSkipped) {
   if (!GnuplotOnPath()) GTEST_SKIP() << "gnuplot not on PATH";
-  WriteTelemetry(dir_ / "telemetry.csv", 3000, false);
+  WriteTelemetry(dir_ / "telemetry.csv", 3000, Estimator::kNoColumns);
   const PlotResult r = MakePlots(dir_.string());
   const std::vector<std::string> names = Names(r);
   for (const char* f : {"fig2_reference.png", "fig5_attitude.png", "fig9_pointing.png"}) {
@@ -237,6 +246,59 @@ TEST_F(PlotTest, WithoutEstimatorColumnsFig2AndFig5AreMadeAndFig8IsSkipped) {
   for (const std::string& f : r.files) EXPECT_TRUE(IsPng(f)) << f;
   EXPECT_TRUE(Contains(r.warnings, "fig8_estimation.png skipped")) << ::testing::PrintToString(r.warnings);
   EXPECT_FALSE(fs::exists(dir_ / "fig8_estimation.png"));
+}
+
+TEST_F(PlotTest, EstimatorColumnsWithOnlyNanSkipFig8InsteadOfFailingGnuplot) {
+  if (!GnuplotOnPath()) GTEST_SKIP() << "gnuplot not on PATH";
+  WriteTelemetry(dir_ / "telemetry.csv", 3000, Estimator::kAllNan);
+  const PlotResult r = MakePlots(dir_.string());
+  EXPECT_EQ(Names(r), (std::vector<std::string>{"fig2_reference.png", "fig5_attitude.png", "fig6_pivot.png",
+                                                "fig9_pointing.png", "wheel.png"}));
+  EXPECT_TRUE(Contains(r.warnings,
+                       "fig8_estimation.png skipped: telemetry.csv lacks roll_ekf_err_deg (no finite value)"))
+      << ::testing::PrintToString(r.warnings);
+}
+
+// Sets PATH for one test and restores it.
+class ScopedPath {
+ public:
+  explicit ScopedPath(const std::string& path) : old_(std::getenv("PATH") ? std::getenv("PATH") : "") {
+    ::setenv("PATH", path.c_str(), 1);
+  }
+  ~ScopedPath() { ::setenv("PATH", old_.c_str(), 1); }
+  ScopedPath(const ScopedPath&) = delete;
+  ScopedPath& operator=(const ScopedPath&) = delete;
+
+ private:
+  std::string old_;
+};
+
+TEST_F(PlotTest, MissingOrFailingGnuplotIsRuntimeErrorWithItsOutput) {
+  WriteTelemetry(dir_ / "telemetry.csv", 100, Estimator::kOn);
+  const fs::path bin = dir_ / "bin";
+  fs::create_directories(bin);
+  {
+    ScopedPath path(bin.string());  // no gnuplot there
+    try {
+      MakePlots(dir_.string());
+      FAIL() << "expected std::runtime_error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("gnuplot not found"), std::string::npos) << e.what();
+    }
+  }
+  {
+    std::ofstream(bin / "gnuplot") << "#!/bin/sh\necho 'line 7: unknown terminal' >&2\nexit 3\n";
+    fs::permissions(bin / "gnuplot", fs::perms::owner_all);
+    ScopedPath path(bin.string());
+    try {
+      MakePlots(dir_.string());
+      FAIL() << "expected std::runtime_error";
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("exit status 3"), std::string::npos) << what;
+      EXPECT_NE(what.find("line 7: unknown terminal"), std::string::npos) << what;
+    }
+  }
 }
 
 TEST_F(PlotTest, ReferenceOnlyMakesFig2AndSaysWhatIsMissing) {

@@ -27,7 +27,7 @@ return {
     feedback = "estimate", uplink_delay_s = 0,
     pitch = { enabled = true, Kp_Nm_rad = 0.161, Kd_s = 70, update_s = 20 },
     pivot = { enabled = true, interval_s = 1800, first_s = 60, tau_s = 10, lead_s = 0 },
-    torquer = { enabled = true, update_s = 16, threshold_deg = 0.05, delay_s = 0 },
+    torquer = { enabled = true, update_s = 16, threshold_deg = 0.05, delay_s = 0, law = "momentum" },
   },
   tolerances = { roll_max_deg = 0.35, pitch_rms_deg = 0.005, yaw_max_deg = 0.4, settle_s = 0 },
 }

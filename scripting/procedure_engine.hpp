@@ -1,0 +1,100 @@
+// Lua 5.4 operation procedures (the engine). One sandboxed Lua state per session; each
+// procedure is a coroutine resumed by the session clock (OpenResty's ngx.sleep pattern):
+// wait(s) / wait_until(t) / wait_for(pred, timeout) record a wake-up and yield. The same
+// executor runs in the console and headless, so a procedure gives the same numbers in both.
+// A procedure error never takes the session down: it is reported with file:line and a
+// traceback, the procedure stops in a known state, the simulation runs on.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "control/operator_language.hpp"
+#include "control/session.hpp"
+
+namespace tiltops::scripting {
+
+struct EngineOptions {
+  bool instructor = false;      // truth() readable (instructor view, tests); never for operators
+  std::string out_dir;          // the only folder a procedure may write to (empty: none)
+  // Answers to ask/confirm prompts, by prompt key, for headless runs (never block there).
+  std::vector<std::pair<std::string, std::string>> answers;
+  bool interactive = false;     // console: prompts wait for AnswerPrompt (the clock runs on)
+  int instruction_limit = 50'000'000;  // per resume, then "endless loop?" error
+};
+
+enum class ProcedureState { kNone, kRunning, kWaiting, kPaused, kPrompting, kFinished, kFailed, kAborted };
+std::string_view ToString(ProcedureState state);
+
+struct StepStatus {
+  enum class State { kPending, kRunning, kPassed, kFailed };
+  std::string name;
+  State state = State::kPending;
+  double t_start_s = 0.0, t_end_s = 0.0;
+  std::string message;
+};
+
+struct Prompt {
+  bool active = false;
+  std::string kind;            // "ask" or "confirm"
+  std::string key;             // answer key (for --answer KEY=VALUE and operator files)
+  std::string text;
+  std::string default_answer;
+};
+
+// What a console shows of the running procedure (a read-only snapshot).
+struct ProcedureView {
+  std::string name, path;
+  ProcedureState state = ProcedureState::kNone;
+  std::string state_text;      // e.g. "waiting until t=5400.0 s", "wait_for(yaw settled) 12 min left"
+  int current_line = 0;        // line in `path` where it is (yielded or running)
+  std::string current_step;
+  std::vector<StepStatus> steps;
+  std::vector<std::string> source_lines;
+  Prompt prompt;
+  std::string error;           // "file:line: message" when failed
+  double wake_time_s = 0.0;
+};
+
+class ProcedureEngine final : public control::ProcedureHost, public control::ProcedureControl {
+ public:
+  ProcedureEngine(control::Session& session, EngineOptions options);
+  ~ProcedureEngine() override;
+  ProcedureEngine(const ProcedureEngine&) = delete;
+  ProcedureEngine& operator=(const ProcedureEngine&) = delete;
+
+  // Loads the procedure and runs it from the session's current time until it first
+  // yields. Throws std::invalid_argument for a missing file or a syntax error (file:line).
+  void Start(const std::string& path);
+  ProcedureState state() const;
+  bool active() const;  // started and not finished, failed or aborted
+  ProcedureView View() const;
+  void AnswerPrompt(const std::string& answer);
+  // A `"procedure": {...}` member for summary.json (name, state, steps, error).
+  std::string SummaryJson() const;
+
+  // control::ProcedureHost
+  double NextWakeTime() const override;
+  void Wake(double t) override;
+  void OnFrame(const control::FrameRecord& frame) override;
+  // control::ProcedureControl
+  std::string ControlProcedure(const std::string& verb) override;
+  bool procedure_paused() const override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// `tiltops check`: syntax, and every command name and argument that can be checked
+// without running. Returns the problems as "file:line: message" (empty: all good).
+std::vector<std::string> CheckProcedureFile(const std::string& path);
+
+// `tiltops test`: runs procedure tests (files or folders of *.lua; default
+// procedures/tests), one line per test and a closing "N passed, N failed". Optional JUnit
+// XML report. Returns the exit code (0 all passed, 1 a test failed, 2 bad input).
+int RunProcedureTests(const std::vector<std::string>& paths, const std::string& junit_path, std::ostream& out);
+
+}  // namespace tiltops::scripting
