@@ -6,6 +6,8 @@
 // traceback, the procedure stops in a known state, the simulation runs on.
 #pragma once
 
+#include <iosfwd>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -23,6 +25,12 @@ struct EngineOptions {
   std::vector<std::pair<std::string, std::string>> answers;
   bool interactive = false;     // console: prompts wait for AnswerPrompt (the clock runs on)
   int instruction_limit = 50'000'000;  // per resume, then "endless loop?" error
+  // Added by scripting/ (add-only):
+  // When the run ends (headless: its duration), for run_end(); infinity: open-ended (console).
+  double run_end_s = std::numeric_limits<double>::infinity();
+  bool halt_when_done = false;  // Session::RequestHalt when the procedure ends (tests)
+  std::string lib_dir;          // require() root; empty: <ProceduresDir()>/lib
+  std::size_t memory_limit_bytes = std::size_t{256} << 20;  // of the session's Lua state
 };
 
 enum class ProcedureState { kNone, kRunning, kWaiting, kPaused, kPrompting, kFinished, kFailed, kAborted };
@@ -82,6 +90,14 @@ class ProcedureEngine final : public control::ProcedureHost, public control::Pro
   // control::ProcedureControl
   std::string ControlProcedure(const std::string& verb) override;
   bool procedure_paused() const override;
+
+  // Added by scripting/ (add-only):
+  // The procedure stopped on a Lua error (runtime error, endless loop, forbidden call), as
+  // opposed to a failed require_that/precondition (a check) or an abort.
+  bool errored() const;
+  std::string error() const;       // "file:line: message", empty when none
+  std::string traceback() const;   // of the error, when there is one
+  std::string name() const;        // the running (or last) procedure's name, "" before Start
 
  private:
   struct Impl;

@@ -26,6 +26,8 @@ P* CheckPtr(P* p, const char* call) {
 
 N_Vector V(void* p) { return static_cast<N_Vector>(p); }
 
+constexpr double kInitialStep_s = 0.1;
+
 }  // namespace
 
 int CvodeIntegrator::RhsCallback(double t, void* y, void* ydot, void* self) noexcept {
@@ -88,6 +90,10 @@ void CvodeIntegrator::Reinitialize(double t0, const double* y0) {
   CVodeGetNumRhsEvals(mem_, &n);
   rhs_total_ += n;
   Check(CVodeReInit(mem_, t0, V(y_)), "CVodeReInit");
+  // A fixed first step: CVODE would otherwise estimate it from the first output time, and
+  // the numbers would depend on how the caller happens to step the clock (a console frame
+  // vs a headless hour). Determinism of replays rests on this.
+  Check(CVodeSetInitStep(mem_, kInitialStep_s), "CVodeSetInitStep");
   t_ = t0;
   have_tstop_ = false;
   ++reinits_;

@@ -1,0 +1,401 @@
+#include "console/view_model.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+
+#include "control/command.hpp"
+#include "sim/units.hpp"
+
+namespace tiltops::console {
+namespace {
+
+using control::Channel;
+using control::Command;
+using control::CommandKind;
+using control::CommandSource;
+using control::CommandState;
+
+std::string Format(const char* fmt, auto... args) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+// The value a command carries, in display units, for the schedule's planned/final columns.
+std::string CommandValue(const Command& c, double v) {
+  if (std::isnan(v)) return {};
+  switch (c.kind) {
+    case CommandKind::kPivotPair: return FormatSigned(deg(v), 4) + " deg/s";
+    case CommandKind::kPivotStep:
+    case CommandKind::kPitchBias: return FormatSigned(deg(v), 4) + " deg";
+    case CommandKind::kPitchReference: return FormatSigned(deg(v), 5) + " deg";
+    case CommandKind::kTorquer: return Format("%+d", static_cast<int>(v));
+  }
+  return {};
+}
+
+std::string FinalValue(const Command& c) {
+  if (!std::isnan(c.final_value)) return CommandValue(c, c.final_value);
+  if (c.kind == CommandKind::kPivotPair && c.closed_loop) return "auto (Eq. 37)";
+  return {};
+}
+
+Style EventStyle(control::EventKind k) {
+  switch (k) {
+    case control::EventKind::kAlarm: return Style::kAlarm;
+    case control::EventKind::kError: return Style::kError;
+    case control::EventKind::kOperator: return Style::kOperator;
+    case control::EventKind::kProcedure: return Style::kBold;
+    case control::EventKind::kCheck: return Style::kGood;
+    case control::EventKind::kInfo: return Style::kDim;
+    case control::EventKind::kCommand: return Style::kNormal;
+  }
+  return Style::kNormal;
+}
+
+void BuildHeader(const control::Session& s, const scripting::ProcedureView* proc, const UiState& ui, HeaderModel& h) {
+  const sim::Scenario& sc = s.scenario();
+  h.scenario = sc.name;
+  h.t_s = s.time();
+  h.utc = FormatUtc(sc.orbit.epoch_unix_s + s.time());
+  h.elapsed = "T+" + FormatClock(s.time());
+  if (const control::FrameRecord* f = s.latest()) {
+    // t_node of the last frame, carried forward to now (Eq. 8 advances with time).
+    h.since_node_s = (*f)[control::kChTNode] + (s.time() - (*f)[control::kChT]);
+    h.orbit_phase_deg = std::fmod(deg(kEarthRate_rad_s * h.since_node_s), 360.0);
+  }
+  h.mode = ui.mode;
+  h.warp = ui.warp;
+  h.effective_warp = ui.effective_warp;
+  h.lagging = ui.lagging;
+  h.run_to_s = ui.run_to_s;
+  if (proc != nullptr && proc->state != scripting::ProcedureState::kNone) {
+    h.procedure = proc->name;
+    h.procedure_state = ProcedureStateName(proc->state);
+    h.procedure_step = proc->current_step;
+  }
+  for (const control::Alarm& a : s.alarms()) {
+    if (!a.acknowledged) ++h.alarms_unacknowledged;
+    if (a.active) ++h.alarms_active;
+  }
+  for (control::Axis a : {control::Axis::kPivot, control::Axis::kTorquer, control::Axis::kPitch}) {
+    if (s.held(a)) h.held.emplace_back(control::ToString(a));
+  }
+}
+
+void BuildAttitude(const control::Session& s, const UiState& ui, AttitudeModel& m) {
+  const sim::Scenario& sc = s.scenario();
+  m.show_truth = ui.instructor && ui.show_truth;
+  m.h_min = sc.spacecraft.h_min_Nms;
+  m.h_max = sc.spacecraft.h_max_Nms;
+  m.h_nominal = sc.spacecraft.h_nominal_Nms;
+  m.pivot_max_deg = deg(sc.spacecraft.pivot_max_rad);
+  m.torquer_auto = s.torquer_auto();
+  m.torquer_law = sc.control.torquer.law == sim::TorquerLaw::kMomentum ? "momentum law" : "Eq. 32 yaw law";
+  m.pivot_held = s.held(control::Axis::kPivot);
+  m.torquer_held = s.held(control::Axis::kTorquer);
+  m.pitch_held = s.held(control::Axis::kPitch);
+  for (const control::Alarm& a : s.alarms()) {
+    if (!a.active && a.acknowledged) continue;
+    if (a.key == "pivot_limit") m.pivot_alarm = true;
+    if (a.key == "wheel_range") m.wheel_alarm = true;
+    if (a.key == "ekf_divergence") m.ekf_alarm = true;
+  }
+  m.rows[0].axis = "roll";
+  m.rows[1].axis = "pitch";
+  m.rows[2].axis = "yaw";
+  const control::FrameRecord* f = s.latest();
+  if (f == nullptr) return;
+  m.have_frame = true;
+  const control::FrameRecord& r = *f;
+  struct Channels {
+    int meas, est, ref, err, sigma, truth, truth_err;
+  };
+  constexpr std::array<Channels, 3> kAxes = {{
+      {control::kChRollMeas, control::kChRollEst, control::kChRollRef, control::kChRollEstErr, control::kChRollSigma,
+       control::kChRoll, control::kChRollErr},
+      {control::kChPitchMeas, control::kChPitchEst, control::kChPitchRef, control::kChPitchEstErr,
+       control::kChPitchSigma, control::kChPitch, control::kChPitchErr},
+      {-1, control::kChYawEst, control::kChYawRef, control::kChYawEstErr, control::kChYawSigma, control::kChYaw,
+       control::kChYawErr},
+  }};
+  auto at = [&](int ch) { return ch < 0 ? kNoValue : r[static_cast<size_t>(ch)]; };
+  for (size_t i = 0; i < 3; ++i) {
+    AttitudeRow& row = m.rows[i];
+    row.meas = at(kAxes[i].meas);
+    row.est = at(kAxes[i].est);
+    row.ref = at(kAxes[i].ref);
+    row.err = at(kAxes[i].err);
+    row.sigma = at(kAxes[i].sigma);
+    if (m.show_truth) {
+      row.truth = at(kAxes[i].truth);
+      row.truth_err = at(kAxes[i].truth_err);
+    }
+  }
+  m.h_meas = r[control::kChHMeas];
+  m.h_est = r[control::kChHEst];
+  m.h_sigma = r[control::kChHSigma];
+  if (m.show_truth) m.h_truth = r[control::kChH];
+  m.pivot_deg = r[control::kChPivot];
+  m.pivot_rate_deg_s = r[control::kChPivotRate];
+  m.pivot_projected_deg = deg(s.ProjectedPivot());
+  m.torquer_polarity = static_cast<int>(r[control::kChTorquer]);
+
+  const control::TelemetryHistory& hist = s.history();
+  m.duty_window_s = kChartWindows_s[static_cast<size_t>(std::clamp(ui.chart_window, 0, 5))];
+  const size_t first = hist.LowerBound(r[control::kChT] - m.duty_window_s);
+  long on = 0;
+  for (size_t i = first; i < hist.size(); ++i) on += hist[i][control::kChTorquer] != 0.0 ? 1 : 0;
+  m.torquer_duty = static_cast<double>(on) / static_cast<double>(std::max<size_t>(1, hist.size() - first));
+  if (sc.estimator.enabled) m.nis_mean = hist.Stats(control::kChNis, 60.0).mean;
+}
+
+void BuildCharts(const control::Session& s, const UiState& ui, const BuildOptions& o, std::vector<ChartModel>& out) {
+  const double window = kChartWindows_s[static_cast<size_t>(std::clamp(ui.chart_window, 0, 5))];
+  const bool truth = ui.instructor && ui.show_truth;
+  const control::TelemetryHistory& hist = s.history();
+  const double t_last = hist.empty() ? s.time() : hist.latest()[control::kChT];
+  // A strip chart that starts filling from the left and scrolls once the window is full.
+  const double t_start = std::max(0.0, t_last - window);
+  const double t_end = t_start + window;
+  const int n = std::max(1, o.chart_columns);
+
+  struct Spec {
+    const char* title;
+    std::vector<std::pair<const char*, std::pair<Channel, Style>>> series;
+  };
+  std::vector<Spec> specs = {
+      {"roll", {{"ref", {control::kChRollRef, Style::kRef}}, {"est", {control::kChRollEst, Style::kEst}}}},
+      {"yaw", {{"ref", {control::kChYawRef, Style::kRef}}, {"est", {control::kChYawEst, Style::kEst}}}},
+      {"pivot", {{"pivot", {control::kChPivot, Style::kBold}}}},
+  };
+  if (truth) {
+    specs[0].series.push_back({"truth", {control::kChRoll, Style::kTruth}});
+    specs[1].series.push_back({"truth", {control::kChYaw, Style::kTruth}});
+  }
+  const size_t first = hist.LowerBound(t_start);
+  for (const Spec& spec : specs) {
+    ChartModel c;
+    c.title = spec.title;
+    c.unit = "deg";
+    c.t_start = t_start;
+    c.t_end = t_end;
+    if (c.title == "pivot") c.limit = deg(s.scenario().spacecraft.pivot_max_rad);
+    for (const auto& [name, ch_style] : spec.series) {
+      SeriesModel sm;
+      sm.name = name;
+      sm.style = ch_style.second;
+      sm.lo.assign(static_cast<size_t>(n), kNoValue);
+      sm.hi.assign(static_cast<size_t>(n), kNoValue);
+      const size_t ch = static_cast<size_t>(ch_style.first);
+      for (size_t i = first; i < hist.size(); ++i) {
+        const double t = hist[i][control::kChT];
+        const double v = hist[i][ch];
+        if (!std::isfinite(v)) continue;
+        const auto col = static_cast<size_t>(
+            std::clamp(static_cast<int>((t - t_start) / window * n), 0, n - 1));
+        if (std::isnan(sm.lo[col]) || v < sm.lo[col]) sm.lo[col] = v;
+        if (std::isnan(sm.hi[col]) || v > sm.hi[col]) sm.hi[col] = v;
+        sm.last = v;
+      }
+      c.series.push_back(std::move(sm));
+    }
+    out.push_back(std::move(c));
+  }
+}
+
+void BuildSchedule(const control::Session& s, std::vector<ScheduleRow>& out) {
+  const sim::Scenario& sc = s.scenario();
+  const double now = s.time();
+  std::vector<std::string> held;
+  for (control::Axis a : {control::Axis::kPivot, control::Axis::kTorquer, control::Axis::kPitch}) {
+    if (s.held(a)) held.emplace_back(control::ToString(a));
+  }
+  if (!held.empty()) {
+    ScheduleRow r;
+    r.kind = ScheduleRow::Kind::kHold;
+    std::string axes;
+    for (const std::string& a : held) axes += (axes.empty() ? "" : ", ") + a;
+    r.text = "HELD " + axes + ": automatic " + axes + " commands are suspended (release " +
+             (held.size() == 1 ? held[0] : std::string("all")) + " to resume)";
+    out.push_back(std::move(r));
+  }
+  // Routine commands summarized on one row: the pitch reference every 20 s, the torquer
+  // mode, and who schedules the pivot pairs.
+  {
+    ScheduleRow r;
+    r.kind = ScheduleRow::Kind::kSummary;
+    std::string text;
+    if (sc.control.pitch.enabled) {
+      text = Format("pitch ref every %.0f s (ground loop)%s", sc.control.pitch.update_s,
+                    s.held(control::Axis::kPitch) ? " HELD" : "");
+    }
+    if (sc.control.torquer.enabled) {
+      text += std::string(text.empty() ? "" : " · ") + "torquer " + (s.torquer_auto() ? "auto" : "manual") +
+              Format(" %+d", s.commanded_polarity());
+    }
+    if (sc.control.pivot.enabled) {
+      text += std::string(text.empty() ? "" : " · ") +
+              (s.pivot_autoschedule() ? Format("pivot pairs every %.0f min (ground loop)", sc.control.pivot.interval_s / 60.0)
+                                      : std::string("pivot pairs from the plan"));
+    }
+    r.text = text;
+    out.push_back(std::move(r));
+  }
+  for (const Command* c : s.queue().Upcoming()) {
+    if (c->kind == CommandKind::kPitchReference) continue;
+    ScheduleRow r;
+    r.id = c->id;
+    r.t_tag = c->t_tag;
+    r.countdown = c->state == CommandState::kPlanned ? FormatCountdown(c->t_tag - now) : "now";
+    r.at = FormatClock(c->t_tag);
+    r.command = std::string(control::ToString(c->kind));
+    r.planned = CommandValue(*c, c->planned);
+    r.final_value = FinalValue(*c);
+    r.source = std::string(control::ToString(c->source));
+    r.origin = c->origin;
+    r.suspended = c->state == CommandState::kPlanned && c->source != CommandSource::kOperator &&
+                  s.held(control::AxisOf(c->kind));
+    r.state = r.suspended ? "suspended" : std::string(control::ToString(c->state));
+    r.why = c->why;
+    out.push_back(std::move(r));
+  }
+}
+
+void BuildHistory(const control::Session& s, size_t limit, std::vector<HistoryRow>& out) {
+  const std::vector<Command>& all = s.queue().all();
+  for (auto it = all.rbegin(); it != all.rend() && out.size() < limit; ++it) {
+    const Command& c = *it;
+    if (c.is_open()) continue;
+    // Routine pitch-reference updates only when something went wrong with them.
+    if (c.kind == CommandKind::kPitchReference && c.state == CommandState::kExecuted) continue;
+    HistoryRow r;
+    r.t_s = std::isnan(c.t_closed) ? c.t_created : c.t_closed;
+    r.time = FormatClock(r.t_s);
+    r.id = c.id;
+    r.command = std::string(control::ToString(c.kind));
+    r.planned = CommandValue(c, c.planned);
+    r.final_value = std::isnan(c.final_value) ? std::string() : CommandValue(c, c.final_value);
+    r.source = std::string(control::ToString(c.source));
+    r.origin = c.origin;
+    r.state = std::string(control::ToString(c.state));
+    r.reason = c.reason.empty() ? c.why : c.reason;
+    out.push_back(std::move(r));
+  }
+  // Commands close in time order except when ids and closing times interleave (a
+  // planned pair closes after an operator step made later): newest closing first.
+  std::stable_sort(out.begin(), out.end(), [](const HistoryRow& a, const HistoryRow& b) { return a.t_s > b.t_s; });
+}
+
+void BuildLog(const control::Session& s, size_t limit, std::vector<LogRow>& log, std::vector<AlarmRow>& alarms) {
+  const std::vector<control::Event>& ev = s.events().events();
+  const size_t first = ev.size() > limit ? ev.size() - limit : 0;
+  for (size_t i = first; i < ev.size(); ++i) {
+    const control::Event& e = ev[i];
+    LogRow r;
+    r.t_s = e.t_s;
+    r.time = FormatClock(e.t_s);
+    r.kind = std::string(control::ToString(e.kind));
+    r.source = e.source;
+    r.text = e.text;
+    r.style = EventStyle(e.kind);
+    log.push_back(std::move(r));
+  }
+  for (const control::Alarm& a : s.alarms()) {
+    if (a.acknowledged && !a.active) continue;
+    alarms.push_back({a.t_raised, FormatClock(a.t_raised), a.key, a.text, a.active, a.acknowledged});
+  }
+}
+
+}  // namespace
+
+const char* PanelName(Panel p) {
+  switch (p) {
+    case Panel::kSchedule: return "Schedule";
+    case Panel::kHistory: return "History";
+    case Panel::kLog: return "Log";
+    case Panel::kProcedure: return "Procedure";
+  }
+  return "?";
+}
+
+std::string WindowName(double seconds) {
+  if (seconds >= 86400.0) return Format("%.0f d", seconds / 86400.0);
+  return Format("%.0f h", seconds / 3600.0);
+}
+
+std::string FormatClock(double seconds) {
+  if (!std::isfinite(seconds)) return "--:--:--";
+  if (seconds < 0) return "-" + FormatClock(-seconds);
+  const long long s = static_cast<long long>(std::floor(seconds));
+  const long long d = s / 86400, h = (s / 3600) % 24, m = (s / 60) % 60, sec = s % 60;
+  if (d > 0) return Format("%lldd%02lld:%02lld:%02lld", d, h, m, sec);
+  return Format("%02lld:%02lld:%02lld", h, m, sec);
+}
+
+std::string FormatCountdown(double seconds) {
+  if (!std::isfinite(seconds)) return "--:--:--";
+  if (std::abs(seconds) < 0.5) return "now";
+  if (seconds < 0) return "-" + FormatClock(std::ceil(-seconds));
+  return FormatClock(std::ceil(seconds));
+}
+
+std::string FormatUtc(double unix_s) {
+  const auto t = static_cast<std::time_t>(std::floor(unix_s));
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string FormatSigned(double v, int decimals) {
+  if (!std::isfinite(v)) return {};
+  if (v == 0.0) v = 0.0;  // no "-0.000"
+  std::string s = Format("%+.*f", decimals, v);
+  if (s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s[0] = '+';
+  return s;
+}
+
+std::string FormatWarp(double warp) {
+  if (warp >= 10.0) return Format("%.0fx", warp);
+  return Format("%.3gx", warp);
+}
+
+std::string ProcedureStateName(scripting::ProcedureState s) {
+  switch (s) {
+    case scripting::ProcedureState::kNone: return "none";
+    case scripting::ProcedureState::kRunning: return "running";
+    case scripting::ProcedureState::kWaiting: return "waiting";
+    case scripting::ProcedureState::kPaused: return "paused";
+    case scripting::ProcedureState::kPrompting: return "asking";
+    case scripting::ProcedureState::kFinished: return "finished";
+    case scripting::ProcedureState::kFailed: return "failed";
+    case scripting::ProcedureState::kAborted: return "aborted";
+  }
+  return "?";
+}
+
+ViewModel BuildViewModel(const control::Session& session, const scripting::ProcedureView* procedure,
+                         const UiState& ui, const BuildOptions& options) {
+  ViewModel vm;
+  BuildHeader(session, procedure, ui, vm.header);
+  BuildAttitude(session, ui, vm.attitude);
+  BuildCharts(session, ui, options, vm.charts);
+  BuildSchedule(session, vm.schedule);
+  BuildHistory(session, options.history_rows, vm.history);
+  BuildLog(session, options.log_rows, vm.log, vm.alarms);
+  if (procedure != nullptr && procedure->state != scripting::ProcedureState::kNone) {
+    vm.procedure.loaded = true;
+    vm.procedure.view = *procedure;
+    vm.procedure.state = ProcedureStateName(procedure->state);
+  }
+  for (const control::CheckRecord& c : session.checks()) {
+    vm.procedure.checks.push_back(c);
+    (c.passed ? vm.procedure.passed : vm.procedure.failed) += 1;
+  }
+  return vm;
+}
+
+}  // namespace tiltops::console

@@ -1,0 +1,192 @@
+// What every panel of the console shows, as plain data: built once per frame from the
+// session (and the procedure engine's view) and the operator's UI choices, then drawn by
+// the *_view renderers. Nothing here knows of curses; tests build it from a Session.
+//
+// The operator never sees truth: the truth columns are filled only when the console runs
+// in instructor mode and the instructor has toggled them on.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "console/canvas.hpp"
+#include "control/session.hpp"
+#include "scripting/procedure_engine.hpp"
+
+namespace tiltops::console {
+
+inline constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
+
+enum class Panel { kSchedule = 0, kHistory, kLog, kProcedure };
+inline constexpr int kPanelCount = 4;
+const char* PanelName(Panel p);
+
+enum class RunMode { kPaused, kRunning, kToNextCommand };
+
+// The strip charts' selectable windows (1 h to 2 days).
+inline constexpr std::array<double, 6> kChartWindows_s = {3600.0, 3 * 3600.0, 6 * 3600.0, 12 * 3600.0, 86400.0,
+                                                           2 * 86400.0};
+std::string WindowName(double seconds);  // "1 h", "2 d"
+
+// The time warp ladder of + and - (simulated seconds per wall second); above the top
+// rung, "run to the next command".
+inline constexpr std::array<double, 14> kWarpSteps = {1,   2,    5,    10,   30,    60,    120,
+                                                      300, 600, 1200, 3000, 6000, 10000, 30000};
+
+// What the operator chose (the console owns it; the views only read it).
+struct UiState {
+  RunMode mode = RunMode::kRunning;
+  double warp = 60.0;             // requested
+  double effective_warp = 60.0;   // achieved (lower when the machine cannot keep up)
+  bool lagging = false;
+  double run_to_s = kNoValue;     // kToNextCommand: where it stops
+  Panel focus = Panel::kSchedule;
+  Panel lower_tab = Panel::kLog;  // the narrow layout's second lower panel
+  std::array<int, kPanelCount> scroll{};  // rows scrolled (log: back from the newest)
+  bool instructor = false;        // started with --instructor
+  bool show_truth = false;        // the instructor toggled the truth columns on
+  int chart_window = 2;           // index into kChartWindows_s
+  bool utf8 = true;
+};
+
+struct HeaderModel {
+  std::string scenario;
+  double t_s = 0.0;
+  std::string utc;                // "2026-03-20 01:23:45Z"
+  std::string elapsed;            // "T+0d01:23:45"
+  double since_node_s = kNoValue; // time since the last ascending node (Eq. 8)
+  double orbit_phase_deg = kNoValue;
+  RunMode mode = RunMode::kRunning;
+  double warp = 0.0, effective_warp = 0.0;
+  bool lagging = false;
+  double run_to_s = kNoValue;
+  std::string procedure;          // name, empty when none
+  std::string procedure_state;    // "running", "waiting", "paused", ...
+  std::string procedure_step;
+  int alarms_unacknowledged = 0;
+  int alarms_active = 0;
+  std::vector<std::string> held;  // axes held by an operator
+};
+
+struct AttitudeRow {
+  std::string axis;               // "roll", "pitch", "yaw"
+  double meas = kNoValue;         // telemetry (no yaw sensor: NaN)
+  double est = kNoValue;          // EKF
+  double ref = kNoValue;          // paper reference
+  double err = kNoValue;          // est − ref: what the operator can see of the pointing
+  double sigma = kNoValue;        // EKF 1σ
+  double truth = kNoValue;        // instructor only
+  double truth_err = kNoValue;    // truth − ref, instructor only
+};
+
+struct AttitudeModel {
+  bool have_frame = false;
+  bool show_truth = false;
+  std::array<AttitudeRow, 3> rows;  // roll, pitch, yaw
+  double h_meas = kNoValue, h_est = kNoValue, h_sigma = kNoValue, h_truth = kNoValue;
+  double h_min = 0.0, h_max = 0.0, h_nominal = 0.0;
+  double pivot_deg = kNoValue, pivot_max_deg = 0.0, pivot_projected_deg = kNoValue, pivot_rate_deg_s = 0.0;
+  int torquer_polarity = 0;
+  bool torquer_auto = true;
+  std::string torquer_law;        // "momentum" / "Eq. 32"
+  double torquer_duty = kNoValue; // fraction of the window with the dipole on
+  double duty_window_s = 0.0;
+  double nis_mean = kNoValue;
+  bool pivot_held = false, torquer_held = false, pitch_held = false;
+  bool pivot_alarm = false, wheel_alarm = false, ekf_alarm = false;
+};
+
+struct SeriesModel {
+  std::string name;
+  Style style = Style::kNormal;
+  std::vector<double> lo, hi;     // per chart column (NaN: no data there)
+  double last = kNoValue;
+};
+
+struct ChartModel {
+  std::string title;              // "roll", "yaw", "pivot"
+  std::string unit;
+  double t_start = 0.0, t_end = 0.0;
+  std::vector<SeriesModel> series;
+  double limit = kNoValue;        // ± a hard limit to mark (pivot), NaN none
+};
+
+struct ScheduleRow {
+  enum class Kind { kCommand, kSummary, kHold };
+  Kind kind = Kind::kCommand;
+  int id = 0;
+  double t_tag = 0.0;
+  std::string countdown;          // "00:12:34", "now"
+  std::string at;                 // the time tag, "0d01:30:00"
+  std::string command;            // "pivot_pair"
+  std::string planned, final_value;
+  std::string source;             // plan, procedure, operator, ground_loop
+  std::string origin;
+  std::string state;              // planned, armed, sent, suspended
+  bool suspended = false;         // its axis is held: it will be cancelled when due
+  std::string why;
+  std::string text;               // kSummary / kHold rows
+};
+
+struct HistoryRow {
+  double t_s = 0.0;               // closed at
+  std::string time;
+  int id = 0;
+  std::string command, planned, final_value, source, origin, state, reason;
+};
+
+struct LogRow {
+  double t_s = 0.0;
+  std::string time;
+  std::string kind, source, text;
+  Style style = Style::kNormal;
+};
+
+struct AlarmRow {
+  double t_s = 0.0;
+  std::string time, key, text;
+  bool active = true, acknowledged = false;
+};
+
+struct ProcedureModel {
+  bool loaded = false;
+  scripting::ProcedureView view;
+  std::string state;              // ProcedureState as text
+  std::vector<control::CheckRecord> checks;
+  int passed = 0, failed = 0;
+};
+
+struct ViewModel {
+  HeaderModel header;
+  AttitudeModel attitude;
+  std::vector<ChartModel> charts;       // roll, yaw, pivot
+  std::vector<ScheduleRow> schedule;
+  std::vector<HistoryRow> history;      // newest first
+  std::vector<LogRow> log;              // oldest first (the tail of the event log)
+  std::vector<AlarmRow> alarms;         // unacknowledged or still active
+  ProcedureModel procedure;
+};
+
+struct BuildOptions {
+  int chart_columns = 64;         // data columns of a chart (braille: 2 per cell)
+  size_t history_rows = 300;
+  size_t log_rows = 600;
+};
+
+ViewModel BuildViewModel(const control::Session& session, const scripting::ProcedureView* procedure,
+                         const UiState& ui, const BuildOptions& options = {});
+
+// --- formatting shared by the views (tested) ---
+// "[Nd]HH:MM:SS" as the operator language reads it: "01:23:45", "1d02:03:04".
+std::string FormatClock(double seconds);
+// Time to go: "00:12:34", "1d 02:03", "now" (less than half a second), "-00:00:05" late.
+std::string FormatCountdown(double seconds);
+std::string FormatUtc(double unix_s);  // "2026-03-20 01:23:45Z"
+std::string FormatSigned(double v, int decimals);  // "+0.123", "-1.000", "" for NaN
+std::string FormatWarp(double warp);   // "60x", "10000x", "1.5x"
+std::string ProcedureStateName(scripting::ProcedureState s);
+
+}  // namespace tiltops::console

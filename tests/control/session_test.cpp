@@ -1,0 +1,219 @@
+// The session: the one command path (validation, life cycle, holds, uplink delay), the
+// pivot pair's timing and rate, and determinism under any way of stepping the clock.
+#include "control/session.hpp"
+
+#include <gtest/gtest.h>
+
+#include "control/operator_language.hpp"
+#include "sim/koreasat_model.hpp"
+
+namespace tiltops::control {
+namespace {
+
+sim::Scenario Quiet() {
+  sim::Scenario s = testing::KoreasatScenario();
+  s.initial.roll_rad = 0.0;
+  s.initial.yaw_rad = 0.0;
+  s.initial.pitch_rad = 0.0;
+  return s;
+}
+
+std::vector<const Command*> OfKind(const Session& session, CommandKind kind) {
+  std::vector<const Command*> out;
+  for (const Command& c : session.queue().all()) if (c.kind == kind) out.push_back(&c);
+  return out;
+}
+
+TEST(Session, PivotPairTimingAndRateFollowEq37) {
+  sim::Scenario s = Quiet();
+  s.control.pivot.lead_s = 0.0;  // the paper's law exactly
+  s.control.feedback = sim::FeedbackSource::kTruth;
+  s.control.torquer.enabled = false;
+  s.initial.roll_rad = rad(0.2);
+  Session session(s);
+  ASSERT_TRUE(session.AdvanceTo(s.control.pivot.first_s + 1.0).ok());
+  const auto pairs = OfKind(session, CommandKind::kPivotPair);
+  ASSERT_FALSE(pairs.empty());
+  const Command first = *pairs.front();  // a copy: the queue grows as the clock runs
+  ASSERT_EQ(first.state, CommandState::kExecuted) << first.reason;
+  EXPECT_EQ(first.t_executed, s.control.pivot.first_s);
+  EXPECT_EQ(first.source, CommandSource::kGroundLoop);
+  // Eq. 37: γ̇ = (φ_c − φ_ref)/(2τ) with φ_c the (true) roll at arming.
+  const double roll_ref = session.reference().At(first.t_armed).paper.roll_rad;
+  const double roll_now = session.history().latest()[kChRoll] * kDegToRad;  // frame at 60 s
+  EXPECT_NEAR(first.rate, (roll_now - roll_ref) / (2.0 * s.control.pivot.tau_s), 2e-7);
+  // Two pulses τ long, half a nutation period apart, on the actuator timeline.
+  EXPECT_NEAR(first.gap, session.half_nutation_s(), 1e-9);
+  EXPECT_NEAR(session.half_nutation_s(), 110.0, 3.0);
+  const sim::ActuatorTimeline& tl = session.truth().timeline();
+  const double t0 = first.t_executed;
+  EXPECT_NEAR(tl.At(t0 + 1.0).pivot_rate, first.rate, 1e-15);
+  EXPECT_EQ(tl.At(t0 + first.tau + 1.0).pivot_rate, 0.0);
+  EXPECT_NEAR(tl.At(t0 + first.gap + 1.0).pivot_rate, first.rate, 1e-15);
+  EXPECT_EQ(tl.At(t0 + first.gap + first.tau + 1.0).pivot_rate, 0.0);
+  // After the pair: the pivot moved by 2 γ̇ τ and the roll sits on the reference.
+  ASSERT_TRUE(session.AdvanceTo(t0 + 900.0).ok());
+  EXPECT_NEAR(session.truth().state()(sim::kPivot), 2.0 * first.rate * first.tau, 1e-9);
+  EXPECT_NEAR(session.truth().state()(sim::kRoll), session.reference().At(t0 + 900.0).paper.roll_rad, rad(0.03));
+}
+
+TEST(Session, OutOfLimitCommandsAreRejectedNotClamped) {
+  Session session(Quiet());
+  ASSERT_TRUE(session.AdvanceTo(10.0).ok());
+  CommandRequest step;
+  step.kind = CommandKind::kPivotStep;
+  step.value = rad(9.0);  // beyond ±2 × 4°: refused at once
+  SubmitResult r = session.Submit(step);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.message.find("within"), std::string::npos) << r.message;
+  EXPECT_EQ(session.queue().Find(r.id)->state, CommandState::kRejected);
+  // Within the static range but past the pivot's travel from where it is: rejected when sent.
+  step.value = rad(4.5);
+  r = session.Submit(step);
+  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_TRUE(session.AdvanceTo(12.0).ok());
+  const Command& c = *session.queue().Find(r.id);
+  EXPECT_EQ(c.state, CommandState::kRejected);
+  EXPECT_NE(c.reason.find("beyond its limit"), std::string::npos) << c.reason;
+  EXPECT_EQ(session.truth().state()(sim::kPivot), 0.0) << "never clamped: nothing moved";
+  // A manual pair above the rate limit.
+  CommandRequest pair;
+  pair.kind = CommandKind::kPivotPair;
+  pair.rate = rad(0.2);
+  r = session.Submit(pair);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.message.find("rate"), std::string::npos);
+  // Torquer polarity out of range.
+  CommandRequest tq;
+  tq.kind = CommandKind::kTorquer;
+  tq.polarity = 2;
+  EXPECT_FALSE(session.Submit(tq).ok);
+  // Every rejection is in the log with its reason.
+  int logged = 0;
+  for (const Event& e : session.events().events()) {
+    if (e.kind == EventKind::kCommand && e.text.find("rejected") != std::string::npos) ++logged;
+  }
+  EXPECT_EQ(logged, 4);
+}
+
+TEST(Session, HoldSuspendsAutomaticCommandsAndReleaseResumesThem) {
+  sim::Scenario s = Quiet();
+  Session session(s);
+  session.Hold(Axis::kPivot, CommandSource::kOperator, "operator");
+  ASSERT_TRUE(session.AdvanceTo(2 * 3600.0).ok());
+  int suspended = 0, executed = 0;
+  for (const Command* c : OfKind(session, CommandKind::kPivotPair)) {
+    if (c->state == CommandState::kCancelled && c->reason.find("suspended") != std::string::npos) ++suspended;
+    if (c->state == CommandState::kExecuted) ++executed;
+  }
+  EXPECT_EQ(suspended, 4);  // 60 s, 30, 60, 90 min
+  EXPECT_EQ(executed, 0);
+  EXPECT_EQ(session.truth().state()(sim::kPivot), 0.0);
+  // The operator's own command goes through while held.
+  CommandRequest step;
+  step.kind = CommandKind::kPivotStep;
+  step.value = rad(-0.1);
+  ASSERT_TRUE(session.Submit(step).ok);
+  ASSERT_TRUE(session.AdvanceTo(2 * 3600.0 + 10.0).ok());
+  EXPECT_NEAR(session.truth().state()(sim::kPivot), rad(-0.1), 1e-9);
+  session.Release(Axis::kPivot, CommandSource::kOperator, "operator");
+  ASSERT_TRUE(session.AdvanceTo(3 * 3600.0).ok());
+  executed = 0;
+  for (const Command* c : OfKind(session, CommandKind::kPivotPair)) {
+    if (c->state == CommandState::kExecuted) ++executed;
+  }
+  EXPECT_EQ(executed, 2);  // 2:00:60 and 2:30:60
+}
+
+TEST(Session, UplinkDelayExecutesLater) {
+  sim::Scenario s = Quiet();
+  s.control.uplink_delay_s = 7.0;
+  Session session(s);
+  CommandRequest tq;
+  tq.kind = CommandKind::kTorquer;
+  tq.polarity = 1;
+  tq.t_tag = 100.0;
+  session.SetTorquerAuto(false, CommandSource::kOperator, "operator");
+  const SubmitResult r = session.Submit(tq);
+  ASSERT_TRUE(r.ok);
+  ASSERT_TRUE(session.AdvanceTo(104.0).ok());
+  EXPECT_EQ(session.queue().Find(r.id)->state, CommandState::kSent);
+  EXPECT_EQ(session.truth().inputs().torquer_polarity, 0);
+  ASSERT_TRUE(session.AdvanceTo(110.0).ok());
+  EXPECT_EQ(session.queue().Find(r.id)->state, CommandState::kExecuted);
+  EXPECT_EQ(session.queue().Find(r.id)->t_executed, 107.0);
+  EXPECT_EQ(session.truth().inputs().torquer_polarity, 1);
+}
+
+TEST(Session, CancelOnlyWhatHasNotBeenSent) {
+  Session session(Quiet());
+  ASSERT_TRUE(session.AdvanceTo(0.0).ok());
+  const Command* pair = session.queue().Upcoming().front();
+  const int id = pair->id;
+  EXPECT_TRUE(session.Cancel(id, CommandSource::kOperator, "operator").ok);
+  EXPECT_EQ(session.queue().Find(id)->state, CommandState::kCancelled);
+  EXPECT_FALSE(session.Cancel(id, CommandSource::kOperator, "operator").ok);
+  EXPECT_FALSE(session.Cancel(99999, CommandSource::kOperator, "operator").ok);
+}
+
+TEST(Session, PitchBiasShiftsTheUplinkedReference) {
+  Session session(Quiet());
+  ASSERT_TRUE(session.AdvanceTo(100.0).ok());
+  const double before = session.truth().inputs().pitch_ref;
+  CommandRequest bias;
+  bias.kind = CommandKind::kPitchBias;
+  bias.value = rad(0.02);
+  ASSERT_TRUE(session.Submit(bias).ok);
+  ASSERT_TRUE(session.AdvanceTo(101.0).ok());
+  EXPECT_NEAR(session.truth().inputs().pitch_ref - before, rad(0.02), 1e-12);
+  ASSERT_TRUE(session.AdvanceTo(2000.0).ok());
+  EXPECT_NEAR(session.truth().state()(sim::kPitch), session.reference().At(2000.0).paper.pitch_rad + rad(0.02), rad(0.002));
+}
+
+TEST(Session, ClockSteppingNeverChangesTheNumbers) {
+  // A console advances by wall time × warp, a headless run by hours: same numbers.
+  Session a(testing::KoreasatScenario()), b(testing::KoreasatScenario());
+  ASSERT_TRUE(a.AdvanceTo(7200.0).ok());
+  for (double t = 0.37; t < 7200.0; t += 13.71) ASSERT_TRUE(b.AdvanceTo(t).ok());
+  ASSERT_TRUE(b.AdvanceTo(7200.0).ok());
+  ASSERT_EQ(a.history().size(), b.history().size());
+  for (size_t i = 0; i < a.history().size(); ++i) {
+    ASSERT_EQ(a.history()[i], b.history()[i]) << "frame " << i;
+  }
+}
+
+TEST(OperatorLanguage, ParsesAndValidatesLines) {
+  Session session(Quiet());
+  ASSERT_TRUE(session.AdvanceTo(100.0).ok());
+  EXPECT_TRUE(ExecuteOperatorLine(session, "hold pivot", nullptr).ok);
+  EXPECT_TRUE(session.held(Axis::kPivot));
+  EXPECT_TRUE(ExecuteOperatorLine(session, "release all", nullptr).ok);
+  EXPECT_FALSE(session.held(Axis::kPivot));
+  OperatorResult r = ExecuteOperatorLine(session, "pivot step -0.1", nullptr);
+  EXPECT_TRUE(r.ok) << r.message;
+  r = ExecuteOperatorLine(session, "insert +00:30:00 pivot pair rate 0.01", nullptr);
+  EXPECT_TRUE(r.ok) << r.message;
+  const Command& inserted = session.queue().all().back();
+  EXPECT_EQ(inserted.kind, CommandKind::kPivotPair);
+  EXPECT_NEAR(inserted.t_tag, 1900.0, 1e-9);
+  EXPECT_EQ(inserted.source, CommandSource::kOperator);
+  for (const char* bad : {"hold", "hold yaw", "pivot step", "pivot step abc", "torquer 2", "frobnicate",
+                          "cancel x", "insert pivot_pair", "pitch bias"}) {
+    const size_t events = session.events().size(), commands = session.queue().all().size();
+    r = ExecuteOperatorLine(session, bad, nullptr);
+    EXPECT_FALSE(r.ok) << bad;
+    EXPECT_FALSE(r.message.empty());
+    EXPECT_EQ(session.queue().all().size(), commands) << bad << ": changed nothing";
+    EXPECT_EQ(session.events().size(), events) << bad;
+  }
+  EXPECT_EQ(ParseTimeTag("1d02:00:00", 0.0), 93600.0);
+  EXPECT_EQ(ParseTimeTag("+90m", 100.0), 5500.0);
+  EXPECT_EQ(ParseTimeTag("1.5h", 0.0), 5400.0);
+  EXPECT_NE(ConfirmationNeeded(session, "pivot step 1.0", nullptr), "");
+  EXPECT_EQ(ConfirmationNeeded(session, "pivot step 0.1", nullptr), "");
+  // Lines that reached the session are recorded for replay; bad ones are not.
+  EXPECT_EQ(session.operator_inputs().size(), 4u);
+}
+
+}  // namespace
+}  // namespace tiltops::control
