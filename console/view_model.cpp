@@ -232,11 +232,11 @@ void BuildSchedule(const control::Session& s, std::vector<ScheduleRow>& out) {
                     s.held(control::Axis::kPitch) ? " HELD" : "");
     }
     if (sc.control.torquer.enabled) {
-      text += std::string(text.empty() ? "" : " · ") + "torquer " + (s.torquer_auto() ? "auto" : "manual") +
+      text += std::string(text.empty() ? "" : "; ") + "torquer " + (s.torquer_auto() ? "auto" : "manual") +
               Format(" %+d", s.commanded_polarity());
     }
     if (sc.control.pivot.enabled) {
-      text += std::string(text.empty() ? "" : " · ") +
+      text += std::string(text.empty() ? "" : "; ") +
               (s.pivot_autoschedule() ? Format("pivot pairs every %.0f min (ground loop)", sc.control.pivot.interval_s / 60.0)
                                       : std::string("pivot pairs from the plan"));
     }

@@ -107,7 +107,8 @@ std::string Session::SummaryJson(double wall_s, const std::string& extra_json) c
        N(timing_.ekf_s, 4) + ", \"control_s\": " + N(timing_.control_s, 4) + ", \"record_s\": " +
        N(timing_.record_s, 4) + ", \"procedure_s\": " + N(timing_.procedure_s, 4) +
        ", \"cvode_steps\": " + std::to_string(st.steps) + ", \"cvode_rhs_evals\": " + std::to_string(st.rhs_evals) +
-       ", \"cvode_reinits\": " + std::to_string(st.reinits) + "},\n";
+       ", \"cvode_reinits\": " + std::to_string(st.reinits) + ", \"cvode_error_test_failures\": " +
+       std::to_string(st.error_test_failures) + ", \"cvode_nonlinear_failures\": " + std::to_string(st.nonlinear_failures) + "},\n";
   j += "  \"result\": \"" + std::string(failed_checks() > 0 ? "fail" : "pass") + "\"\n";
   j += "}\n";
   return j;

@@ -89,6 +89,10 @@ void CvodeIntegrator::Reinitialize(double t0, const double* y0) {
   steps_total_ += n;
   CVodeGetNumRhsEvals(mem_, &n);
   rhs_total_ += n;
+  CVodeGetNumErrTestFails(mem_, &n);
+  etf_total_ += n;
+  CVodeGetNumNonlinSolvConvFails(mem_, &n);
+  ncf_total_ += n;
   Check(CVodeReInit(mem_, t0, V(y_)), "CVodeReInit");
   // A fixed first step: CVODE would otherwise estimate it from the first output time, and
   // the numbers would depend on how the caller happens to step the clock (a console frame
@@ -138,6 +142,22 @@ long CvodeIntegrator::num_rhs_evals() const {
   long n = 0;
   CVodeGetNumRhsEvals(mem_, &n);
   return rhs_total_ + n;
+}
+
+}  // namespace tiltops::sim
+
+namespace tiltops::sim {
+
+long CvodeIntegrator::num_error_test_failures() const {
+  long n = 0;
+  CVodeGetNumErrTestFails(mem_, &n);
+  return etf_total_ + n;
+}
+
+long CvodeIntegrator::num_nonlinear_failures() const {
+  long n = 0;
+  CVodeGetNumNonlinSolvConvFails(mem_, &n);
+  return ncf_total_ + n;
 }
 
 }  // namespace tiltops::sim

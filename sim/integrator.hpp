@@ -34,6 +34,8 @@ class CvodeIntegrator {
   long num_steps() const;
   long num_rhs_evals() const;
   long num_reinits() const { return reinits_; }
+  long num_error_test_failures() const;
+  long num_nonlinear_failures() const;
 
  private:
   static int RhsCallback(double t, void* y, void* ydot, void* self) noexcept;
@@ -50,7 +52,7 @@ class CvodeIntegrator {
   double tstop_set_ = 0.0;
   bool have_tstop_ = false;
   long reinits_ = 0;
-  long steps_total_ = 0, rhs_total_ = 0;
+  long steps_total_ = 0, rhs_total_ = 0, etf_total_ = 0, ncf_total_ = 0;
   std::exception_ptr pending_;
 };
 

@@ -115,14 +115,16 @@ struct ControlParams {
   TorquerControlParams torquer;
 };
 
-// CVODE tolerances. The defaults keep the integration error (≈ 1e-9 relative per step)
-// five orders below the Earth-sensor noise; a 4-day run's tracking figures are the same to
-// six digits at rtol 1e-8 and 1e-10. Conservation tests tighten them.
+// CVODE tolerances. The defaults keep the integration error (≈ 1e-9 relative per step,
+// 1e-12 rad/s on rates: < 1e-7 rad of attitude per day) three orders below the
+// Earth-sensor noise; a 4-day run's tracking figures are the same to six digits from
+// rtol 1e-8 to 1e-10. Tighter absolute tolerances only make every 20-s pitch-reference
+// step fail CVODE's error test. Conservation tests tighten them.
 struct IntegratorParams {
   double rtol = 1e-9;
-  double atol_angle_rad = 1e-11;
-  double atol_rate_rad_s = 1e-13;
-  double atol_h_Nms = 1e-9;
+  double atol_angle_rad = 1e-10;
+  double atol_rate_rad_s = 1e-12;
+  double atol_h_Nms = 1e-8;
 };
 
 // Pointing tolerances that procedures check against (the daily plan's acceptance).

@@ -135,7 +135,8 @@ TelemetryFrame Simulator::SampleTelemetry() {
 }
 
 IntegratorStats Simulator::stats() const {
-  return {integrator_->num_steps(), integrator_->num_rhs_evals(), integrator_->num_reinits()};
+  return {integrator_->num_steps(), integrator_->num_rhs_evals(), integrator_->num_reinits(),
+          integrator_->num_error_test_failures(), integrator_->num_nonlinear_failures()};
 }
 
 }  // namespace tiltops::sim

@@ -21,7 +21,7 @@ RigidBodyModel MakeRigidBodyModel(const Scenario& scenario);
 Vector8<double> MakeInitialState(const Scenario& scenario, const RigidBodyModel& model);
 
 struct IntegratorStats {
-  long steps = 0, rhs_evals = 0, reinits = 0;
+  long steps = 0, rhs_evals = 0, reinits = 0, error_test_failures = 0, nonlinear_failures = 0;
 };
 
 class Simulator {

@@ -14,4 +14,14 @@ foreach(module sim control scripting console)
   endif()
 endforeach()
 
+# Benchmarks (not tests): what a simulated day costs. Run build/tests/tiltops_benchmarks.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(tiltops_benchmarks benchmarks/run_benchmark.cpp)
+  target_link_libraries(tiltops_benchmarks PRIVATE tiltops::scripting benchmark::benchmark tiltops_warnings)
+endif()
+
+# End-to-end tests of the executable (CLI, procedures, the console in tmux).
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/procedure_tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/console_tests.cmake OPTIONAL)

@@ -1,0 +1,41 @@
+#include "console/layout.hpp"
+
+#include <algorithm>
+
+namespace tiltops::console {
+
+Layout ComputeLayout(int width, int height, bool truth_columns) {
+  Layout l;
+  l.width = std::max(1, width);
+  l.height = std::max(1, height);
+  const int w = l.width, h = l.height;
+  l.wide = w >= kWideWidth;
+  l.header = {0, 0, w, std::min(2, h)};
+  l.status = {0, h - 1, w, h >= 3 ? 1 : 0};
+
+  const int middle = std::max(0, h - 3);
+  const int top_h = std::min(middle, std::clamp(middle * 2 / 5, 9, 24));
+  // Attitude table: axis + meas/est/ref/err (+σ) (+truth, truth err).
+  const int wanted = truth_columns ? 70 : (l.wide ? 56 : 47);
+  const int att_w = std::min(wanted, std::max(40, w - 28));
+  l.attitude = {0, 2, std::min(att_w, w), top_h};
+  l.charts = {l.attitude.right() + 1, 2, std::max(0, w - l.attitude.right() - 1), top_h};
+
+  const int lower_y = 2 + top_h;
+  const int lower_h = std::max(0, h - 1 - lower_y);
+  if (l.wide) {
+    const int left_w = w * 11 / 20;
+    const int top = std::max(4, lower_h * 11 / 20);
+    l.schedule = {0, lower_y, left_w, std::min(top, lower_h)};
+    l.history = {0, l.schedule.bottom(), left_w, lower_h - l.schedule.h};
+    l.procedure = {left_w + 1, lower_y, w - left_w - 1, l.schedule.h};
+    l.log = {left_w + 1, l.schedule.bottom(), w - left_w - 1, lower_h - l.schedule.h};
+  } else {
+    const int sched_h = std::min(lower_h, std::max(4, (lower_h + 1) / 2));
+    l.schedule = {0, lower_y, w, sched_h};
+    l.tabbed = {0, l.schedule.bottom(), w, lower_h - sched_h};
+  }
+  return l;
+}
+
+}  // namespace tiltops::console

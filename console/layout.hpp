@@ -1,0 +1,34 @@
+// Where each panel goes for a terminal size. At least 80×24; larger terminals get taller
+// charts, more schedule and log rows, and from 150 columns on all four lower panels at
+// once (otherwise the schedule and one of history / log / procedure, chosen by focus).
+//
+//  ┌ header: UTC, elapsed, orbit phase, run state, warp, procedure, alarms (2 rows) ┐
+//  │ attitude table │ strip charts: roll, yaw (ref vs est), pivot                    │
+//  │ schedule (next commands)            │ wide: procedure                           │
+//  │ narrow: history | log | procedure   │ wide: history  │  log                     │
+//  └ status line / the : command line                                               ┘
+#pragma once
+
+#include "console/canvas.hpp"
+
+namespace tiltops::console {
+
+inline constexpr int kMinWidth = 80;
+inline constexpr int kMinHeight = 24;
+inline constexpr int kWideWidth = 150;
+
+struct Layout {
+  int width = 0, height = 0;
+  bool wide = false;
+  Rect header;      // 2 rows
+  Rect attitude, charts;
+  Rect schedule;
+  Rect history, log, procedure;  // wide layout only
+  Rect tabbed;                   // narrow layout: the second lower panel
+  Rect status;                   // the bottom row
+};
+
+// truth_columns: the instructor's truth columns are on (the attitude table is wider).
+Layout ComputeLayout(int width, int height, bool truth_columns);
+
+}  // namespace tiltops::console

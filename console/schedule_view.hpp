@@ -1,0 +1,20 @@
+// The upcoming command schedule: the next commands soonest first, with countdown, command,
+// planned and final values (closed-loop pivot pairs get their rate when armed, Eq. 37),
+// source (plan, procedure, operator, ground_loop) and state. Routine pitch-reference
+// updates are summarized on one row; held axes are shown, and the automatic commands a
+// hold will cancel are marked "suspended".
+#pragma once
+
+#include <vector>
+
+#include "console/canvas.hpp"
+#include "console/view_model.hpp"
+
+namespace tiltops::console {
+
+// Rows of content a schedule panel of this size shows (title and column header excluded).
+int ScheduleVisibleRows(const Rect& r);
+void DrawSchedule(Canvas& canvas, const Rect& r, const std::vector<ScheduleRow>& rows, int scroll, bool focused,
+                  const Glyphs& g);
+
+}  // namespace tiltops::console

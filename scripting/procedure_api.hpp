@@ -1,0 +1,155 @@
+// Internal to scripting/: the procedure engine's state (ProcedureEngine::Impl), shared by
+// the executor (procedure_engine.cpp: coroutines, clock, pause/step/abort, the record) and
+// the Lua bindings (procedure_api.cpp: the lua_CFunctions of the procedure API).
+//
+// One Lua state per engine (per session). Every procedure runs in its own coroutine with its
+// own _ENV whose __index is the API table; the API table and every table it holds are
+// read-only to procedures, and reading an undefined global is an error.
+#pragma once
+
+#include <lua.hpp>
+
+#include <array>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "control/command.hpp"
+#include "scripting/lua_util.hpp"
+#include "scripting/procedure_engine.hpp"
+
+namespace tiltops::scripting {
+
+inline constexpr double kNeverWake = std::numeric_limits<double>::infinity();
+
+// What a suspended procedure waits for.
+enum class WaitKind {
+  kNone,
+  kTime,       // wait(), wait_until(): wake_t
+  kPredicate,  // wait_for(): a Lua predicate evaluated every telemetry frame; wake_t = timeout
+  kCommand,    // handle:wait(): a command reaching a closed state; wake_t = timeout
+  kPrompt,     // ask()/confirm() in the console: an answer; wake_t = timeout (or never)
+  kStepPause,  // single-stepping stopped at the start of a step()
+};
+
+// Why a procedure stopped before its end.
+enum class StopKind { kNone, kError, kCheck, kAborted };
+
+struct Watchdog {
+  int id = 0;
+  int fn_ref = LUA_NOREF;
+  double period_s = 0.0;
+  double next_t = 0.0;
+  std::string name;
+};
+
+struct ProcedureEngine::Impl {
+  Impl(control::Session& s, EngineOptions o) : session(s), options(std::move(o)) {}
+
+  control::Session& session;
+  EngineOptions options;
+  LuaStatePtr L;                 // the session's Lua state
+  int api_ref = LUA_NOREF;       // registry: the API table (the __index of every _ENV)
+  int loaded_ref = LUA_NOREF;    // registry: require() cache
+  int channels_ref = LUA_NOREF;  // registry: channel name -> index (fast tlm lookups)
+
+  // --- the procedure (one at a time; Start replaces one that has ended) ---
+  bool started = false;
+  std::string name, path;
+  std::vector<std::string> source_lines;
+  ProcedureState state = ProcedureState::kNone;
+  lua_State* co = nullptr;       // its coroutine, anchored by co_ref
+  int co_ref = LUA_NOREF;
+  int env_ref = LUA_NOREF;
+
+  // --- what it waits for ---
+  WaitKind wait = WaitKind::kNone;
+  double wake_t = kNeverWake;    // kTime: the wake-up; otherwise the timeout (never: none)
+  bool ready = false;            // the awaited thing happened at ready_t: resume then
+  double ready_t = 0.0;
+  bool wait_held = false;        // what wait_for / handle:wait report
+  int pred_ref = LUA_NOREF;      // kPredicate: the predicate
+  int wait_command = 0;          // kCommand: the command id
+  std::string wait_text;         // what the console shows ("yaw settled")
+  Prompt prompt;                 // kPrompt
+  std::string prompt_answer;
+  double next_wake = kNeverWake; // cached NextWakeTime(): the session asks often
+
+  // --- operator control ---
+  bool paused = false;
+  bool single_step = false;      // run to the next step()/yield, then pause
+  double last_resume_t = -1.0;   // to stop a procedure that never lets time pass
+  int resumes_at_same_t = 0;
+
+  // --- the record ---
+  std::vector<StepStatus> steps;
+  std::vector<int> open_steps;   // indices into steps, innermost last
+  std::string current_step;
+  int current_line = 0;
+  std::vector<Watchdog> watchdogs;
+  int next_watchdog_id = 1;
+  bool in_callback = false;      // running a watchdog or a wait_for predicate (main thread)
+  std::string fatal;             // sticky: once set the procedure stops, pcall cannot keep it
+  StopKind stop_kind = StopKind::kNone;
+  std::string error, traceback;
+  std::string step_error, step_traceback;  // the last error caught by step() (prelude)
+  int commands_sent = 0, checks_passed = 0, checks_failed = 0;
+  std::vector<std::string> prompts_log;    // "key: answer (source)" for the summary
+
+  // --- helpers shared by the executor and the bindings ---
+  bool active() const {
+    return state == ProcedureState::kRunning || state == ProcedureState::kWaiting ||
+           state == ProcedureState::kPaused || state == ProcedureState::kPrompting;
+  }
+  void Log(const std::string& text);
+  void LogError(const std::string& text);
+  void UpdateNextWake();
+  // The procedure's coroutine is about to yield for `kind`: records it (the binding then
+  // lua_yields). wake = wake-up time or timeout.
+  void BeginWait(WaitKind kind, double wake, std::string text);
+  // Marks the awaited thing as happened now (resumed at the session's next Wake).
+  void MarkReady(double t);
+  void Release();  // unanchors the coroutine, the predicate and the watchdogs
+  void Stop(ProcedureState final_state, StopKind kind, const std::string& message, const std::string& tb);
+  std::string Location(lua_State* co_or_L) const;  // "file:line" of the innermost procedure frame
+};
+
+// The engine of a lua_State (stored in its extra space; coroutines inherit it).
+ProcedureEngine::Impl* EngineOf(lua_State* L);
+void SetEngineOf(lua_State* L, ProcedureEngine::Impl* impl);
+
+// Builds the API table (registry api_ref), the require cache, runs the Lua prelude (step,
+// precondition, wait_check, pcall wrappers). A lua_CFunction: call it in protected mode
+// with the Impl as light userdata.
+int OpenProcedureApi(lua_State* L);
+// Creates a procedure's _ENV (strict globals over the API table). stack: [] -> [env]
+void PushProcedureEnv(lua_State* L);
+// The count hook of a procedure resume (also set on the main thread for callbacks).
+void ProcedureCountHook(lua_State* L, lua_Debug* ar);
+
+// --- what `tiltops check` knows about the API (the bindings use the same tables) ---
+struct ArgSpec {
+  const char* name;
+  int lua_type;      // LUA_TNUMBER, LUA_TBOOLEAN, LUA_TSTRING; -1: number or time-tag string
+  bool required;
+};
+struct CommandSpec {
+  const char* name;  // "pivot_pair": cmd.pivot_pair{...} and schedule.at(t, "pivot_pair", {...})
+  control::CommandKind kind;
+  std::array<ArgSpec, 6> args;  // terminated by name == nullptr
+};
+const std::vector<CommandSpec>& CommandSpecs();
+const CommandSpec* FindCommandSpec(std::string_view name);
+// "deg, at, why"
+std::string ArgNames(const CommandSpec& spec);
+// Members of the API tables: {"cmd", {"pivot_pair", ...}}, {"tlm", {...}}, ...
+struct ApiTable {
+  const char* name;
+  std::vector<std::string> members;
+};
+const std::vector<ApiTable>& ApiTables();
+const std::vector<std::string>& ApiGlobals();         // every top-level name
+const std::vector<std::string>& ForbiddenGlobals();   // os, io, package, debug, ...
+std::string ForbiddenHint(std::string_view name);     // why it is not there and what to use
+
+}  // namespace tiltops::scripting
