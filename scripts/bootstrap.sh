@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Set up tiltops on Debian 12 (as root): install what is missing, build, then
+#   bash scripts/bootstrap.sh            open the console on the default scenario
+#   bash scripts/bootstrap.sh test       run the whole test suite (what CI runs)
+#   bash scripts/bootstrap.sh build      only install and build
+# Extra arguments after `console` go to tiltops (e.g. `console --warp 600`).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+mode=${1:-console}
+[ $# -gt 0 ] && shift
+
+packages=(build-essential cmake pkg-config libeigen3-dev libsundials-dev liblua5.4-dev
+          libncurses-dev libgtest-dev libbenchmark-dev gnuplot-nox tmux python3 locales)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "bootstrap: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+werror=OFF
+[ "$mode" = test ] && werror=ON   # CI: warnings are errors
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_WERROR=$werror >/dev/null
+cmake --build build -j"$jobs"
+
+case "$mode" in
+  test)
+    ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900
+    ;;
+  build)
+    echo "bootstrap: built build/tiltops"
+    ;;
+  console)
+    if [ -t 0 ] && [ -t 1 ]; then
+      exec build/tiltops "$@"
+    fi
+    echo "bootstrap: no terminal here for the console; a headless day of the daily plan instead:"
+    exec build/tiltops run procedures/daily_plan.lua --duration 1d --out runs/bootstrap "$@"
+    ;;
+  *)
+    echo "usage: bash scripts/bootstrap.sh [console|test|build] [tiltops options]" >&2
+    exit 2
+    ;;
+esac

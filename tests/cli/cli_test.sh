@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# End-to-end tests of the tiltops command line: what a user types, what comes back.
+# usage: cli_test.sh TILTOPS_BINARY SOURCE_DIR
+set -u
+bin=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+pass=0
+fail=0
+
+ok() { pass=$((pass + 1)); echo "ok   $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL $1"; [ -n "${2:-}" ] && printf '     %s\n' "$2"; }
+
+# expect NAME EXIT_CODE STDERR_PATTERN -- command...
+expect() {
+  local name=$1 code=$2 pattern=$3
+  shift 4
+  local out rc
+  out=$("$@" 2>&1)
+  rc=$?
+  if [ "$rc" -ne "$code" ]; then
+    bad "$name" "exit $rc, expected $code: $(echo "$out" | head -3)"
+  elif [ -n "$pattern" ] && ! grep -qE -- "$pattern" <<<"$out"; then
+    bad "$name" "output lacks /$pattern/: $(echo "$out" | head -3)"
+  else
+    ok "$name"
+  fi
+}
+
+data=$src/tests/scripting/data
+expect "help lists every subcommand" 0 "run .*reference|reference" -- "$bin" --help
+for sub in run reference plot check test; do
+  "$bin" --help | grep -q "tiltops $sub" && ok "help mentions $sub" || bad "help mentions $sub"
+done
+expect "unknown command" 2 "unknown command 'frobnicate'" -- "$bin" frobnicate
+expect "unknown option" 2 "unknown option --durashun" -- "$bin" run --durashun 1d
+expect "missing scenario file" 2 "no such file" -- "$bin" run --scenario "$work/nope.lua" --duration 1h --out "$work/x"
+expect "scenario syntax error names file:line" 2 "syntax_error.lua:[0-9]+:" -- "$bin" run --scenario "$data/syntax_error.lua" --duration 1h --out "$work/x"
+expect "scenario missing field" 2 "inertia_kgm2.Ix is missing" -- "$bin" run --scenario "$data/missing_field.lua" --duration 1h --out "$work/x"
+expect "scenario wrong type" 2 "must be a number" -- "$bin" run --scenario "$data/wrong_type.lua" --duration 1h --out "$work/x"
+expect "scenario negative inertia" 2 "must be > 0, got -" -- "$bin" run --scenario "$data/negative_inertia.lua" --duration 1h --out "$work/x"
+expect "scenario hyperbolic orbit" 2 "orbit.e must be in \[0, 1\)" -- "$bin" run --scenario "$data/hyperbolic_orbit.lua" --duration 1h --out "$work/x"
+expect "scenario endless loop" 2 "exceeded .* instructions" -- "$bin" run --scenario "$data/endless_loop.lua" --duration 1h --out "$work/x"
+expect "bad duration" 2 "duration" -- "$bin" run --duration 3x --out "$work/x"
+expect "bad seed" 2 "seed must be a whole number" -- "$bin" run --seed abc --out "$work/x"
+printf '3600 hold pivot\n5000 pivot step banana\n' >"$work/bad_operator.txt"
+expect "bad operator file names file:line" 2 "bad_operator.txt:2: pivot step must be a number" -- "$bin" run --operator "$work/bad_operator.txt" --duration 1h --out "$work/x"
+expect "missing procedure" 2 "no such file" -- "$bin" run "$work/nope.lua" --out "$work/x"
+
+# A real headless run: the run folder and its contents.
+expect "headless ground-loop run" 0 "PASS" -- "$bin" run --duration 2h --seed 5 --out "$work/run1" --quiet
+for f in telemetry.csv commands.csv events.csv operator.txt summary.json; do
+  [ -s "$work/run1/$f" ] && ok "run folder has $f" || bad "run folder has $f"
+done
+header=$(head -1 "$work/run1/telemetry.csv")
+for col in t_s roll_deg pitch_deg yaw_deg roll_meas_deg pitch_meas_deg roll_est_deg pitch_est_deg yaw_est_deg \
+  roll_ref_deg pitch_ref_deg yaw_ref_deg h_Nms pivot_deg torquer yaw_sigma_deg; do
+  grep -qE "(^|,)$col(,|$)" <<<"$header" && ok "telemetry column $col" || bad "telemetry column $col" "$header"
+done
+rows=$(($(wc -l <"$work/run1/telemetry.csv") - 1))
+[ "$rows" -eq 3601 ] && ok "one row per 2-s frame (3601 in 2 h)" || bad "one row per 2-s frame" "$rows rows"
+if python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['tracking']['yaw']['rms_deg'] >= 0; assert d['performance']['speed_factor'] > 0; assert d['ekf_error']['t_1h'] is not None" "$work/run1/summary.json"; then
+  ok "summary.json parses with tracking, ekf_error and performance"
+else
+  bad "summary.json parses"
+fi
+grep -q "pivot_pair,ground_loop" "$work/run1/commands.csv" && ok "commands.csv lists ground-loop pivot pairs" || bad "commands.csv lists pivot pairs"
+
+# Determinism and operator replay: same inputs, byte-identical telemetry.
+printf '# an operator session\n1800 hold pivot\n2400 pivot step -0.1\n5400 release pivot\n' >"$work/ops.txt"
+"$bin" run --duration 2h --seed 5 --operator "$work/ops.txt" --out "$work/runA" --quiet >/dev/null 2>&1
+"$bin" run --duration 2h --seed 5 --operator "$work/runA/operator.txt" --out "$work/runB" --quiet >/dev/null 2>&1
+cmp -s "$work/runA/telemetry.csv" "$work/runB/telemetry.csv" && ok "replaying operator.txt gives byte-identical telemetry" || bad "replay byte-identical"
+grep -q "pivot_step,operator" "$work/runA/commands.csv" && ok "operator command logged with source operator" || bad "operator command source"
+grep -q "suspended: pivot held" "$work/runA/commands.csv" && ok "held axis suspends automatic pivot pairs" || bad "held axis suspends pairs"
+cmp -s "$work/run1/telemetry.csv" "$work/runA/telemetry.csv" && bad "operator inputs change the run" || ok "operator inputs change the run"
+
+# reference
+expect "reference writes Fig. 2 data" 0 "" -- "$bin" reference --days 1 --out "$work/ref.csv"
+head -1 "$work/ref.csv" | grep -q "t_s,t_node_s,roll_ref_deg,pitch_ref_deg,yaw_ref_deg" && ok "reference columns" || bad "reference columns"
+[ "$(($(wc -l <"$work/ref.csv") - 1))" -eq 1441 ] && ok "reference: one row a minute for a day" || bad "reference rows"
+expect "reference bad days" 2 "days must be a positive number" -- "$bin" reference --days -1
+
+# plot
+if command -v gnuplot >/dev/null; then
+  cp "$work/ref.csv" "$work/run1/reference.csv"
+  expect "plot makes figures" 0 "fig5_attitude.png" -- "$bin" plot "$work/run1"
+  for f in fig2_reference fig5_attitude fig6_pivot fig8_estimation fig9_pointing; do
+    [ "$(head -c 4 "$work/run1/$f.png" | od -An -c | tr -d ' ')" = "211PNG" ] && ok "plot $f.png is a PNG" || bad "plot $f.png"
+  done
+  expect "plot of an empty folder" 2 "no telemetry.csv" -- "$bin" plot "$work"
+fi
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

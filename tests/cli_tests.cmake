@@ -1,0 +1,3 @@
+# The command line end to end: exit codes, messages, the run folder, replay determinism.
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli PROPERTIES LABELS cli TIMEOUT 300)
