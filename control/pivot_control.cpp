@@ -15,7 +15,7 @@ PivotPairCommand PivotController::Compute(double t, double roll_rad, double yaw_
   const double wl = omega0_ * lead_s_;
   const double a_lead = a * std::cos(wl) + b * std::sin(wl);
   c.roll_predicted_rad = a_lead - pivot_rad;
-  c.roll_target_rad = reference.At(t + lead_s_).paper.roll_rad;
+  c.roll_target_rad = reference.PaperAt(t + lead_s_).roll_rad;
   // A pivot change Δγ moves the roll by −Δγ (Eq. 27 with h_g ≈ h).
   c.delta_rad = c.roll_predicted_rad - c.roll_target_rad;
   c.rate_rad_s = c.delta_rad / (2.0 * tau_s_);  // Eq. 37 when L = 0
@@ -24,8 +24,8 @@ PivotPairCommand PivotController::Compute(double t, double roll_rad, double yaw_
 
 PivotPairCommand PivotController::Predict(double t, double pivot_rad,
                                           const ReferenceModel& reference) const {
-  const ReferenceSample r = reference.At(t);
-  return Compute(t, r.paper.roll_rad, r.paper.yaw_rad, pivot_rad, reference);
+  const Attitude321 r = reference.PaperAt(t);
+  return Compute(t, r.roll_rad, r.yaw_rad, pivot_rad, reference);
 }
 
 }  // namespace tiltops::control

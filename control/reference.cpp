@@ -173,6 +173,18 @@ Attitude321 ReferenceModel::PaperAt(double t_s, double* t_node_s) const {
   return PaperAttitude(el.i_rad, el.a_m, omega0_ * t_node);
 }
 
+std::pair<Attitude321, Attitude321> ReferenceModel::PaperAndRateAt(double t_s) const {
+  const Attitude321 now = PaperAt(t_s);
+  const Attitude321 plus = PaperAt(t_s + kRateHalfStep_s);
+  const Attitude321 minus = PaperAt(t_s - kRateHalfStep_s);
+  const double inv = 1.0 / (2.0 * kRateHalfStep_s);
+  Attitude321 rate;
+  rate.roll_rad = (plus.roll_rad - minus.roll_rad) * inv;
+  rate.pitch_rad = (plus.pitch_rad - minus.pitch_rad) * inv;
+  rate.yaw_rad = (plus.yaw_rad - minus.yaw_rad) * inv;
+  return {now, rate};
+}
+
 ReferenceSample ReferenceModel::At(double t_s) const {
   const sim::OrbitElements el = ElementsAt(t_s);
   const sim::CartesianState s = sim::ElementsToState(el);

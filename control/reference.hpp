@@ -10,6 +10,8 @@
 // boresight and the Earth's axis (polarization fixed), as 3-2-1 angles from the orbit frame.
 #pragma once
 
+#include <utility>
+
 #include "sim/orbit.hpp"
 #include "sim/scenario.hpp"
 
@@ -54,6 +56,9 @@ class ReferenceModel {
   // Only the paper's reference (what the control tracks) and t_node: one Kepler solve,
   // for the per-frame hot path.
   Attitude321 PaperAt(double t_s, double* t_node_s = nullptr) const;
+  // The paper's reference and its rate (central difference as in At), without the
+  // geometric and small-angle variants: what the controllers need.
+  std::pair<Attitude321, Attitude321> PaperAndRateAt(double t_s) const;
   double TimeSinceNode(double t_s) const;       // seconds since the last ascending node
   double NextAscendingNode(double t_s) const;   // scenario time of the next node after t_s
   double NextDescendingNode(double t_s) const;

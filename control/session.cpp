@@ -321,15 +321,15 @@ void Session::PitchCycle() {
 void Session::TorquerCycle() {
   if (!scenario_.control.torquer.enabled || !torquer_auto_ || queue_.held(Axis::kTorquer)) return;
   const Eigen::Vector3d att = FeedbackAttitude();
-  const ReferenceSample ref = reference_.At(t_);
-  const double yaw_error = ref.paper.yaw_rad - att(0);  // Eq. 32
+  const auto [ref, ref_rate] = reference_.PaperAndRateAt(t_);
+  const double yaw_error = ref.yaw_rad - att(0);  // Eq. 32
   double error = yaw_error;
   if (scenario_.control.torquer.law == sim::TorquerLaw::kMomentum) {
     // Momentum-direction error (o1, o2): the target momentum is inertially fixed, so its o1
     // tilt is ψ̇_ref/ω0; the actual o1 tilt is roll + pivot. Project on the torque
     // direction of polarity +1 (Eq. 18: ∝ (cos β, sin β)); p = −sign keeps E·T < 0.
     const double pivot = history_.empty() ? 0.0 : history_.latest()[kChPivot] * kDegToRad;  // telemetry
-    const double roll_channel = att(1) + pivot - ref.paper_rate.yaw_rad / kEarthRate_rad_s;
+    const double roll_channel = att(1) + pivot - ref_rate.yaw_rad / kEarthRate_rad_s;
     const double beta = scenario_.spacecraft.torquer_skew_rad;
     error = std::cos(beta) * roll_channel + std::sin(beta) * yaw_error;
   }
