@@ -49,13 +49,17 @@ EkfMatrix Ekf::CalcJacobian(const EkfVector& x, const sim::PiecewiseInputs& u, d
   return F;
 }
 
-void Ekf::PropagatePiece(double dt, const sim::PiecewiseInputs& u) {
+void Ekf::PropagatePiece(double dt, const sim::PiecewiseInputs& commanded) {
+  // γ moves linearly at the commanded rate within the piece, and not past the mechanical
+  // stop (as in the truth).
+  sim::PiecewiseInputs u = commanded;
+  u.pivot_rate = sim::CalcPivotRate(model_, pivot_, commanded.pivot_rate);
   // Covariance first, with F at the start of the piece.
   const EkfMatrix F = CalcJacobian(x_, u, pivot_) * dt;
   const EkfMatrix F2 = F * F;
   const EkfMatrix Phi = EkfMatrix::Identity() + F + 0.5 * F2 + (1.0 / 6.0) * F2 * F;
   P_ = Phi * P_ * Phi.transpose() + Q_ * (dt / telemetry_period_);
-  // State by classical RK4; γ moves linearly at the commanded rate within the piece.
+  // State by classical RK4.
   const double g0 = pivot_, gr = u.pivot_rate;
   const EkfVector k1 = CalcDerivative(x_, u, g0);
   const EkfVector k2 = CalcDerivative(x_ + 0.5 * dt * k1, u, g0 + 0.5 * dt * gr);
@@ -94,10 +98,11 @@ void Ekf::Update(const Eigen::Vector3d& z) {
   const Eigen::Matrix<double, kEkfStateSize, 3> L = S_ldlt.solve(HP).transpose();  // Kalman gain
   nis_ = innovation_.dot(S_ldlt.solve(innovation_));
   x_ += L * innovation_;
-  // Joseph form, expanded for a selection H: (I−LH)P(I−LH)ᵀ + LRLᵀ = P − L HP − (L HP)ᵀ + L S Lᵀ.
-  // It keeps P symmetric positive definite with the paper's tiny Q.
-  const EkfMatrix LHP = L * HP;
-  P_ += -LHP - LHP.transpose() + L * S * L.transpose();
+  // Joseph form (I − LH) P (I − LH)ᵀ + L R Lᵀ, as a product: it keeps P symmetric positive
+  // definite with the paper's tiny Q where the algebraically equal P − L S Lᵀ need not.
+  EkfMatrix A = EkfMatrix::Identity();
+  for (int r = 0; r < 3; ++r) A.col(kSel[r]) -= L.col(r);
+  P_ = A * P_ * A.transpose() + L * R_ * L.transpose();
   P_ = 0.5 * (P_ + P_.transpose());
 }
 

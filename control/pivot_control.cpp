@@ -4,10 +4,10 @@
 
 namespace tiltops::control {
 
-PivotPairCommand PivotController::Compute(double t, double roll_rad, double yaw_rad,
-                                          double pivot_rad, const ReferenceModel& reference) const {
+PivotPairCommand PivotController::Compute(double t, double roll_rad, double yaw_rad, double pivot_rad,
+                                          const ReferenceModel& reference, double tau_s) const {
   PivotPairCommand c;
-  c.tau_s = tau_s_;
+  c.tau_s = std::isnan(tau_s) ? tau_s_ : tau_s;
   c.gap_s = gap_s_;
   c.roll_now_rad = roll_rad;
   // Natural roll at t + L: the momentum tilt (a, b) turns by −ω0 L in the orbit frame.
@@ -18,14 +18,14 @@ PivotPairCommand PivotController::Compute(double t, double roll_rad, double yaw_
   c.roll_target_rad = reference.PaperAt(t + lead_s_).roll_rad;
   // A pivot change Δγ moves the roll by −Δγ (Eq. 27 with h_g ≈ h).
   c.delta_rad = c.roll_predicted_rad - c.roll_target_rad;
-  c.rate_rad_s = c.delta_rad / (2.0 * tau_s_);  // Eq. 37 when L = 0
+  c.rate_rad_s = c.delta_rad / (2.0 * c.tau_s);  // Eq. 37 when L = 0
   return c;
 }
 
-PivotPairCommand PivotController::Predict(double t, double pivot_rad,
-                                          const ReferenceModel& reference) const {
+PivotPairCommand PivotController::Predict(double t, double pivot_rad, const ReferenceModel& reference,
+                                          double tau_s) const {
   const Attitude321 r = reference.PaperAt(t);
-  return Compute(t, r.roll_rad, r.yaw_rad, pivot_rad, reference);
+  return Compute(t, r.roll_rad, r.yaw_rad, pivot_rad, reference, tau_s);
 }
 
 }  // namespace tiltops::control

@@ -8,6 +8,8 @@
 // orbit frame (the roll/yaw orbital coupling). L = 0 is Eq. 37 exactly.
 #pragma once
 
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include "control/reference.hpp"
@@ -27,11 +29,14 @@ class PivotController {
   PivotController(double tau_s, double lead_s, double half_nutation_s, double omega0)
       : tau_s_(tau_s), lead_s_(lead_s), gap_s_(half_nutation_s), omega0_(omega0) {}
 
-  // From the roll and yaw (estimated or true) and the pivot angle at time t.
+  // From the roll and yaw (estimated or true) and the pivot angle at time t, for pulses
+  // of duration tau_s (the scenario's τ when NaN).
   PivotPairCommand Compute(double t, double roll_rad, double yaw_rad, double pivot_rad,
-                           const ReferenceModel& reference) const;
+                           const ReferenceModel& reference, double tau_s = kNaNTau) const;
   // The open-loop prediction used when planning: assumes the attitude is on its reference.
-  PivotPairCommand Predict(double t, double pivot_rad, const ReferenceModel& reference) const;
+  PivotPairCommand Predict(double t, double pivot_rad, const ReferenceModel& reference,
+                           double tau_s = kNaNTau) const;
+  static constexpr double kNaNTau = std::numeric_limits<double>::quiet_NaN();
 
   double tau_s() const { return tau_s_; }
   double gap_s() const { return gap_s_; }

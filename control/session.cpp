@@ -37,6 +37,14 @@ std::string Format(const char* fmt, auto... args) {
 }
 
 constexpr double kPivotScheduleHorizon_s = 6 * 3600.0;
+
+// What the ground filter knows of the environment: the field the torquer works against
+// (its f(t, x) of Eq. 33 has the torquer torque only), not the truth's disturbances.
+sim::Scenario EstimatorScenario(sim::Scenario s) {
+  s.environment.gravity_gradient = false;
+  s.environment.solar_pressure = false;
+  return s;
+}
 constexpr double kPitchBiasLimit_rad = 1.0 * kDegToRad;
 constexpr double kPitchReferenceLimit_rad = 2.0 * kDegToRad;
 
@@ -46,7 +54,8 @@ Session::Session(sim::Scenario scenario)
     : scenario_(std::move(scenario)),
       sim_(scenario_),
       reference_(scenario_.orbit, kEarthRate_rad_s),
-      ekf_(scenario_, sim_.model(), sim_.environment()),
+      ekf_environment_(EstimatorScenario(scenario_), sim_.model()),
+      ekf_(scenario_, sim_.model(), ekf_environment_),
       half_nutation_s_(kPi / sim::CalcNutationFrequency(sim_.model(), scenario_.spacecraft.h_nominal_Nms)),
       pitch_(scenario_.control.pitch.update_s),
       pivot_(scenario_.control.pivot.tau_s, scenario_.control.pivot.lead_s, half_nutation_s_, kEarthRate_rad_s),
@@ -308,7 +317,8 @@ void Session::ProcessFrame() {
 
 void Session::PitchCycle() {
   if (!scenario_.control.pitch.enabled || queue_.held(Axis::kPitch)) return;
-  const PitchReferenceCommand p = pitch_.Compute(t_, reference_, pitch_bias_);
+  // The operator's bias is added when the update executes (a bias executed in between counts).
+  const PitchReferenceCommand p = pitch_.Compute(t_, reference_, 0.0);
   CommandRequest r;
   r.kind = CommandKind::kPitchReference;
   r.source = CommandSource::kGroundLoop;
@@ -334,6 +344,10 @@ void Session::TorquerCycle() {
     error = std::cos(beta) * roll_channel + std::sin(beta) * yaw_error;
   }
   const int p = torquer_.Update(t_, error);
+  // One torquer command at a time: with an uplink delay the last one may still be on its way.
+  for (const Command* c : queue_.Upcoming()) {
+    if (c->kind == CommandKind::kTorquer) return;
+  }
   if (p == commanded_polarity_) return;
   CommandRequest r;
   r.kind = CommandKind::kTorquer;
@@ -398,6 +412,13 @@ void Session::Hold(Axis axis, CommandSource source, const std::string& origin) {
   Log(source == CommandSource::kOperator ? EventKind::kOperator : EventKind::kProcedure, origin,
       Format("hold %s: automatic %s commands suspended", std::string(ToString(axis)).c_str(),
              std::string(ToString(axis)).c_str()));
+  if (axis == Axis::kTorquer && commanded_polarity_ != 0) {
+    Log(EventKind::kInfo, "session",
+        Format("torquer held at polarity %+d: the momentum keeps moving (about %.2f deg/h); 'torquer 0' switches it off",
+               commanded_polarity_,
+               deg(scenario_.spacecraft.torquer_dipole_Am2 * scenario_.environment.field_Bz_T /
+                   scenario_.spacecraft.h_nominal_Nms) * 3600.0));
+  }
 }
 
 void Session::Release(Axis axis, CommandSource source, const std::string& origin) {
@@ -443,8 +464,18 @@ std::string Session::ValidateAtSend(const Command& c) const {
   if (std::string e = ValidateStatic(c); !e.empty()) return e;
   if (AxisOf(c.kind) == Axis::kPivot) {
     const auto& sc = scenario_.spacecraft;
+    // Closed-loop rates are known only now: the rate limit applies to every pair.
+    if (c.kind == CommandKind::kPivotPair && !(std::abs(c.rate) <= sc.pivot_rate_max_rad_s)) {
+      return Format("pivot rate %+.4f deg/s beyond the limit ±%.4f deg/s", deg(c.rate), deg(sc.pivot_rate_max_rad_s));
+    }
     const double busy = sim_.timeline().PivotBusyUntil();
     if (busy > t_) return Format("pivot busy until t=%.1f s (a pulse is still running)", busy);
+    for (const Command* other : queue_.Upcoming()) {
+      if (other->id != c.id && other->state == CommandState::kSent && AxisOf(other->kind) == Axis::kPivot) {
+        return Format("pivot busy: #%d is on its way (executes at t=%.1f s)", other->id,
+                      other->t_sent + scenario_.control.uplink_delay_s);
+      }
+    }
     const double end = ProjectedPivot() + c.pivot_delta();
     if (std::abs(end) > sc.pivot_max_rad + 1e-12)
       return Format("pivot would reach %+.3f deg, beyond its limit ±%.2f deg", deg(end), deg(sc.pivot_max_rad));
@@ -468,7 +499,7 @@ SubmitResult Session::Submit(const CommandRequest& r) {
     c.gap = half_nutation_s_;
     if (c.closed_loop) {
       // What the plan expects the pair to be if the attitude is on its reference.
-      const PivotPairCommand p = pivot_.Predict(c.t_tag, ProjectedPivot(), reference_);
+      const PivotPairCommand p = pivot_.Predict(c.t_tag, ProjectedPivot(), reference_, c.tau);
       c.planned = p.rate_rad_s;
       c.rate = p.rate_rad_s;
     } else {
@@ -529,7 +560,7 @@ bool Session::ArmAndSend(Command& c) {
   if (c.closed_loop && c.kind == CommandKind::kPivotPair) {
     // Eq. 37 (with the optional lead): the rate from the attitude at arming time.
     const Eigen::Vector3d att = FeedbackAttitude();
-    const PivotPairCommand p = pivot_.Compute(t_, att(1), att(0), ProjectedPivot(), reference_);
+    const PivotPairCommand p = pivot_.Compute(t_, att(1), att(0), ProjectedPivot(), reference_, c.tau);
     c.rate = p.rate_rad_s;
     c.why = Format("roll %s %+.3f deg, predicted %+.3f deg at +%.0f min, ref %+.3f deg",
                    scenario_.control.feedback == sim::FeedbackSource::kTruth ? "true" : "est", deg(p.roll_now_rad),
@@ -552,9 +583,10 @@ bool Session::ArmAndSend(Command& c) {
 void Session::Execute(Command& c) {
   switch (c.kind) {
     case CommandKind::kPitchReference:
-      pitch_ref_uplinked_ = c.value;
+      pitch_ref_uplinked_ = c.value + pitch_bias_;
       pitch_rate_uplinked_ = c.rate;
-      sim_.SetPitchReference(c.value, c.rate);
+      c.final_value = pitch_ref_uplinked_;
+      sim_.SetPitchReference(pitch_ref_uplinked_, c.rate);
       break;
     case CommandKind::kPitchBias: {
       const double delta = c.value - pitch_bias_;

@@ -167,6 +167,7 @@ class Session {
   sim::Scenario scenario_;
   sim::Simulator sim_;
   ReferenceModel reference_;
+  sim::Environment ekf_environment_;  // the filter's model of the environment
   Ekf ekf_;
   double half_nutation_s_;
   PitchController pitch_;

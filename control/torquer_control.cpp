@@ -36,7 +36,7 @@ int TorquerController::Update(double t, double e) {
     if (t - change_since_ >= delay_) {
       polarity_ = 0;
       change_since_ = kNaN;
-      // Already beyond the threshold on the other side: that delay has run too.
+      // Already beyond the threshold on the other side: the switch-on delay starts now.
       if (std::abs(e) > threshold_) exceed_since_ = t;
     }
   } else {

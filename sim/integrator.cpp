@@ -132,6 +132,12 @@ void CvodeIntegrator::IntegrateTo(double tout, double tstop, double* y) {
   for (int k = 0; k < n_; ++k) y[k] = cur[k];
 }
 
+double CvodeIntegrator::internal_time() const {
+  double tn = t_;
+  if (CVodeGetCurrentTime(mem_, &tn) < 0) return t_;
+  return tn;
+}
+
 long CvodeIntegrator::num_steps() const {
   long n = 0;
   CVodeGetNumSteps(mem_, &n);

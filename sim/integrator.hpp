@@ -31,6 +31,8 @@ class CvodeIntegrator {
   void IntegrateTo(double tout, double tstop, double* y);
 
   double time() const { return t_; }
+  // How far the solver has actually stepped (>= time(): it may step past an output time).
+  double internal_time() const;
   long num_steps() const;
   long num_rhs_evals() const;
   long num_reinits() const { return reinits_; }

@@ -7,6 +7,9 @@
 #include "sim/units.hpp"
 
 namespace tiltops::sim {
+namespace {
+constexpr double kSmallWheelTorqueStep_Nm = 1e-6;
+}  // namespace
 
 RigidBodyModel MakeRigidBodyModel(const Scenario& s) {
   RigidBodyModel m;
@@ -77,7 +80,8 @@ void Simulator::AdvanceTo(double t_end, double t_hold) {
     const double t_out = std::min(t_end, edge);
     // With no edge ahead, a stop time far beyond the output keeps CVODE from stopping.
     double t_stop = edge == kNever ? t_out + 1e9 : edge;
-    if (t_hold >= t_out) t_stop = std::min(t_stop, t_hold);
+    // Hold only where the solver has not already been (an event added after it stepped on).
+    if (t_hold >= t_out && t_hold >= integrator_->internal_time()) t_stop = std::min(t_stop, t_hold);
     integrator_->IntegrateTo(t_out, t_stop, x_.data());
     t_ = t_out;
     landed_exactly_ = t_out == t_stop;
@@ -95,12 +99,16 @@ void Simulator::SetTorquerPolarity(int polarity) {
 }
 
 void Simulator::SetPitchReference(double ref_rad, double rate_rad_s) {
+  const PiecewiseInputs before = timeline_.At(t_);
   timeline_.SetPitchReference(t_, ref_rad, rate_rad_s);
   timeline_.Prune(t_ - 3600.0);
-  // A reference step of ~1e-8 rad changes ḣ by ~1e-9 N·m: when the solver stands exactly
-  // at this instant, it continues with the new input under its own error control (the
-  // DESIGN's "stop exactly there"); otherwise it restarts here.
-  if (landed_exactly_ && !needs_reinit_) {
+  // A routine 20-s update steps the reference by ~1e-7 rad, ḣ by ~1e-8 N·m: when the solver
+  // stands exactly at this instant it continues with the new input under its own error
+  // control (the DESIGN's "stop exactly there"). A larger step (an operator's bias)
+  // restarts the integration here.
+  const double hdot_step = std::abs(model_.Kp * ((ref_rad - before.pitch_ref) +
+                                                 model_.Kd * (rate_rad_s - before.pitch_ref_rate)));
+  if (landed_exactly_ && !needs_reinit_ && hdot_step < kSmallWheelTorqueStep_Nm) {
     segment_inputs_ = timeline_.At(t_);
   } else {
     needs_reinit_ = true;
@@ -110,7 +118,8 @@ void Simulator::SetPitchReference(double ref_rad, double rate_rad_s) {
 void Simulator::AddPivotPulse(const PivotPulse& pulse) {
   if (pulse.t_start < t_) throw std::logic_error("pivot pulse in the past");
   timeline_.AddPivotPulse(pulse);
-  if (pulse.t_start == t_) needs_reinit_ = true;
+  // Restart here: the solver may already stand past a future edge it did not know of.
+  needs_reinit_ = true;
 }
 
 double Simulator::wheel_torque() const {

@@ -96,6 +96,76 @@ TEST(Session, OutOfLimitCommandsAreRejectedNotClamped) {
   EXPECT_EQ(logged, 4);
 }
 
+TEST(Session, ClosedLoopPairsObeyTheRateLimitToo) {
+  // A 3° roll error wants 2.6°/20 s > 0.1°/s: the pair is rejected, the pivot does not move.
+  sim::Scenario s = Quiet();
+  s.control.feedback = sim::FeedbackSource::kTruth;
+  s.control.torquer.enabled = false;
+  s.initial.roll_rad = rad(3.0);
+  Session session(s);
+  ASSERT_TRUE(session.AdvanceTo(s.control.pivot.first_s + 1.0).ok());
+  const Command first = *OfKind(session, CommandKind::kPivotPair).front();
+  EXPECT_EQ(first.state, CommandState::kRejected);
+  EXPECT_NE(first.reason.find("beyond the limit"), std::string::npos) << first.reason;
+  EXPECT_EQ(session.truth().state()(sim::kPivot), 0.0);
+}
+
+TEST(Session, ClosedLoopPairHonoursItsOwnPulseDuration) {
+  sim::Scenario s = Quiet();
+  s.control.feedback = sim::FeedbackSource::kTruth;
+  s.control.pivot.lead_s = 0.0;
+  s.control.pivot.enabled = false;
+  s.initial.roll_rad = rad(0.3);
+  Session session(s);
+  ASSERT_TRUE(session.AdvanceTo(10.0).ok());
+  CommandRequest pair;
+  pair.kind = CommandKind::kPivotPair;
+  pair.closed_loop = true;
+  pair.tau = 5.0;
+  const SubmitResult r = session.Submit(pair);
+  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_TRUE(session.AdvanceTo(400.0).ok());
+  const Command& c = *session.queue().Find(r.id);
+  ASSERT_EQ(c.state, CommandState::kExecuted) << c.reason;
+  const double roll_then = session.history()[session.history().LowerBound(10.0)][kChRoll] * kDegToRad;
+  const double wanted = roll_then - session.reference().At(10.0).paper.roll_rad;  // Eq. 37's Δγ
+  EXPECT_NEAR(c.rate * 2.0 * 5.0, wanted, rad(0.002));
+  EXPECT_NEAR(session.truth().state()(sim::kPivot), wanted, rad(0.002));
+}
+
+TEST(Session, WithAnUplinkDelayASentPivotCommandKeepsThePivotBusy) {
+  sim::Scenario s = Quiet();
+  s.control.uplink_delay_s = 60.0;
+  s.control.pivot.enabled = false;
+  Session session(s);
+  ASSERT_TRUE(session.AdvanceTo(10.0).ok());
+  CommandRequest step;
+  step.kind = CommandKind::kPivotStep;
+  step.value = rad(0.1);
+  const SubmitResult a = session.Submit(step);
+  step.t_tag = 14.0;
+  const SubmitResult b = session.Submit(step);
+  ASSERT_TRUE(a.ok && b.ok);
+  ASSERT_TRUE(session.AdvanceTo(200.0).ok());
+  EXPECT_EQ(session.queue().Find(a.id)->state, CommandState::kExecuted);
+  EXPECT_EQ(session.queue().Find(b.id)->state, CommandState::kRejected);
+  EXPECT_NE(session.queue().Find(b.id)->reason.find("busy"), std::string::npos);
+  EXPECT_NEAR(session.truth().state()(sim::kPivot), rad(0.1), 1e-9);
+}
+
+TEST(Session, TorquerLogicSendsOneCommandAtATimeThroughADelay) {
+  sim::Scenario s = testing::KoreasatScenario();
+  s.control.uplink_delay_s = 60.0;
+  Session session(s);
+  ASSERT_TRUE(session.AdvanceTo(6 * 3600.0).ok());
+  const auto torquer = OfKind(session, CommandKind::kTorquer);
+  ASSERT_FALSE(torquer.empty());
+  for (size_t i = 1; i < torquer.size(); ++i) {
+    EXPECT_NE(torquer[i]->polarity, torquer[i - 1]->polarity) << "#" << torquer[i]->id << " repeats";
+    EXPECT_GE(torquer[i]->t_created, torquer[i - 1]->t_executed);
+  }
+}
+
 TEST(Session, HoldSuspendsAutomaticCommandsAndReleaseResumesThem) {
   sim::Scenario s = Quiet();
   Session session(s);
