@@ -49,7 +49,7 @@ expect "bad operator file names file:line" 2 "bad_operator.txt:2: pivot step mus
 expect "missing procedure" 2 "no such file" -- "$bin" run "$work/nope.lua" --out "$work/x"
 
 # A real headless run: the run folder and its contents.
-expect "headless ground-loop run" 0 "PASS" -- "$bin" run --duration 2h --seed 5 --out "$work/run1" --quiet
+expect "headless ground-loop run" 0 "PASS: ok" -- "$bin" run --duration 2h --seed 5 --out "$work/run1"
 for f in telemetry.csv commands.csv events.csv operator.txt summary.json; do
   [ -s "$work/run1/$f" ] && ok "run folder has $f" || bad "run folder has $f"
 done
