@@ -45,7 +45,7 @@ int ChartDataColumns(const Rect& charts, bool utf8) {
 void DrawCharts(Canvas& canvas, const Rect& r, const std::vector<ChartModel>& charts, double window_s,
                 const Glyphs& g) {
   if (r.empty()) return;
-  const std::string title = "Charts, last " + WindowName(window_s) + " ([ ])";
+  const std::string title = (r.w >= 50 ? "Charts, last " : "last ") + WindowName(window_s) + (r.w >= 50 ? " ([ ])" : "");
   DrawPanelTitle(canvas, r, title, false, g);
   // Legend after the title, each mark in its series' style.
   bool truth = false;
@@ -55,12 +55,15 @@ void DrawCharts(Canvas& canvas, const Rect& r, const std::vector<ChartModel>& ch
   int x = r.x + 1 + Columns(title) + 3;
   const std::string mark = g.utf8 ? "⣀⣀" : "";
   const std::pair<const char*, Style> items[] = {{"ref", Style::kRef}, {"est", Style::kEst}, {"truth", Style::kTruth}};
+  bool legend = false;
   for (const auto& [name, st] : items) {
     if (st == Style::kTruth && !truth) continue;
     if (x + 8 >= r.right()) break;
     x += canvas.Put(x, r.y, std::string(" ") + name + " ", Style::kDim);
     x += canvas.Put(x, r.y, g.utf8 ? mark : std::string(2, AsciiMark(st)), st);
+    legend = true;
   }
+  if (legend && x < r.right()) canvas.PutChar(x, r.y, U' ', Style::kTitle);
   const Rect area = r.Below(1);
   if (area.empty() || charts.empty()) return;
   const int n = static_cast<int>(charts.size());
@@ -101,10 +104,14 @@ void DrawChart(Canvas& canvas, const Rect& r, const ChartModel& chart, const Gly
   const double pad = 0.05 * (hi - lo);
   lo -= pad;
   hi += pad;
-  if (ph >= 2) {
+  if (ph >= 3) {
     canvas.Put(r.x, r.y, Label(hi), Style::kDim, kChartGutter - 1);
     canvas.Put(r.x, r.bottom() - 1, Label(lo), Style::kDim, kChartGutter - 1);
-    if (ph >= 3) canvas.Put(r.x, mid, chart.title, Style::kBold, kChartGutter - 1);
+  } else if (ph == 2) {  // the name on top, the span below
+    canvas.Put(r.x, r.y, Fit(chart.title, kChartGutter - 1), Style::kBold, kChartGutter - 1);
+    char span[32];
+    std::snprintf(span, sizeof span, "%s%.2g", g.utf8 ? "Δ" : "d", hi - lo);
+    canvas.Put(r.x, r.y + 1, Fit(span, kChartGutter - 1), Style::kDim, kChartGutter - 1);
   }
 
   const int dots_x = g.utf8 ? 2 : 1, dots_y = g.utf8 ? 4 : 1;
@@ -143,8 +150,14 @@ void DrawChart(Canvas& canvas, const Rect& r, const ChartModel& chart, const Gly
       }
     }
   }
-  // Zero line where it is in range, as a faint guide.
+  // Zero line where it is in range, as a faint guide; a hard limit (the pivot's stops)
+  // as a dashed line when the data come near it.
   const int zero_row = (lo < 0.0 && hi > 0.0) ? row_of(0.0) / dots_y : -1;
+  int limit_rows[2] = {-1, -1};
+  if (!std::isnan(chart.limit)) {
+    if (chart.limit > lo && chart.limit < hi) limit_rows[0] = row_of(chart.limit) / dots_y;
+    if (-chart.limit > lo && -chart.limit < hi) limit_rows[1] = row_of(-chart.limit) / dots_y;
+  }
   for (int cy = 0; cy < ph; ++cy) {
     for (int cx = 0; cx < pw; ++cx) {
       const size_t cell = static_cast<size_t>(cy * pw + cx);
@@ -153,7 +166,9 @@ void DrawChart(Canvas& canvas, const Rect& r, const ChartModel& chart, const Gly
         canvas.PutChar(x, y, static_cast<char32_t>(0x2800 + bits[cell]), style[cell]);
       } else if (!g.utf8 && mark[cell] != 0) {
         canvas.PutChar(x, y, static_cast<char32_t>(mark[cell]), style[cell]);
-      } else if (g.utf8 && cy == zero_row && cx % 2 == 0) {
+      } else if ((cy == limit_rows[0] || cy == limit_rows[1]) && cx % 2 == 0) {
+        canvas.PutChar(x, y, U'-', Style::kAlarm);
+      } else if (g.utf8 && cy == zero_row && cx % 4 == 0) {
         canvas.PutChar(x, y, U'·', Style::kDim);
       }
     }

@@ -14,7 +14,7 @@ Layout ComputeLayout(int width, int height, bool truth_columns) {
   l.status = {0, h - 1, w, h >= 3 ? 1 : 0};
 
   const int middle = std::max(0, h - 3);
-  const int top_h = std::min(middle, std::clamp(middle * 2 / 5, 9, 24));
+  const int top_h = std::min(middle, std::clamp(middle * 2 / 5, 10, 24));
   // Attitude table: axis + meas/est/ref/err (+σ) (+truth, truth err).
   const int wanted = truth_columns ? 70 : (l.wide ? 56 : 47);
   const int att_w = std::min(wanted, std::max(40, w - 28));

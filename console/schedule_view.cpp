@@ -51,7 +51,9 @@ void DrawSchedule(Canvas& canvas, const Rect& r, const std::vector<ScheduleRow>&
     w.Col(row.final_value, 13, row.final_value.rfind("auto", 0) == 0 ? Style::kDim : base, g.utf8);
     w.Col(row.source, 11, base, g.utf8);
     w.Col(row.state, 9, row.suspended ? Style::kAlarm : base, g.utf8);
-    w.Rest(row.why.empty() ? row.origin : row.why, Style::kDim, g.utf8);
+    // Why it is commanded; else who, when that says more than the source does.
+    const bool plain_origin = row.origin == "operator" || row.origin == "ground loop" || row.origin == row.source;
+    w.Rest(!row.why.empty() ? row.why : plain_origin ? std::string() : row.origin, Style::kDim, g.utf8);
   }
 }
 

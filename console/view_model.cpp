@@ -143,7 +143,7 @@ void BuildAttitude(const control::Session& s, const UiState& ui, AttitudeModel& 
   m.torquer_polarity = static_cast<int>(r[control::kChTorquer]);
 
   const control::TelemetryHistory& hist = s.history();
-  m.duty_window_s = kChartWindows_s[static_cast<size_t>(std::clamp(ui.chart_window, 0, 5))];
+  m.duty_window_s = kChartWindows_s[static_cast<size_t>(std::clamp(ui.chart_window, 0, static_cast<int>(kChartWindows_s.size()) - 1))];
   const size_t first = hist.LowerBound(r[control::kChT] - m.duty_window_s);
   long on = 0;
   for (size_t i = first; i < hist.size(); ++i) on += hist[i][control::kChTorquer] != 0.0 ? 1 : 0;
@@ -152,7 +152,7 @@ void BuildAttitude(const control::Session& s, const UiState& ui, AttitudeModel& 
 }
 
 void BuildCharts(const control::Session& s, const UiState& ui, const BuildOptions& o, std::vector<ChartModel>& out) {
-  const double window = kChartWindows_s[static_cast<size_t>(std::clamp(ui.chart_window, 0, 5))];
+  const double window = kChartWindows_s[static_cast<size_t>(std::clamp(ui.chart_window, 0, static_cast<int>(kChartWindows_s.size()) - 1))];
   const bool truth = ui.instructor && ui.show_truth;
   const control::TelemetryHistory& hist = s.history();
   const double t_last = hist.empty() ? s.time() : hist.latest()[control::kChT];
@@ -161,34 +161,39 @@ void BuildCharts(const control::Session& s, const UiState& ui, const BuildOption
   const double t_end = t_start + window;
   const int n = std::max(1, o.chart_columns);
 
-  struct Spec {
-    const char* title;
-    std::vector<std::pair<const char*, std::pair<Channel, Style>>> series;
+  struct SeriesSpec {
+    const char* name;
+    Channel channel;
+    Style style;
   };
-  std::vector<Spec> specs = {
-      {"roll", {{"ref", {control::kChRollRef, Style::kRef}}, {"est", {control::kChRollEst, Style::kEst}}}},
-      {"yaw", {{"ref", {control::kChYawRef, Style::kRef}}, {"est", {control::kChYawEst, Style::kEst}}}},
-      {"pivot", {{"pivot", {control::kChPivot, Style::kBold}}}},
+  struct ChartSpec {
+    const char* title;
+    std::vector<SeriesSpec> series;
+  };
+  std::vector<ChartSpec> specs = {
+      {"roll", {{"ref", control::kChRollRef, Style::kRef}, {"est", control::kChRollEst, Style::kEst}}},
+      {"yaw", {{"ref", control::kChYawRef, Style::kRef}, {"est", control::kChYawEst, Style::kEst}}},
+      {"pivot", {{"pivot", control::kChPivot, Style::kBold}}},
   };
   if (truth) {
-    specs[0].series.push_back({"truth", {control::kChRoll, Style::kTruth}});
-    specs[1].series.push_back({"truth", {control::kChYaw, Style::kTruth}});
+    specs[0].series.push_back({"truth", control::kChRoll, Style::kTruth});
+    specs[1].series.push_back({"truth", control::kChYaw, Style::kTruth});
   }
   const size_t first = hist.LowerBound(t_start);
-  for (const Spec& spec : specs) {
+  for (const ChartSpec& spec : specs) {
     ChartModel c;
     c.title = spec.title;
     c.unit = "deg";
     c.t_start = t_start;
     c.t_end = t_end;
     if (c.title == "pivot") c.limit = deg(s.scenario().spacecraft.pivot_max_rad);
-    for (const auto& [name, ch_style] : spec.series) {
+    for (const SeriesSpec& ss : spec.series) {
       SeriesModel sm;
-      sm.name = name;
-      sm.style = ch_style.second;
+      sm.name = ss.name;
+      sm.style = ss.style;
       sm.lo.assign(static_cast<size_t>(n), kNoValue);
       sm.hi.assign(static_cast<size_t>(n), kNoValue);
-      const size_t ch = static_cast<size_t>(ch_style.first);
+      const auto ch = static_cast<size_t>(ss.channel);
       for (size_t i = first; i < hist.size(); ++i) {
         const double t = hist[i][control::kChT];
         const double v = hist[i][ch];

@@ -48,7 +48,7 @@ struct UiState {
   std::array<int, kPanelCount> scroll{};  // rows scrolled (log: back from the newest)
   bool instructor = false;        // started with --instructor
   bool show_truth = false;        // the instructor toggled the truth columns on
-  int chart_window = 2;           // index into kChartWindows_s
+  int chart_window = 1;           // index into kChartWindows_s (3 h)
   bool utf8 = true;
 };
 

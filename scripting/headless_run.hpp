@@ -1,17 +1,25 @@
 // A headless run: scenario + optional procedure + optional operator file → run folder.
 // The same executor serves `tiltops run`, `tiltops test` and the replay of a console
-// session; exit codes: 0 every check passed, 1 a check failed, 2 bad input or an error.
+// session; exit codes: 0 every check passed, 1 a check failed (or the procedure was
+// aborted), 2 bad input or an error (a procedure's Lua error included).
 #pragma once
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+namespace tiltops::control {
+class Session;
+}
+
 namespace tiltops::scripting {
+
+class ProcedureEngine;
 
 struct RunOptions {
   std::string procedure_path;   // empty: the ground loop alone
@@ -23,6 +31,13 @@ struct RunOptions {
   std::vector<std::pair<std::string, std::string>> answers;  // for ask/confirm prompts
   bool instructor = false;      // procedures may read truth
   bool progress = false;        // a progress line on stderr
+  // Added for `tiltops test`:
+  std::string scenario_source;  // a scenario as Lua text (instead of scenario_path)
+  std::string scenario_name;    // its name for messages and `extends` (default "inline")
+  bool stop_when_done = false;  // end the run when the procedure ends
+  int instruction_limit = 0;    // 0: the engine's default
+  // Called before the session is destroyed (tests inspect events, commands, checks).
+  std::function<void(const control::Session&, const ProcedureEngine*)> inspect;
 };
 
 struct RunOutcome {
@@ -31,6 +46,10 @@ struct RunOutcome {
   double wall_s = 0.0;
   double sim_s = 0.0;
   int checks_passed = 0, checks_failed = 0;
+  // Added: how the procedure ended ("" without one).
+  std::string procedure_state;  // "finished", "failed", "aborted", "waiting", ...
+  std::string procedure_error;  // "file:line: message"
+  std::string procedure_traceback;
 };
 
 // Never throws for bad input: reports it in the outcome (exit code 2) and on `log`.

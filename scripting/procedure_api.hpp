@@ -1,4 +1,4 @@
-// Internal to scripting/: the procedure engine's state (ProcedureEngine::Impl), shared by
+// Internal to scripting/: the procedure engine's state (EngineState), shared by
 // the executor (procedure_engine.cpp: coroutines, clock, pause/step/abort, the record) and
 // the Lua bindings (procedure_api.cpp: the lua_CFunctions of the procedure API).
 //
@@ -43,8 +43,9 @@ struct Watchdog {
   std::string name;
 };
 
-struct ProcedureEngine::Impl {
-  Impl(control::Session& s, EngineOptions o) : session(s), options(std::move(o)) {}
+// ProcedureEngine::Impl is this (procedure_engine.cpp); the bindings see it as EngineState.
+struct EngineState {
+  EngineState(control::Session& s, EngineOptions o) : session(s), options(std::move(o)) {}
 
   control::Session& session;
   EngineOptions options;
@@ -72,6 +73,7 @@ struct ProcedureEngine::Impl {
   int wait_command = 0;          // kCommand: the command id
   std::string wait_text;         // what the console shows ("yaw settled")
   Prompt prompt;                 // kPrompt
+  std::vector<std::string> prompt_choices;  // ask's allowed answers (empty: any)
   std::string prompt_answer;
   double next_wake = kNeverWake; // cached NextWakeTime(): the session asks often
 
@@ -115,8 +117,8 @@ struct ProcedureEngine::Impl {
 };
 
 // The engine of a lua_State (stored in its extra space; coroutines inherit it).
-ProcedureEngine::Impl* EngineOf(lua_State* L);
-void SetEngineOf(lua_State* L, ProcedureEngine::Impl* impl);
+EngineState* EngineOf(lua_State* L);
+void SetEngineOf(lua_State* L, EngineState* impl);
 
 // Builds the API table (registry api_ref), the require cache, runs the Lua prelude (step,
 // precondition, wait_check, pcall wrappers). A lua_CFunction: call it in protected mode

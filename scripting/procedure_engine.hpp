@@ -68,6 +68,8 @@ struct ProcedureView {
 
 class ProcedureEngine final : public control::ProcedureHost, public control::ProcedureControl {
  public:
+  // (Added note: the engine registers itself as the session's ProcedureHost and
+  // unregisters in its destructor; destroy it before the session.)
   ProcedureEngine(control::Session& session, EngineOptions options);
   ~ProcedureEngine() override;
   ProcedureEngine(const ProcedureEngine&) = delete;
@@ -75,6 +77,8 @@ class ProcedureEngine final : public control::ProcedureHost, public control::Pro
 
   // Loads the procedure and runs it from the session's current time until it first
   // yields. Throws std::invalid_argument for a missing file or a syntax error (file:line).
+  // (Added note: before the session's first telemetry frame it starts right after that
+  // frame, at the same instant, so that tlm() has something to read.)
   void Start(const std::string& path);
   ProcedureState state() const;
   bool active() const;  // started and not finished, failed or aborted

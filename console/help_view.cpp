@@ -1,0 +1,143 @@
+#include "console/help_view.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "console/dialog_view.hpp"
+#include "console/panel_view.hpp"
+#include "control/operator_language.hpp"
+
+namespace tiltops::console {
+
+const std::vector<KeyBinding>& KeyBindings() {
+  static const std::vector<KeyBinding> kKeys = {
+      {"Space", "pause / resume the simulation clock"},
+      {"+ =", "faster: time warp 1x ... 30000x, then run to the next command"},
+      {"-", "slower (from run-to-next-command back to 30000x)"},
+      {"n", "run to the next command (not the routine pitch updates), then pause"},
+      {":", "operator command line: the language of --operator files (below)"},
+      {"Tab Shift-Tab", "cycle the focused panel: schedule, history, log, procedure"},
+      {"1 2 3 4", "focus the schedule, history, log, procedure panel"},
+      {"Up Down PgUp PgDn Home End", "scroll the focused panel"},
+      {"[ ]", "strip chart window shorter / longer (1 h, 3 h, 6 h, 12 h, 1 d, 2 d)"},
+      {"a", "acknowledge the alarms (= :ack)"},
+      {"p", "pause / resume the procedure (= :proc pause, :proc resume)"},
+      {"s", "step the paused procedure to its next wait (= :proc step)"},
+      {"x", "abort the procedure, after confirming (= :proc abort)"},
+      {"r", "answer the procedure's question (ask / confirm dialog)"},
+      {"t", "truth columns on / off (instructor mode: tiltops --instructor)"},
+      {"? F1", "this help (Esc, q or ? closes it)"},
+      {"Ctrl-L", "redraw the screen"},
+      {"q", "quit (asks first while a procedure runs); the run folder is written"},
+      {"Ctrl-C", "quit now; the run folder is written"},
+  };
+  return kKeys;
+}
+
+const std::vector<KeyBinding>& CommandLineBindings() {
+  static const std::vector<KeyBinding> kKeys = {
+      {"Enter", "run the command (asks first if it could harm the spacecraft)"},
+      {"Esc", "close the line"},
+      {"Tab", "complete the command or keyword"},
+      {"Up Down", "command history"},
+      {"Left Right Home End", "move (also Ctrl-B Ctrl-F Ctrl-A Ctrl-E)"},
+      {"Ctrl-U Ctrl-K Ctrl-W", "delete to the start, to the end, the word before"},
+  };
+  return kKeys;
+}
+
+std::vector<std::string> HelpLines(bool instructor) {
+  std::vector<std::string> out;
+  auto add_keys = [&](const std::vector<KeyBinding>& keys) {
+    for (const KeyBinding& k : keys) {
+      std::string key = k.keys;
+      key.resize(std::max<size_t>(key.size(), 28), ' ');
+      out.push_back("  " + key + k.action);
+    }
+  };
+  out.push_back("tiltops console: inclined-orbit attitude operations rehearsal");
+  out.push_back("");
+  out.push_back("KEYS");
+  add_keys(KeyBindings());
+  out.push_back("");
+  out.push_back("THE : COMMAND LINE");
+  add_keys(CommandLineBindings());
+  out.push_back("");
+  out.push_back("OPERATOR COMMANDS (recorded with their simulated time in operator.txt for replay)");
+  std::istringstream help(control::OperatorLanguageHelp());
+  for (std::string line; std::getline(help, line);) out.push_back("  " + line);
+  out.push_back("  TIME: seconds since the start (5400), 90m, 1.5h, [Nd]HH:MM:SS, or +HH:MM:SS / +90m from now");
+  out.push_back("");
+  out.push_back("CONSOLE COMMANDS (change the view only, not recorded)");
+  out.push_back("  help                             this page");
+  out.push_back("  quit                             quit, as q");
+  out.push_back("  warp N | next                    set the time warp, or run to the next command");
+  out.push_back("  window 1h|3h|6h|12h|1d|2d        strip chart window");
+  out.push_back("");
+  out.push_back("EXAMPLES");
+  out.push_back("  :hold pivot          the automatic pivot pairs are suspended (schedule: suspended)");
+  out.push_back("  :pivot step 0.1      one pulse of +0.1 deg at the rate limit, source operator");
+  out.push_back("  :release pivot       the ground loop's pairs run again");
+  out.push_back("  :insert +00:30:00 pivot pair rate auto    a closed-loop pair in half an hour");
+  out.push_back("");
+  out.push_back("READING THE SCREEN");
+  out.push_back("  meas = Earth-sensor telemetry (no yaw sensor), est = EKF estimate (yaw from roll),");
+  out.push_back("  ref = the paper's reference attitude, est-ref = the error the operator can see.");
+  out.push_back("  Schedule: countdown, command, planned and final values (closed-loop pairs are computed");
+  out.push_back("  when armed, Eq. 37), source (plan, procedure, operator, ground_loop) and state.");
+  out.push_back("  Alarms (pivot near its limit, wheel momentum near its range, estimator divergence)");
+  out.push_back("  stay until acknowledged with a.");
+  out.push_back(instructor ? "  Instructor mode: t shows the truth columns and chart traces (never an operator's view)."
+                           : "  Truth is never shown to an operator (instructors: tiltops --instructor, then t).");
+  return out;
+}
+
+namespace {
+
+// A help line folded to `width`: key tables keep their description column.
+std::vector<std::string> Fold(const std::string& line, int width) {
+  if (Columns(line) <= width) return {line};
+  size_t indent = 2;
+  if (line.rfind("  ", 0) == 0) {
+    const size_t gap = line.find("  ", 2);
+    const size_t text = gap == std::string::npos ? std::string::npos : line.find_first_not_of(' ', gap);
+    if (text != std::string::npos && text <= 34 && static_cast<int>(text) + 20 < width) indent = text;
+  }
+  std::vector<std::string> out;
+  const std::string head = line.substr(0, indent);
+  const std::vector<std::string> parts = WrapText(line.substr(indent), width - static_cast<int>(indent));
+  for (size_t i = 0; i < parts.size(); ++i) {
+    out.push_back((i == 0 ? head : std::string(indent, ' ')) + parts[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+int DrawHelp(Canvas& canvas, const Rect& r, const std::vector<std::string>& lines, int scroll, const Glyphs& g) {
+  if (r.empty()) return 0;
+  canvas.Fill(r, U' ', Style::kNormal);
+  DrawPanelTitle(canvas, r, "Help", true, g, "Up/Down scroll, Esc closes", Style::kDim);
+  std::vector<std::pair<std::string, bool>> folded;  // text, is the first part of a line
+  for (const std::string& l : lines) {
+    const std::vector<std::string> parts = Fold(l, r.w - 2);
+    for (size_t i = 0; i < parts.size(); ++i) folded.emplace_back(parts[i], i == 0);
+  }
+  const int visible = r.h - 1;
+  const int first = ClampScroll(scroll, static_cast<int>(folded.size()), visible);
+  for (int i = 0; i < visible && first + i < static_cast<int>(folded.size()); ++i) {
+    const auto& [l, first_part] = folded[static_cast<size_t>(first + i)];
+    const bool heading = !l.empty() && l[0] != ' ';
+    canvas.Put(r.x + 1, r.y + 1 + i, Fit(l, r.w - 2, g.utf8), heading ? Style::kBold : Style::kNormal, r.w - 2);
+    if (!heading && first_part && l.rfind("  ", 0) == 0) {
+      // Keys in the key style: the first column of the key tables.
+      const size_t end = l.find("  ", 2);
+      if (end != std::string::npos && end <= 32) {
+        canvas.Restyle({r.x + 3, r.y + 1 + i, static_cast<int>(end) - 2, 1}, Style::kKey);
+      }
+    }
+  }
+  return first;
+}
+
+}  // namespace tiltops::console

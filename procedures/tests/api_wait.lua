@@ -1,0 +1,20 @@
+test { duration = "2h", expect = "pass", expect_checks = { failed = 0 } }
+-- Waiting: wait, wait_until, wait_for (true when it held, false at the timeout), wait_check.
+wait(10)
+check(now() == 10, "wait(10)")
+wait(0)
+check(now() == 10, "wait(0) returns at the same instant")
+wait(5.5)
+check(now() == 15.5, "wait between frames (t = %.1f)", now())
+local held = wait_for(function() return now() >= 100 end, 600, "t >= 100")
+check(held and now() == 100, "wait_for returns true at the first frame where it holds (t = %.1f)", now())
+local t = now()
+local got = wait_for(function() return false end, 60, "never")
+check(got == false and now() == t + 60, "wait_for returns false at its timeout (t = %.1f)", now())
+check(wait_for(function() return true end, 10) and now() == t + 60, "a condition that holds already returns at once")
+check(wait_check(function() return tlm("pitch_sigma_deg") < 1 end, 600, "pitch 1-sigma below %d deg", 1),
+      "wait_check returns whether it held")
+local ok, err = pcall(wait, -1)
+check(not ok and err:find("must be finite and >= 0", 1, true), "wait(-1) is an error")
+ok, err = pcall(wait_for, function() return false end)
+check(not ok, "wait_for needs a timeout")

@@ -1,0 +1,664 @@
+// The procedure executor: one Lua state per session, the procedure a coroutine resumed by
+// the session's clock (OpenResty's ngx.sleep pattern). Lifecycle:
+//
+//   Start(path) ─ load (syntax error: throws) ─ resume ─┬─ yields in wait/wait_for/ask/... → kWaiting
+//                                                      ├─ returns                         → kFinished
+//                                                      └─ raises                          → kFailed
+//   Session clock: OnFrame (watchdogs, wait_for predicates) → Wake(t) when NextWakeTime() ≤ t → resume
+//   Operator: pause (wake-ups deferred) · resume · step (to the next step()/yield) · abort
+//
+// Every Lua call made from here (not from inside a lua_CFunction) is a protected call: the
+// engine runs between session steps, where an unprotected Lua error would abort the process.
+#include "scripting/procedure_engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "control/recorder.hpp"
+#include "scripting/procedure_api.hpp"
+
+namespace tiltops::scripting {
+namespace {
+
+// A procedure that yields without time passing this often at one instant is stuck.
+constexpr int kMaxResumesPerInstant = 10'000;
+
+std::string Fmt(const char* fmt, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+std::string FmtDuration(double s) {
+  if (s < 0) s = 0;
+  if (s < 120) return Fmt("%.0f s", s);
+  if (s < 7200) return Fmt("%.0f min", s / 60.0);
+  if (s < 2 * 86400.0) return Fmt("%.1f h", s / 3600.0);
+  return Fmt("%.1f d", s / 86400.0);
+}
+
+// Runs fn(L, ctx) in protected mode; returns the error message ("" when it succeeded).
+struct ProtectedTask {
+  void (*fn)(lua_State*, void*);
+  void* ctx;
+};
+
+int ProtectedTrampoline(lua_State* L) {
+  auto* task = static_cast<ProtectedTask*>(lua_touserdata(L, 1));
+  lua_remove(L, 1);  // stack: []
+  task->fn(L, task->ctx);
+  return 0;
+}
+
+std::string RunProtected(lua_State* L, void (*fn)(lua_State*, void*), void* ctx) {
+  ProtectedTask task{fn, ctx};
+  const int top = lua_gettop(L);
+  lua_pushcfunction(L, ProtectedTrampoline);
+  lua_pushlightuserdata(L, &task);  // stack: [..., trampoline, task]
+  const int status = ProtectedCall(L, 1, 0);
+  std::string error = status == LUA_OK ? std::string() : ToMessage(L, -1);
+  lua_settop(L, top);
+  return error;
+}
+
+// "file:line: message\nstack traceback: ..." -> the first line and the rest.
+std::pair<std::string, std::string> SplitTraceback(const std::string& text) {
+  const size_t p = text.find("\nstack traceback:");
+  if (p == std::string::npos) return {text, {}};
+  return {text.substr(0, p), text};
+}
+
+std::string_view ToString(StepStatus::State s) {
+  switch (s) {
+    case StepStatus::State::kPending: return "pending";
+    case StepStatus::State::kRunning: return "running";
+    case StepStatus::State::kPassed: return "passed";
+    case StepStatus::State::kFailed: return "failed";
+  }
+  return "?";
+}
+
+std::string_view ToString(StopKind k) {
+  switch (k) {
+    case StopKind::kNone: return "none";
+    case StopKind::kError: return "error";
+    case StopKind::kCheck: return "check";
+    case StopKind::kAborted: return "aborted";
+  }
+  return "?";
+}
+
+std::string JsonNumber(double v, int decimals) {
+  if (!std::isfinite(v)) return "null";
+  std::string s;
+  control::AppendFixed(s, v, decimals);
+  return s;
+}
+
+}  // namespace
+
+std::string_view ToString(ProcedureState state) {
+  switch (state) {
+    case ProcedureState::kNone: return "none";
+    case ProcedureState::kRunning: return "running";
+    case ProcedureState::kWaiting: return "waiting";
+    case ProcedureState::kPaused: return "paused";
+    case ProcedureState::kPrompting: return "prompting";
+    case ProcedureState::kFinished: return "finished";
+    case ProcedureState::kFailed: return "failed";
+    case ProcedureState::kAborted: return "aborted";
+  }
+  return "?";
+}
+
+// --------------------------------------------------------------------------- Impl helpers
+
+void EngineState::Log(const std::string& text) {
+  session.Log(control::EventKind::kProcedure, name.empty() ? "procedure" : name, text);
+}
+
+void EngineState::LogError(const std::string& text) {
+  session.Log(control::EventKind::kError, name.empty() ? "procedure" : name, text);
+}
+
+void EngineState::UpdateNextWake() {
+  if (!active() || paused || co == nullptr || wait == WaitKind::kNone) {
+    next_wake = kNeverWake;
+  } else if (ready) {
+    next_wake = ready_t;
+  } else {
+    next_wake = wake_t;
+  }
+}
+
+void EngineState::BeginWait(WaitKind kind, double wake, std::string text) {
+  wait = kind;
+  wake_t = wake;
+  ready = false;
+  wait_held = false;
+  wait_text = std::move(text);
+  if (kind == WaitKind::kStepPause) {
+    ready = true;  // nothing to wait for: resumes as soon as it is not paused
+    ready_t = wake;
+  }
+}
+
+void EngineState::MarkReady(double t) {
+  ready = true;
+  ready_t = t;
+  UpdateNextWake();
+}
+
+void EngineState::Release() {
+  lua_State* Ls = L.get();
+  for (int* ref : {&co_ref, &pred_ref, &env_ref}) {
+    if (*ref != LUA_NOREF) luaL_unref(Ls, LUA_REGISTRYINDEX, *ref);
+    *ref = LUA_NOREF;
+  }
+  for (Watchdog& w : watchdogs) {
+    if (w.fn_ref != LUA_NOREF) luaL_unref(Ls, LUA_REGISTRYINDEX, w.fn_ref);
+  }
+  watchdogs.clear();
+  co = nullptr;  // collected with its stack once unanchored
+}
+
+void EngineState::Stop(ProcedureState final_state, StopKind kind, const std::string& message,
+                                 const std::string& tb) {
+  const double t = session.time();
+  for (int i : open_steps) {
+    StepStatus& s = steps[static_cast<size_t>(i)];
+    s.state = StepStatus::State::kFailed;
+    s.t_end_s = t;
+    s.message = message.empty() ? std::string(ToString(final_state)) : message;
+  }
+  open_steps.clear();
+  current_step.clear();
+  state = final_state;
+  stop_kind = kind;
+  error = message;
+  traceback = tb;
+  prompt.active = false;
+  paused = single_step = false;
+  wait = WaitKind::kNone;
+  ready = false;
+  Release();
+  next_wake = kNeverWake;
+  switch (final_state) {
+    case ProcedureState::kFinished:
+      Log(Fmt("procedure finished: %d check(s) passed, %d failed, %d command(s)", checks_passed, checks_failed,
+              commands_sent));
+      break;
+    case ProcedureState::kAborted: LogError("procedure aborted: " + message); break;
+    default: LogError("procedure failed: " + message); break;
+  }
+  if (options.halt_when_done) session.RequestHalt("procedure " + name + " " + std::string(ToString(final_state)));
+}
+
+std::string EngineState::Location(lua_State* thread) const {
+  if (thread == nullptr) return path;
+  const std::string chunk = "@" + path;
+  lua_Debug ar;
+  for (int level = 0; lua_getstack(thread, level, &ar) != 0; ++level) {
+    if (lua_getinfo(thread, "Sl", &ar) != 0 && ar.currentline > 0 && chunk == ar.source) {
+      return path + ":" + std::to_string(ar.currentline);
+    }
+  }
+  return path;
+}
+
+// --------------------------------------------------------------------------- executor
+
+namespace {
+
+void UpdateLine(EngineState& e) {
+  if (e.co == nullptr) return;
+  const std::string chunk = "@" + e.path;
+  lua_Debug ar;
+  for (int level = 0; lua_getstack(e.co, level, &ar) != 0; ++level) {
+    if (lua_getinfo(e.co, "Sl", &ar) != 0 && ar.currentline > 0 && chunk == ar.source) {
+      e.current_line = ar.currentline;
+      return;
+    }
+  }
+}
+
+struct TracebackCtx {
+  lua_State* co;
+  const char* msg;
+  std::string* out;
+};
+
+std::string TracebackOf(lua_State* L, lua_State* co, const std::string& msg) {
+  std::string out;
+  TracebackCtx ctx{co, msg.c_str(), &out};
+  const std::string err = RunProtected(
+      L,
+      [](lua_State* Ls, void* p) {
+        auto* c = static_cast<TracebackCtx*>(p);
+        luaL_traceback(Ls, c->co, c->msg, 0);  // stack: [tb]
+        size_t len = 0;
+        const char* s = lua_tolstring(Ls, -1, &len);
+        c->out->assign(s, len);  // no Lua call can raise after this in the task
+      },
+      &ctx);
+  return err.empty() ? out : msg;
+}
+
+// Resumes the procedure's coroutine and handles how it came back.
+void Resume(EngineState& e) {
+  lua_State* L = e.L.get();
+  const double t = e.session.time();
+  if (t == e.last_resume_t) {
+    if (++e.resumes_at_same_t > kMaxResumesPerInstant) {
+      e.Stop(ProcedureState::kFailed, StopKind::kError,
+             Fmt("%s: resumed %d times at t=%.3f s without letting time pass (a wait(0) loop?)",
+                 e.Location(e.co).c_str(), kMaxResumesPerInstant, t),
+             {});
+      return;
+    }
+  } else {
+    e.last_resume_t = t;
+    e.resumes_at_same_t = 0;
+  }
+  if (e.pred_ref != LUA_NOREF) {
+    luaL_unref(L, LUA_REGISTRYINDEX, e.pred_ref);
+    e.pred_ref = LUA_NOREF;
+  }
+  e.wait = WaitKind::kNone;
+  e.ready = false;
+  e.wake_t = kNeverWake;
+  e.prompt.active = false;
+  e.state = ProcedureState::kRunning;
+  e.next_wake = kNeverWake;
+
+  lua_State* co = e.co;
+  lua_sethook(co, ProcedureCountHook, LUA_MASKCOUNT, e.options.instruction_limit);  // per resume
+  int nres = 0;
+  const int status = lua_resume(co, L, 0, &nres);
+  if (status == LUA_YIELD) {
+    lua_sethook(co, nullptr, 0, 0);
+    lua_pop(co, nres);
+    if (e.wait == WaitKind::kNone) {
+      e.Stop(ProcedureState::kFailed, StopKind::kError,
+             e.Location(co) + ": coroutine.yield() in the procedure body: use wait(), wait_until() or wait_for()", {});
+      return;
+    }
+    e.state = e.wait == WaitKind::kPrompt ? ProcedureState::kPrompting : ProcedureState::kWaiting;
+    UpdateLine(e);
+    if (e.single_step) {
+      e.single_step = false;
+      e.paused = true;
+      e.state = ProcedureState::kPaused;
+      e.Log(Fmt("paused after one step, at line %d", e.current_line));
+    }
+    e.UpdateNextWake();
+    return;
+  }
+  if (status == LUA_OK) {
+    e.Stop(ProcedureState::kFinished, StopKind::kNone, {}, {});
+    return;
+  }
+  // An error: the coroutine is dead but its stack is intact for the traceback.
+  std::string msg = ToMessage(co, -1);
+  std::string tb = (!e.step_traceback.empty() && msg == e.step_error) ? e.step_traceback : TracebackOf(L, co, msg);
+  const StopKind kind = e.stop_kind != StopKind::kNone ? e.stop_kind : StopKind::kError;
+  if (!e.fatal.empty()) msg = e.fatal;
+  e.Stop(kind == StopKind::kAborted ? ProcedureState::kAborted : ProcedureState::kFailed, kind, msg, tb);
+}
+
+// Calls the function anchored at ref on the main thread (a watchdog, a wait_for predicate),
+// with the instruction limit. Returns false and stops the procedure if it failed.
+bool CallCallback(EngineState& e, int ref, bool* result) {
+  lua_State* L = e.L.get();
+  e.in_callback = true;
+  lua_sethook(L, ProcedureCountHook, LUA_MASKCOUNT, e.options.instruction_limit);
+  lua_rawgeti(L, LUA_REGISTRYINDEX, ref);            // stack: [fn]
+  const int status = ProtectedCall(L, 0, 1);         // stack: [result] or [msg + traceback]
+  lua_sethook(L, nullptr, 0, 0);
+  e.in_callback = false;
+  if (status == LUA_OK) {
+    if (result != nullptr) *result = lua_toboolean(L, -1) != 0;
+    lua_pop(L, 1);
+    return true;
+  }
+  const std::string text = ToMessage(L, -1);
+  lua_pop(L, 1);
+  auto [msg, tb] = SplitTraceback(text);
+  const StopKind kind = e.stop_kind != StopKind::kNone ? e.stop_kind : StopKind::kError;
+  if (!e.fatal.empty()) msg = e.fatal;
+  e.Stop(kind == StopKind::kAborted ? ProcedureState::kAborted : ProcedureState::kFailed, kind, msg, tb);
+  return false;
+}
+
+void RunWatchdogs(EngineState& e, double t) {
+  bool stopped_some = false;
+  for (size_t i = 0; i < e.watchdogs.size(); ++i) {  // a watchdog may arm or stop others
+    Watchdog& w = e.watchdogs[i];
+    if (w.fn_ref == LUA_NOREF) {
+      stopped_some = true;
+      continue;
+    }
+    if (t + 1e-9 < w.next_t) continue;
+    w.next_t = t + w.period_s;
+    const int ref = w.fn_ref;
+    if (!CallCallback(e, ref, nullptr)) return;  // the procedure stopped (watchdogs released)
+    if (!e.active()) return;
+  }
+  if (stopped_some) std::erase_if(e.watchdogs, [](const Watchdog& w) { return w.fn_ref == LUA_NOREF; });
+}
+
+void ResetProcedure(EngineState& e) {
+  e.Release();
+  e.started = false;
+  e.name.clear();
+  e.path.clear();
+  e.source_lines.clear();
+  e.state = ProcedureState::kNone;
+  e.wait = WaitKind::kNone;
+  e.wake_t = kNeverWake;
+  e.ready = false;
+  e.wait_held = false;
+  e.wait_command = 0;
+  e.wait_text.clear();
+  e.prompt = Prompt{};
+  e.prompt_choices.clear();
+  e.prompt_answer.clear();
+  e.next_wake = kNeverWake;
+  e.paused = e.single_step = false;
+  e.last_resume_t = -1.0;
+  e.resumes_at_same_t = 0;
+  e.steps.clear();
+  e.open_steps.clear();
+  e.current_step.clear();
+  e.current_line = 0;
+  e.next_watchdog_id = 1;
+  e.in_callback = false;
+  e.fatal.clear();
+  e.stop_kind = StopKind::kNone;
+  e.error.clear();
+  e.traceback.clear();
+  e.step_error.clear();
+  e.step_traceback.clear();
+  e.commands_sent = e.checks_passed = e.checks_failed = 0;
+  e.prompts_log.clear();
+}
+
+std::string WaitText(const EngineState& e) {
+  const double now = e.session.time();
+  const std::string left = std::isfinite(e.wake_t) ? ", " + FmtDuration(e.wake_t - now) + " left" : "";
+  switch (e.wait) {
+    case WaitKind::kTime: return Fmt("waiting until t=%.1f s (in %s)", e.wake_t, FmtDuration(e.wake_t - now).c_str());
+    case WaitKind::kPredicate: return "wait_for(" + e.wait_text + ")" + left;
+    case WaitKind::kCommand: return "waiting for " + e.wait_text + left;
+    case WaitKind::kPrompt: return e.prompt.kind + " " + e.prompt.key + ": " + e.prompt.text + left;
+    case WaitKind::kStepPause: return "at step '" + e.wait_text + "'";
+    case WaitKind::kNone: break;
+  }
+  return "running";
+}
+
+}  // namespace
+
+// --------------------------------------------------------------------------- ProcedureEngine
+
+struct ProcedureEngine::Impl : EngineState {
+  using EngineState::EngineState;
+};
+
+ProcedureEngine::ProcedureEngine(control::Session& session, EngineOptions options)
+    : impl_(std::make_unique<Impl>(session, std::move(options))) {
+  Impl& e = *impl_;
+  e.L = NewLuaState(e.options.memory_limit_bytes);
+  lua_State* L = e.L.get();
+  SetEngineOf(L, &e);
+  OpenSandboxLibs(L);
+  lua_pushcfunction(L, OpenProcedureApi);
+  lua_pushlightuserdata(L, &e);
+  if (ProtectedCall(L, 1, 0) != LUA_OK) {
+    const std::string msg = ToMessage(L, -1);
+    throw std::runtime_error("procedure engine: cannot build the procedure API: " + msg);
+  }
+  // The engine is the session's procedure host for as long as it lives.
+  session.SetProcedureHost(this);
+}
+
+ProcedureEngine::~ProcedureEngine() {
+  impl_->session.SetProcedureHost(nullptr);
+  impl_->Release();
+}
+
+void ProcedureEngine::Start(const std::string& path) {
+  Impl& e = *impl_;
+  if (e.active()) {
+    throw std::invalid_argument("procedure " + e.name + " is still " + std::string(ToString(e.state)) +
+                                ": abort it before starting " + path);
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument("procedure " + path + ": cannot open (no such file?)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string source = ss.str();
+
+  ResetProcedure(e);
+  e.path = path;
+  e.name = std::filesystem::path(path).stem().string();
+  {
+    std::istringstream lines(source);
+    for (std::string line; std::getline(lines, line);) e.source_lines.push_back(line);
+  }
+  const std::string chunkname = "@" + path;
+
+  struct Ctx {
+    Impl* e;
+    const std::string* source;
+    const std::string* chunkname;
+    int status;
+  } ctx{&e, &source, &chunkname, LUA_OK};
+  const std::string err = RunProtected(
+      e.L.get(),
+      [](lua_State* L, void* p) {
+        auto* c = static_cast<Ctx*>(p);
+        lua_State* co = lua_newthread(L);                      // stack: [co]
+        c->e->co = co;
+        c->e->co_ref = luaL_ref(L, LUA_REGISTRYINDEX);          // stack: []
+        PushProcedureEnv(L);                                    // stack: [env]
+        lua_pushvalue(L, -1);
+        c->e->env_ref = luaL_ref(L, LUA_REGISTRYINDEX);         // stack: [env]
+        c->status = LoadText(co, *c->source, *c->chunkname);    // co: [chunk] or [msg]
+        if (c->status == LUA_OK) {
+          lua_xmove(L, co, 1);                                  // co: [chunk, env]
+          lua_setupvalue(co, -2, 1);                            // co: [chunk] with _ENV = env
+        }
+      },
+      &ctx);
+  if (!err.empty()) {
+    e.Release();
+    throw std::runtime_error("procedure " + path + ": " + err);
+  }
+  e.started = true;
+  if (ctx.status != LUA_OK) {
+    const std::string msg = ToMessage(e.co, -1);
+    e.Stop(ProcedureState::kFailed, StopKind::kError, msg, {});
+    throw std::invalid_argument(msg);
+  }
+  e.Log("procedure " + path + " started");
+  if (e.session.latest() == nullptr) {
+    // No telemetry yet: start at this same instant, right after the first frame (the
+    // session processes the frame before it wakes procedures).
+    e.state = ProcedureState::kWaiting;
+    e.BeginWait(WaitKind::kTime, e.session.time(), "the first telemetry frame");
+    e.UpdateNextWake();
+    return;
+  }
+  e.state = ProcedureState::kRunning;
+  Resume(e);
+}
+
+ProcedureState ProcedureEngine::state() const { return impl_->state; }
+bool ProcedureEngine::active() const { return impl_->active(); }
+bool ProcedureEngine::procedure_paused() const { return impl_->paused; }
+bool ProcedureEngine::errored() const { return impl_->stop_kind == StopKind::kError; }
+std::string ProcedureEngine::error() const { return impl_->error; }
+std::string ProcedureEngine::traceback() const { return impl_->traceback; }
+std::string ProcedureEngine::name() const { return impl_->name; }
+
+double ProcedureEngine::NextWakeTime() const { return impl_->next_wake; }
+
+void ProcedureEngine::Wake(double t) {
+  Impl& e = *impl_;
+  if (e.next_wake > t || !e.active() || e.paused) return;
+  switch (e.wait) {
+    case WaitKind::kPredicate:
+    case WaitKind::kCommand: e.wait_held = e.ready; break;
+    case WaitKind::kPrompt:
+      if (!e.ready) {
+        e.prompt_answer = e.prompt.default_answer;
+        e.Log(e.prompt.kind + " " + e.prompt.key + ": no answer in time: took default " + e.prompt.default_answer);
+        e.prompts_log.push_back(e.prompt.key + ": " + e.prompt.default_answer + " (timeout)");
+      }
+      break;
+    case WaitKind::kTime:
+    case WaitKind::kStepPause:
+    case WaitKind::kNone: break;
+  }
+  Resume(e);
+}
+
+void ProcedureEngine::OnFrame(const control::FrameRecord& frame) {
+  Impl& e = *impl_;
+  if (!e.active()) return;  // the hot path when nothing runs
+  const double t = frame[control::kChT];
+  if (!e.watchdogs.empty()) {
+    RunWatchdogs(e, t);  // also while paused: they guard the spacecraft
+    if (!e.active()) return;
+  }
+  if (e.paused || e.ready) return;
+  if (e.wait == WaitKind::kPredicate) {
+    bool held = false;
+    if (!CallCallback(e, e.pred_ref, &held)) return;
+    if (held) e.MarkReady(t);
+  } else if (e.wait == WaitKind::kCommand) {
+    const control::Command* c = e.session.queue().Find(e.wait_command);
+    if (c == nullptr || !c->is_open()) e.MarkReady(t);
+  }
+}
+
+std::string ProcedureEngine::ControlProcedure(const std::string& verb) {
+  Impl& e = *impl_;
+  if (!e.active()) {
+    throw std::invalid_argument(e.started ? "procedure " + e.name + " is not running (" +
+                                                std::string(ToString(e.state)) + ")"
+                                          : "no procedure is running");
+  }
+  if (verb == "pause") {
+    if (e.paused) throw std::invalid_argument("procedure " + e.name + " is already paused");
+    e.paused = true;
+    e.single_step = false;
+    e.state = ProcedureState::kPaused;
+    e.UpdateNextWake();
+    e.Log(Fmt("paused by the operator at line %d (%s)", e.current_line, WaitText(e).c_str()));
+    return "procedure " + e.name + " paused";
+  }
+  if (verb == "resume") {
+    if (!e.paused && !e.single_step) throw std::invalid_argument("procedure " + e.name + " is not paused");
+    e.paused = false;
+    e.single_step = false;
+    e.state = e.wait == WaitKind::kPrompt ? ProcedureState::kPrompting : ProcedureState::kWaiting;
+    e.UpdateNextWake();
+    e.Log("resumed by the operator");
+    return "procedure " + e.name + " resumed";
+  }
+  if (verb == "step") {
+    e.paused = false;
+    e.single_step = true;
+    e.state = e.wait == WaitKind::kPrompt ? ProcedureState::kPrompting : ProcedureState::kWaiting;
+    e.UpdateNextWake();
+    e.Log("single step: runs to the next step or wait, then pauses");
+    return "procedure " + e.name + ": running to the next step or wait";
+  }
+  if (verb == "abort") {
+    const std::string where = e.Location(e.co);
+    e.Stop(ProcedureState::kAborted, StopKind::kAborted, "aborted by the operator at " + where, {});
+    return "procedure " + e.name + " aborted";
+  }
+  throw std::invalid_argument("proc: unknown verb '" + verb + "' (pause, resume, step, abort)");
+}
+
+void ProcedureEngine::AnswerPrompt(const std::string& answer) {
+  Impl& e = *impl_;
+  if (!e.active() || e.wait != WaitKind::kPrompt || e.ready) throw std::invalid_argument("no prompt is open");
+  const std::string a = answer.empty() ? e.prompt.default_answer : answer;
+  if (e.prompt.kind == "confirm") {
+    if (a != "yes" && a != "y" && a != "no" && a != "n" && a != "true" && a != "false" && a != "1" && a != "0" &&
+        a != "ok") {
+      throw std::invalid_argument("answer yes or no");
+    }
+  } else if (!e.prompt_choices.empty() &&
+             std::find(e.prompt_choices.begin(), e.prompt_choices.end(), a) == e.prompt_choices.end()) {
+    std::string list;
+    for (const std::string& c : e.prompt_choices) list += (list.empty() ? "" : ", ") + c;
+    throw std::invalid_argument("answer one of " + list);
+  }
+  e.prompt_answer = a;
+  e.Log(e.prompt.kind + " " + e.prompt.key + ": answered " + a + " by the operator");
+  e.prompts_log.push_back(e.prompt.key + ": " + a + " (operator)");
+  e.MarkReady(e.session.time());
+}
+
+ProcedureView ProcedureEngine::View() const {
+  const Impl& e = *impl_;
+  ProcedureView v;
+  v.name = e.name;
+  v.path = e.path;
+  v.state = e.state;
+  switch (e.state) {
+    case ProcedureState::kNone: v.state_text = "no procedure"; break;
+    case ProcedureState::kRunning: v.state_text = "running"; break;
+    case ProcedureState::kWaiting:
+    case ProcedureState::kPrompting: v.state_text = WaitText(e); break;
+    case ProcedureState::kPaused: v.state_text = "paused (" + WaitText(e) + ")"; break;
+    case ProcedureState::kFinished: v.state_text = "finished"; break;
+    case ProcedureState::kFailed: v.state_text = "failed: " + e.error; break;
+    case ProcedureState::kAborted: v.state_text = e.error; break;
+  }
+  v.current_line = e.current_line;
+  v.current_step = e.current_step;
+  v.steps = e.steps;
+  v.source_lines = e.source_lines;
+  v.prompt = e.prompt;
+  v.prompt.active = e.wait == WaitKind::kPrompt && !e.ready && e.active();
+  v.error = e.error;
+  v.wake_time_s = std::isfinite(e.next_wake) ? e.next_wake : 0.0;
+  return v;
+}
+
+std::string ProcedureEngine::SummaryJson() const {
+  const Impl& e = *impl_;
+  using control::JsonQuote;
+  if (!e.started) return "  \"procedure\": null";
+  std::string j = "  \"procedure\": {\"name\": " + JsonQuote(e.name) + ", \"path\": " + JsonQuote(e.path) +
+                  ", \"state\": \"" + std::string(ToString(e.state)) + "\", \"stop\": \"" +
+                  std::string(ToString(e.stop_kind)) + "\", \"error\": " + (e.error.empty() ? "null" : JsonQuote(e.error)) +
+                  ", \"traceback\": " + (e.traceback.empty() ? "null" : JsonQuote(e.traceback)) +
+                  ", \"line\": " + std::to_string(e.current_line) + ", \"commands_sent\": " +
+                  std::to_string(e.commands_sent) + ", \"checks\": {\"passed\": " + std::to_string(e.checks_passed) +
+                  ", \"failed\": " + std::to_string(e.checks_failed) + "},\n    \"steps\": [";
+  for (size_t i = 0; i < e.steps.size(); ++i) {
+    const StepStatus& s = e.steps[i];
+    j += std::string(i ? ",\n      " : "\n      ") + "{\"name\": " + JsonQuote(s.name) + ", \"state\": \"" +
+         std::string(ToString(s.state)) + "\", \"t_start_s\": " + JsonNumber(s.t_start_s, 3) +
+         ", \"t_end_s\": " + JsonNumber(s.t_end_s, 3) + ", \"message\": " + JsonQuote(s.message) + "}";
+  }
+  j += "],\n    \"prompts\": [";
+  for (size_t i = 0; i < e.prompts_log.size(); ++i) j += std::string(i ? ", " : "") + JsonQuote(e.prompts_log[i]);
+  j += "]}";
+  return j;
+}
+
+}  // namespace tiltops::scripting

@@ -1,0 +1,241 @@
+#!/usr/bin/env bash
+# End-to-end test of the operator console: the real `tiltops` in a tmux pane of a fixed
+# size, driven with send-keys and read with capture-pane.
+#
+#   1. `tiltops` (the default scenario, the daily plan) shows the header, upcoming pivot
+#      pairs with countdowns and the estimated yaw.
+#   2. On the : line: `hold pivot`, then `pivot step 0.1`: the history shows the step with
+#      source operator, the schedule shows the automatic pivot pairs suspended.
+#   3. A bad command shows an error in place and changes nothing (operator.txt, queue).
+#   4. Resizing to 80x24 and to 200x60 redraws without garbage (the screen equals its own
+#      full repaint, Ctrl-L, and fills the new size).
+#   5. Quitting with the plan running asks first; the terminal is restored (stty: icanon,
+#      echo; the console's screen is gone) and the run folder holds the operator inputs.
+#   6. Replayed headless from its operator.txt, the session gives byte-identical telemetry.
+#   7. Ctrl-C: the run folder is complete, exit status 130, the terminal restored; replay.
+#
+# usage: e2e_console.sh TILTOPS_BINARY [WORK_DIR] [PROCEDURES_DIR]
+set -euo pipefail
+
+BIN=$(readlink -f "${1:?usage: e2e_console.sh TILTOPS_BINARY [WORK_DIR] [PROCEDURES_DIR]}")
+WORK=${2:-$(mktemp -d)}
+PROCS=${3:-$(cd "$(dirname "$0")/../../procedures" && pwd)}
+[[ -x $BIN ]] || { echo "FAIL: no executable $BIN" >&2; exit 1; }
+command -v tmux >/dev/null || { echo "FAIL: tmux is not installed" >&2; exit 1; }
+rm -rf "$WORK"
+mkdir -p "$WORK"
+WORK=$(readlink -f "$WORK")
+
+# A private tmux server: nothing of the user's sessions is touched. CI has no TERM.
+export TERM=xterm-256color LANG=C.UTF-8
+unset LC_ALL TMUX
+SOCK="tiltops-e2e-$$"
+tmx() { tmux -u -L "$SOCK" "$@"; }
+cleanup() { tmx kill-server 2>/dev/null || true; }
+trap cleanup EXIT
+
+PANE=e2e
+capture() { tmx capture-pane -p -t "$PANE"; }
+fail() {
+  echo "FAIL: $*" >&2
+  echo "----- screen -----" >&2
+  capture >&2 || true
+  exit 1
+}
+pass() { echo "ok: $*"; }
+# wait_for PATTERN [SECONDS]: until the screen matches the extended regex.
+wait_for() {
+  local pattern=$1 limit=${2:-15} i=0
+  while ((i < limit * 10)); do
+    if capture | grep -qE -- "$pattern"; then return 0; fi
+    sleep 0.1
+    i=$((i + 1))
+  done
+  fail "timed out after ${limit}s waiting for /$pattern/"
+}
+keys() { tmx send-keys -t "$PANE" "$@"; }
+# An operator line on the : line (typed literally), then Enter.
+command_line() {
+  keys ':'
+  sleep 0.15
+  keys -l "$1"
+  keys Enter
+  sleep 0.3
+}
+# Runs the console in a new pane; afterwards the shell reports the exit status and the
+# terminal modes (stty), then waits (the pane stays for capture).
+start() {
+  local w=$1 h=$2
+  shift 2
+  tmx kill-session -t "$PANE" 2>/dev/null || true
+  tmx new-session -d -s "$PANE" -x "$w" -y "$h" \
+    "cd '$WORK' && env TERM=xterm-256color LANG=C.UTF-8 '$BIN' $*; echo TILTOPS_EXIT=\$?; \
+     echo STTY: \$(stty -a | tr ' ;' '\n\n' | grep -xE -- '-?(icanon|echo)' | tr '\n' ' '); sleep 600"
+}
+lines_of() { grep -cvE '^#|^$' "$1" || true; }
+json_number() { grep -oE "\"$2\": [0-9.]+" "$1" | head -1 | awk '{print $2}'; }
+# same_prefix A B: the telemetry rows both files have are byte-identical.
+same_prefix() {
+  local a=$1 b=$2 na nb n
+  na=$(wc -l <"$a")
+  nb=$(wc -l <"$b")
+  n=$((na < nb ? na : nb))
+  ((n > 50)) || fail "too few telemetry rows to compare ($na console, $nb replay)"
+  ((nb + 1 >= na)) || fail "the replay is shorter than the console session ($nb < $na rows)"
+  cmp <(head -n "$n" "$a") <(head -n "$n" "$b") || fail "replay telemetry differs from the console's ($a vs $b)"
+  echo "$n"
+}
+
+T0=$(date +%s)
+
+# --- 1. the default console: header, schedule with countdowns, estimated yaw ---------------
+RUN=$WORK/console
+start 100 30 --warp 300 --out "$RUN"
+wait_for 'T\+[0-9]{2}:[0-9]{2}:[0-9]{2}' 15
+wait_for 'proc daily_plan' 10
+pass "header: simulated UTC, elapsed time, procedure"
+capture | grep -qE 'node\+[0-9]{2}:[0-9]{2}:[0-9]{2}' || fail "no time since the ascending node"
+wait_for '^ [0-9]{2}:[0-9]{2}:[0-9]{2} +#[0-9]+ +pivot_pair .*(plan|ground_loop) +planned' 10
+[[ $(capture | grep -cE '^ [0-9]{2}:[0-9]{2}:[0-9]{2} +#[0-9]+ +pivot_pair') -ge 3 ]] ||
+  fail "fewer than 3 upcoming pivot pairs with countdowns"
+pass "schedule: upcoming pivot pairs with countdowns"
+capture | grep -qE '^YAW +(—|-) +[-+][0-9]+\.[0-9]{4}' || fail "the estimated yaw is not shown"
+capture | grep -qE 'meas +est +ref +est-ref' || fail "no attitude table header"
+pass "attitude: estimated yaw shown"
+if capture | grep -qi 'truth'; then fail "truth shown to an operator"; fi
+
+# --- 2. manual override on the : line ----------------------------------------------------------
+# Between the plan's first pair (00:01:00, pulses until ~00:03) and the next (00:31:00),
+# and paused while typing: no pulse runs when the step is sent (the session would rightly
+# reject it: "pivot busy").
+wait_for 'T\+00:(0[4-9]|1[0-9]):' 20
+keys ' '
+wait_for 'PAUSED' 5
+command_line "hold pivot"
+wait_for 'HELD pivot' 5
+wait_for 'pivot_pair .* suspended' 5
+pass "hold pivot: the automatic pivot pairs are suspended"
+command_line "pivot step 0.1"
+keys ' '  # run: the step is sent at once
+wait_for 'RUN 300x' 5
+keys 2  # focus the history
+wait_for 'History' 5
+wait_for '#[0-9]+ +pivot_step +\+0\.1000 deg +\+0\.1000 deg +operator +executed' 10
+pass "history: pivot_step with source operator, executed"
+capture | grep -qE 'pivot_pair .* suspended' || fail "the pivot pairs are no longer shown suspended"
+grep -qE '^[0-9.e+]+ hold pivot$' "$RUN/operator.txt" || fail "operator.txt lacks 'hold pivot'"
+grep -qE '^[0-9.e+]+ pivot step 0\.1$' "$RUN/operator.txt" || fail "operator.txt lacks 'pivot step 0.1'"
+grep -qE ',operator,operator,[0-9]+,hold pivot' "$RUN/events.csv" || fail "events.csv lacks the operator's hold"
+pass "run folder: operator.txt and events.csv record the override"
+
+# --- 3. a bad command: error in place, nothing changes --------------------------------------
+before=$(lines_of "$RUN/operator.txt")
+keys ' '  # pause: nothing moves while we look
+wait_for 'PAUSED' 5
+screen_before=$(capture | sed -n '13,30p' | grep -E '^ [0-9]' || true)
+command_line "pivto step 1"
+wait_for "unknown command 'pivto'" 5
+capture | grep -qE '^:pivto step 1' || fail "the bad line is not left on the : line"
+[[ $(lines_of "$RUN/operator.txt") == "$before" ]] || fail "a bad command was recorded"
+keys Escape
+sleep 0.3
+screen_after=$(capture | sed -n '13,30p' | grep -E '^ [0-9]' || true)
+[[ "$screen_before" == "$screen_after" ]] || fail "a bad command changed the schedule or history"
+if capture | grep -q "unknown command"; then fail "the error stays after Esc"; fi
+pass "bad command: error shown in place, nothing changed"
+command_line "pivot step 2"
+wait_for 'out of family' 5
+keys n
+sleep 0.3
+[[ $(lines_of "$RUN/operator.txt") == "$before" ]] || fail "an out-of-family step was sent although answered no"
+keys Escape
+sleep 0.2
+pass "an out-of-family pivot step asks for confirmation; no: not sent"
+
+# --- 4. resize: 80x24 and 200x60 redraw without garbage -----------------------------------------
+check_size() {
+  local w=$1 h=$2 a b
+  tmx resize-window -t "$PANE" -x "$w" -y "$h"
+  keys Escape  # clears the status message: the key hints reach the bottom-right corner
+  sleep 0.6
+  a=$(capture)
+  keys C-l  # a full repaint: what the incremental redraw shows must equal it
+  sleep 0.4
+  b=$(capture)
+  [[ "$a" == "$b" ]] || { diff <(echo "$a") <(echo "$b") >&2; fail "${w}x${h}: the redraw differs from a full repaint"; }
+  [[ $(echo "$a" | wc -l) -eq $h ]] || fail "${w}x${h}: not $h rows"
+  (($(wc -L <<<"$a") <= w)) || fail "${w}x${h}: a line wider than the pane"
+  echo "$a" | head -1 | grep -qE '^ tiltops +2[0-9]{3}-' || fail "${w}x${h}: no header on the first row"
+  echo "$a" | grep -qE '^─ Attitude' || fail "${w}x${h}: no attitude panel"
+  echo "$a" | grep -qE '^─ Schedule' || fail "${w}x${h}: no schedule panel"
+  echo "$a" | grep -qE '^YAW ' || fail "${w}x${h}: no estimated yaw"
+  [[ $(echo "$a" | grep -c 'Schedule') -eq 1 ]] || fail "${w}x${h}: stale panels left on screen"
+  tail -1 <<<"$a" | grep -qE '^ \? help  Space pause  \+/- warp  : command  n next cmd  Tab focus  q quit( +a ack( +\[ \] window)?)?$' ||
+    fail "${w}x${h}: the status line is not clean to the right edge"
+  # The header's right end (the alarm count) sits at the new right edge.
+  local len
+  len=$(head -1 <<<"$a" | wc -L)
+  ((len >= w - 2)) || fail "${w}x${h}: the header does not span the width ($len of $w)"
+}
+check_size 80 24
+pass "resize to 80x24"
+check_size 200 60
+capture | grep -qE '─ History' || fail "200x60: no history panel"
+capture | grep -qE '─ Procedure' || fail "200x60: no procedure panel"
+capture | grep -qE '─ Log' || fail "200x60: no log panel"
+pass "resize to 200x60 (all four lower panels)"
+check_size 100 30
+
+# --- 5. quit asks while the plan runs; the terminal is restored ----------------------------
+keys ' '  # run again
+keys q
+wait_for 'Quit anyway' 5
+keys n
+sleep 0.3
+if capture | grep -q 'Quit anyway'; then fail "n did not keep the console open"; fi
+keys q
+wait_for 'Quit anyway' 5
+keys y
+wait_for 'STTY:' 15
+capture | grep -q 'TILTOPS_EXIT=0' || fail "tiltops did not exit with 0"
+capture | grep -qE 'STTY: icanon echo' || fail "the terminal is not restored (canonical mode, echo)"
+if capture | grep -qE '─ Schedule|─ Attitude'; then fail "the console's screen is left behind"; fi
+capture | grep -q "run folder: $RUN" || fail "no run folder line"
+for f in telemetry.csv events.csv commands.csv operator.txt summary.json; do
+  [[ -s $RUN/$f ]] || fail "run folder lacks $f"
+done
+grep -qE '^[0-9]+,pivot_step,operator,operator,executed,' "$RUN/commands.csv" || fail "commands.csv lacks the operator's step"
+pass "quit: asked first, terminal restored, run folder written"
+
+# --- 6. replay headless from operator.txt: byte-identical telemetry ---------------------------
+DUR=$(json_number "$RUN/summary.json" duration_s)
+[[ -n $DUR ]] || fail "no duration_s in summary.json"
+"$BIN" run "$PROCS/daily_plan.lua" --scenario koreasat_i2 --operator "$RUN/operator.txt" --duration "$DUR" \
+  --out "$WORK/replay" --quiet || fail "the headless replay failed"
+n=$(same_prefix "$RUN/telemetry.csv" "$WORK/replay/telemetry.csv")
+pass "replay with the daily plan: $n telemetry rows byte-identical"
+
+# --- 7. Ctrl-C: the run folder is complete, the terminal restored ------------------------------
+RUN2=$WORK/ctrlc
+start 80 24 --no-procedure --warp 1000 --out "$RUN2"
+wait_for 'T\+[0-9]{2}:[0-9]{2}:[0-9]{2}' 15
+command_line "hold pivot"
+wait_for 'HELD pivot' 5
+command_line "torquer auto"
+command_line "pivot step -0.2"
+command_line "release pivot"
+wait_for 'released pivot' 5
+sleep 1
+keys C-c
+wait_for 'STTY:' 15
+capture | grep -q 'TILTOPS_EXIT=130' || fail "Ctrl-C: exit status is not 130"
+capture | grep -qE 'STTY: icanon echo' || fail "Ctrl-C: the terminal is not restored"
+[[ -s $RUN2/summary.json && -s $RUN2/commands.csv ]] || fail "Ctrl-C: the run folder is incomplete"
+[[ $(lines_of "$RUN2/operator.txt") -eq 4 ]] || fail "Ctrl-C: operator.txt should hold 4 inputs"
+DUR2=$(json_number "$RUN2/summary.json" duration_s)
+"$BIN" run --scenario koreasat_i2 --operator "$RUN2/operator.txt" --duration "$DUR2" --out "$WORK/replay2" --quiet ||
+  fail "the headless replay of the Ctrl-C session failed"
+n=$(same_prefix "$RUN2/telemetry.csv" "$WORK/replay2/telemetry.csv")
+pass "Ctrl-C: run folder complete, exit 130, terminal restored; replay $n rows byte-identical"
+
+echo "PASS: console end-to-end ($(($(date +%s) - T0)) s)"

@@ -1,0 +1,279 @@
+// scripting/procedure_engine: a procedure is a coroutine on the session's clock. It waits
+// in simulated time, starts after the first frame, stops in a known state on every kind of
+// error while the session runs on, pauses/steps/aborts on the operator's word, prompts
+// without blocking, and describes itself for the console and the summary.
+#include "scripting/procedure_engine.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "control/operator_language.hpp"
+#include "control/session.hpp"
+#include "scripting/scenario_loader.hpp"
+
+namespace tiltops::scripting {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+namespace fs = std::filesystem;
+
+std::string WriteProcedure(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / ("tiltops-engine-test-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+std::unique_ptr<control::Session> NewSession() {
+  return std::make_unique<control::Session>(LoadScenarioFile(DefaultScenarioPath()));
+}
+
+bool Logged(const control::Session& s, const std::string& text) {
+  for (const control::Event& e : s.events().events()) {
+    if (e.text.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(ProcedureEngine, WaitsOnTheSessionClock) {
+  auto s = NewSession();
+  ProcedureEngine e(*s, {});
+  s->AdvanceTo(0.0);
+  e.Start(WriteProcedure("clock.lua", "wait(100)\nlog('at %.1f', now())\nwait_until(250)\n"));
+  EXPECT_EQ(e.state(), ProcedureState::kWaiting);
+  EXPECT_EQ(e.NextWakeTime(), 100.0);
+  EXPECT_EQ(e.View().current_line, 1);
+  ASSERT_TRUE(s->AdvanceTo(150.0).ok());
+  EXPECT_TRUE(Logged(*s, "at 100.0"));
+  EXPECT_EQ(e.NextWakeTime(), 250.0);
+  EXPECT_EQ(e.View().current_line, 3);
+  EXPECT_THAT(e.View().state_text, HasSubstr("waiting until t=250.0 s"));
+  ASSERT_TRUE(s->AdvanceTo(300.0).ok());
+  EXPECT_EQ(e.state(), ProcedureState::kFinished);
+  EXPECT_FALSE(e.active());
+}
+
+TEST(ProcedureEngine, StartedBeforeTheFirstFrameItRunsRightAfterIt) {
+  auto s = NewSession();
+  ProcedureEngine e(*s, {});
+  e.Start(WriteProcedure("first_frame.lua", "log('pitch est %.4f at %.1f', tlm('pitch_est_deg'), now())\n"));
+  EXPECT_EQ(e.state(), ProcedureState::kWaiting);
+  ASSERT_TRUE(s->AdvanceTo(0.0).ok());
+  EXPECT_EQ(e.state(), ProcedureState::kFinished) << e.error();
+  EXPECT_TRUE(Logged(*s, "at 0.0"));
+}
+
+TEST(ProcedureEngine, SyntaxErrorThrowsWithFileAndLine) {
+  auto s = NewSession();
+  ProcedureEngine e(*s, {});
+  const std::string path = WriteProcedure("syntax.lua", "log('x')\nlocal = 3\n");
+  try {
+    e.Start(path);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& ex) {
+    EXPECT_THAT(ex.what(), StartsWith(path + ":2:"));
+  }
+  EXPECT_EQ(e.state(), ProcedureState::kFailed);
+  EXPECT_THROW(e.Start("/no/such/procedure.lua"), std::invalid_argument);
+}
+
+TEST(ProcedureEngine, RuntimeErrorStopsTheProcedureNotTheSession) {
+  auto s = NewSession();
+  ProcedureEngine e(*s, {});
+  s->AdvanceTo(0.0);
+  const std::string path = WriteProcedure("boom.lua", "wait(10)\nlocal t = nil\nlog(t.x)\n");
+  e.Start(path);
+  ASSERT_TRUE(s->AdvanceTo(3600.0).ok());
+  EXPECT_EQ(s->time(), 3600.0);  // the simulation ran on
+  EXPECT_EQ(e.state(), ProcedureState::kFailed);
+  EXPECT_TRUE(e.errored());
+  EXPECT_THAT(e.error(), StartsWith(path + ":3: attempt to index a nil value"));
+  EXPECT_THAT(e.traceback(), HasSubstr("stack traceback:"));
+  EXPECT_THAT(e.View().error, StartsWith(path + ":3:"));
+  EXPECT_EQ(e.NextWakeTime(), std::numeric_limits<double>::infinity());
+}
+
+TEST(ProcedureEngine, EndlessLoopIsStoppedNotHung) {
+  auto s = NewSession();
+  EngineOptions o;
+  o.instruction_limit = 100'000;
+  ProcedureEngine e(*s, o);
+  s->AdvanceTo(0.0);
+  const std::string path = WriteProcedure("spin.lua", "local n = 0\nwhile true do n = n + 1 end\n");
+  e.Start(path);  // returns
+  EXPECT_EQ(e.state(), ProcedureState::kFailed);
+  EXPECT_THAT(e.error(), HasSubstr("exceeded 100000 Lua instructions without waiting (an endless loop?)"));
+  EXPECT_THAT(e.error(), StartsWith(path + ":2:"));
+  ASSERT_TRUE(s->AdvanceTo(60.0).ok());
+}
+
+TEST(ProcedureEngine, PauseDefersWakeUpsAndStepRunsToTheNextStep) {
+  auto s = NewSession();
+  ProcedureEngine e(*s, {});
+  s->AdvanceTo(0.0);
+  e.Start(WriteProcedure("pause.lua",
+                         "step('a', function() wait(100) end)\nlog('a done at %.0f', now())\n"
+                         "step('b', function() wait(100) end)\nlog('b done at %.0f', now())\n"));
+  EXPECT_EQ(e.ControlProcedure("pause"), "procedure pause paused");
+  EXPECT_TRUE(e.procedure_paused());
+  EXPECT_EQ(e.state(), ProcedureState::kPaused);
+  EXPECT_THROW(e.ControlProcedure("pause"), std::invalid_argument);
+  s->AdvanceTo(500.0);
+  EXPECT_FALSE(Logged(*s, "a done"));
+  e.ControlProcedure("step");  // runs the due wake-up, then stops at the start of step b
+  s->AdvanceTo(600.0);
+  EXPECT_TRUE(Logged(*s, "a done at 500"));
+  EXPECT_TRUE(e.procedure_paused());
+  EXPECT_EQ(e.View().current_step, "b");
+  EXPECT_THAT(e.View().state_text, HasSubstr("at step 'b'"));
+  e.ControlProcedure("resume");
+  s->AdvanceTo(800.0);
+  EXPECT_TRUE(Logged(*s, "b done at 700"));
+  EXPECT_EQ(e.state(), ProcedureState::kFinished);
+  ASSERT_EQ(e.View().steps.size(), 2u);
+  EXPECT_EQ(e.View().steps[1].state, StepStatus::State::kPassed);
+  EXPECT_THROW(e.ControlProcedure("resume"), std::invalid_argument);
+}
+
+TEST(ProcedureEngine, AbortStopsWhereItIs) {
+  auto s = NewSession();
+  ProcedureEngine e(*s, {});
+  s->AdvanceTo(0.0);
+  const std::string path = WriteProcedure("abort.lua", "step('long', function()\n  wait(3000)\nend)\n");
+  e.Start(path);
+  const control::OperatorResult r = control::ExecuteOperatorLine(*s, "proc abort", &e);
+  EXPECT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(e.state(), ProcedureState::kAborted);
+  EXPECT_THAT(e.error(), HasSubstr("aborted by the operator at " + path + ":2"));
+  EXPECT_EQ(e.View().steps.at(0).state, StepStatus::State::kFailed);
+  const control::OperatorResult again = control::ExecuteOperatorLine(*s, "proc pause", &e);
+  EXPECT_FALSE(again.ok);
+  ASSERT_TRUE(s->AdvanceTo(4000.0).ok());
+}
+
+TEST(ProcedureEngine, NoProcedureToControl) {
+  auto s = NewSession();
+  ProcedureEngine e(*s, {});
+  EXPECT_THROW(e.ControlProcedure("pause"), std::invalid_argument);
+  EXPECT_THROW(e.AnswerPrompt("yes"), std::invalid_argument);
+  EXPECT_EQ(e.SummaryJson(), "  \"procedure\": null");
+  EXPECT_EQ(e.View().state, ProcedureState::kNone);
+}
+
+TEST(ProcedureEngine, InteractivePromptWaitsForTheAnswerWhileTheClockRuns) {
+  auto s = NewSession();
+  EngineOptions o;
+  o.interactive = true;
+  ProcedureEngine e(*s, o);
+  s->AdvanceTo(0.0);
+  e.Start(WriteProcedure("prompt.lua", "local go = confirm('go', 'Go ahead?', false)\nlog('go = %s at %.0f', tostring(go), now())\n"));
+  EXPECT_EQ(e.state(), ProcedureState::kPrompting);
+  const ProcedureView v = e.View();
+  EXPECT_TRUE(v.prompt.active);
+  EXPECT_EQ(v.prompt.kind, "confirm");
+  EXPECT_EQ(v.prompt.key, "go");
+  EXPECT_EQ(v.prompt.default_answer, "no");
+  ASSERT_TRUE(s->AdvanceTo(1000.0).ok());
+  EXPECT_EQ(e.state(), ProcedureState::kPrompting);
+  EXPECT_THROW(e.AnswerPrompt("maybe"), std::invalid_argument);
+  e.AnswerPrompt("yes");
+  ASSERT_TRUE(s->AdvanceTo(1010.0).ok());
+  EXPECT_TRUE(Logged(*s, "go = true at 1000"));
+  EXPECT_EQ(e.state(), ProcedureState::kFinished);
+}
+
+TEST(ProcedureEngine, InteractivePromptTimeoutTakesTheDefault) {
+  auto s = NewSession();
+  EngineOptions o;
+  o.interactive = true;
+  ProcedureEngine e(*s, o);
+  s->AdvanceTo(0.0);
+  e.Start(WriteProcedure("prompt_timeout.lua",
+                         "local a = ask('mode', 'Mode?', 'auto', {choices = {'auto', 'manual'}, timeout_s = 60})\n"
+                         "log('mode = %s at %.0f', a, now())\n"));
+  EXPECT_THROW(e.AnswerPrompt("sideways"), std::invalid_argument);
+  ASSERT_TRUE(s->AdvanceTo(100.0).ok());
+  EXPECT_TRUE(Logged(*s, "mode = auto at 60"));
+}
+
+TEST(ProcedureEngine, HeadlessPromptsNeverBlock) {
+  auto s = NewSession();
+  EngineOptions o;
+  o.answers = {{"mode", "manual"}};
+  ProcedureEngine e(*s, o);
+  s->AdvanceTo(0.0);
+  e.Start(WriteProcedure("prompt_headless.lua", "log('%s %s', ask('mode', 'Mode?', 'auto'), tostring(confirm('go', 'Go?', true)))\n"));
+  EXPECT_EQ(e.state(), ProcedureState::kFinished);
+  EXPECT_TRUE(Logged(*s, "manual true"));
+  EXPECT_TRUE(Logged(*s, "no answer given: took default"));
+}
+
+TEST(ProcedureEngine, SummaryJsonDescribesTheProcedure) {
+  auto s = NewSession();
+  ProcedureEngine e(*s, {});
+  s->AdvanceTo(0.0);
+  e.Start(WriteProcedure("summary.lua", "step('one', function() check(true, 'fine') end)\nrequire_that(false, 'stop here')\n"));
+  const std::string j = e.SummaryJson();
+  EXPECT_THAT(j, StartsWith("  \"procedure\": {\"name\": \"summary\""));
+  EXPECT_THAT(j, HasSubstr("\"state\": \"failed\", \"stop\": \"check\""));
+  EXPECT_THAT(j, HasSubstr("require_that failed: stop here"));
+  EXPECT_THAT(j, HasSubstr("{\"name\": \"one\", \"state\": \"passed\""));
+  EXPECT_THAT(j, HasSubstr("\"checks\": {\"passed\": 1, \"failed\": 1}"));
+  EXPECT_FALSE(e.errored());
+  EXPECT_EQ(s->failed_checks(), 1);
+}
+
+TEST(ProcedureEngine, ViewHasTheSourceAndTheSteps) {
+  auto s = NewSession();
+  ProcedureEngine e(*s, {});
+  s->AdvanceTo(0.0);
+  const std::string path = WriteProcedure("view.lua", "-- a view\nstep('Acquire yaw', function()\n  wait_for(function() return false end, 600, 'yaw settled')\nend)\n");
+  e.Start(path);
+  const ProcedureView v = e.View();
+  EXPECT_EQ(v.name, "view");
+  EXPECT_EQ(v.path, path);
+  ASSERT_EQ(v.source_lines.size(), 4u);
+  EXPECT_EQ(v.source_lines[1], "step('Acquire yaw', function()");
+  EXPECT_EQ(v.current_line, 3);
+  EXPECT_EQ(v.current_step, "Acquire yaw");
+  EXPECT_THAT(v.state_text, HasSubstr("wait_for(yaw settled)"));
+  EXPECT_THAT(v.state_text, HasSubstr("10 min left"));
+}
+
+TEST(ProcedureEngine, AnotherProcedureAfterTheFirstEnded) {
+  auto s = NewSession();
+  ProcedureEngine e(*s, {});
+  s->AdvanceTo(0.0);
+  const std::string a = WriteProcedure("first.lua", "wait(10)\n");
+  e.Start(a);
+  EXPECT_THROW(e.Start(a), std::invalid_argument);  // still running
+  s->AdvanceTo(20.0);
+  e.Start(WriteProcedure("second.lua", "log('second')\n"));
+  EXPECT_EQ(e.name(), "second");
+  EXPECT_EQ(e.state(), ProcedureState::kFinished);
+}
+
+TEST(ProcedureEngine, DestroyedBeforeTheSessionUnregistersItself) {
+  auto s = NewSession();
+  {
+    ProcedureEngine e(*s, {});
+    s->AdvanceTo(0.0);
+    e.Start(WriteProcedure("gone.lua", "wait(100)\n"));
+  }
+  EXPECT_TRUE(s->AdvanceTo(200.0).ok());
+}
+
+}  // namespace
+}  // namespace tiltops::scripting
