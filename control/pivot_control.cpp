@@ -22,10 +22,22 @@ PivotPairCommand PivotController::Compute(double t, double roll_rad, double yaw_
   return c;
 }
 
-PivotPairCommand PivotController::Predict(double t, double pivot_rad, const ReferenceModel& reference,
+double PivotController::IdealPivot(double t, const ReferenceModel& reference) const {
+  const auto [ref, rate] = reference.PaperAndRateAt(t);
+  return rate.yaw_rad / omega0_ - ref.roll_rad;
+}
+
+PivotPairCommand PivotController::Predict(double t, double interval_s, const ReferenceModel& reference,
                                           double tau_s) const {
-  const Attitude321 r = reference.PaperAt(t);
-  return Compute(t, r.roll_rad, r.yaw_rad, pivot_rad, reference, tau_s);
+  PivotPairCommand c;
+  c.tau_s = std::isnan(tau_s) ? tau_s_ : tau_s;
+  c.gap_s = gap_s_;
+  c.roll_target_rad = reference.PaperAt(t + lead_s_).roll_rad;
+  c.roll_now_rad = reference.PaperAt(t + lead_s_ - interval_s).roll_rad;
+  c.roll_predicted_rad = c.roll_now_rad;
+  c.delta_rad = IdealPivot(t + lead_s_, reference) - IdealPivot(t + lead_s_ - interval_s, reference);
+  c.rate_rad_s = c.delta_rad / (2.0 * c.tau_s);
+  return c;
 }
 
 }  // namespace tiltops::control

@@ -33,9 +33,14 @@ class PivotController {
   // of duration tau_s (the scenario's τ when NaN).
   PivotPairCommand Compute(double t, double roll_rad, double yaw_rad, double pivot_rad,
                            const ReferenceModel& reference, double tau_s = kNaNTau) const;
-  // The open-loop prediction used when planning: assumes the attitude is on its reference.
-  PivotPairCommand Predict(double t, double pivot_rad, const ReferenceModel& reference,
+  // The open-loop prediction used when planning. With the yaw on its reference the
+  // momentum sits on the Earth's axis and the pivot that keeps the body on its roll
+  // reference is γ*(t) = ψ̇_ref(t)/ω0 − φ_ref(t); a pair at t moves the pivot by what γ*
+  // changes over the interval it serves, [t + L − interval, t + L].
+  PivotPairCommand Predict(double t, double interval_s, const ReferenceModel& reference,
                            double tau_s = kNaNTau) const;
+  // γ*(t) above, rad.
+  double IdealPivot(double t, const ReferenceModel& reference) const;
   static constexpr double kNaNTau = std::numeric_limits<double>::quiet_NaN();
 
   double tau_s() const { return tau_s_; }

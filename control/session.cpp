@@ -498,10 +498,12 @@ SubmitResult Session::Submit(const CommandRequest& r) {
     c.tau = std::isnan(r.tau) ? scenario_.control.pivot.tau_s : r.tau;
     c.gap = half_nutation_s_;
     if (c.closed_loop) {
-      // What the plan expects the pair to be if the attitude is on its reference.
-      const PivotPairCommand p = pivot_.Predict(c.t_tag, ProjectedPivot(), reference_, c.tau);
-      c.planned = p.rate_rad_s;
-      c.rate = p.rate_rad_s;
+      // What the plan expects (a plan may pass its own prediction as the rate).
+      const double predicted = std::isfinite(r.rate)
+                                   ? r.rate
+                                   : pivot_.Predict(c.t_tag, scenario_.control.pivot.interval_s, reference_, c.tau).rate_rad_s;
+      c.planned = predicted;
+      c.rate = predicted;
     } else {
       c.rate = r.rate;
       c.planned = r.rate;
