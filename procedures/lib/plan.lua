@@ -179,7 +179,7 @@ function M.run(p, day, t_end)
       n.executed = n.executed + 1
     elseif state == "cancelled" and reason:find("suspended", 1, true) then
       n.suspended = n.suspended + 1
-      log("day %d pair %d (#%d) suspended: %s", day, i, c.id, reason)
+      log("day %d pair %d (#%d) %s", day, i, c.id, reason)
     elseif state == "rejected" then
       n.rejected = n.rejected + 1
       log("day %d pair %d (#%d) rejected: %s", day, i, c.id, reason)
