@@ -325,7 +325,10 @@ void ConsoleApp::CheckPrompt() {
   dialog_model_.text = v.prompt.text;
   dialog_model_.input = v.prompt.kind != "confirm";
   dialog_model_.answer = v.prompt.default_answer;
-  dialog_model_.footer = dialog_model_.input ? "Enter answers   Esc later (r)" : "[y] yes   [n] no   Esc later (r)";
+  dialog_model_.choices = v.prompt.kind != "confirm" ? v.prompt.choices : std::vector<std::string>{};
+  dialog_model_.footer = !dialog_model_.input          ? "[y] yes   [n] no   Esc later (r)"
+                         : dialog_model_.choices.empty() ? "Enter answers   Esc later (r)"
+                                                         : "Enter answers   Tab/Up/Down choice   Esc later (r)";
   dialog_model_.style = Style::kWarn;
   prompt_seen_ = id;
   dirty_ = true;
@@ -333,15 +336,10 @@ void ConsoleApp::CheckPrompt() {
 
 void ConsoleApp::AnswerPrompt(const std::string& answer) {
   const scripting::ProcedureView v = engine_->View();
-  try {
-    // The engine logs the answer. It is not in operator.txt (the language has no answer
-    // verb); `tiltops run --answer KEY=VALUE` gives the same answer headless.
-    engine_->AnswerPrompt(answer);
-    Message("answered " + v.prompt.key + " = " + answer);
-  } catch (const std::exception& e) {
-    Message(std::string("answer: ") + e.what(), true);
-  }
-  prompt_seen_.clear();
+  // Through the operator language like every other input: `answer KEY VALUE` is recorded in
+  // operator.txt at this simulated time, so the headless replay answers the prompt then.
+  RunOperatorLine(control::AnswerLine(v.prompt.key, answer), false);
+  prompt_seen_.clear();  // still open (a refused answer): the dialog comes back
 }
 
 HandlerResult ConsoleApp::HandleKey(int k, Terminal& term) {
@@ -367,8 +365,17 @@ HandlerResult ConsoleApp::HandleDialogKey(int k) {
   if (kind == DialogKind::kPrompt) {
     if (dialog_model_.input) {
       if (k == key::kEnter) {
+        const std::string a = Trim(dialog_model_.answer);
+        const std::vector<std::string>& c = dialog_model_.choices;
+        if (!a.empty() && !c.empty() && std::find(c.begin(), c.end(), a) == c.end()) {
+          Message("answer " + ChoicesLine(c) + " (Tab cycles)", true);  // the dialog stays: nothing recorded
+          return kRedraw;
+        }
         dialog_ = DialogKind::kNone;
-        AnswerPrompt(dialog_model_.answer);
+        AnswerPrompt(a);
+      } else if (k == key::kTab || k == key::kDown || k == key::kBackTab || k == key::kUp) {
+        const int step = k == key::kTab || k == key::kDown ? 1 : -1;
+        dialog_model_.answer = NextChoice(dialog_model_.choices, Trim(dialog_model_.answer), step);
       } else if (k == key::kEscape) {
         dialog_ = DialogKind::kNone;
         Message("the procedure is still asking: r answers");
@@ -398,8 +405,13 @@ HandlerResult ConsoleApp::HandleDialogKey(int k) {
       if (yes) {
         RunOperatorLine(pending_line_, pending_from_line_);
       } else {
-        Message("not sent: " + pending_line_);
-        if (pending_from_line_) line_.SetError("not sent (answered no)");
+        // Answered no: nothing is sent and the line closes (keys typed next are keys again);
+        // Up on the : line brings the text back to edit.
+        if (pending_from_line_) {
+          line_.AddHistory(pending_line_);
+          line_.Close();
+        }
+        Message("not sent: " + pending_line_ + "  (: then Up recalls it)");
       }
       break;
     case DialogKind::kConfirmQuit:

@@ -34,10 +34,29 @@ std::vector<std::string> WrapText(const std::string& text, int width) {
   return lines;
 }
 
+std::string ChoicesLine(const std::vector<std::string>& choices) {
+  std::string line;
+  for (const std::string& c : choices) line += (line.empty() ? "one of: " : " | ") + c;
+  return line;
+}
+
+std::string NextChoice(const std::vector<std::string>& choices, const std::string& answer, int step) {
+  if (choices.empty()) return answer;
+  const auto it = std::find(choices.begin(), choices.end(), answer);
+  const int n = static_cast<int>(choices.size());
+  if (it == choices.end()) return step >= 0 ? choices.front() : choices.back();
+  const int i = static_cast<int>(it - choices.begin());
+  return choices[static_cast<size_t>(((i + step) % n + n) % n)];
+}
+
 void DrawDialog(Canvas& canvas, const Rect& screen, const DialogModel& d, const Glyphs& g) {
   const int w = std::min(screen.w - 2, 72);
   if (w < 20) return;
-  const std::vector<std::string> lines = WrapText(d.text, w - 4);
+  std::vector<std::string> lines = WrapText(d.text, w - 4);
+  if (!d.choices.empty()) {
+    lines.emplace_back();
+    for (const std::string& l : WrapText(ChoicesLine(d.choices), w - 4)) lines.push_back(l);
+  }
   const int h = std::min(screen.h, static_cast<int>(lines.size()) + 4 + (d.input ? 2 : 0));
   const Rect box{screen.x + (screen.w - w) / 2, screen.y + std::max(0, (screen.h - h) / 2), w, h};
   canvas.Fill(box, U' ', Style::kNormal);

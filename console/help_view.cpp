@@ -24,7 +24,7 @@ const std::vector<KeyBinding>& KeyBindings() {
       {"p", "pause / resume the procedure (= :proc pause, :proc resume)"},
       {"s", "step the paused procedure to its next wait (= :proc step)"},
       {"x", "abort the procedure, after confirming (= :proc abort)"},
-      {"r", "answer the procedure's question (ask / confirm dialog)"},
+      {"r", "answer the procedure's question (ask / confirm dialog; sent as :answer KEY VALUE)"},
       {"t", "truth columns on / off (instructor mode: tiltops --instructor)"},
       {"? F1", "this help (Esc, q or ? closes it)"},
       {"Ctrl-L", "redraw the screen"},
@@ -79,6 +79,7 @@ std::vector<std::string> HelpLines(bool instructor) {
   out.push_back("  :pivot step 0.1      one pulse of +0.1 deg at the rate limit, source operator");
   out.push_back("  :release pivot       the ground loop's pairs run again");
   out.push_back("  :insert +00:30:00 pivot pair rate auto    a closed-loop pair in half an hour");
+  out.push_back("  :answer trim yes     answers the procedure's prompt trim (what the r dialog sends)");
   out.push_back("");
   out.push_back("READING THE SCREEN");
   out.push_back("  meas = Earth-sensor telemetry (no yaw sensor), est = EKF estimate (yaw from roll),");

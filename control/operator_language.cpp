@@ -1,10 +1,13 @@
 #include "control/operator_language.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <utility>
 
 #include "sim/units.hpp"
 
@@ -76,14 +79,58 @@ std::string Fmt(const char* fmt, auto... args) {
 
 // A parsed line: what it does, without doing it.
 struct Parsed {
-  enum class Verb { kHold, kRelease, kCommand, kTorquerMode, kCancel, kSchedule, kAck, kProc, kNote } verb;
+  enum class Verb { kHold, kRelease, kCommand, kTorquerMode, kCancel, kSchedule, kAck, kProc, kNote, kAnswer } verb;
   std::vector<Axis> axes;
   CommandRequest request;
   bool torquer_auto = false;
   int cancel_id = 0;
   bool schedule_on = false;
-  std::string text;  // proc verb, note text
+  std::string text;  // proc verb, note text, answer value
+  std::string key;   // answer: the prompt's key
 };
+
+constexpr const char* kBlanks = " \t\r\n";
+
+// `answer KEY [VALUE...]` from the raw line (not Split: a value keeps its blanks and '#').
+// `rest` is what follows the verb.
+std::pair<std::string, std::string> ParseAnswerRest(const std::string& rest) {
+  size_t i = rest.find_first_not_of(kBlanks);
+  if (i == std::string::npos) throw std::invalid_argument("answer needs the prompt's key, e.g. answer go yes");
+  std::string key;
+  if (rest[i] == '"') {
+    bool closed = false;
+    for (++i; i < rest.size(); ++i) {
+      const char c = rest[i];
+      if (c == '\\' && i + 1 < rest.size() && (rest[i + 1] == '"' || rest[i + 1] == '\\')) {
+        key += rest[++i];
+      } else if (c == '"') {
+        closed = true;
+        ++i;
+        break;
+      } else {
+        key += c;
+      }
+    }
+    if (!closed) throw std::invalid_argument("answer: the quoted key has no closing '\"'");
+    if (i < rest.size() && std::string_view(kBlanks).find(rest[i]) == std::string_view::npos) {
+      throw std::invalid_argument("answer: a blank must follow the quoted key");
+    }
+    if (key.empty()) throw std::invalid_argument("answer: the key is empty");
+  } else {
+    const size_t end = std::min(rest.find_first_of(kBlanks, i), rest.size());
+    key = rest.substr(i, end - i);
+    i = end;
+  }
+  std::string value;
+  if (const size_t b = rest.find_first_not_of(kBlanks, i); b != std::string::npos) {
+    value = rest.substr(b, rest.find_last_not_of(kBlanks) + 1 - b);
+  }
+  return {key, value};
+}
+
+bool NeedsQuotes(const std::string& key) {
+  return key.empty() || key[0] == '"' || key.find_first_of(kBlanks) != std::string::npos;
+}
 
 std::vector<Axis> ParseAxes(const std::vector<std::string>& w, size_t i) {
   if (i >= w.size()) throw std::invalid_argument(w[0] + " needs an axis: pivot, pitch, torquer or all");
@@ -197,6 +244,12 @@ Parsed Parse(const std::string& line, double now) {
     }
     p.verb = Parsed::Verb::kProc;
     p.text = w[1];
+  } else if (v == "answer") {
+    const size_t b = line.find_first_not_of(kBlanks);
+    auto [key, value] = ParseAnswerRest(line.substr(b + v.size()));
+    p.verb = Parsed::Verb::kAnswer;
+    p.key = std::move(key);
+    p.text = std::move(value);
   } else if (v == "note") {
     p.verb = Parsed::Verb::kNote;
     p.text = line.substr(line.find("note") + 4);
@@ -221,7 +274,9 @@ OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, Pr
   Parsed p;
   try {
     p = Parse(line, session.time());
-    if (p.verb == Parsed::Verb::kProc && procedures == nullptr) throw std::invalid_argument("no procedure is running");
+    if ((p.verb == Parsed::Verb::kProc || p.verb == Parsed::Verb::kAnswer) && procedures == nullptr) {
+      throw std::invalid_argument("no procedure is running");
+    }
   } catch (const std::invalid_argument& e) {
     return {false, e.what()};
   }
@@ -266,6 +321,13 @@ OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, Pr
     case Parsed::Verb::kNote:
       session.Log(EventKind::kOperator, "operator", "note: " + p.text);
       return {true, "noted"};
+    case Parsed::Verb::kAnswer:
+      try {
+        return {true, procedures->AnswerPrompt(p.key, p.text)};
+      } catch (const std::invalid_argument& e) {
+        session.Log(EventKind::kError, "operator", "answer " + p.key + ": " + e.what());
+        return {false, e.what()};
+      }
   }
   return {false, "unhandled"};
 }
@@ -294,8 +356,31 @@ std::string ConfirmationNeeded(const Session& session, const std::string& line, 
   return {};
 }
 
+std::optional<std::pair<std::string, std::string>> ParseAnswerLine(const std::string& line) {
+  const Parsed p = Parse(line, 0.0);
+  if (p.verb != Parsed::Verb::kAnswer) return std::nullopt;
+  return std::make_pair(p.key, p.text);
+}
+
+std::string AnswerLine(const std::string& key, const std::string& value) {
+  std::string line = "answer ";
+  if (NeedsQuotes(key)) {
+    line += '"';
+    for (const char c : key) {
+      if (c == '"' || c == '\\') line += '\\';
+      line += c;
+    }
+    line += '"';
+  } else {
+    line += key;
+  }
+  const size_t b = value.find_first_not_of(kBlanks);
+  if (b != std::string::npos) line += " " + value.substr(b, value.find_last_not_of(kBlanks) + 1 - b);
+  return line;
+}
+
 std::vector<std::string> OperatorCommandWords() {
-  return {"hold", "release", "pivot", "torquer", "pitch", "cancel", "insert", "schedule", "ack", "proc", "note"};
+  return {"hold", "release", "pivot", "torquer", "pitch", "cancel", "insert", "schedule", "ack", "proc", "answer", "note"};
 }
 
 std::string OperatorLanguageHelp() {
@@ -311,6 +396,7 @@ std::string OperatorLanguageHelp() {
          "schedule pivot auto|off          the ground loop's own pivot schedule\n"
          "ack                              acknowledge alarms\n"
          "proc pause|resume|step|abort     control the running procedure\n"
+         "answer KEY [VALUE...]            answer the procedure's ask/confirm prompt KEY (no VALUE: its default)\n"
          "note TEXT                        write a note into the log\n";
 }
 

@@ -8,11 +8,14 @@
 //   cancel ID                             insert TIME COMMAND...   (= COMMAND ... at TIME)
 //   schedule pivot auto|off               ack
 //   proc pause|resume|step|abort          note TEXT
+//   answer KEY [VALUE...]                 (the running procedure's ask/confirm prompt KEY)
 // TIME: seconds since the run start ("5400"), a duration since the start ("1.5h", "90m"),
 // "[Nd]HH:MM:SS", or "+HH:MM:SS" / "+90m" relative to now.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "control/session.hpp"
@@ -27,6 +30,10 @@ class ProcedureControl {
   // std::invalid_argument when it cannot be done ("no procedure is running").
   virtual std::string ControlProcedure(const std::string& verb) = 0;
   virtual bool procedure_paused() const = 0;
+  // Answers the open ask/confirm prompt `key` (empty value: the prompt's default). Returns a
+  // message; throws std::invalid_argument when it cannot be done ("no prompt 'KEY' is
+  // open", an answer that is not one of the choices).
+  virtual std::string AnswerPrompt(const std::string& key, const std::string& value) = 0;
 };
 
 struct OperatorResult {
@@ -43,6 +50,15 @@ void ValidateOperatorLine(const std::string& line);
 // plan, empty when none is needed: out-of-family pivot steps, a torquer polarity forced
 // against the automatic logic, a release while a procedure is paused.
 std::string ConfirmationNeeded(const Session& session, const std::string& line, const ProcedureControl* procedures);
+
+// `answer KEY [VALUE...]`: KEY is a word, or "double quoted" (\" and \\ inside) when it has
+// blanks; VALUE is the rest of the line as typed (blanks inside kept, '#' included), trimmed.
+// Returns {KEY, VALUE} for an answer line, nullopt for any other line; throws
+// std::invalid_argument for an answer line that does not parse.
+std::optional<std::pair<std::string, std::string>> ParseAnswerLine(const std::string& line);
+// The `answer` line that gives `value` to the prompt `key` (quoting the key when needed):
+// ParseAnswerLine(AnswerLine(k, v)) == {k, trimmed v}.
+std::string AnswerLine(const std::string& key, const std::string& value);
 
 std::vector<std::string> OperatorCommandWords();  // first words, for completion
 std::string OperatorLanguageHelp();

@@ -40,7 +40,11 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
       eo.instructor = o.instructor;
       eo.out_dir = o.out_dir;
       eo.answers = o.answers;
-      eo.interactive = false;  // headless prompts never block
+      eo.interactive = false;  // headless prompts never block, except for the operator file's answers:
+      for (const control::TimedOperatorLine& l : operator_lines) {
+        // a prompt the file answers later waits for its line, as it did in the console
+        if (auto a = control::ParseAnswerLine(l.line)) eo.scheduled_answers.emplace_back(l.t_s, a->first);
+      }
       eo.run_end_s = duration;
       eo.halt_when_done = o.stop_when_done;
       if (o.instruction_limit > 0) eo.instruction_limit = o.instruction_limit;
@@ -82,6 +86,9 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
       if (o.stop_when_done && procedure_done()) break;
       result = {};  // a halt for another reason: carry on
     }
+    // As in the console: the operator's lines run after AdvanceTo(t) has returned, i.e. after
+    // everything due at t (frame, ground loop, commands, procedure wake-ups); what they make
+    // due at t (an answered prompt, a command for now) runs at the start of the next AdvanceTo.
     while (next_line < operator_lines.size() && operator_lines[next_line].t_s <= session->time()) {
       const control::OperatorResult r = control::ExecuteOperatorLine(*session, operator_lines[next_line].line, engine.get());
       if (!r.ok) session->Log(control::EventKind::kError, "operator", operator_lines[next_line].line + ": " + r.message);

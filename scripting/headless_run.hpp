@@ -26,9 +26,10 @@ struct RunOptions {
   std::string scenario_path;    // empty: the default scenario
   double duration_s = NAN;      // NaN: the scenario's default duration
   std::optional<std::uint64_t> seed;
-  std::string operator_path;    // time-tagged operator lines
+  std::string operator_path;    // time-tagged operator lines; a prompt that one of its
+                                // `answer KEY` lines answers waits for it (console replay)
   std::string out_dir;          // empty: no files
-  std::vector<std::pair<std::string, std::string>> answers;  // for ask/confirm prompts
+  std::vector<std::pair<std::string, std::string>> answers;  // for ask/confirm prompts not answered by operator_path
   bool instructor = false;      // procedures may read truth
   bool progress = false;        // a progress line on stderr
   // Added for `tiltops test`:

@@ -1133,7 +1133,9 @@ int PromptCont(lua_State* L, int /*status*/, lua_KContext ctx) {
 
 // ask(key, text, default [, {choices = {...}, timeout_s = N}]) -> answer string
 // confirm(key, text, default_bool [, {timeout_s = N}]) -> boolean
-// Headless, never blocks: the --answer for key, else the default ("no answer given").
+// Headless, never blocks: the --answer for key, else the default ("no answer given"); but
+// when the operator file answers key later (a replayed console session), it waits as the
+// console does.
 int PromptImpl(lua_State* L, bool confirm) {
   const char* what = confirm ? "confirm" : "ask";
   lua_settop(L, 4);  // stack: [key, text, default, opts] (values pushed below go above)
@@ -1175,7 +1177,10 @@ int PromptImpl(lua_State* L, bool confirm) {
       std::string choice_list;
       for (int i = 0; i < n_choices; ++i) choice_list += (i ? ", " : "") + std::string(choices[i]);
       if (!valid(def)) throw std::invalid_argument(std::string("default '") + def + "' is not one of " + choice_list);
-      const std::string* given = AnswerFor(*e, key);
+      // A replay whose operator file answers this prompt later waits for that line, as the
+      // console waited for the operator (the --answer and the default do not apply).
+      const bool scheduled = e->AnswerScheduled(key);
+      const std::string* given = scheduled ? nullptr : AnswerFor(*e, key);
       if (given != nullptr) {
         if (!valid(*given)) {
           throw std::invalid_argument("answer '" + *given + "' for " + key + " is not " +
@@ -1184,12 +1189,12 @@ int PromptImpl(lua_State* L, bool confirm) {
         e->prompt_answer = *given;
         e->Log(std::string(what) + " " + key + ": " + text + " -> " + *given + " (given by --answer)");
         e->prompts_log.push_back(std::string(key) + ": " + *given + " (given)");
-      } else if (!e->options.interactive) {
+      } else if (!e->options.interactive && !scheduled) {
         e->prompt_answer = def;
         e->Log(std::string(what) + " " + key + ": " + text + " -> " + def + " (no answer given: took default)");
         e->prompts_log.push_back(std::string(key) + ": " + def + " (default)");
       } else {
-        e->prompt = Prompt{true, what, key, text, def};
+        e->prompt = Prompt{true, what, key, text, def, std::vector<std::string>(choices, choices + n_choices)};
         e->prompt_choices.assign(choices, choices + n_choices);
         e->BeginWait(WaitKind::kPrompt, e->session.time() + timeout, text);
         e->Log(std::string(what) + " " + key + ": " + text + " (default " + def + ")");

@@ -45,7 +45,8 @@ struct Watchdog {
 
 // ProcedureEngine::Impl is this (procedure_engine.cpp); the bindings see it as EngineState.
 struct EngineState {
-  EngineState(control::Session& s, EngineOptions o) : session(s), options(std::move(o)) {}
+  EngineState(control::Session& s, EngineOptions o)
+      : session(s), options(std::move(o)), scheduled_answer_done(options.scheduled_answers.size(), false) {}
 
   control::Session& session;
   EngineOptions options;
@@ -97,6 +98,9 @@ struct EngineState {
   std::string step_error, step_traceback;  // the last error caught by step() (prelude)
   int commands_sent = 0, checks_passed = 0, checks_failed = 0;
   std::vector<std::string> prompts_log;    // "key: answer (source)" for the summary
+  // options.scheduled_answers[i] has been executed (its operator line ran); for the session
+  // (not reset by a new Start).
+  std::vector<bool> scheduled_answer_done;
 
   // --- helpers shared by the executor and the bindings ---
   bool active() const {
@@ -111,6 +115,9 @@ struct EngineState {
   void BeginWait(WaitKind kind, double wake, std::string text);
   // Marks the awaited thing as happened now (resumed at the session's next Wake).
   void MarkReady(double t);
+  // An operator-file `answer` line for key is still to come (at or after now): a prompt of
+  // that key waits for it (headless replay), as the console waits for the operator.
+  bool AnswerScheduled(const std::string& key) const;
   void Release();  // unanchors the coroutine, the predicate and the watchdogs
   void Stop(ProcedureState final_state, StopKind kind, const std::string& message, const std::string& tb);
   std::string Location(lua_State* co_or_L) const;  // "file:line" of the innermost procedure frame

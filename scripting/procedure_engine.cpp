@@ -155,6 +155,15 @@ void EngineState::MarkReady(double t) {
   UpdateNextWake();
 }
 
+bool EngineState::AnswerScheduled(const std::string& key) const {
+  const double now = session.time();
+  for (size_t i = 0; i < options.scheduled_answers.size(); ++i) {
+    const auto& [t_s, k] = options.scheduled_answers[i];
+    if (!scheduled_answer_done[i] && k == key && t_s >= now) return true;
+  }
+  return false;
+}
+
 void EngineState::Release() {
   lua_State* Ls = L.get();
   for (int* ref : {&co_ref, &pred_ref, &env_ref}) {
@@ -609,6 +618,22 @@ void ProcedureEngine::AnswerPrompt(const std::string& answer) {
   e.Log(e.prompt.kind + " " + e.prompt.key + ": answered " + a + " by the operator");
   e.prompts_log.push_back(e.prompt.key + ": " + a + " (operator)");
   e.MarkReady(e.session.time());
+}
+
+std::string ProcedureEngine::AnswerPrompt(const std::string& key, const std::string& value) {
+  Impl& e = *impl_;
+  // The operator line for this key has run: a later prompt of the key no longer waits for it.
+  for (size_t i = 0; i < e.options.scheduled_answers.size(); ++i) {
+    if (!e.scheduled_answer_done[i] && e.options.scheduled_answers[i].second == key) {
+      e.scheduled_answer_done[i] = true;
+      break;
+    }
+  }
+  if (!e.active() || e.wait != WaitKind::kPrompt || e.ready || e.prompt.key != key) {
+    throw std::invalid_argument("no prompt '" + key + "' is open");
+  }
+  AnswerPrompt(value);
+  return e.prompt.kind + " " + key + ": answered " + e.prompt_answer;
 }
 
 ProcedureView ProcedureEngine::View() const {

@@ -31,6 +31,11 @@ struct EngineOptions {
   bool halt_when_done = false;  // Session::RequestHalt when the procedure ends (tests)
   std::string lib_dir;          // require() root; empty: <ProceduresDir()>/lib
   std::size_t memory_limit_bytes = std::size_t{256} << 20;  // of the session's Lua state
+  // The operator file's `answer KEY ...` lines, (time tag, KEY), for a headless replay of a
+  // console session: a prompt whose KEY has such a line still to come waits for it, as in
+  // the console (the clock runs on; the timeout and the default as there), instead of
+  // taking the --answer or the default at once. Each executed line uses up one.
+  std::vector<std::pair<double, std::string>> scheduled_answers;
 };
 
 enum class ProcedureState { kNone, kRunning, kWaiting, kPaused, kPrompting, kFinished, kFailed, kAborted };
@@ -50,6 +55,7 @@ struct Prompt {
   std::string key;             // answer key (for --answer KEY=VALUE and operator files)
   std::string text;
   std::string default_answer;
+  std::vector<std::string> choices;  // ask's allowed answers (empty: any; confirm: none)
 };
 
 // What a console shows of the running procedure (a read-only snapshot).
@@ -83,6 +89,8 @@ class ProcedureEngine final : public control::ProcedureHost, public control::Pro
   ProcedureState state() const;
   bool active() const;  // started and not finished, failed or aborted
   ProcedureView View() const;
+  // Answers the open prompt, whatever its key (empty: the default). Throws
+  // std::invalid_argument when none is open or the answer is not allowed.
   void AnswerPrompt(const std::string& answer);
   // A `"procedure": {...}` member for summary.json (name, state, steps, error).
   std::string SummaryJson() const;
@@ -94,6 +102,9 @@ class ProcedureEngine final : public control::ProcedureHost, public control::Pro
   // control::ProcedureControl
   std::string ControlProcedure(const std::string& verb) override;
   bool procedure_paused() const override;
+  // The operator language's `answer KEY VALUE`: the open prompt must have that key. Uses
+  // up the next scheduled answer of KEY (EngineOptions::scheduled_answers) either way.
+  std::string AnswerPrompt(const std::string& key, const std::string& value) override;
 
   // Added by scripting/ (add-only):
   // The procedure stopped on a Lua error (runtime error, endless loop, forbidden call), as

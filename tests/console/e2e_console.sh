@@ -13,6 +13,10 @@
 #      echo; the console's screen is gone) and the run folder holds the operator inputs.
 #   6. Replayed headless from its operator.txt, the session gives byte-identical telemetry.
 #   7. Ctrl-C: the run folder is complete, exit status 130, the terminal restored; replay.
+#   8. A procedure's ask, answered in the dialog after some simulated time (a choice picked
+#      with Tab): recorded as `answer KEY VALUE` in operator.txt; the headless replay waits
+#      for that line, so the procedure's trim happens at the same instant and the telemetry
+#      is byte-identical.
 #
 # usage: e2e_console.sh TILTOPS_BINARY [WORK_DIR] [PROCEDURES_DIR]
 set -euo pipefail
@@ -20,6 +24,7 @@ set -euo pipefail
 BIN=$(readlink -f "${1:?usage: e2e_console.sh TILTOPS_BINARY [WORK_DIR] [PROCEDURES_DIR]}")
 WORK=${2:-$(mktemp -d)}
 PROCS=${3:-$(cd "$(dirname "$0")/../../procedures" && pwd)}
+HERE=$(cd "$(dirname "$0")" && pwd)
 [[ -x $BIN ]] || { echo "FAIL: no executable $BIN" >&2; exit 1; }
 command -v tmux >/dev/null || { echo "FAIL: tmux is not installed" >&2; exit 1; }
 rm -rf "$WORK"
@@ -237,5 +242,48 @@ DUR2=$(json_number "$RUN2/summary.json" duration_s)
   fail "the headless replay of the Ctrl-C session failed"
 n=$(same_prefix "$RUN2/telemetry.csv" "$WORK/replay2/telemetry.csv")
 pass "Ctrl-C: run folder complete, exit 130, terminal restored; replay $n rows byte-identical"
+
+# --- 8. a prompt answered in the dialog after some simulated time; replayed headless ----------
+RUN3=$WORK/prompt
+start 100 30 --procedure "$HERE/prompt_trim.lua" --warp 100 --out "$RUN3"
+wait_for 'prompt_trim asks' 15
+wait_for 'Trim the pivot by \(deg\)\?' 5
+wait_for 'one of: 0\.05 \| -0\.05' 5
+wait_for '> 0\.05 ' 5
+pass "dialog: the procedure's question, its choices and the default"
+wait_for 'T\+00:0[4-9]:' 20  # the clock runs on behind the dialog; the procedure waits
+capture | grep -q 'prompt_trim asks' || fail "the dialog closed by itself"
+keys Tab
+wait_for '> -0\.05' 5
+keys Enter
+wait_for 'answered -0\.05' 5
+if capture | grep -q 'prompt_trim asks'; then fail "the dialog stays after the answer"; fi
+pass "dialog: a choice picked with Tab and answered while the clock runs"
+wait_for 'prompt_trim +trim executed' 20  # the log panel: the procedure went on after the answer
+keys q
+wait_for 'Quit anyway' 5
+keys y
+wait_for 'STTY:' 15
+capture | grep -q 'TILTOPS_EXIT=0' || fail "tiltops did not exit with 0 after the prompt session"
+line=$(grep -E '^[0-9.e+]+ answer trim -0\.05$' "$RUN3/operator.txt") || fail "operator.txt lacks 'answer trim -0.05'"
+t_answer=${line%% *}
+awk -v t="$t_answer" 'BEGIN { exit !(t >= 240) }' || fail "the answer's time tag $t_answer is not after some simulated time"
+grep -qE ',prompt_trim,[0-9]*,ask trim: answered -0\.05 by the operator' "$RUN3/events.csv" ||
+  fail "events.csv lacks the answer"
+grep -qE 'trim executed' "$RUN3/events.csv" || fail "the procedure's trim did not execute in the console"
+console_trim=$(grep -E '^[0-9]+,pivot_step,procedure,prompt_trim,' "$RUN3/commands.csv") ||
+  fail "commands.csv lacks the procedure's trim"
+pass "run folder: the dialog's answer is in operator.txt at t=$t_answer s"
+DUR3=$(json_number "$RUN3/summary.json" duration_s)
+"$BIN" run "$HERE/prompt_trim.lua" --scenario koreasat_i2 --operator "$RUN3/operator.txt" --duration "$DUR3" \
+  --out "$WORK/replay3" --quiet || fail "the headless replay of the prompt session failed"
+grep -qE ',prompt_trim,[0-9]*,ask trim: answered -0\.05 by the operator' "$WORK/replay3/events.csv" ||
+  fail "the replay did not take the operator file's answer"
+replay_trim=$(grep -E '^[0-9]+,pivot_step,procedure,prompt_trim,' "$WORK/replay3/commands.csv") ||
+  fail "the replay lacks the procedure's trim"
+[[ "$console_trim" == "$replay_trim" ]] ||
+  fail "the trim differs: console '$console_trim', replay '$replay_trim'"
+n=$(same_prefix "$RUN3/telemetry.csv" "$WORK/replay3/telemetry.csv")
+pass "replay of the prompt session: the trim at the answer's time, $n telemetry rows byte-identical"
 
 echo "PASS: console end-to-end ($(($(date +%s) - T0)) s)"

@@ -286,6 +286,30 @@ TEST_F(ScreenTest, HelpAndDialogDrawOverTheScreen) {
   EXPECT_TRUE(Contains(text, "[y] send it"));
 }
 
+TEST_F(ScreenTest, APromptDialogShowsItsChoices) {
+  DialogModel d;
+  d.title = "pivot_trim asks";
+  d.text = "Trim the pivot by (deg)?";
+  d.input = true;
+  d.choices = {"0.05", "-0.05"};
+  d.answer = "0.05";
+  d.footer = "Enter answers   Tab/Up/Down choice   Esc later (r)";
+  ScreenOverlay o;
+  o.dialog = &d;
+  const std::string text = Render(session, ui, 80, 24, o).text;
+  EXPECT_TRUE(Contains(text, "Trim the pivot by (deg)?"));
+  EXPECT_TRUE(Contains(text, "one of: 0.05 | -0.05"));
+  EXPECT_TRUE(Contains(text, "> 0.05"));
+  EXPECT_TRUE(Contains(text, "Tab/Up/Down choice"));
+  EXPECT_EQ(NextChoice(d.choices, "0.05", 1), "-0.05");
+  EXPECT_EQ(NextChoice(d.choices, "-0.05", 1), "0.05");
+  EXPECT_EQ(NextChoice(d.choices, "0.05", -1), "-0.05");
+  EXPECT_EQ(NextChoice(d.choices, "typed", 1), "0.05");
+  EXPECT_EQ(NextChoice(d.choices, "typed", -1), "-0.05");
+  EXPECT_EQ(NextChoice({}, "typed", 1), "typed");
+  EXPECT_EQ(ChoicesLine({}), "");
+}
+
 TEST(HelpTest, ListsEveryKeyAndEveryOperatorCommand) {
   std::string help;
   for (const std::string& l : HelpLines(false)) help += l + "\n";

@@ -19,6 +19,7 @@
 #include "control/operator_language.hpp"
 #include "control/session.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "sim/units.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -218,6 +219,71 @@ TEST(ProcedureEngine, HeadlessPromptsNeverBlock) {
   EXPECT_EQ(e.state(), ProcedureState::kFinished);
   EXPECT_TRUE(Logged(*s, "manual true"));
   EXPECT_TRUE(Logged(*s, "no answer given: took default"));
+}
+
+TEST(ProcedureEngine, AScheduledAnswerKeepsThePromptOpenUntilItsOperatorLine) {
+  // Headless replay of a console session: the operator file answers `trim` at t = 1200 s.
+  auto s = NewSession();
+  EngineOptions o;
+  o.answers = {{"trim", "0.05"}, {"other", "yes"}};  // the scheduled answer wins over --answer
+  o.scheduled_answers = {{1200.0, "trim"}};
+  ProcedureEngine e(*s, o);
+  s->AdvanceTo(0.0);
+  e.Start(WriteProcedure("scheduled_answer.lua",
+                         "local a = ask('trim', 'Trim?', '0', {choices = {'0', '0.05', '-0.05'}})\n"
+                         "log('trim %s at %.1f', a, now())\n"
+                         "cmd.pivot_step{deg = tonumber(a), why = 'trim'}\n"
+                         "log('other %s at %.1f', tostring(confirm('other', 'Other?', false)), now())\n"
+                         "log('again %s at %.1f', ask('trim', 'Trim again?', '0'), now())\n"
+                         "wait(600)\n"));
+  EXPECT_EQ(e.state(), ProcedureState::kPrompting);
+  const ProcedureView v = e.View();
+  EXPECT_TRUE(v.prompt.active);
+  EXPECT_EQ(v.prompt.key, "trim");
+  EXPECT_EQ(v.prompt.choices, (std::vector<std::string>{"0", "0.05", "-0.05"}));
+  ASSERT_TRUE(s->AdvanceTo(1200.0).ok());
+  EXPECT_EQ(e.state(), ProcedureState::kPrompting);  // the clock ran on; the prompt waits
+  EXPECT_FALSE(Logged(*s, "trim -0.05"));
+  // The line runs after AdvanceTo(1200) has returned, as in the console.
+  control::OperatorResult r = control::ExecuteOperatorLine(*s, "answer other yes", &e);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.message, "no prompt 'other' is open");
+  r = control::ExecuteOperatorLine(*s, "answer trim -0.05", &e);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.message, "ask trim: answered -0.05");
+  ASSERT_TRUE(s->AdvanceTo(1300.0).ok());
+  EXPECT_TRUE(Logged(*s, "trim -0.05 at 1200.0"));
+  // What it does after the answer happens at the answer's time.
+  const control::Command* step = nullptr;
+  for (const control::Command& c : s->queue().all()) {
+    if (c.kind == control::CommandKind::kPivotStep) step = &c;
+  }
+  ASSERT_NE(step, nullptr);
+  EXPECT_EQ(step->t_created, 1200.0);
+  EXPECT_EQ(step->t_tag, 1200.0);
+  EXPECT_NEAR(step->value, -0.05 * kDegToRad, 1e-12);
+  // Prompts with no scheduled answer (left) behave as before: --answer or the default, at once.
+  EXPECT_TRUE(Logged(*s, "other true at 1200.0"));
+  EXPECT_TRUE(Logged(*s, "again 0.05 at 1200.0"));  // the scheduled one is used up: --answer
+  EXPECT_TRUE(Logged(*s, "ask trim: Trim again? -> 0.05 (given by --answer)"));
+  EXPECT_EQ(e.state(), ProcedureState::kWaiting);
+}
+
+TEST(ProcedureEngine, AnAnswerForAnotherKeyOrNoPromptIsRefused) {
+  auto s = NewSession();
+  EngineOptions o;
+  o.interactive = true;
+  ProcedureEngine e(*s, o);
+  s->AdvanceTo(0.0);
+  EXPECT_THROW(e.AnswerPrompt("go", "yes"), std::invalid_argument);
+  e.Start(WriteProcedure("answer_key.lua", "log('go = %s at %.0f', tostring(confirm('go', 'Go?', false)), now())\n"));
+  EXPECT_THROW(e.AnswerPrompt("stop", "yes"), std::invalid_argument);
+  EXPECT_THROW(e.AnswerPrompt("go", "maybe"), std::invalid_argument);
+  EXPECT_EQ(e.state(), ProcedureState::kPrompting);
+  ASSERT_TRUE(s->AdvanceTo(50.0).ok());
+  EXPECT_EQ(e.AnswerPrompt("go", ""), "confirm go: answered no");  // empty: the default
+  ASSERT_TRUE(s->AdvanceTo(60.0).ok());
+  EXPECT_TRUE(Logged(*s, "go = false at 50"));
 }
 
 TEST(ProcedureEngine, SummaryJsonDescribesTheProcedure) {

@@ -8,9 +8,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 
+#include "control/operator_language.hpp"
+#include "control/recorder.hpp"
 #include "control/session.hpp"
 #include "scripting/headless_run.hpp"
 #include "scripting/procedure_engine.hpp"
@@ -97,6 +100,113 @@ TEST(HeadlessRun, SameInputsGiveByteIdenticalTelemetry) {
   EXPECT_TRUE(Read(a / "commands.csv") == Read(b / "commands.csv"));
   EXPECT_TRUE(Read(a / "events.csv") == Read(b / "events.csv"));
   EXPECT_THAT(Read(a / "events.csv"), HasSubstr("suspended: pivot held by the operator"));
+}
+
+// A procedure that asks at t0 = 0 and trims the pivot with the answer: the console session
+// (interactive engine) is answered at t1 = 1234.5 s.
+constexpr const char* kAskThenTrim =
+    "local a = ask('trim', 'Trim the pivot by (deg)?', '0.05', {choices = {'0.05', '-0.05'}})\n"
+    "log('trim %s at %.3f', a, now())\n"
+    "local c = cmd.pivot_step{deg = tonumber(a), why = 'operator trim'}\n"
+    "c:wait(300)\n"
+    "log('after the trim: pivot %+.4f deg', tlm('pivot_deg'))\n"
+    "wait(600)\n";
+
+TEST(HeadlessRun, TheOperatorFileAnswersAPromptAtItsTime) {
+  const fs::path dir = TempDir("answer");
+  std::ofstream(dir / "ask_then_trim.lua") << kAskThenTrim;
+  std::ofstream(dir / "operator.txt") << "# a prompt answered after 20 minutes\n1234.5 answer trim -0.05\n";
+  RunOptions o;
+  o.procedure_path = (dir / "ask_then_trim.lua").string();
+  o.duration_s = 3600.0;
+  o.operator_path = (dir / "operator.txt").string();
+  o.out_dir = (dir / "run").string();
+  bool trimmed = false;
+  double trim_created = -1.0, trim_tag = -1.0, trim_value = 0.0;
+  bool asked_at_0 = false, answered_at_t1 = false;
+  o.inspect = [&](const control::Session& s, const ProcedureEngine*) {
+    trimmed = false;
+    for (const control::Command& c : s.queue().all()) {
+      if (c.kind != control::CommandKind::kPivotStep) continue;
+      trimmed = true;
+      trim_created = c.t_created;
+      trim_tag = c.t_tag;
+      trim_value = c.value;
+    }
+    for (const control::Event& e : s.events().events()) {
+      if (e.t_s == 0.0 && e.text == "ask trim: Trim the pivot by (deg)? (default 0.05)") asked_at_0 = true;
+      if (e.t_s == 1234.5 && e.text == "ask trim: answered -0.05 by the operator") answered_at_t1 = true;
+    }
+  };
+  std::ostringstream log;
+  const RunOutcome r = RunHeadless(o, log);
+  ASSERT_EQ(r.exit_code, 0) << r.message << log.str();
+  EXPECT_TRUE(asked_at_0);
+  EXPECT_TRUE(answered_at_t1);
+  ASSERT_TRUE(trimmed) << "the procedure never trimmed";
+  EXPECT_EQ(trim_created, 1234.5);  // the procedure's action after the answer happens at t1
+  EXPECT_EQ(trim_tag, 1234.5);
+  EXPECT_NEAR(trim_value, -0.05 * 3.14159265358979323846 / 180.0, 1e-12);
+  const std::string events = Read(dir / "run" / "events.csv");
+  EXPECT_THAT(events, HasSubstr("trim -0.05 at 1234.500"));
+  EXPECT_THAT(Read(dir / "run" / "operator.txt"), HasSubstr("1234.5 answer trim -0.05\n"));
+  EXPECT_THAT(Read(dir / "run" / "summary.json"), HasSubstr("\"trim: -0.05 (operator)\""));
+
+  // Without the operator file: the default at once (the trim at t0), as before.
+  o.operator_path.clear();
+  o.out_dir = (dir / "run_default").string();
+  const RunOutcome d = RunHeadless(o, log);
+  ASSERT_EQ(d.exit_code, 0) << d.message;
+  ASSERT_TRUE(trimmed);
+  EXPECT_EQ(trim_created, 0.0);
+  EXPECT_NEAR(trim_value, 0.05 * 3.14159265358979323846 / 180.0, 1e-12);
+}
+
+// A console session (interactive engine, the clock advanced in uneven chunks as frames do,
+// the answer typed in the dialog at t1 after AdvanceTo returned) replayed headless from its
+// operator.txt: byte-identical telemetry, commands and events.
+TEST(HeadlessRun, ReplayOfAConsoleSessionWithAnAnsweredPromptIsByteIdentical) {
+  const fs::path dir = TempDir("answer_replay");
+  const std::string procedure = (dir / "ask_then_trim.lua").string();
+  std::ofstream(procedure) << kAskThenTrim;
+  const double t1 = 1234.5, t_end = 3000.0;
+  {
+    control::Session session(LoadScenarioFile(DefaultScenarioPath()));
+    session.AttachRecorder(std::make_unique<control::Recorder>((dir / "console").string()));
+    EngineOptions eo;
+    eo.interactive = true;
+    eo.out_dir = (dir / "console").string();
+    ProcedureEngine engine(session, eo);
+    ASSERT_TRUE(session.AdvanceTo(0.0).ok());
+    engine.Start(procedure);
+    ASSERT_EQ(engine.state(), ProcedureState::kPrompting);
+    double t = 0.0;
+    for (int frame = 0; session.time() < t_end; ++frame) {
+      t = std::min(t_end, t + 7.3 + (frame % 5));
+      if (session.time() < t1 && t > t1) t = t1;  // the operator presses Enter at t1
+      ASSERT_TRUE(session.AdvanceTo(t).ok());
+      if (session.time() == t1) {
+        const control::OperatorResult r =
+            control::ExecuteOperatorLine(session, control::AnswerLine(engine.View().prompt.key, "-0.05"), &engine);
+        ASSERT_TRUE(r.ok) << r.message;
+      }
+    }
+    session.Finish(0.0, engine.SummaryJson());
+  }
+  RunOptions o;
+  o.procedure_path = procedure;
+  o.duration_s = t_end;
+  o.operator_path = (dir / "console" / "operator.txt").string();
+  o.out_dir = (dir / "replay").string();
+  std::ostringstream log;
+  const RunOutcome r = RunHeadless(o, log);
+  ASSERT_EQ(r.exit_code, 0) << r.message << log.str();
+  const std::string tc = Read(dir / "console" / "telemetry.csv"), tr = Read(dir / "replay" / "telemetry.csv");
+  ASSERT_GT(tc.size(), 10000u);
+  EXPECT_TRUE(tc == tr) << "the replay's telemetry.csv differs from the console session's";
+  EXPECT_TRUE(Read(dir / "console" / "commands.csv") == Read(dir / "replay" / "commands.csv"));
+  EXPECT_TRUE(Read(dir / "console" / "events.csv") == Read(dir / "replay" / "events.csv"));
+  EXPECT_THAT(Read(dir / "replay" / "events.csv"), HasSubstr("trim -0.05 at 1234.500"));
 }
 
 // The Lua layer must not be the bottleneck: a 3-day daily plan within 1.5x the ground loop.
