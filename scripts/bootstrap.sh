@@ -24,10 +24,14 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-werror=OFF
-[ "$mode" = test ] && werror=ON   # CI: warnings are errors
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_WERROR=$werror >/dev/null
-cmake --build build -j"$jobs"
+# Warnings are errors in every mode (Debian 12's g++ 12 builds it clean), and the same
+# flags in every mode, so `test` after `console` only builds what is missing.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_WERROR=ON >/dev/null
+if [ "$mode" = console ]; then
+  cmake --build build -j"$jobs" --target tiltops   # the console first; tests when asked
+else
+  cmake --build build -j"$jobs"
+fi
 
 case "$mode" in
   test)
@@ -38,6 +42,7 @@ case "$mode" in
     ;;
   console)
     if [ -t 0 ] && [ -t 1 ]; then
+      echo "bootstrap: opening the console on the default scenario (? help, q quit)"
       exec build/tiltops "$@"
     fi
     echo "bootstrap: no terminal here for the console; a headless day of the daily plan instead:"
