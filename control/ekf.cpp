@@ -55,10 +55,15 @@ void Ekf::PropagatePiece(double dt, const sim::PiecewiseInputs& commanded) {
   sim::PiecewiseInputs u = commanded;
   u.pivot_rate = sim::CalcPivotRate(model_, pivot_, commanded.pivot_rate);
   // Covariance first, with F at the start of the piece.
+  // Φ = exp(F Δt) to second order: ‖F Δt‖ ≈ σΔt = 0.06 for the 220-s nutation, so the
+  // dropped cubic term is 4e-5 of Φ per 2-s step, and every step's update corrects P.
   const EkfMatrix F = CalcJacobian(x_, u, pivot_) * dt;
-  const EkfMatrix F2 = F * F;
-  const EkfMatrix Phi = EkfMatrix::Identity() + F + 0.5 * F2 + (1.0 / 6.0) * F2 * F;
-  P_ = Phi * P_ * Phi.transpose() + Q_ * (dt / telemetry_period_);
+  EkfMatrix Phi = F * (0.5 * F);
+  Phi += F;
+  Phi.diagonal().array() += 1.0;
+  const EkfMatrix PhiP = Phi * P_;
+  P_.noalias() = PhiP * Phi.transpose();
+  P_ += Q_ * (dt / telemetry_period_);
   // State by classical RK4.
   const double g0 = pivot_, gr = u.pivot_rate;
   const EkfVector k1 = CalcDerivative(x_, u, g0);
@@ -100,9 +105,14 @@ void Ekf::Update(const Eigen::Vector3d& z) {
   x_ += L * innovation_;
   // Joseph form (I − LH) P (I − LH)ᵀ + L R Lᵀ, as a product: it keeps P symmetric positive
   // definite with the paper's tiny Q where the algebraically equal P − L S Lᵀ need not.
-  EkfMatrix A = EkfMatrix::Identity();
-  for (int r = 0; r < 3; ++r) A.col(kSel[r]) -= L.col(r);
-  P_ = A * P_ * A.transpose() + L * R_ * L.transpose();
+  // With H a selection, each factor is a rank-3 update: M = P − L (HP), then M − (M Hᵀ) Lᵀ.
+  EkfMatrix M = P_;
+  M.noalias() -= L * HP;
+  Eigen::Matrix<double, kEkfStateSize, 3> MHt;
+  for (int r = 0; r < 3; ++r) MHt.col(r) = M.col(kSel[r]);
+  P_ = M;
+  P_.noalias() -= MHt * L.transpose();
+  P_.noalias() += L * R_.diagonal().asDiagonal() * L.transpose();
   P_ = 0.5 * (P_ + P_.transpose());
 }
 

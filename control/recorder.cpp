@@ -1,6 +1,7 @@
 #include "control/recorder.hpp"
 
 #include <charconv>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -34,37 +35,62 @@ std::string Num(double v, int decimals) {
 
 }  // namespace
 
-void AppendFixed(std::string& out, double v, int decimals) {
+char* WriteFixed(char* out, double v, int decimals) {
   static constexpr double kPow10[] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+  static constexpr char kPairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
   if (!std::isfinite(v)) {
-    out += std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
-    return;
+    const char* text = std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+    while (*text != '\0') *out++ = *text++;
+    return out;
   }
-  const double scale = kPow10[decimals];
-  if (std::abs(v) * scale > 9e15) {  // too large for fixed point: general format
-    char buf[32];
-    auto res = std::to_chars(buf, buf + sizeof buf, v);
-    out.append(buf, res.ptr);
-    return;
+  const double scaled = v * kPow10[decimals];
+  if (std::abs(scaled) > 9e15) {  // too large for fixed point: general format
+    return std::to_chars(out, out + 32, v).ptr;
   }
-  long long q = std::llround(v * scale);
-  // Digits right to left into a small buffer, then one append.
+  // Round half away from zero, as llround does.
+  const long long q = static_cast<long long>(scaled < 0 ? scaled - 0.5 : scaled + 0.5);
+  // Digits right to left into a small buffer (two at a time), then copied out.
   char buf[40];
   char* end = buf + sizeof buf;
   char* p = end;
   const bool negative = q < 0;
   unsigned long long u = negative ? static_cast<unsigned long long>(-q) : static_cast<unsigned long long>(q);
-  for (int k = 0; k < decimals; ++k) {
+  int k = 0;
+  for (; k + 2 <= decimals; k += 2) {
+    const unsigned d = static_cast<unsigned>(u % 100);
+    u /= 100;
+    *--p = kPairs[2 * d + 1];
+    *--p = kPairs[2 * d];
+  }
+  if (k < decimals) {
     *--p = static_cast<char>('0' + u % 10);
     u /= 10;
   }
   if (decimals > 0) *--p = '.';
-  do {
-    *--p = static_cast<char>('0' + u % 10);
-    u /= 10;
-  } while (u != 0);
+  while (u >= 100) {
+    const unsigned d = static_cast<unsigned>(u % 100);
+    u /= 100;
+    *--p = kPairs[2 * d + 1];
+    *--p = kPairs[2 * d];
+  }
+  if (u >= 10) {
+    *--p = kPairs[2 * u + 1];
+    *--p = kPairs[2 * u];
+  } else {
+    *--p = static_cast<char>('0' + u);
+  }
   if (negative) *--p = '-';
-  out.append(p, static_cast<size_t>(end - p));
+  const size_t n = static_cast<size_t>(end - p);
+  std::memcpy(out, p, n);
+  return out + n;
+}
+
+void AppendFixed(std::string& out, double v, int decimals) {
+  char buf[48];
+  out.append(buf, WriteFixed(buf, v, decimals));
 }
 
 std::string CsvQuote(const std::string& s) {
@@ -129,13 +155,15 @@ Recorder::~Recorder() {
 }
 
 void Recorder::WriteFrame(const FrameRecord& r) {
-  line_.clear();
+  // At most 48 characters a value: the row fits a fixed buffer, written with one fwrite.
+  char row[kChannelCount * 48 + 2];
+  char* p = row;
   for (int i = 0; i < kChannelCount; ++i) {
-    if (i > 0) line_ += ',';
-    AppendFixed(line_, r[static_cast<size_t>(i)], InfoOf(static_cast<Channel>(i)).decimals);
+    if (i > 0) *p++ = ',';
+    p = WriteFixed(p, r[static_cast<size_t>(i)], InfoOf(static_cast<Channel>(i)).decimals);
   }
-  line_ += '\n';
-  std::fwrite(line_.data(), 1, line_.size(), telemetry_);
+  *p++ = '\n';
+  std::fwrite(row, 1, static_cast<size_t>(p - row), telemetry_);
 }
 
 void Recorder::WriteEvent(const Event& e) {

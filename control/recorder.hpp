@@ -37,10 +37,12 @@ class Recorder {
   std::FILE* telemetry_ = nullptr;
   std::FILE* events_ = nullptr;
   std::FILE* operator_ = nullptr;
-  std::string line_;
 };
 
-// Fixed-point text of v with `decimals` digits (fast, exact for |v| < 9e12 / 10^decimals).
+// Fixed-point text of v with `decimals` (0–9) digits, rounded half away from zero; general
+// format beyond 9e15 / 10^decimals. WriteFixed writes at most 48 characters at `out` and
+// returns the end.
+char* WriteFixed(char* out, double v, int decimals);
 void AppendFixed(std::string& out, double v, int decimals);
 std::string CsvQuote(const std::string& s);
 std::string JsonQuote(const std::string& s);
