@@ -1920,11 +1920,12 @@ int OpenProcedureApi(lua_State* L) {
   SetFunction(L, "require", L_require);
   SetFunction(L, "test", L_test);
 
-  lua_newtable(L);  // orbit
-  SetFunction(L, "elements", L_orbit_elements);
-  SetFunction(L, "next_ascending_node", L_next_ascending_node);
-  SetFunction(L, "next_descending_node", L_next_descending_node);
-  SetFunction(L, "time_since_node", L_time_since_node);
+  static const luaL_Reg kOrbit[] = {{"elements", L_orbit_elements},
+                                    {"next_ascending_node", L_next_ascending_node},
+                                    {"next_descending_node", L_next_descending_node},
+                                    {"time_since_node", L_time_since_node},
+                                    {nullptr, nullptr}};
+  luaL_newlib(L, kOrbit);  // stack: [channels, api, orbit]
   MakeReadOnly(L, "orbit");
   lua_setfield(L, api, "orbit");
 
@@ -1943,13 +1944,11 @@ int OpenProcedureApi(lua_State* L) {
   MakeReadOnly(L, "cmd");
   lua_setfield(L, api, "cmd");
 
-  lua_newtable(L);  // schedule
-  SetFunction(L, "at", L_schedule_at);
-  SetFunction(L, "list", L_schedule_list);
-  SetFunction(L, "get", L_schedule_get);
-  SetFunction(L, "state", L_schedule_state);
-  SetFunction(L, "cancel", L_schedule_cancel);
-  SetFunction(L, "next", L_schedule_next);
+  static const luaL_Reg kSchedule[] = {{"at", L_schedule_at},         {"list", L_schedule_list},
+                                       {"get", L_schedule_get},       {"state", L_schedule_state},
+                                       {"cancel", L_schedule_cancel}, {"next", L_schedule_next},
+                                       {nullptr, nullptr}};
+  luaL_newlib(L, kSchedule);  // stack: [channels, api, schedule]
   MakeReadOnly(L, "schedule");
   lua_setfield(L, api, "schedule");
 
@@ -1958,22 +1957,22 @@ int OpenProcedureApi(lua_State* L) {
   MakeReadOnly(L, "watchdog", L_watchdog_call);
   lua_setfield(L, api, "watchdog");
 
-  lua_newtable(L);  // output
-  SetFunction(L, "write", L_output_write);
-  SetFunction(L, "append", L_output_append);
+  static const luaL_Reg kOutput[] = {{"write", L_output_write}, {"append", L_output_append}, {nullptr, nullptr}};
+  luaL_newlib(L, kOutput);  // stack: [channels, api, output]
   MakeReadOnly(L, "output");
   lua_setfield(L, api, "output");
 
-  lua_newtable(L);  // status
-  SetFunction(L, "held", L_held);
-  SetFunction(L, "torquer_auto", L_status_torquer_auto);
-  SetFunction(L, "pivot_schedule", L_status_pivot_schedule);
-  SetFunction(L, "pivot_projected_deg", L_status_pivot_projected);
-  SetFunction(L, "torquer_polarity", L_status_torquer_polarity);
-  SetFunction(L, "pitch_bias_deg", L_status_pitch_bias);
-  SetFunction(L, "alarms", L_status_alarms);
-  SetFunction(L, "operator_inputs", L_status_operator_inputs);
-  SetFunction(L, "procedure", L_status_procedure);
+  static const luaL_Reg kStatus[] = {{"held", L_held},
+                                     {"torquer_auto", L_status_torquer_auto},
+                                     {"pivot_schedule", L_status_pivot_schedule},
+                                     {"pivot_projected_deg", L_status_pivot_projected},
+                                     {"torquer_polarity", L_status_torquer_polarity},
+                                     {"pitch_bias_deg", L_status_pitch_bias},
+                                     {"alarms", L_status_alarms},
+                                     {"operator_inputs", L_status_operator_inputs},
+                                     {"procedure", L_status_procedure},
+                                     {nullptr, nullptr}};
+  luaL_newlib(L, kStatus);  // stack: [channels, api, status]
   MakeReadOnly(L, "status");
   lua_setfield(L, api, "status");
 
