@@ -127,6 +127,8 @@ int CmdRun(int argc, char** argv) {
   o.instructor = a.has("instructor");
   o.progress = !a.has("quiet");
   const scripting::RunOutcome r = scripting::RunHeadless(o, std::cerr);
+  // Bad input was reported as it was found (stderr); nothing ran, so no run line.
+  if (r.exit_code == 2 && r.sim_s == 0.0) return 2;
   if (!a.has("quiet") || r.exit_code != 0) {
     std::printf("%s: %s — %.2f d simulated in %.2f s (%.0fx real time), checks %d passed, %d failed\n",
                 r.exit_code == 0 ? "PASS" : r.exit_code == 1 ? "FAIL" : "ERROR", r.message.c_str(), r.sim_s / 86400.0,
