@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <csignal>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -15,6 +17,34 @@
 #include "scripting/scenario_loader.hpp"
 
 namespace tiltops::scripting {
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+void OnHeadlessSignal(int sig) { g_signal = sig; }
+
+// Ctrl-C, kill or a closed terminal end the run between two simulated hours, and the run
+// folder is still written (nothing lost). The previous handlers come back afterwards.
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = OnHeadlessSignal;
+    sigemptyset(&sa.sa_mask);
+    for (size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &sa, &previous_[i]);
+  }
+  ~SignalGuard() {
+    for (size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &previous_[i], nullptr);
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  static constexpr std::array<int, 3> kSignals = {SIGINT, SIGTERM, SIGHUP};
+  std::array<struct sigaction, 3> previous_{};
+};
+
+}  // namespace
 
 RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
   RunOutcome out;
@@ -77,7 +107,9 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
   const bool progress = o.progress && isatty(fileno(stderr));
   size_t next_line = 0;
   const double chunk = 3600.0;
+  const SignalGuard signals;
   while (!start_failed && session->time() < duration && !(o.stop_when_done && procedure_done())) {
+    if (g_signal != 0) break;
     double target = std::min(duration, session->time() + chunk);
     if (next_line < operator_lines.size()) target = std::min(target, operator_lines[next_line].t_s);
     result = session->AdvanceTo(target);
@@ -120,8 +152,13 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
       if (!out.procedure_traceback.empty() && engine->errored()) log << out.procedure_traceback << "\n";
     }
   }
+  const int signal_number = g_signal;
   if (start_failed) {
     // reported above
+  } else if (signal_number != 0) {
+    out.exit_code = 128 + signal_number;
+    out.message = "interrupted by signal " + std::to_string(signal_number) + "; the run folder is written";
+    session->Log(control::EventKind::kInfo, "session", out.message);
   } else if (!result.ok() && result.status == control::AdvanceResult::Status::kFailed) {
     out.exit_code = 2;
     out.message = "simulation failed: " + result.message;

@@ -1255,6 +1255,9 @@ int L_watchdog_call(lua_State* L) {
   if (!(period >= 0.0) || !std::isfinite(period)) return luaL_error(L, "watchdog: period_s must be >= 0");
   EngineState* e = EngineOf(L);
   if (!e->active()) return luaL_error(L, "watchdog: no procedure is running");
+  if (e->watchdogs.size() >= kMaxWatchdogs) {
+    return luaL_error(L, "watchdog: at most %d watchdogs at a time", static_cast<int>(kMaxWatchdogs));
+  }
   lua_pushvalue(L, 2);
   const int ref = luaL_ref(L, LUA_REGISTRYINDEX);
   int id = 0;
@@ -1592,6 +1595,16 @@ local rethrow, traceback = P.rethrow, P.traceback
 local type, tostring, select, error = type, tostring, select, error
 local pack, unpack, format = table.pack, table.unpack, string.format
 
+-- No finalizers: Lua runs __gc with hooks off (and all of them at close), so an endless
+-- loop there could not be stopped. Lua marks a table for finalization in setmetatable.
+local raw_setmetatable, raw_rawget = setmetatable, rawget
+api.setmetatable = function(t, mt)
+  if type(mt) == "table" and raw_rawget(mt, "__gc") ~= nil then
+    error("setmetatable: __gc finalizers are not allowed in procedures", 2)
+  end
+  return raw_setmetatable(t, mt)
+end
+
 -- A pcall cannot keep a stopped procedure running (require_that, abort, endless loop).
 api.pcall = function(f, ...) return rethrow(raw_pcall(f, ...)) end
 api.xpcall = function(f, h, ...) return rethrow(raw_xpcall(f, h, ...)) end
@@ -1792,8 +1805,20 @@ void BuildScenario(lua_State* L, const control::Session& s) {
 
 // --------------------------------------------------------------------------- public
 
+void EngineState::ArmInstructionBudget(lua_State* thread) {
+  instructions_used = 0;
+  budget_exceeded = false;
+  lua_sethook(thread, ProcedureCountHook, LUA_MASKCOUNT, std::min(kInstructionHookChunk, std::max(1, options.instruction_limit)));
+}
+
 void ProcedureCountHook(lua_State* L, lua_Debug* /*ar*/) {
   EngineState* e = EngineOf(L);
+  if (e != nullptr && !e->budget_exceeded) {
+    // Every thread counts into the one budget of this resume (see kInstructionHookChunk).
+    e->instructions_used += std::min(kInstructionHookChunk, std::max(1, e->options.instruction_limit));
+    if (e->instructions_used < e->options.instruction_limit) return;
+    e->budget_exceeded = true;
+  }
   // From now on fire at every instruction: a pcall cannot run the loop on (lua_util does
   // the same for scenarios).
   lua_sethook(L, ProcedureCountHook, LUA_MASKCOUNT, 1);

@@ -44,12 +44,23 @@ struct Watchdog {
 };
 
 // ProcedureEngine::Impl is this (procedure_engine.cpp); the bindings see it as EngineState.
+// The instruction budget of one resume (or one callback) is shared by every coroutine the
+// procedure creates: each thread's count hook fires every kInstructionHookChunk of its own
+// instructions and adds them to the one budget (coroutines inherit the hook, not a budget).
+inline constexpr int kInstructionHookChunk = 10'000;
+inline constexpr size_t kMaxWatchdogs = 64;
+inline constexpr size_t kMaxLogLine = 4096;
+
 struct EngineState {
   EngineState(control::Session& s, EngineOptions o)
       : session(s), options(std::move(o)), scheduled_answer_done(options.scheduled_answers.size(), false) {}
 
   control::Session& session;
   EngineOptions options;
+  long long instructions_used = 0;  // in the current resume or callback
+  bool budget_exceeded = false;
+  // Resets the budget and arms the count hook on L (before a resume or a callback).
+  void ArmInstructionBudget(lua_State* thread);
   LuaStatePtr L;                 // the session's Lua state
   int api_ref = LUA_NOREF;       // registry: the API table (the __index of every _ENV)
   int loaded_ref = LUA_NOREF;    // registry: require() cache

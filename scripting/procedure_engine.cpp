@@ -120,7 +120,8 @@ std::string_view ToString(ProcedureState state) {
 // --------------------------------------------------------------------------- Impl helpers
 
 void EngineState::Log(const std::string& text) {
-  session.Log(control::EventKind::kProcedure, name.empty() ? "procedure" : name, text);
+  const std::string line = text.size() <= kMaxLogLine ? text : text.substr(0, kMaxLogLine) + "… (cut)";
+  session.Log(control::EventKind::kProcedure, name.empty() ? "procedure" : name, line);
 }
 
 void EngineState::LogError(const std::string& text) {
@@ -287,7 +288,7 @@ void Resume(EngineState& e) {
   e.next_wake = kNeverWake;
 
   lua_State* co = e.co;
-  lua_sethook(co, ProcedureCountHook, LUA_MASKCOUNT, e.options.instruction_limit);  // per resume
+  e.ArmInstructionBudget(co);  // one budget per resume, shared by nested coroutines
   int nres = 0;
   const int status = lua_resume(co, L, 0, &nres);
   if (status == LUA_YIELD) {
@@ -326,7 +327,7 @@ void Resume(EngineState& e) {
 bool CallCallback(EngineState& e, int ref, bool* result) {
   lua_State* L = e.L.get();
   e.in_callback = true;
-  lua_sethook(L, ProcedureCountHook, LUA_MASKCOUNT, e.options.instruction_limit);
+  e.ArmInstructionBudget(L);
   lua_rawgeti(L, LUA_REGISTRYINDEX, ref);            // stack: [fn]
   const int status = ProtectedCall(L, 0, 1);         // stack: [result] or [msg + traceback]
   lua_sethook(L, nullptr, 0, 0);
@@ -347,7 +348,9 @@ bool CallCallback(EngineState& e, int ref, bool* result) {
 
 void RunWatchdogs(EngineState& e, double t) {
   bool stopped_some = false;
-  for (size_t i = 0; i < e.watchdogs.size(); ++i) {  // a watchdog may arm or stop others
+  // A watchdog may arm or stop others; one armed now first runs at the next frame.
+  const size_t n = e.watchdogs.size();
+  for (size_t i = 0; i < n && i < e.watchdogs.size(); ++i) {
     Watchdog& w = e.watchdogs[i];
     if (w.fn_ref == LUA_NOREF) {
       stopped_some = true;

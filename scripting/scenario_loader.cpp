@@ -710,6 +710,12 @@ std::optional<double> TryParseDuration(std::string_view text, std::string& why) 
     why = "unknown unit " + Quote(unit) + " (use s, m, h, d or none for seconds)";
     return std::nullopt;
   }
+  // Ten years of 2-s frames is already 160 million rows: beyond that it is a typo.
+  constexpr double kMaxDuration_s = 3650.0 * 86400.0;
+  if (value * scale > kMaxDuration_s) {
+    why = "it is longer than 3650 days";
+    return std::nullopt;
+  }
   return value * scale;
 }
 

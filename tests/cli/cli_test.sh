@@ -43,6 +43,7 @@ expect "scenario negative inertia" 2 "must be > 0, got -" -- "$bin" run --scenar
 expect "scenario hyperbolic orbit" 2 "orbit.e must be in \[0, 1\)" -- "$bin" run --scenario "$data/hyperbolic_orbit.lua" --duration 1h --out "$work/x"
 expect "scenario endless loop" 2 "exceeded .* instructions" -- "$bin" run --scenario "$data/endless_loop.lua" --duration 1h --out "$work/x"
 expect "bad duration" 2 "duration" -- "$bin" run --duration 3x --out "$work/x"
+expect "absurd duration" 2 "longer than 3650 days" -- "$bin" run --duration 1e300d --out "$work/x"
 expect "bad seed" 2 "seed must be a whole number" -- "$bin" run --seed abc --out "$work/x"
 printf '3600 hold pivot\n5000 pivot step banana\n' >"$work/bad_operator.txt"
 expect "bad operator file names file:line" 2 "bad_operator.txt:2: pivot step must be a number" -- "$bin" run --operator "$work/bad_operator.txt" --duration 1h --out "$work/x"
@@ -75,6 +76,16 @@ cmp -s "$work/runA/telemetry.csv" "$work/runB/telemetry.csv" && ok "replaying op
 grep -q "pivot_step,operator" "$work/runA/commands.csv" && ok "operator command logged with source operator" || bad "operator command source"
 grep -q "suspended: pivot held" "$work/runA/commands.csv" && ok "held axis suspends automatic pivot pairs" || bad "held axis suspends pairs"
 cmp -s "$work/run1/telemetry.csv" "$work/runA/telemetry.csv" && bad "operator inputs change the run" || ok "operator inputs change the run"
+
+# Ctrl-C in a long headless run: exit 128+2 and the run folder is written.
+"$bin" run --duration 300d --out "$work/sigrun" --quiet >/dev/null 2>&1 &
+runpid=$!
+sleep 1
+kill -INT "$runpid"
+wait "$runpid"
+rc=$?
+[ "$rc" -eq 130 ] && ok "Ctrl-C ends a run with exit 130" || bad "Ctrl-C ends a run with exit 130" "exit $rc"
+[ -s "$work/sigrun/summary.json" ] && [ -s "$work/sigrun/commands.csv" ] && ok "Ctrl-C still writes the run folder" || bad "Ctrl-C still writes the run folder"
 
 # reference
 expect "reference writes Fig. 2 data" 0 "" -- "$bin" reference --days 1 --out "$work/ref.csv"
