@@ -9,6 +9,7 @@
 // getch and draws only on input. Signals only set a flag; the run folder is written on
 // every way out (q, Ctrl-C, SIGTERM, SIGHUP, an exception).
 #include "console/console_app.hpp"
+#include "scripting/signal_guard.hpp"
 
 #include <signal.h>
 
@@ -46,32 +47,6 @@ constexpr double kFramePeriod_s = 1.0 / 20.0;  // 20 frames per second while run
 constexpr double kWorkBudget_s = 0.030;        // simulation work per frame at most
 constexpr int kPausedWait_ms = 500;            // getch timeout while paused (no redraws)
 constexpr double kMessageLife_s = 8.0;
-
-volatile std::sig_atomic_t g_signal = 0;
-extern "C" void OnSignal(int sig) { g_signal = sig; }
-
-// Installs the handlers for the console's lifetime (before curses, which then leaves
-// SIGINT/SIGTERM alone) and puts the previous ones back.
-class SignalGuard {
- public:
-  SignalGuard() {
-    g_signal = 0;
-    struct sigaction sa {};
-    sa.sa_handler = OnSignal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0;  // no SA_RESTART: a blocking read returns
-    for (size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &sa, &old_[i]);
-  }
-  ~SignalGuard() {
-    for (size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &old_[i], nullptr);
-  }
-  SignalGuard(const SignalGuard&) = delete;
-  SignalGuard& operator=(const SignalGuard&) = delete;
-
- private:
-  static constexpr std::array<int, 3> kSignals = {SIGINT, SIGTERM, SIGHUP};
-  std::array<struct sigaction, 3> old_{};
-};
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
@@ -175,7 +150,7 @@ void ConsoleApp::Message(const std::string& text, bool error) {
 }
 
 int ConsoleApp::Run() {
-  SignalGuard signals;
+  scripting::SignalGuard signals;  // before curses, which then leaves SIGINT/SIGTERM alone
   start_wall_ = Clock::now();
   int code = 0;
   std::string error;
@@ -191,9 +166,9 @@ int ConsoleApp::Run() {
   // The terminal is restored (the guard's destructor ran): now the run folder.
   Finish(Seconds(Clock::now() - start_wall_));
   if (!error.empty()) std::fprintf(stderr, "tiltops: %s\n", error.c_str());
-  if (g_signal != 0) {
-    std::fprintf(stderr, "tiltops: stopped by signal %d; the run folder is complete\n", static_cast<int>(g_signal));
-    if (code == 0) code = 128 + static_cast<int>(g_signal);  // the shell's convention (130 for Ctrl-C)
+  if (const int sig = scripting::SignalGuard::received(); sig != 0) {
+    std::fprintf(stderr, "tiltops: stopped by signal %d; the run folder is complete\n", sig);
+    if (code == 0) code = 128 + sig;  // the shell's convention (130 for Ctrl-C)
   }
   if (!options_.out_dir.empty()) {
     const control::Session& s = *session_;
@@ -227,7 +202,7 @@ void ConsoleApp::Loop(Terminal& term) {
   last_advance_ = Clock::now();
   Clock::time_point next_frame = last_advance_;
   while (!quit_) {
-    if (g_signal != 0) break;
+    if (scripting::SignalGuard::received() != 0) break;
     const Clock::time_point now = Clock::now();
     const bool running = ui_.mode != RunMode::kPaused;
     int wait_ms = kPausedWait_ms;

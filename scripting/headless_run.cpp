@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <csignal>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -15,37 +14,9 @@
 #include "control/session.hpp"
 #include "scripting/procedure_engine.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "scripting/signal_guard.hpp"
 
 namespace tiltops::scripting {
-namespace {
-
-volatile std::sig_atomic_t g_signal = 0;
-void OnHeadlessSignal(int sig) { g_signal = sig; }
-
-// Ctrl-C, kill or a closed terminal end the run between two simulated hours, and the run
-// folder is still written (nothing lost). The previous handlers come back afterwards.
-class SignalGuard {
- public:
-  SignalGuard() {
-    g_signal = 0;
-    struct sigaction sa {};
-    sa.sa_handler = OnHeadlessSignal;
-    sigemptyset(&sa.sa_mask);
-    for (size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &sa, &previous_[i]);
-  }
-  ~SignalGuard() {
-    for (size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &previous_[i], nullptr);
-  }
-  SignalGuard(const SignalGuard&) = delete;
-  SignalGuard& operator=(const SignalGuard&) = delete;
-
- private:
-  static constexpr std::array<int, 3> kSignals = {SIGINT, SIGTERM, SIGHUP};
-  std::array<struct sigaction, 3> previous_{};
-};
-
-}  // namespace
-
 RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
   RunOutcome out;
   const auto wall0 = std::chrono::steady_clock::now();
@@ -109,7 +80,7 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
   const double chunk = 3600.0;
   const SignalGuard signals;
   while (!start_failed && session->time() < duration && !(o.stop_when_done && procedure_done())) {
-    if (g_signal != 0) break;
+    if (SignalGuard::received() != 0) break;
     double target = std::min(duration, session->time() + chunk);
     if (next_line < operator_lines.size()) target = std::min(target, operator_lines[next_line].t_s);
     result = session->AdvanceTo(target);
@@ -152,7 +123,7 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
       if (!out.procedure_traceback.empty() && engine->errored()) log << out.procedure_traceback << "\n";
     }
   }
-  const int signal_number = g_signal;
+  const int signal_number = SignalGuard::received();
   if (start_failed) {
     // reported above
   } else if (signal_number != 0) {
