@@ -1,18 +1,13 @@
 #include "console/attitude_view.hpp"
 
 #include <algorithm>
-#include <cstdio>
+
+#include <fmt/format.h>
 
 #include "console/panel_view.hpp"
 
 namespace tiltops::console {
 namespace {
-
-std::string F(const char* fmt, auto... args) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
 
 enum class Column { kMeas, kEst, kRef, kErr, kSigma, kTruth, kTruthErr };
 
@@ -100,7 +95,7 @@ void DrawAttitude(Canvas& canvas, const Rect& r, const AttitudeModel& m, const G
         case Column::kTruth: v = row.truth; st = Style::kTruth; break;
         case Column::kTruthErr: v = row.truth_err; st = Style::kTruth; break;
       }
-      std::string t = !m.have_frame ? "" : std::isnan(v) ? dash : c == Column::kSigma ? F("%.4f", v) : FormatSigned(v, dec);
+      std::string t = !m.have_frame ? "" : std::isnan(v) ? dash : c == Column::kSigma ? fmt::format("{:.4f}", v) : FormatSigned(v, dec);
       if (yaw && c == Column::kEst && m.have_frame) st = Style::kSelected;  // the estimated yaw, prominent
       canvas.Put(x + kCol - 1 - Columns(t), y, t, st);
       x += kCol;
@@ -110,12 +105,12 @@ void DrawAttitude(Canvas& canvas, const Rect& r, const AttitudeModel& m, const G
   if (++y < r.bottom()) {
     int x = r.x;
     x += canvas.Put(x, y, "wheel", Style::kBold) + 1;
-    std::string t = m.have_frame ? F("h %.3f %s", m.h_meas, g.nms) : "h " + dash;
-    if (m.have_frame && !std::isnan(m.h_est)) t += F("  est %.3f %s%.3f", m.h_est, g.pm, m.h_sigma);
+    std::string t = m.have_frame ? fmt::format("h {:.3f} {}", m.h_meas, g.nms) : "h " + dash;
+    if (m.have_frame && !std::isnan(m.h_est)) t += fmt::format("  est {:.3f} {}{:.3f}", m.h_est, g.pm, m.h_sigma);
     x += canvas.Put(x, y, t, m.wheel_alarm ? Style::kAlarm : Style::kNormal, r.right() - x);
-    const std::string range = F("  [%.1f, %.1f]", m.h_min, m.h_max);
+    const std::string range = fmt::format("  [{:.1f}, {:.1f}]", m.h_min, m.h_max);
     if (r.right() - x >= Columns(range)) x += canvas.Put(x, y, range, Style::kDim);
-    if (m.show_truth && !std::isnan(m.h_truth)) canvas.Put(x, y, F("  truth %.3f", m.h_truth), Style::kTruth, r.right() - x);
+    if (m.show_truth && !std::isnan(m.h_truth)) canvas.Put(x, y, fmt::format("  truth {:.3f}", m.h_truth), Style::kTruth, r.right() - x);
   }
   // Pivot angle against its limits.
   if (++y < r.bottom()) {
@@ -123,7 +118,7 @@ void DrawAttitude(Canvas& canvas, const Rect& r, const AttitudeModel& m, const G
     x += canvas.Put(x, y, "pivot", Style::kBold) + 1;
     const std::string v = m.have_frame ? FormatSigned(m.pivot_deg, 3) + (g.utf8 ? "°" : "") : dash;
     x += canvas.Put(x, y, Fit(v, 7, g.utf8), m.pivot_alarm ? Style::kAlarm : Style::kNormal) + 1;
-    std::string tail = F(" %s%.1f", g.pm, m.pivot_max_deg);
+    std::string tail = fmt::format(" {}{:.1f}", g.pm, m.pivot_max_deg);
     if (m.have_frame && std::abs(m.pivot_projected_deg - m.pivot_deg) > 5e-4) {
       tail += " " + std::string(g.arrow) + FormatSigned(m.pivot_projected_deg, 3);
     }
@@ -139,12 +134,12 @@ void DrawAttitude(Canvas& canvas, const Rect& r, const AttitudeModel& m, const G
   if (++y < r.bottom()) {
     int x = r.x;
     x += canvas.Put(x, y, "torq", Style::kBold) + 2;
-    std::string t = F("%+d ", m.torquer_polarity);
+    std::string t = fmt::format("{:+d} ", m.torquer_polarity);
     x += canvas.Put(x, y, t, m.torquer_polarity != 0 ? Style::kWarn : Style::kNormal);
     t = std::string(m.torquer_auto ? "auto" : "MANUAL") + (m.torquer_auto ? " (" + m.torquer_law + ")" : "");
     x += canvas.Put(x, y, t, m.torquer_auto ? Style::kNormal : Style::kOperator, r.right() - x);
     if (!std::isnan(m.torquer_duty)) {
-      x += canvas.Put(x, y, F("  duty %.0f%% / %s", 100.0 * m.torquer_duty, WindowName(m.duty_window_s).c_str()),
+      x += canvas.Put(x, y, fmt::format("  duty {:.0f}% / {}", 100.0 * m.torquer_duty, WindowName(m.duty_window_s)),
                       Style::kDim, r.right() - x);
     }
     if (m.torquer_held) canvas.Put(x, y, " HELD", Style::kAlarm, r.right() - x);
@@ -153,7 +148,7 @@ void DrawAttitude(Canvas& canvas, const Rect& r, const AttitudeModel& m, const G
   if (++y < r.bottom() && !std::isnan(m.nis_mean)) {
     int x = r.x;
     x += canvas.Put(x, y, "EKF", Style::kBold) + 3;
-    canvas.Put(x, y, F("NIS %.1f (60 s mean, expect 3)%s", m.nis_mean, m.ekf_alarm ? "  DIVERGING?" : ""),
+    canvas.Put(x, y, fmt::format("NIS {:.1f} (60 s mean, expect 3){}", m.nis_mean, m.ekf_alarm ? "  DIVERGING?" : ""),
                m.ekf_alarm ? Style::kAlarm : Style::kDim, r.right() - x);
   }
 }

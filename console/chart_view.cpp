@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <cstdio>
+
+#include <fmt/format.h>
 
 #include "console/panel_view.hpp"
 
@@ -30,10 +31,8 @@ char AsciiMark(Style s) {
 }
 
 std::string Label(double v) {
-  char buf[32];
   const double a = std::abs(v);
-  std::snprintf(buf, sizeof buf, a >= 10 ? "%+.1f" : a >= 1 ? "%+.2f" : "%+.3f", v);
-  return buf;
+  return fmt::format("{:+.{}f}", v, a >= 10 ? 1 : a >= 1 ? 2 : 3);
 }
 
 }  // namespace
@@ -109,8 +108,7 @@ void DrawChart(Canvas& canvas, const Rect& r, const ChartModel& chart, const Gly
     canvas.Put(r.x, r.bottom() - 1, Label(lo), Style::kDim, kChartGutter - 1);
   } else if (ph == 2) {  // the name on top, the span below
     canvas.Put(r.x, r.y, Fit(chart.title, kChartGutter - 1), Style::kBold, kChartGutter - 1);
-    char span[32];
-    std::snprintf(span, sizeof span, "%s%.2g", g.utf8 ? "Δ" : "d", hi - lo);
+    const std::string span = fmt::format("{}{:.2g}", g.utf8 ? "Δ" : "d", hi - lo);
     canvas.Put(r.x, r.y + 1, Fit(span, kChartGutter - 1), Style::kDim, kChartGutter - 1);
   }
 

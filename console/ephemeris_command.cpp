@@ -15,6 +15,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include "control/iess412.hpp"
 #include "control/recorder.hpp"
@@ -112,9 +113,7 @@ int RunEphemerisCommand(int argc, char** argv) {
          Fixed(step, 0) + " s (GMST IAU 1982, UTC as UT1; geocentric latitude)\n";
     s += "EPOCH  " + sim::FormatIsoUtc(e.epoch_unix_s) + "\n";
     const auto row = [&s](const char* name, double v, const char* unit) {
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "%-6s %+.8e  %s\n", name, v, unit);
-      s += buf;
+      s += fmt::format("{:<6} {:+.8e}  {}\n", name, v, unit);
     };
     row("LM0", e.LM0, "deg E");
     row("LM1", e.LM1, "deg/day");

@@ -1,6 +1,6 @@
 #include "console/header_view.hpp"
 
-#include <cstdio>
+#include <fmt/format.h>
 
 namespace tiltops::console {
 
@@ -21,8 +21,7 @@ void DrawHeader(Canvas& canvas, const Rect& r, const HeaderModel& h, const Glyph
   // Row 0: clocks and orbit phase; the alarm count right-aligned.
   std::string clocks = " tiltops  " + h.utc + "  " + h.elapsed;
   if (!std::isnan(h.since_node_s)) {
-    char phase[48];
-    std::snprintf(phase, sizeof phase, " (%.1f%s)", h.orbit_phase_deg, g.utf8 ? "°" : " deg");
+    const std::string phase = fmt::format(" ({:.1f}{})", h.orbit_phase_deg, g.utf8 ? "°" : " deg");
     clocks += "  node+" + FormatClock(h.since_node_s) + phase;
   }
   std::string alarms = h.alarms_unacknowledged > 0 ? "ALARMS " + std::to_string(h.alarms_unacknowledged) + " (a: ack)"

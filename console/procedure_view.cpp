@@ -1,7 +1,8 @@
 #include "console/procedure_view.hpp"
 
 #include <algorithm>
-#include <cstdio>
+
+#include <fmt/format.h>
 
 #include "console/panel_view.hpp"
 
@@ -41,8 +42,7 @@ void DrawSource(Canvas& canvas, const Rect& r, const ProcedureModel& m, int scro
   for (int i = 0; i < r.h && first + i < n; ++i) {
     const int line_no = first + i + 1;
     const bool here = line_no == current;
-    char num[16];
-    std::snprintf(num, sizeof num, "%*d ", num_w, line_no);
+    const std::string num = fmt::format("{:>{}} ", line_no, num_w);
     int x = r.x;
     x += canvas.Put(x, r.y + i, here ? ">" : " ", Style::kSelected);
     x += canvas.Put(x, r.y + i, num, Style::kDim);

@@ -15,6 +15,7 @@
 #include "console/canvas.hpp"
 #include "control/session.hpp"
 #include "scripting/procedure_engine.hpp"
+#include "util/time_grammar.hpp"
 
 namespace tiltops::console {
 
@@ -188,8 +189,9 @@ ViewModel BuildViewModel(const control::Session& session, const scripting::Proce
                          const UiState& ui, const BuildOptions& options = {});
 
 // --- formatting shared by the views (tested) ---
-// "[Nd]HH:MM:SS" as the operator language reads it: "01:23:45", "1d02:03:04".
-std::string FormatClock(double seconds);
+// "[Nd]HH:MM:SS" as the operator language reads it: "01:23:45", "1d02:03:04" (the one
+// clock format, util's).
+using util::FormatClock;
 // Time to go: "00:12:34", "1d 02:03", "now" (less than half a second), "-00:00:05" late.
 std::string FormatCountdown(double seconds);
 std::string FormatUtc(double unix_s);  // "2026-03-20 01:23:45Z"
