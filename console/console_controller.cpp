@@ -74,12 +74,8 @@ void ConsoleController::Message(const std::string& text, bool error) {
 void ConsoleController::Finish(double wall_s) {
   if (finished_) return;
   finished_ = true;
-  std::string extra = "  \"console\": {\"operator_inputs\": " + std::to_string(session_->operator_inputs().size()) +
-                      ", \"warp_at_exit\": " + std::to_string(ui_.warp) + "}";
-  if (engine_ != nullptr) {
-    const std::string proc = engine_->SummaryJson();
-    if (!proc.empty()) extra = proc + ",\n" + extra;
-  }
+  nlohmann::ordered_json extra = engine_ != nullptr ? engine_->Summary() : nlohmann::ordered_json::object();
+  extra["console"] = {{"operator_inputs", session_->operator_inputs().size()}, {"warp_at_exit", ui_.warp}};
   session_->Finish(wall_s, extra);
 }
 

@@ -46,7 +46,7 @@ std::string Inline(const Json& j) {
     for (size_t i = 0; i < j.size(); ++i) s += (i ? ", " : "") + Inline(j[i]);
     return s + "]";
   }
-  return j.dump();
+  return j.dump(-1, ' ', false, Json::error_handler_t::replace);  // bad UTF-8 from a procedure never throws
 }
 
 }  // namespace
@@ -59,7 +59,7 @@ std::string SummaryText(const nlohmann::ordered_json& summary) {
   return out + "}\n";
 }
 
-nlohmann::ordered_json Session::SummaryObject(double wall_s, const std::string& extra_json) const {
+nlohmann::ordered_json Session::SummaryObject(double wall_s, const Json& extra) const {
   const double window = std::min(86400.0, t_);
   Json j;
   j["scenario"] = scenario_.name;
@@ -144,10 +144,9 @@ nlohmann::ordered_json Session::SummaryObject(double wall_s, const std::string& 
                      {"active", alarms_.active()},
                      {"by_key", by_key},
                      {"board", board}};
-  if (!extra_json.empty()) {
-    // A fragment of "key": value members (the procedure engine's).
-    const Json extra = Json::parse("{" + extra_json + "}", nullptr, /*allow_exceptions=*/false);
-    TILTOPS_DEMAND_MSG(extra.is_object(), "the summary fragment must be JSON members");
+  // The members the caller adds (the procedure engine's, the console's).
+  TILTOPS_DEMAND_MSG(extra.is_object() || extra.is_null(), "the summary's extra members must be a JSON object");
+  if (extra.is_object()) {
     for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
   }
 
@@ -169,18 +168,18 @@ nlohmann::ordered_json Session::SummaryObject(double wall_s, const std::string& 
   return j;
 }
 
-std::string Session::SummaryJson(double wall_s, const std::string& extra_json) const {
+std::string Session::SummaryJson(double wall_s, const Json& extra) const {
   // Without a run's facts (the console): the checks decide.
   RunFacts facts;
   facts.requested_s = t_;
   facts.simulated_s = t_;
   facts.checks_failed = failed_checks();
-  return SummaryJson(wall_s, extra_json, DecideVerdict(facts), facts);
+  return SummaryJson(wall_s, extra, DecideVerdict(facts), facts);
 }
 
-std::string Session::SummaryJson(double wall_s, const std::string& extra_json, const RunVerdict& verdict,
+std::string Session::SummaryJson(double wall_s, const Json& extra, const RunVerdict& verdict,
                                  const RunFacts& facts) const {
-  Json j = SummaryObject(wall_s, extra_json);
+  Json j = SummaryObject(wall_s, extra);
   AddVerdict(j, verdict, facts);
   return SummaryText(j);
 }

@@ -41,7 +41,7 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
     session = std::make_unique<control::Session>(std::move(scenario));
     if (!o.out_dir.empty()) {
       session->AttachRecorder(std::make_unique<control::Recorder>(o.out_dir));
-      session->AttachJournal(control::MakeRunJournal(*session, o.out_dir, "headless", o.procedure_path));
+      if (o.journal) session->AttachJournal(control::MakeRunJournal(*session, o.out_dir, "headless", o.procedure_path));
     }
     if (!o.procedure_path.empty()) {
       EngineOptions eo;
@@ -149,7 +149,7 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
   }
   control::RunVerdict verdict = control::DecideVerdict(facts);
   try {
-    session->Finish(out.wall_s, engine ? engine->SummaryJson() : std::string(), verdict, facts);
+    session->Finish(out.wall_s, engine ? engine->Summary() : nlohmann::ordered_json::object(), verdict, facts);
   } catch (const std::exception& e) {
     facts.write_failure = e.what();
     verdict = control::DecideVerdict(facts);

@@ -647,6 +647,6 @@ ProcedureView ProcedureEngine::View() const {
   return v;
 }
 
-std::string ProcedureEngine::SummaryJson() const { return SummaryJsonOf(*impl_); }
+nlohmann::ordered_json ProcedureEngine::Summary() const { return {{"procedure", ProcedureSummaryOf(*impl_)}}; }
 
 }  // namespace tiltops::scripting

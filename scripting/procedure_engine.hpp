@@ -94,8 +94,9 @@ class ProcedureEngine final : public control::ProcedureHost, public control::Pro
   // Answers the open prompt, whatever its key (empty: the default). Throws
   // std::invalid_argument when none is open or the answer is not allowed.
   void AnswerPrompt(const std::string& answer);
-  // A `"procedure": {...}` member for summary.json (name, state, steps, error).
-  std::string SummaryJson() const;
+  // {"procedure": {...}}: the member summary.json gets (name, state, steps, error), or
+  // {"procedure": null} before any Start.
+  nlohmann::ordered_json Summary() const;
 
   // control::ProcedureHost
   double NextWakeTime() const override;

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <string_view>
 
-#include "control/recorder.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -29,35 +28,42 @@ std::string_view ToString(StopKind k) {
   return "?";
 }
 
-std::string JsonNumber(double v, int decimals) {
-  if (!std::isfinite(v)) return "null";
-  std::string s;
-  control::AppendFixed(s, v, decimals);
-  return s;
+using Json = nlohmann::ordered_json;
+
+// v rounded to `decimals`, null when not finite (the rounding summary.json uses everywhere).
+Json Fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return nullptr;
+  const double scale = std::pow(10.0, decimals);
+  return std::round(v * scale) / scale + 0.0;
 }
+
+// A string, or null when empty.
+Json TextOrNull(const std::string& s) { return s.empty() ? Json(nullptr) : Json(s); }
 
 }  // namespace
 
-std::string SummaryJsonOf(const EngineState& e) {
-  using control::JsonQuote;
-  if (!e.started) return "  \"procedure\": null";
-  std::string j = "  \"procedure\": {\"name\": " + JsonQuote(e.name) + ", \"path\": " + JsonQuote(e.path) +
-                  ", \"state\": \"" + std::string(ToString(e.state)) + "\", \"stop\": \"" +
-                  std::string(ToString(e.stop_kind)) + "\", \"error\": " + (e.error.empty() ? "null" : JsonQuote(e.error)) +
-                  ", \"traceback\": " + (e.traceback.empty() ? "null" : JsonQuote(e.traceback)) +
-                  ", \"line\": " + std::to_string(e.current_line) + ", \"commands_sent\": " +
-                  std::to_string(e.commands_sent) + ", \"checks\": {\"passed\": " + std::to_string(e.checks_passed) +
-                  ", \"failed\": " + std::to_string(e.checks_failed) + "},\n    \"steps\": [";
-  for (size_t i = 0; i < e.steps.size(); ++i) {
-    const StepStatus& s = e.steps[i];
-    j += std::string(i ? ",\n      " : "\n      ") + "{\"name\": " + JsonQuote(s.name) + ", \"state\": \"" +
-         std::string(ToString(s.state)) + "\", \"t_start_s\": " + JsonNumber(s.t_start_s, 3) +
-         ", \"t_end_s\": " + JsonNumber(s.t_end_s, 3) + ", \"message\": " + JsonQuote(s.message) + "}";
+Json ProcedureSummaryOf(const EngineState& e) {
+  if (!e.started) return nullptr;
+  Json steps = Json::array();
+  for (const StepStatus& s : e.steps) {
+    steps.push_back(Json{{"name", s.name},
+                         {"state", ToString(s.state)},
+                         {"t_start_s", Fixed(s.t_start_s, 3)},
+                         {"t_end_s", Fixed(s.t_end_s, 3)},
+                         {"message", s.message}});
   }
-  j += "],\n    \"prompts\": [";
-  for (size_t i = 0; i < e.prompts_log.size(); ++i) j += std::string(i ? ", " : "") + JsonQuote(e.prompts_log[i]);
-  j += "]}";
-  return j;
+  return Json{{"name", e.name},
+              {"path", e.path},
+              {"state", ToString(e.state)},
+              {"stop", ToString(e.stop_kind)},
+              {"error", TextOrNull(e.error)},
+              {"traceback", TextOrNull(e.traceback)},
+              {"line", e.current_line},
+              {"commands_sent", e.commands_sent},
+              {"checks", Json{{"passed", e.checks_passed}, {"failed", e.checks_failed}}},
+              {"steps", steps},
+              {"prompts", e.prompts_log}};
 }
+
 
 }  // namespace tiltops::scripting

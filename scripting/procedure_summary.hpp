@@ -1,14 +1,14 @@
 // Internal to scripting/: the procedure's member of summary.json.
 #pragma once
 
-#include <string>
+#include <nlohmann/json.hpp>
 
 #include "scripting/procedure_api.hpp"
 
 namespace tiltops::scripting {
 
-// `  "procedure": {...}` (name, state, stop, error, traceback, line, counts, steps, prompts),
-// or `  "procedure": null` before any Start.
-std::string SummaryJsonOf(const EngineState& e);
+// The value of summary.json's "procedure" member: {name, path, state, stop, error, traceback,
+// line, commands_sent, checks, steps, prompts}, or null before any Start.
+nlohmann::ordered_json ProcedureSummaryOf(const EngineState& e);
 
 }  // namespace tiltops::scripting

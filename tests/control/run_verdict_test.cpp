@@ -108,8 +108,8 @@ TEST(Summary, IsJsonWithTheVerdictAndTheAlarmCounts) {
   ASSERT_TRUE(session.AdvanceTo(600.0).ok());
   RunFacts f;
   f.procedure_state = "aborted";
-  const std::string text = session.SummaryJson(1.0, "\"procedure\": {\"name\": \"p\", \"state\": \"aborted\"}",
-                                               DecideVerdict(f), f);
+  const nlohmann::ordered_json procedure = {{"procedure", {{"name", "p"}, {"state", "aborted"}}}};
+  const std::string text = session.SummaryJson(1.0, procedure, DecideVerdict(f), f);
   const nlohmann::json j = nlohmann::json::parse(text);
   EXPECT_EQ(j["result"], "aborted");
   EXPECT_EQ(j["exit_code"], 1);

@@ -169,7 +169,7 @@ TEST(ProcedureEngine, NoProcedureToControl) {
   ProcedureEngine e(*s, {});
   EXPECT_THROW(e.ControlProcedure("pause"), std::invalid_argument);
   EXPECT_THROW(e.AnswerPrompt("yes"), std::invalid_argument);
-  EXPECT_EQ(e.SummaryJson(), "  \"procedure\": null");
+  EXPECT_EQ(control::SummaryText(e.Summary()), "{\n  \"procedure\": null\n}\n");
   EXPECT_EQ(e.View().state, ProcedureState::kNone);
 }
 
@@ -291,8 +291,9 @@ TEST(ProcedureEngine, SummaryJsonDescribesTheProcedure) {
   ProcedureEngine e(*s, {});
   s->AdvanceTo(0.0);
   e.Start(WriteProcedure("summary.lua", "step('one', function() check(true, 'fine') end)\nrequire_that(false, 'stop here')\n"));
-  const std::string j = e.SummaryJson();
-  EXPECT_THAT(j, StartsWith("  \"procedure\": {\"name\": \"summary\""));
+  // As summary.json lays it out: one line for the member.
+  const std::string j = control::SummaryText(e.Summary());
+  EXPECT_THAT(j, StartsWith("{\n  \"procedure\": {\"name\": \"summary\""));
   EXPECT_THAT(j, HasSubstr("\"state\": \"failed\", \"stop\": \"check\""));
   EXPECT_THAT(j, HasSubstr("require_that failed: stop here"));
   EXPECT_THAT(j, HasSubstr("{\"name\": \"one\", \"state\": \"passed\""));

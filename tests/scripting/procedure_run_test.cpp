@@ -191,7 +191,7 @@ TEST(HeadlessRun, ReplayOfAConsoleSessionWithAnAnsweredPromptIsByteIdentical) {
         ASSERT_TRUE(r.ok) << r.message;
       }
     }
-    session.Finish(0.0, engine.SummaryJson());
+    session.Finish(0.0, engine.Summary());
   }
   RunOptions o;
   o.procedure_path = procedure;
