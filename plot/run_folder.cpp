@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "util/csv.hpp"
+
 namespace tiltops::plot {
 
 std::string_view Trim(std::string_view s) {
@@ -17,27 +19,7 @@ std::string_view Trim(std::string_view s) {
 }
 
 std::vector<std::string> SplitCsvLine(std::string_view line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        fields.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        fields.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.emplace_back();
-    } else {
-      fields.back() += c;
-    }
-  }
+  std::vector<std::string> fields = util::ParseCsvLine(line);  // the one CSV grammar (util/csv.hpp)
   for (std::string& f : fields) f = std::string(Trim(f));
   return fields;
 }
@@ -83,7 +65,11 @@ CsvInfo ScanCsv(const std::filesystem::path& path, const std::string& var) {
     const std::string_view l = Trim(line);
     if (l.empty() || l.front() == '#') continue;  // gnuplot skips these too
     if (!have_header) {
-      info.columns = SplitCsvLine(l);
+      try {
+        info.columns = SplitCsvLine(l);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("plot " + path.string() + ": header row: " + e.what());
+      }
       have_header = true;
       t_index = info.Index("t_s");
       info.finite_any.assign(info.columns.size(), 0);
@@ -137,7 +123,10 @@ std::vector<double> ExecutedPivotPairs(const std::filesystem::path& path, std::v
   while (std::getline(in, line)) {
     const std::string_view l = Trim(line);
     if (l.empty() || l.front() == '#') continue;
-    header = SplitCsvLine(l);
+    try {
+      header = SplitCsvLine(l);
+    } catch (const std::invalid_argument&) {
+    }
     break;
   }
   const auto index = [&header](std::string_view name) -> std::optional<size_t> {
@@ -153,7 +142,12 @@ std::vector<double> ExecutedPivotPairs(const std::filesystem::path& path, std::v
   while (std::getline(in, line)) {
     const std::string_view l = Trim(line);
     if (l.empty() || l.front() == '#') continue;
-    const std::vector<std::string> f = SplitCsvLine(l);
+    std::vector<std::string> f;
+    try {
+      f = SplitCsvLine(l);
+    } catch (const std::invalid_argument&) {
+      continue;  // a row torn by a killed run: nothing to mark
+    }
     if (f.size() <= std::max(*kind, *t_exec) || f[*kind] != "pivot_pair") continue;
     const std::optional<double> t = ParseDouble(f[*t_exec]);
     if (t && std::isfinite(*t)) times.push_back(*t);

@@ -21,7 +21,8 @@ inline constexpr double kEstimationWindow_s = 7200.0;  // Fig. 8 shows the filte
 inline constexpr double kDaysAxisAbove_s = 2.0 * 86400.0;
 
 std::string_view Trim(std::string_view s);
-// One CSV record; quoted fields may hold commas and "" for a quote (commands.csv's why/args).
+// One CSV record (util::ParseCsvLine), each field trimmed; throws std::invalid_argument on an
+// unclosed quote.
 std::vector<std::string> SplitCsvLine(std::string_view line);
 // A number as the CSVs write it ("+1.5" too); nullopt for anything else.
 std::optional<double> ParseDouble(std::string_view s);

@@ -19,6 +19,7 @@
 #include "control/session.hpp"
 #include "scripting/procedure_api.hpp"
 #include "scripting/procedure_engine.hpp"
+#include "scripting/source_file.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "sim/units.hpp"
 
@@ -26,14 +27,6 @@ namespace tiltops::scripting {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open (no such file?)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // --------------------------------------------------------------------------- a Lua tokenizer
 
@@ -181,7 +174,7 @@ class Checker {
   void Run() {
     std::string source;
     try {
-      source = ReadFile(path_);
+      source = ReadSourceFile(path_);
     } catch (const std::exception& e) {
       Problem(0, e.what());
       return;

@@ -35,6 +35,7 @@
 #include "scripting/sandbox.hpp"
 #include "scripting/procedure_api.hpp"
 #include "scripting/procedure_engine.hpp"
+#include "scripting/source_file.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "sim/units.hpp"
 
@@ -42,14 +43,6 @@ namespace tiltops::scripting {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open (no such file?)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // --------------------------------------------------------------------------- test headers
 
@@ -157,7 +150,7 @@ TestSpec ReadTestSpec(const std::string& file) {
   spec.name = fs::path(file).stem().string();
   spec.dir = fs::path(file).parent_path().string();
   if (spec.dir.empty()) spec.dir = ".";
-  const std::string source = ReadFile(file);
+  const std::string source = ReadSourceFile(file);
   LuaStatePtr state = NewLuaState(64u << 20);
   lua_State* L = state.get();
   OpenSandboxLibs(L);

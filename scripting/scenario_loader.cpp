@@ -37,51 +37,8 @@ std::optional<double> TryParseDuration(std::string_view text, std::string& why) 
   return util::TryParseDuration(text, why);  // the one grammar and range rule (util/time_grammar.hpp)
 }
 
-namespace {
-
-// Days since 1970-01-01 of a proleptic Gregorian date (H. Hinnant's days_from_civil).
-long long DaysFromCivil(long long y, long long m, long long d) {
-  y -= m <= 2 ? 1 : 0;
-  const long long era = (y >= 0 ? y : y - 399) / 400;
-  const long long yoe = y - era * 400;
-  const long long doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
-  const long long doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  return era * 146097 + doe - 719468;
-}
-
-}  // namespace
-
 std::optional<double> TryParseUtc(std::string_view s, std::string& why) {
-  constexpr std::string_view kPattern = "dddd-dd-ddTdd:dd:ddZ";
-  bool shape = s.size() == kPattern.size();
-  for (std::size_t i = 0; shape && i < s.size(); ++i) {
-    const char c = s[i];
-    shape = kPattern[i] == 'd' ? (c >= '0' && c <= '9') : c == kPattern[i];
-  }
-  if (!shape) {
-    why = "not of the form YYYY-MM-DDTHH:MM:SSZ";
-    return std::nullopt;
-  }
-  const auto field = [s](std::size_t pos, std::size_t len) {
-    long long v = 0;
-    for (std::size_t i = pos; i < pos + len; ++i) v = v * 10 + (s[i] - '0');
-    return v;
-  };
-  const long long year = field(0, 4), month = field(5, 2), day = field(8, 2);
-  const long long hour = field(11, 2), minute = field(14, 2), second = field(17, 2);
-  const bool leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
-  constexpr std::array<long long, 12> kDays{31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
-  if (month < 1 || month > 12) {
-    why = "month " + std::to_string(month) + " does not exist";
-  } else if (day < 1 || day > kDays[static_cast<std::size_t>(month - 1)] + (month == 2 && leap ? 1 : 0)) {
-    why = "day " + std::to_string(day) + " does not exist in month " + std::to_string(month);
-  } else if (hour > 23 || minute > 59 || second > 59) {
-    why = "the time of day is out of range (00:00:00 to 23:59:59)";
-  } else {
-    const long long days = DaysFromCivil(year, month, day);
-    return static_cast<double>(days * 86400 + hour * 3600 + minute * 60 + second);
-  }
-  return std::nullopt;
+  return util::TryParseUtc(s, why);  // the one UTC reader (util/time_grammar.hpp)
 }
 
 }  // namespace scenario

@@ -5,13 +5,10 @@
 //   Look angles:    ENU of (r_sat − r_stn) at the station; az = atan2(E, N), el = asin(U/ρ).
 #include "sim/earth.hpp"
 
-#include <array>
 #include <cmath>
-#include <cstdio>
-#include <stdexcept>
-#include <string_view>
 
 #include "sim/units.hpp"
+#include "util/time_grammar.hpp"
 
 namespace tiltops::sim {
 namespace {
@@ -27,27 +24,6 @@ double WrapTwoPi(double x) {
   if (y < 0.0) y += kTwoPi;
   if (y >= kTwoPi) y = 0.0;
   return y;
-}
-
-// Days since 1970-01-01 of a proleptic Gregorian date and back (H. Hinnant's algorithms).
-long long DaysFromCivil(long long y, long long m, long long d) {
-  y -= m <= 2 ? 1 : 0;
-  const long long era = (y >= 0 ? y : y - 399) / 400;
-  const long long yoe = y - era * 400;
-  const long long doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
-  const long long doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  return era * 146097 + doe - 719468;
-}
-void CivilFromDays(long long z, long long& y, long long& m, long long& d) {
-  z += 719468;
-  const long long era = (z >= 0 ? z : z - 146096) / 146097;
-  const long long doe = z - era * 146097;
-  const long long yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-  const long long doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-  const long long mp = (5 * doy + 2) / 153;
-  d = doy - (153 * mp + 2) / 5 + 1;
-  m = mp < 10 ? mp + 3 : mp - 9;
-  y = yoe + era * 400 + (m <= 2 ? 1 : 0);
 }
 
 }  // namespace
@@ -120,54 +96,8 @@ AzElRange LookAngles(double lat_rad, double lon_rad, double alt_m, const Eigen::
   return out;
 }
 
-double ParseIsoUtc(const std::string& s) {
-  constexpr std::string_view kPattern = "dddd-dd-ddTdd:dd:ddZ";
-  bool shape = s.size() == kPattern.size();
-  for (std::size_t i = 0; shape && i < s.size(); ++i) {
-    const char c = s[i];
-    shape = kPattern[i] == 'd' ? (c >= '0' && c <= '9') : c == kPattern[i];
-  }
-  if (!shape) {
-    throw std::invalid_argument("UTC time \"" + s + "\" is not of the form YYYY-MM-DDTHH:MM:SSZ");
-  }
-  const auto field = [&s](std::size_t pos, std::size_t len) {
-    long long v = 0;
-    for (std::size_t i = pos; i < pos + len; ++i) v = v * 10 + (s[i] - '0');
-    return v;
-  };
-  const long long year = field(0, 4), month = field(5, 2), day = field(8, 2);
-  const long long hour = field(11, 2), minute = field(14, 2), second = field(17, 2);
-  const bool leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
-  constexpr std::array<long long, 12> kDays{31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
-  if (month < 1 || month > 12) {
-    throw std::invalid_argument("UTC time \"" + s + "\": month " + std::to_string(month) +
-                                " does not exist");
-  }
-  if (day < 1 || day > kDays[static_cast<std::size_t>(month - 1)] + (month == 2 && leap ? 1 : 0)) {
-    throw std::invalid_argument("UTC time \"" + s + "\": day " + std::to_string(day) +
-                                " does not exist in month " + std::to_string(month));
-  }
-  if (hour > 23 || minute > 59 || second > 59) {
-    throw std::invalid_argument("UTC time \"" + s +
-                                "\": the time of day is out of range (00:00:00 to 23:59:59)");
-  }
-  return static_cast<double>(DaysFromCivil(year, month, day) * 86400 + hour * 3600 + minute * 60 +
-                             second);
-}
+double ParseIsoUtc(const std::string& s) { return util::ParseUtc(s); }
 
-std::string FormatIsoUtc(double unix_s) {
-  const long long total = std::llround(unix_s);
-  long long days = total / 86400, sod = total % 86400;
-  if (sod < 0) {
-    sod += 86400;
-    days -= 1;
-  }
-  long long y = 0, m = 0, d = 0;
-  CivilFromDays(days, y, m, d);
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "%04lld-%02lld-%02lldT%02lld:%02lld:%02lldZ", y, m, d, sod / 3600,
-                (sod % 3600) / 60, sod % 60);
-  return buf;
-}
+std::string FormatIsoUtc(double unix_s) { return util::FormatUtc(std::round(unix_s)); }
 
 }  // namespace tiltops::sim

@@ -51,10 +51,9 @@ struct AzElRange {
 };
 AzElRange LookAngles(double lat_rad, double lon_rad, double alt_m, const Eigen::Vector3d& sat_ecef);
 
-// "YYYY-MM-DDTHH:MM:SSZ" (proleptic Gregorian, UTC) <-> Unix seconds. ParseIsoUtc throws
-// std::invalid_argument saying what is wrong; FormatIsoUtc rounds to the nearest second.
-// (scripting/scenario_loader.cpp has its own reader in an anonymous namespace, above sim/ in
-// the dependency order; this is the one sim/ and control/ use.)
+// "YYYY-MM-DDTHH:MM:SSZ" (proleptic Gregorian, UTC) <-> Unix seconds: util's one UTC grammar
+// (util/time_grammar.hpp). ParseIsoUtc throws std::invalid_argument saying what is wrong;
+// FormatIsoUtc rounds to the nearest second.
 double ParseIsoUtc(const std::string& s);
 std::string FormatIsoUtc(double unix_s);
 

@@ -171,9 +171,8 @@ std::string FormatDurationShort(double s) {
   return fmt::format("{:.1f} d", s / 86400.0);
 }
 
-namespace {
-
-// Days since 1970-01-01 of a proleptic Gregorian date (H. Hinnant's days_from_civil).
+// Days since 1970-01-01 of a proleptic Gregorian date and back (H. Hinnant's
+// days_from_civil / civil_from_days).
 long long DaysFromCivil(long long y, long long m, long long d) {
   y -= m <= 2 ? 1 : 0;
   const long long era = (y >= 0 ? y : y - 399) / 400;
@@ -183,62 +182,95 @@ long long DaysFromCivil(long long y, long long m, long long d) {
   return era * 146097 + doe - 719468;
 }
 
+CivilDate CivilFromDays(long long z) {
+  z += 719468;
+  const long long era = (z >= 0 ? z : z - 146096) / 146097;
+  const long long doe = z - era * 146097;
+  const long long yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const long long doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const long long mp = (5 * doy + 2) / 153;
+  CivilDate c;
+  c.day = doy - (153 * mp + 2) / 5 + 1;
+  c.month = mp < 10 ? mp + 3 : mp - 9;
+  c.year = yoe + era * 400 + (c.month <= 2 ? 1 : 0);
+  return c;
+}
+
+namespace {
+
 bool IsLeap(long long y) { return (y % 4 == 0 && y % 100 != 0) || y % 400 == 0; }
 
 }  // namespace
 
-double ParseUtc(std::string_view text) {
+std::optional<double> TryParseUtc(std::string_view text, std::string& why) {
   const std::string_view s = Trim(text);
-  const auto fail = [&](const char* why) {
-    return std::invalid_argument("UTC time " + QuoteForMessage(s) + ": " + why +
-                                 " (expected YYYY-MM-DDTHH:MM:SSZ, e.g. 2026-03-20T12:00:00Z)");
-  };
+  constexpr const char* kForm = "it is not of the ISO 8601 form YYYY-MM-DDTHH:MM:SSZ";
   std::size_t i = 0;
+  bool form_ok = true;
   const auto field = [&](std::size_t digits, char sep) -> long long {
+    if (!form_ok) return 0;
     const std::size_t start = i;
     const auto v = Digits(s, i, digits);
-    if (!v || i - start != digits) throw fail("it is not in the ISO 8601 form");
-    if (sep != '\0') {
-      if (i >= s.size() || s[i] != sep) throw fail("it is not in the ISO 8601 form");
-      ++i;
+    if (!v || i - start != digits || (sep != '\0' && (i >= s.size() || s[i] != sep))) {
+      form_ok = false;
+      return 0;
     }
+    if (sep != '\0') ++i;
     return *v;
   };
   const long long y = field(4, '-'), mo = field(2, '-'), d = field(2, 'T'), h = field(2, ':'), mi = field(2, ':');
   const long long sec = field(2, '\0');
+  if (!form_ok) {
+    why = kForm;
+    return std::nullopt;
+  }
   double frac = 0.0;
   if (i < s.size() && s[i] == '.') {
     const std::size_t start = i;
     ++i;
     while (i < s.size() && IsDigit(s[i])) ++i;
-    if (i == start + 1) throw fail("the fraction of a second has no digits");
+    if (i == start + 1) {
+      why = "the fraction of a second has no digits";
+      return std::nullopt;
+    }
     std::from_chars(s.data() + start, s.data() + i, frac, std::chars_format::fixed);
   }
-  if (i + 1 != s.size() || s[i] != 'Z') throw fail("it must end in Z (UTC)");
+  if (i + 1 != s.size() || s[i] != 'Z') {
+    why = "it must end in Z (UTC)";
+    return std::nullopt;
+  }
   static constexpr int kDays[] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
-  if (mo < 1 || mo > 12) throw fail("the month must be 01 to 12");
+  if (mo < 1 || mo > 12) {
+    why = fmt::format("month {} does not exist", mo);
+    return std::nullopt;
+  }
   const long long days_in_month = kDays[mo - 1] + (mo == 2 && IsLeap(y) ? 1 : 0);
-  if (d < 1 || d > days_in_month) throw fail("no such day in that month");
-  if (h > 23 || mi > 59 || sec > 59) throw fail("the time of day must be 00:00:00 to 23:59:59");
+  if (d < 1 || d > days_in_month) {
+    why = fmt::format("day {} does not exist in month {} (no such day in {})", d, mo, y);
+    return std::nullopt;
+  }
+  if (h > 23 || mi > 59 || sec > 59) {
+    why = "the time of day is out of range (00:00:00 to 23:59:59)";
+    return std::nullopt;
+  }
   return static_cast<double>(DaysFromCivil(y, mo, d) * 86400 + h * 3600 + mi * 60 + sec) + frac;
+}
+
+double ParseUtc(std::string_view text) {
+  std::string why;
+  if (const auto t = TryParseUtc(text, why)) return *t;
+  throw std::invalid_argument("UTC time " + QuoteForMessage(Trim(text)) + ": " + why +
+                              " (expected YYYY-MM-DDTHH:MM:SSZ, e.g. 2026-03-20T12:00:00Z)");
 }
 
 std::string FormatUtc(double unix_s) {
   if (!std::isfinite(unix_s)) return "----------T--:--:--Z";
   const auto t = static_cast<long long>(std::floor(unix_s));
-  long long days = t >= 0 ? t / 86400 : (t - 86399) / 86400;
+  const long long days = t >= 0 ? t / 86400 : (t - 86399) / 86400;
   const long long sod = t - days * 86400;
-  // H. Hinnant's civil_from_days.
-  days += 719468;
-  const long long era = (days >= 0 ? days : days - 146096) / 146097;
-  const long long doe = days - era * 146097;
-  const long long yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-  const long long doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-  const long long mp = (5 * doy + 2) / 153;
-  const long long d = doy - (153 * mp + 2) / 5 + 1;
-  const long long m = mp < 10 ? mp + 3 : mp - 9;
-  const long long y = yoe + era * 400 + (m <= 2 ? 1 : 0);
-  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}Z", y, m, d, sod / 3600, (sod / 60) % 60, sod % 60);
+  const CivilDate c = CivilFromDays(days);
+  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}Z", c.year, c.month, c.day, sod / 3600, (sod / 60) % 60,
+                     sod % 60);
 }
 
 }  // namespace tiltops::util

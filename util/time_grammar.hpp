@@ -44,11 +44,22 @@ std::string FormatClock(double seconds);
 // Short human text: "45 s", "15 min", "1.5 h", "2.0 d".
 std::string FormatDurationShort(double seconds);
 
-// "2026-03-20T12:00:00Z" -> seconds since 1970-01-01T00:00:00Z (proleptic Gregorian, no
-// leap seconds). Throws std::invalid_argument naming what is wrong.
+// "2026-03-20T12:00:00Z" or "...:00.25Z" -> seconds since 1970-01-01T00:00:00Z (proleptic
+// Gregorian, no leap seconds): the one UTC reader (scenario epochs, OEM/OPM files, the CLI).
+// TryParseUtc sets `why` ("day 30 does not exist in month 2 (no such day in 2026)", "month 13
+// does not exist", "it must end in Z (UTC)", ...); ParseUtc throws std::invalid_argument
+//   UTC time "2026-13-01T00:00:00Z": month 13 does not exist (expected YYYY-MM-DDTHH:MM:SSZ, ...)
+std::optional<double> TryParseUtc(std::string_view text, std::string& why);
 double ParseUtc(std::string_view text);
 // Whole seconds (rounded down): "2026-03-20T12:00:00Z".
 std::string FormatUtc(double unix_s);
+
+// Days since 1970-01-01 of a proleptic Gregorian date, and back.
+struct CivilDate {
+  long long year = 1970, month = 1, day = 1;
+};
+long long DaysFromCivil(long long year, long long month, long long day);
+CivilDate CivilFromDays(long long days);
 
 // `text` in double quotes for a message, cut after 64 characters ("…" marks the cut) and
 // with control characters shown as \xNN, so a hostile value never floods the terminal.
