@@ -25,7 +25,7 @@ int RunRunCommand(int argc, char** argv) {
       "tiltops run");
   std::string procedure, scenario, duration, seed, operator_path, out, opm;
   std::vector<std::string> answers;
-  bool instructor = false, quiet = false, strict_operator = false;
+  bool instructor = false, quiet = false, strict_operator = false, no_journal = false;
   app.add_option("procedure", procedure, "the procedure to run; none: the ground loop alone")->type_name("PROCEDURE.lua");
   app.add_option("--scenario", scenario, "a scenario file, or a name in procedures/scenarios/ (default koreasat_i2)")->type_name("FILE|NAME");
   app.add_option("--duration", duration, "how long to simulate: 90, 90s, 15m, 1.5h, 3d, 01:30:00, 1d01:00:00")->type_name("DURATION");
@@ -39,6 +39,7 @@ int RunRunCommand(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress and no run line unless the run fails");
   app.add_option("--opm", opm, "the run's orbit (truth and ground knowledge) from a CCSDS OPM (KVN)")->type_name("FILE.opm");
   app.add_flag("--strict-operator", strict_operator, "any rejected operator line ends the run with exit 2 (for CI)");
+  app.add_flag("--no-journal", no_journal, "no session journal (session.db) in the run folder (what campaign runs do)");
   bool help = false;
   const std::vector<std::string> extra = ParseSubcommand(app, argc, argv, help);
   if (help) return 0;
@@ -78,6 +79,7 @@ int RunRunCommand(int argc, char** argv) {
   o.progress = !quiet;
   o.opm_path = opm;
   o.strict_operator = strict_operator;
+  o.journal = !no_journal;
   const scripting::RunOutcome r = scripting::RunHeadless(o, std::cerr);
   // Bad input was reported as it was found (stderr); nothing ran, so no run line.
   if (r.exit_code == 2 && r.sim_s == 0.0) return 2;

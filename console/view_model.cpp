@@ -1,9 +1,10 @@
 #include "console/view_model.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <ctime>
 #include <regex>
+
+#include <fmt/format.h>
 
 #include "control/command.hpp"
 #include "sim/units.hpp"
@@ -17,12 +18,6 @@ using control::CommandKind;
 using control::CommandSource;
 using control::CommandState;
 
-std::string Format(const char* fmt, auto... args) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
-
 // The value a command carries, in display units, for the schedule's planned/final columns.
 std::string CommandValue(const Command& c, double v) {
   if (std::isnan(v)) return {};
@@ -31,7 +26,7 @@ std::string CommandValue(const Command& c, double v) {
     case CommandKind::kPivotStep:
     case CommandKind::kPitchBias: return FormatSigned(deg(v), 4) + " deg";
     case CommandKind::kPitchReference: return FormatSigned(deg(v), 5) + " deg";
-    case CommandKind::kTorquer: return Format("%+d", static_cast<int>(v));
+    case CommandKind::kTorquer: return fmt::format("{:+d}", static_cast<int>(v));
   }
   return {};
 }
@@ -234,17 +229,19 @@ void BuildSchedule(const control::Session& s, std::vector<ScheduleRow>& out) {
     r.kind = ScheduleRow::Kind::kSummary;
     std::string text;
     if (sc.control.pitch.enabled) {
-      text = Format("pitch ref every %.0f s (ground loop)%s", sc.control.pitch.update_s,
-                    s.held(control::Axis::kPitch) ? " HELD" : "");
+      text = fmt::format("pitch ref every {:.0f} s (ground loop){}", sc.control.pitch.update_s,
+                         s.held(control::Axis::kPitch) ? " HELD" : "");
     }
     if (sc.control.torquer.enabled) {
       text += std::string(text.empty() ? "" : "; ") + "torquer " + (s.torquer_auto() ? "auto" : "manual") +
-              Format(" %+d", s.commanded_polarity());
+              fmt::format(" {:+d}", s.commanded_polarity());
     }
     if (sc.control.pivot.enabled) {
       text += std::string(text.empty() ? "" : "; ") +
-              (s.pivot_autoschedule() ? Format("pivot pairs every %.0f min (ground loop)", sc.control.pivot.interval_s / 60.0)
-                                      : std::string("pivot pairs from the plan"));
+              (!s.pivot_autoschedule() ? std::string("pivot pairs from the plan")
+               : sc.control.pivot.mode == sim::PivotMode::kContinuous
+                   ? fmt::format("pivot feed-forward every {:.0f} s (ground loop)", sc.control.pivot.update_s)
+                   : fmt::format("pivot pairs every {:.0f} min (ground loop)", sc.control.pivot.interval_s / 60.0));
     }
     r.text = text;
     out.push_back(std::move(r));
@@ -356,17 +353,8 @@ const char* PanelName(Panel p) {
 }
 
 std::string WindowName(double seconds) {
-  if (seconds >= 86400.0) return Format("%.0f d", seconds / 86400.0);
-  return Format("%.0f h", seconds / 3600.0);
-}
-
-std::string FormatClock(double seconds) {
-  if (!std::isfinite(seconds)) return "--:--:--";
-  if (seconds < 0) return "-" + FormatClock(-seconds);
-  const long long s = static_cast<long long>(std::floor(seconds));
-  const long long d = s / 86400, h = (s / 3600) % 24, m = (s / 60) % 60, sec = s % 60;
-  if (d > 0) return Format("%lldd%02lld:%02lld:%02lld", d, h, m, sec);
-  return Format("%02lld:%02lld:%02lld", h, m, sec);
+  if (seconds >= 86400.0) return fmt::format("{:.0f} d", seconds / 86400.0);
+  return fmt::format("{:.0f} h", seconds / 3600.0);
 }
 
 std::string FormatCountdown(double seconds) {
@@ -388,14 +376,14 @@ std::string FormatUtc(double unix_s) {
 std::string FormatSigned(double v, int decimals) {
   if (!std::isfinite(v)) return {};
   if (v == 0.0) v = 0.0;  // no "-0.000"
-  std::string s = Format("%+.*f", decimals, v);
+  std::string s = fmt::format("{:+.{}f}", v, decimals);
   if (s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s[0] = '+';
   return s;
 }
 
 std::string FormatWarp(double warp) {
-  if (warp >= 10.0) return Format("%.0fx", warp);
-  return Format("%.3gx", warp);
+  if (warp >= 10.0) return fmt::format("{:.0f}x", warp);
+  return fmt::format("{:.3g}x", warp);
 }
 
 std::string ProcedureStateName(scripting::ProcedureState s) {

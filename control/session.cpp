@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "control/journal.hpp"
+#include "control/pivot_feed_forward.hpp"
 #include "control/frame_record.hpp"
 #include "control/recorder.hpp"
 #include "control/target_reference.hpp"
@@ -34,8 +35,6 @@ class ScopedTimer {
   double& sink_;
   Clock::time_point start_;
 };
-
-constexpr double kPivotScheduleHorizon_s = 6 * 3600.0;
 
 // What the ground filter knows of the environment: the field the torquer works against
 // (its f(t, x) of Eq. 33 has the torquer torque only), not the truth's disturbances.
@@ -354,43 +353,6 @@ void Session::TorquerCycle() {
   Submit(r);
 }
 
-void Session::TopUpPivotSchedule() {
-  if (!scenario_.control.pivot.enabled || !pivot_autoschedule_) return;
-  while (next_pivot_slot_ <= t_ + kPivotScheduleHorizon_s) {
-    if (next_pivot_slot_ >= t_) {
-      CommandRequest r;
-      r.kind = CommandKind::kPivotPair;
-      r.source = CommandSource::kGroundLoop;
-      r.origin = "ground loop";
-      r.t_tag = next_pivot_slot_;
-      r.closed_loop = true;
-      Submit(r);
-    }
-    next_pivot_slot_ += scenario_.control.pivot.interval_s;
-  }
-}
-
-void Session::SetPivotAutoschedule(bool on, CommandSource source, const std::string& origin) {
-  if (on == pivot_autoschedule_) return;
-  pivot_autoschedule_ = on;
-  Log(source == CommandSource::kOperator ? EventKind::kOperator : EventKind::kProcedure, origin,
-      on ? "ground loop schedules the pivot pairs" : "ground loop pivot schedule off (pairs come from a plan)");
-  if (!on) {
-    last_pivot_pair_t_ = std::max(last_pivot_pair_t_, t_);  // the plan takes over from now
-    for (const Command* c : queue_.Upcoming()) {
-      if (c->source == CommandSource::kGroundLoop && c->kind == CommandKind::kPivotPair &&
-          c->state == CommandState::kPlanned) {
-        Transition(*queue_.Find(c->id), CommandState::kCancelled, "superseded by " + origin);
-      }
-    }
-  } else {
-    // Resume on the scenario's cadence from now.
-    const double interval = scenario_.control.pivot.interval_s;
-    const double first = scenario_.control.pivot.first_s;
-    next_pivot_slot_ = first + std::ceil(std::max(0.0, t_ - first) / interval) * interval;
-  }
-}
-
 void Session::SetTorquerAuto(bool on, CommandSource source, const std::string& origin) {
   if (on == torquer_auto_) return;
   torquer_auto_ = on;
@@ -445,6 +407,8 @@ std::string Session::ValidateStatic(const Command& c) const {
     case CommandKind::kPivotStep:
       if (!std::isfinite(c.value) || c.value == 0.0 || std::abs(c.value) > 2.0 * sc.pivot_max_rad)
         return fmt::format("pivot step {:+.3f} deg must be non-zero and within ±{:.2f} deg", deg(c.value), deg(2.0 * sc.pivot_max_rad));
+      if (c.closed_loop && !(std::abs(c.rate) <= sc.pivot_rate_max_rad_s))  // the continuous feed-forward's own rate
+        return fmt::format("pivot rate {:+.4f} deg/s beyond the limit ±{:.4f} deg/s", deg(c.rate), deg(sc.pivot_rate_max_rad_s));
       break;
     case CommandKind::kTorquer:
       if (c.polarity < -1 || c.polarity > 1) return fmt::format("torquer polarity {} must be -1, 0 or +1", c.polarity);
@@ -462,7 +426,8 @@ std::string Session::ValidateAtSend(const Command& c) const {
       return fmt::format("pivot rate {:+.4f} deg/s beyond the limit ±{:.4f} deg/s", deg(c.rate), deg(sc.pivot_rate_max_rad_s));
     }
     const double busy = sim_.timeline().PivotBusyUntil();
-    if (busy > t_) return fmt::format("pivot busy until t={:.1f} s (a pulse is still running)", busy);
+    // (a feed-forward pulse ends at the next update up to rounding: 1 ns is not "busy")
+    if (busy > t_ + 1e-9) return fmt::format("pivot busy until t={:.1f} s (a pulse is still running)", busy);
     for (const Command* other : queue_.Upcoming()) {
       if (other->id != c.id && other->state == CommandState::kSent && AxisOf(other->kind) == Axis::kPivot) {
         return fmt::format("pivot busy: #{} is on its way (executes at t={:.1f} s)", other->id,
@@ -524,6 +489,14 @@ Command Session::MakeCommand(const CommandRequest& r) const {
       c.rate = r.rate;
       c.planned = r.rate;
     }
+  } else if (c.kind == CommandKind::kPivotStep && c.closed_loop) {
+    // The continuous feed-forward: planned on the ideal profile, recomputed when sent.
+    const PivotFeedForwardStep s = PredictPivotFeedForward(c.t_tag, scenario_.control.pivot.update_s,
+                                                           scenario_.control.uplink_delay_s, pivot_, reference_);
+    c.value = s.delta_rad;
+    c.rate = s.rate_rad_s;
+    c.tau = s.duration_s;
+    c.planned = c.value;
   } else if (c.kind == CommandKind::kTorquer) {
     c.planned = c.polarity;
   } else {
@@ -589,6 +562,15 @@ bool Session::ArmAndSend(Command& c) {
     c.why = fmt::format("roll {} {:+.3f} deg, predicted {:+.3f} deg at +{:.0f} min, ref {:+.3f} deg",
                    scenario_.control.feedback == sim::FeedbackSource::kTruth ? "true" : "est", deg(p.roll_now_rad),
                    deg(p.roll_predicted_rad), pivot_.lead_s() / 60.0, deg(p.roll_target_rad));
+  } else if (c.closed_loop && c.kind == CommandKind::kPivotStep) {
+    // From the pivot where it will be when the pulse arrives onto γ* at the next update.
+    const PivotFeedForwardStep s = CalcPivotFeedForward(t_, scenario_.control.pivot.update_s,
+                                                        scenario_.control.uplink_delay_s, ProjectedPivot(), pivot_, reference_);
+    c.value = s.delta_rad;
+    c.rate = s.rate_rad_s;
+    c.tau = s.duration_s;
+    c.why = fmt::format("feed-forward to the ideal pivot {:+.4f} deg at +{:.0f} s", deg(s.target_rad),
+                        scenario_.control.pivot.update_s);
   }
   switch (c.kind) {
     case CommandKind::kPivotPair: c.final_value = c.rate; break;
@@ -632,6 +614,10 @@ void Session::Execute(Command& c) {
       sim_.AddPivotPulse({t_ + c.gap, t_ + c.gap + c.tau, c.rate});
       break;
     case CommandKind::kPivotStep: {
+      if (c.closed_loop) {  // the continuous feed-forward: its own rate, until the next update
+        sim_.AddPivotPulse({t_, t_ + c.tau, c.rate});
+        break;
+      }
       const double rate_max = scenario_.spacecraft.pivot_rate_max_rad_s;
       sim_.AddPivotPulse({t_, t_ + std::abs(c.value) / rate_max, std::copysign(rate_max, c.value)});
       break;
@@ -675,14 +661,15 @@ void Session::ProcessDueCommands() {
 
 // --------------------------------------------------------------------------- output
 
-void Session::Finish(double wall_s, const std::string& extra_json) {
+void Session::Finish(double wall_s, const nlohmann::ordered_json& extra) {
   if (journal_) journal_->Flush(*this);
-  if (recorder_) recorder_->Finish(*this, SummaryJson(wall_s, extra_json));
+  if (recorder_) recorder_->Finish(*this, SummaryJson(wall_s, extra));
 }
 
-void Session::Finish(double wall_s, const std::string& extra_json, const RunVerdict& verdict, const RunFacts& facts) {
+void Session::Finish(double wall_s, const nlohmann::ordered_json& extra, const RunVerdict& verdict,
+                     const RunFacts& facts) {
   if (journal_) journal_->Flush(*this);
-  if (recorder_) recorder_->Finish(*this, SummaryJson(wall_s, extra_json, verdict, facts));
+  if (recorder_) recorder_->Finish(*this, SummaryJson(wall_s, extra, verdict, facts));
 }
 
 }  // namespace tiltops::control

@@ -182,13 +182,15 @@ class Session {
   Journal* journal() { return journal_.get(); }
   // Write commands.csv, operator.txt and summary.json. Safe to call more than once. Without
   // a verdict the checks decide the result (the console); a headless run passes its own.
-  void Finish(double wall_s, const std::string& extra_json = {});
-  void Finish(double wall_s, const std::string& extra_json, const RunVerdict& verdict, const RunFacts& facts);
-  std::string SummaryJson(double wall_s, const std::string& extra_json = {}) const;
-  std::string SummaryJson(double wall_s, const std::string& extra_json, const RunVerdict& verdict,
+  // `extra`: an object whose members are added to the summary (the procedure's, the console's).
+  void Finish(double wall_s, const nlohmann::ordered_json& extra = nlohmann::ordered_json::object());
+  void Finish(double wall_s, const nlohmann::ordered_json& extra, const RunVerdict& verdict, const RunFacts& facts);
+  std::string SummaryJson(double wall_s, const nlohmann::ordered_json& extra = nlohmann::ordered_json::object()) const;
+  std::string SummaryJson(double wall_s, const nlohmann::ordered_json& extra, const RunVerdict& verdict,
                           const RunFacts& facts) const;
-  // Everything but the verdict, as a JSON value (extra_json: "key": value members to add).
-  nlohmann::ordered_json SummaryObject(double wall_s, const std::string& extra_json = {}) const;
+  // Everything but the verdict, as a JSON value.
+  nlohmann::ordered_json SummaryObject(double wall_s,
+                                       const nlohmann::ordered_json& extra = nlohmann::ordered_json::object()) const;
   const SessionTiming& timing() const { return timing_; }
   // The instant at which the (estimated or true) attitude the controllers use is taken.
   Eigen::Vector3d FeedbackAttitude() const;  // (yaw, roll, pitch) rad
@@ -198,6 +200,7 @@ class Session {
   void PitchCycle();
   void TorquerCycle();
   void TopUpPivotSchedule();
+  double PivotCadence() const;  // interval_s (pairs) or update_s (continuous)
   void ProcessDueCommands();
   bool ArmAndSend(Command& c);
   void Execute(Command& c);

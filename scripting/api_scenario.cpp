@@ -31,6 +31,8 @@ void BuildScenarioTable(lua_State* L, const control::Session& s) {
   SetNumber(L, "first_s", sc.control.pivot.first_s);
   SetNumber(L, "tau_s", sc.control.pivot.tau_s);
   SetNumber(L, "lead_s", sc.control.pivot.lead_s);
+  SetString(L, "mode", sc.control.pivot.mode == sim::PivotMode::kContinuous ? "continuous" : "pairs");
+  SetNumber(L, "update_s", sc.control.pivot.update_s);
   SetNumber(L, "max_deg", deg(sc.spacecraft.pivot_max_rad));
   SetNumber(L, "rate_max_deg_s", deg(sc.spacecraft.pivot_rate_max_rad_s));
   lua_setfield(L, -2, "pivot");

@@ -1,6 +1,7 @@
 // The campaign report's figures: data files and one gnuplot script in DIR/figures/.
 //   sweep:        <metric>.png, the metric against the swept parameter with the most numeric
 //                 values, one curve per combination of the others
+//   cases:        cases_<metric>.png, one bar per run when no parameter is numeric in all
 //   monte_carlo:  hist_<metric>.png, a histogram per numeric metric (√n bins, at most 30)
 //   bands:        band_<column>.png, the 5/50/95 % percentiles across runs over time of a
 //                 telemetry.csv column (every run shares the telemetry time grid)
@@ -109,6 +110,7 @@ std::vector<std::string> WriteCampaignFigures(const FigureInput& in, std::vector
     return any;
   };
 
+  bool by_parameter = false;  // a sweep drawn against a numeric parameter
   if (in.manifest.at("kind") == "sweep" && !params.empty()) {
     // x: the numeric parameter with the most distinct values; the others make the curves.
     std::string x;
@@ -129,6 +131,7 @@ std::vector<std::string> WriteCampaignFigures(const FigureInput& in, std::vector
       }
     }
     if (!x.empty()) {
+      by_parameter = true;
       std::map<std::string, std::vector<const Json*>> groups;
       for (const Json& row : in.rows) {
         std::string key;
@@ -160,6 +163,32 @@ std::vector<std::string> WriteCampaignFigures(const FigureInput& in, std::vector
               "\nset xlabel " + GpString(x) + "\nset ylabel " + GpString(k) + "\n" + plot + "\n";
         pngs.push_back(fig + "/" + FileName(k) + ".png");
       }
+    }
+  }
+
+  if (in.manifest.at("kind") == "sweep" && !by_parameter) {
+    // Cases with no parameter numeric in every run (strategies): one bar per run, labelled
+    // with its parameters.
+    for (const std::string& k : metrics) {
+      if (!numeric_metric(k)) continue;
+      std::string dat = "# run, " + k + ", label\n";
+      for (std::size_t i = 0; i < in.rows.size(); ++i) {
+        const Json& row = in.rows[i];
+        std::string label;
+        for (const std::string& p : params) {
+          const Json& v = row["params"][p];
+          if (!v.is_null()) label += (label.empty() ? "" : " ") + p.substr(p.rfind('.') + 1) + "=" + Label(v);
+        }
+        const Json& v = row["metrics"][k];
+        dat += std::to_string(i) + " " + (v.is_number() ? Num(v.get<double>()) : "NaN") + " \"" + label + "\"\n";
+      }
+      const std::string name = "cases_" + FileName(k);
+      WriteFile(fig + "/" + name + ".dat", dat);
+      gp += "\nset output " + GpString(name + ".png") + "\nset title " + GpString(k + " by run") +
+            "\nset xlabel ''\nset ylabel " + GpString(k) + "\nset xtics rotate by -30\nset style fill solid 0.5\n"
+            "set boxwidth 0.7\nplot " + GpString(name + ".dat") + " using 1:2:xticlabels(3) with boxes notitle\n"
+            "set style fill empty\nset xtics norotate\n";
+      pngs.push_back(fig + "/" + name + ".png");
     }
   }
 

@@ -20,6 +20,7 @@
 #include <functional>
 #include <map>
 #include <numbers>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -247,6 +248,28 @@ void CheckPath(const std::string& path, const std::string& file, const std::stri
   }
 }
 
+// cases = { { ["control.pivot.mode"] = "pairs", ["control.pivot.lead_s"] = 0 }, {...}, ... }
+std::vector<std::vector<std::pair<std::string, ParamValue>>> ReadCases(const Json& cases, const std::string& file) {
+  const auto fail = [&](const std::string& what) { return std::invalid_argument("campaign " + file + ": " + what); };
+  if (!cases.is_array() || cases.empty()) {
+    throw fail("cases must be a non-empty list of tables { [\"path\"] = value, ... }, got " + cases.dump());
+  }
+  if (cases.size() > static_cast<std::size_t>(kMaxRuns)) throw fail("cases has more than " + std::to_string(kMaxRuns) + " runs");
+  std::vector<std::vector<std::pair<std::string, ParamValue>>> out;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const std::string entry = "cases[" + std::to_string(k + 1) + "]";
+    const Json& one = cases[k];
+    if (!one.is_object() || one.empty()) throw fail(entry + " must be a non-empty table { [\"path\"] = value }, got " + one.dump());
+    std::vector<std::pair<std::string, ParamValue>> params;
+    for (auto it = one.begin(); it != one.end(); ++it) {  // sorted by path
+      CheckPath(it.key(), file, entry + "[\"" + it.key() + "\"]");
+      params.emplace_back(it.key(), ToParam(*it, fail(entry + "[\"" + it.key() + "\"] must be a number, string or boolean, got " + it->dump())));
+    }
+    out.push_back(std::move(params));
+  }
+  return out;
+}
+
 Distribution ToDistribution(const Json& v, const std::string& file, const std::string& entry) {
   const auto fail = [&](const std::string& what) { return std::invalid_argument("campaign " + file + ": " + entry + " " + what); };
   if (!v.is_object() || !v.contains("distribution")) {
@@ -377,12 +400,17 @@ Campaign Parse(const Json& root, const std::string& file, const fs::path& dir) {
 
   const Json* sweep = top.Get("sweep");
   const Json* mc = top.Get("monte_carlo");
-  if ((sweep == nullptr) == (mc == nullptr)) throw error("needs exactly one of sweep = {...} or monte_carlo = {...}");
+  const Json* cases = top.Get("cases");
+  if ((sweep != nullptr) + (mc != nullptr) + (cases != nullptr) != 1) {
+    throw error("needs exactly one of sweep = {...}, cases = {...} or monte_carlo = {...}");
+  }
   if (const Json* seed = top.Get("seed")) {
     c.has_seed = true;
     c.seed = WholeNumber(*seed, top.Error("seed", "must be an integer >= 0, got " + seed->dump()));
   }
-  if (sweep != nullptr) {
+  if (cases != nullptr) {
+    c.cases = ReadCases(*cases, file);
+  } else if (sweep != nullptr) {
     if (!sweep->is_object() || sweep->empty()) throw error("sweep must name at least one field: { [\"orbit.i_deg\"] = {0.5, 1, 2} }");
     long total = 1;
     for (auto it = sweep->begin(); it != sweep->end(); ++it) {  // nlohmann objects iterate sorted
@@ -505,6 +533,12 @@ std::vector<std::string> ParameterPaths(const Campaign& c) {
   std::vector<std::string> out;
   if (c.monte_carlo) {
     for (const auto& [p, d] : c.vary) out.push_back(p);
+  } else if (!c.cases.empty()) {
+    std::set<std::string> paths;  // the union, sorted; a case without one keeps the scenario's value
+    for (const auto& one : c.cases) {
+      for (const auto& [p, v] : one) paths.insert(p);
+    }
+    out.assign(paths.begin(), paths.end());
   } else {
     for (const auto& [p, v] : c.sweep) out.push_back(p);
   }
@@ -531,14 +565,28 @@ std::vector<RunSpec> ExpandRuns(const Campaign& c) {
     }
     return runs;
   }
+  // A sweep's or a case list's run k of n: the campaign's seed, if it has one.
+  const auto listed_run = [&](long k, long n) {
+    RunSpec r;
+    r.index = static_cast<int>(k);
+    r.id = make_id(static_cast<int>(k), n);
+    r.has_seed = c.has_seed;
+    r.seed = c.seed;
+    return r;
+  };
+  if (!c.cases.empty()) {
+    const long n = static_cast<long>(c.cases.size());
+    for (long k = 0; k < n; ++k) {
+      RunSpec r = listed_run(k, n);
+      r.params = c.cases[static_cast<std::size_t>(k)];
+      runs.push_back(std::move(r));
+    }
+    return runs;
+  }
   long total = 1;
   for (const auto& [p, v] : c.sweep) total *= static_cast<long>(v.size());
   for (long k = 0; k < total; ++k) {
-    RunSpec r;
-    r.index = static_cast<int>(k);
-    r.id = make_id(static_cast<int>(k), total);
-    r.has_seed = c.has_seed;
-    r.seed = c.seed;
+    RunSpec r = listed_run(k, total);
     long rest = k;
     std::vector<std::size_t> digit(c.sweep.size());
     for (std::size_t a = c.sweep.size(); a-- > 0;) {  // the last axis varies fastest
@@ -611,7 +659,13 @@ void ValidateCampaign(const Campaign& c, const std::vector<RunSpec>& runs) {
     probe.params = {{path, Typical(d)}};
     load(probe, "monte_carlo.vary[\"" + path + "\"]");
   }
-  if (c.sweep.empty() && c.vary.empty()) load(probe, "scenario");
+  for (std::size_t k = 0; k < c.cases.size(); ++k) {
+    for (const auto& [path, value] : c.cases[k]) {
+      probe.params = {{path, value}};
+      load(probe, "cases[" + std::to_string(k + 1) + "][\"" + path + "\"]");
+    }
+  }
+  if (c.sweep.empty() && c.vary.empty() && c.cases.empty()) load(probe, "scenario");
   for (const RunSpec& r : runs) load(r, "run " + r.id + " (" + ParamsText(r.params) + ")");
 }
 

@@ -8,6 +8,7 @@
 //     name = "inclination_limit", scenario = "koreasat_i2", procedure = "daily_plan.lua",
 //     duration = "1d", metrics = { "tracking.roll.max_deg", "result" },
 //     sweep = { ["orbit.i_deg"] = { 0.5, 1, 2, 3, 4 } },                 -- a grid, or
+//     cases = { { ["control.pivot.mode"] = "continuous" }, { ... } },    -- a list, or
 //     monte_carlo = { runs = 100, seed0 = 1,
 //                     vary = { ["initial.roll_deg"] = normal(0, 0.3) } },
 //   }
@@ -68,6 +69,8 @@ struct Campaign {
   bool monte_carlo = false;
   // sweep: the grid's axes, sorted by path; the first varies slowest.
   std::vector<std::pair<std::string, std::vector<ParamValue>>> sweep;
+  // cases: an explicit list of runs, each its own set of path = value (sorted by path).
+  std::vector<std::vector<std::pair<std::string, ParamValue>>> cases;
   bool has_seed = false;    // sweep: every run's seed (else the scenario's own)
   std::uint64_t seed = 0;
   // monte_carlo: run k has seed seed0 + k and draws `vary` (sorted by path) from it.

@@ -78,7 +78,8 @@ Json Identity(const Json& m) {
 std::vector<std::string> ChildArguments(const Json& manifest) {
   std::vector<std::string> args{"run"};
   if (const std::string p = manifest.at("procedure").get<std::string>(); !p.empty()) args.push_back(p);
-  for (const char* a : {"--scenario", "scenario.lua", "--out", ".", "--quiet"}) args.emplace_back(a);
+  // No session journal: a campaign reads summary.json; session.db cost ~4 % of a run's CPU.
+  for (const char* a : {"--scenario", "scenario.lua", "--out", ".", "--quiet", "--no-journal"}) args.emplace_back(a);
   for (const Json& kv : manifest.at("answers")) {
     args.emplace_back("--answer");
     args.push_back(kv[0].get<std::string>() + "=" + kv[1].get<std::string>());

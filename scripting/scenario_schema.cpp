@@ -227,6 +227,7 @@ void ReadControl(Reader& top, sim::ControlParams& control) {
     control.pivot.interval_s = *interval;
     control.pivot.tau_s = *tau;
     control.pivot.lead_s = *p.Number("lead_s", "s").NonNegative();
+    ReadPivotMode(p, control);  // scenario_schema_pivot.cpp
     p.Finish();
   }
   {

@@ -97,8 +97,15 @@ struct PitchControlParams {
   double update_s = 20.0;       // ground reference update interval
 };
 
+// kPairs: the ground loop sends pulse pairs every interval_s (Eqs. 30/37). kContinuous: every
+// update_s it sends one pivot-rate pulse that moves the pivot onto the ideal profile
+// γ*(t + update_s) (control/pivot_feed_forward.hpp): a feed-forward, no roll feedback.
+enum class PivotMode { kPairs, kContinuous };
+
 struct PivotControlParams {
   bool enabled = true;
+  PivotMode mode = PivotMode::kPairs;
+  double update_s = 60.0;       // kContinuous: one rate pulse per update
   double interval_s = 1800.0;   // one pulse pair every half hour
   double first_s = 0.0;         // time of the first pair after the run start
   double tau_s = 10.0;          // pulse duration τ

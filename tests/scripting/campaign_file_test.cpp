@@ -24,6 +24,17 @@ Campaign FromText(const std::string& body) {
 
 double Num(const ParamValue& v) { return std::get<double>(v); }
 
+// What loading, expanding and validating the campaign says ("accepted" when nothing).
+std::string RefusalOf(const std::string& body) {
+  try {
+    const Campaign c = FromText(body);
+    ValidateCampaign(c, ExpandRuns(c));
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
 TEST(CampaignFile, GridIsTheCartesianProductLastAxisFastest) {
   const Campaign c = FromText(R"(sweep = { ["orbit.i_deg"] = { 1, 2, 3 }, ["control.torquer.law"] = { "paper", "momentum" } },
                                  seed = 5)");
@@ -97,30 +108,57 @@ TEST(CampaignFile, NormalDrawsHaveTheirMeanAndSigma) {
 }
 
 TEST(CampaignFile, RefusesBadEntriesNamingThem) {
-  const auto message = [](const std::string& body) {
-    try {
-      const Campaign c = FromText(body);
-      ValidateCampaign(c, ExpandRuns(c));
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
-  EXPECT_NE(message(R"(sweep = { ["control.torquer.treshold_deg"] = { 0.1 } })").find(
+  EXPECT_NE(RefusalOf(R"(sweep = { ["control.torquer.treshold_deg"] = { 0.1 } })").find(
                 "sweep[\"control.torquer.treshold_deg\"]: scenario runs/check/scenario.lua: unknown field "
                 "control.torquer.treshold_deg; did you mean threshold_deg?"),
             std::string::npos);
-  EXPECT_NE(message(R"(monte_carlo = { runs = 2, vary = { ["initial.roll_deg"] = normal(0, -1) } })")
+  EXPECT_NE(RefusalOf(R"(monte_carlo = { runs = 2, vary = { ["initial.roll_deg"] = normal(0, -1) } })")
                 .find("monte_carlo.vary[\"initial.roll_deg\"] normal(mu, sigma): sigma must be >= 0, got -1"),
             std::string::npos);
-  EXPECT_NE(message("sweep = {}").find("sweep must name at least one field"), std::string::npos);
-  EXPECT_NE(message(R"(sweep = { ["orbit.i_deg"] = { 1, -2 } })").find("run 0001 (orbit.i_deg = -2)"), std::string::npos);
-  EXPECT_NE(message(R"(monte_carlo = { runs = 2, vary = { ["orbit.i_deg"] = 3 } })")
+  EXPECT_NE(RefusalOf("sweep = {}").find("sweep must name at least one field"), std::string::npos);
+  EXPECT_NE(RefusalOf(R"(sweep = { ["orbit.i_deg"] = { 1, -2 } })").find("run 0001 (orbit.i_deg = -2)"), std::string::npos);
+  EXPECT_NE(RefusalOf(R"(monte_carlo = { runs = 2, vary = { ["orbit.i_deg"] = 3 } })")
                 .find("monte_carlo.vary[\"orbit.i_deg\"] must be normal(mu, sigma), uniform(a, b) or choice{...}"),
             std::string::npos);
-  EXPECT_NE(message(R"(sweep = { ["orbit.i_deg"] = { 1 } }, metrics = {})").find("metrics must be a non-empty list"),
+  EXPECT_NE(RefusalOf(R"(sweep = { ["orbit.i_deg"] = { 1 } }, metrics = {})").find("metrics must be a non-empty list"),
             std::string::npos);
-  EXPECT_NE(message("sweep = { [\"orbit.i_deg\"] = { 1 } }, x = os.exit()").find("undefined global 'os'"), std::string::npos);
+  EXPECT_NE(RefusalOf("sweep = { [\"orbit.i_deg\"] = { 1 } }, x = os.exit()").find("undefined global 'os'"), std::string::npos);
+}
+
+TEST(CampaignFile, CasesAreRunsInTheirOrderWithTheUnionOfTheirPaths) {
+  const Campaign c = FromText(R"(cases = {
+      { ["control.pivot.mode"] = "pairs", ["control.pivot.interval_s"] = 600 },
+      { ["control.pivot.mode"] = "continuous", ["control.pivot.update_s"] = 120 } }, seed = 3)");
+  const std::vector<RunSpec> runs = ExpandRuns(c);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(ParameterPaths(c), (std::vector<std::string>{"control.pivot.interval_s", "control.pivot.mode",
+                                                          "control.pivot.update_s"}));
+  ASSERT_EQ(runs[1].params.size(), 2u);
+  EXPECT_EQ(runs[1].params[0].first, "control.pivot.mode");  // sorted by path within a case
+  EXPECT_TRUE(runs[1].has_seed);
+  ValidateCampaign(c, runs);
+  // The case's values reach the loaded scenario; what a case leaves out keeps the base's.
+  const sim::Scenario s0 = LoadScenarioString(DerivedScenarioSource(c, runs[0]), "runs/0000/scenario.lua");
+  const sim::Scenario s1 = LoadScenarioString(DerivedScenarioSource(c, runs[1]), "runs/0001/scenario.lua");
+  EXPECT_EQ(s0.control.pivot.mode, sim::PivotMode::kPairs);
+  EXPECT_DOUBLE_EQ(s0.control.pivot.interval_s, 600.0);
+  EXPECT_EQ(s1.control.pivot.mode, sim::PivotMode::kContinuous);
+  EXPECT_DOUBLE_EQ(s1.control.pivot.update_s, 120.0);
+  EXPECT_DOUBLE_EQ(s1.control.pivot.interval_s, 1800.0);
+  EXPECT_EQ(s1.seed, 3u);
+}
+
+TEST(CampaignFile, RefusesBadCasesNamingThem) {
+  EXPECT_NE(RefusalOf("cases = {}").find("cases must be a non-empty list of tables"), std::string::npos);
+  EXPECT_NE(RefusalOf(R"(cases = { { ["orbit.i_deg"] = 1 }, {} })").find("cases[2] must be a non-empty table"),
+            std::string::npos);
+  EXPECT_NE(RefusalOf(R"(cases = { { ["control.pivot.mode"] = "continous" } })")
+                .find("cases[1][\"control.pivot.mode\"]: scenario runs/check/scenario.lua: control.pivot.mode must "
+                      "be one of \"pairs\", \"continuous\""),
+            std::string::npos);
+  EXPECT_NE(RefusalOf(R"(cases = { { ["orbit.i_deg"] = 1 } }, sweep = { ["orbit.i_deg"] = { 1 } })")
+                .find("needs exactly one of sweep = {...}, cases = {...} or monte_carlo = {...}"),
+            std::string::npos);
 }
 
 TEST(CampaignReport, PercentilesInterpolateOrderStatistics) {
