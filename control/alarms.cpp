@@ -32,17 +32,24 @@ std::string AlarmText(LimitId id, AlarmLevel level, double value, double limit) 
       return fmt::format("EIRP loss {:.2f} dB at the target ({} beyond {:.2f} dB)", value, lvl, limit);
     case kLimPolErr:
       return fmt::format("polarization error {:.3f} deg at the target ({} beyond {:.3f} deg)", value, lvl, limit);
+    case kLimPivotDisagree:
+      return fmt::format("pivot {:.4f} deg off the commanded ({} beyond {:.4f} deg)", value, lvl, limit);
+    case kLimEarthSensorJump:
+      return fmt::format("Earth sensor jumped {:.3f} deg in one frame, more than the dynamics allow ({} beyond {:.3f} deg)",
+                         value, lvl, limit);
     case kLimitCount: break;
   }
   return fmt::format("{} {} ({} {})", d.what, value, lvl, limit);
 }
 
-const Alarm& AlarmBoard::RaiseEvent(double t, std::string key, std::string text) {
+const Alarm& AlarmBoard::RaiseEvent(double t, std::string key, std::string text, std::string procedure) {
   Alarm a;
   a.id = next_id_++;
   a.t_raised = t;
   a.key = std::move(key);
   a.text = std::move(text);
+  if (!procedure.empty()) a.text += " → procedure " + procedure;
+  a.procedure = std::move(procedure);
   a.active = false;
   a.level = AlarmLevel::kRed;
   a.raised = 1;
@@ -87,6 +94,8 @@ AlarmChange AlarmBoard::Evaluate(double t, LimitId id, double value, const Limit
   it->value = value;
   it->limit = limit;
   it->text = AlarmText(id, level, value, limit);
+  it->procedure = std::string(LimitDefinitions()[id].procedure);
+  if (!it->procedure.empty()) it->text += " → procedure " + it->procedure;
   ++it->raised;
   AlarmCount& c = counts_[it->key];
   ++c.raised;

@@ -25,6 +25,7 @@ struct Alarm {
   double value = 0.0;        // the latest value
   double limit = 0.0;        // the level it went beyond
   int raised = 0;            // how often it has been raised
+  std::string procedure;     // the suggested recovery procedure (procedures/NAME.lua), or empty
 };
 
 // What an update did, for the session's event log.
@@ -44,7 +45,7 @@ class AlarmBoard {
   AlarmChange Evaluate(double t, LimitId id, double value, const Limits& limits);
   // An alarm about an event rather than a limit (an operator's command rejected when it was
   // sent): raised once, red, not active (nothing to clear), to be acknowledged.
-  const Alarm& RaiseEvent(double t, std::string key, std::string text);
+  const Alarm& RaiseEvent(double t, std::string key, std::string text, std::string procedure = {});
   // Acknowledges every alarm; drops those that have cleared. Returns how many.
   int Acknowledge();
   const std::vector<Alarm>& alarms() const { return alarms_; }
@@ -60,7 +61,7 @@ class AlarmBoard {
 };
 
 // The text of an alarm raised at `level` with `value` ("yaw estimate − reference +0.452
-// deg beyond red 0.400 deg").
+// deg beyond red 0.400 deg"); an alarm with a suggested procedure ends "→ procedure NAME".
 std::string AlarmText(LimitId id, AlarmLevel level, double value, double limit);
 
 }  // namespace tiltops::control

@@ -36,6 +36,16 @@ std::string_view ToString(CommandKind kind) {
   return "?";
 }
 
+std::string_view ToString(VerificationState state) {
+  switch (state) {
+    case VerificationState::kNone: return "-";
+    case VerificationState::kPending: return "pending";
+    case VerificationState::kVerified: return "verified";
+    case VerificationState::kFailed: return "failed";
+  }
+  return "?";
+}
+
 std::string_view ToString(CommandSource source) {
   switch (source) {
     case CommandSource::kPlan: return "plan";

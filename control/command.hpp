@@ -1,6 +1,8 @@
 // Time-tagged spacecraft commands. Every command — the automatic ground loop's, a plan's,
 // a procedure's, an operator's — is an entry of the one command queue, with a source and
 // a life cycle:  planned → armed → sent → executed,  or cancelled / rejected (with why).
+// Apart from the life cycle, an executed command's verification (control/command_verification.hpp):
+// pending until telemetry shows its effect (verified) or its window closes without it (failed).
 #pragma once
 
 #include <cmath>
@@ -14,6 +16,8 @@ namespace tiltops::control {
 enum class CommandKind { kPitchReference, kPitchBias, kPivotPair, kPivotStep, kTorquer };
 enum class CommandSource { kPlan, kProcedure, kOperator, kGroundLoop };
 enum class CommandState { kPlanned, kArmed, kSent, kExecuted, kCancelled, kRejected };
+// kNone: no check applies (not executed, or a kind/time without an expected effect).
+enum class VerificationState { kNone, kPending, kVerified, kFailed };
 // Axes that can be held; "all" in the operator language names the three of them.
 enum class Axis { kPitch = 0, kPivot = 1, kTorquer = 2 };
 inline constexpr int kAxisCount = 3;
@@ -42,6 +46,9 @@ struct Command {
   double planned = kNaN, final_value = kNaN;
   std::string why;           // why it is commanded (the controller's reasoning)
   std::string reason;        // why it was cancelled or rejected
+  VerificationState verification = VerificationState::kNone;
+  double t_verified = kNaN;          // when it was verified or failed
+  std::string verification_reason;   // what telemetry showed
 
   bool is_open() const {
     return state == CommandState::kPlanned || state == CommandState::kArmed ||
@@ -55,6 +62,7 @@ Axis AxisOf(CommandKind kind);
 std::string_view ToString(CommandKind kind);
 std::string_view ToString(CommandSource source);
 std::string_view ToString(CommandState state);
+std::string_view ToString(VerificationState state);  // "-", "pending", "verified", "failed"
 std::string_view ToString(Axis axis);
 std::optional<CommandKind> ParseCommandKind(std::string_view name);
 std::optional<Axis> ParseAxis(std::string_view name);

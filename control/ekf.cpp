@@ -3,6 +3,7 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include <algorithm>
+#include <cmath>
 
 namespace tiltops::control {
 namespace {
@@ -187,9 +188,40 @@ void Ekf::Update(const Eigen::Vector3d& z) {
   P_ = 0.5 * (P_ + P_.transpose());
 }
 
+void Ekf::UpdateMomentum(double h_meas) {
+  // Scalar update: H = e_h, S = P_hh + R_hh, L = P e_h / S (Joseph form as above).
+  const double S = P_(sim::kH, sim::kH) + R_(2, 2);
+  const EkfVector Ph = P_.col(sim::kH);
+  const EkfVector L = Ph / S;
+  const double nu = h_meas - x_(sim::kH);
+  innovation_ = Eigen::Vector3d(0.0, 0.0, nu);
+  nis_ = nu * nu / S;
+  x_ += L * nu;
+  EkfMatrix M = P_;
+  M.noalias() -= L * Ph.transpose();
+  const EkfVector Mh = M.col(sim::kH);
+  P_ = M;
+  P_.noalias() -= Mh * L.transpose();
+  P_.noalias() += (R_(2, 2) * L) * L.transpose();
+  P_ = 0.5 * (P_ + P_.transpose());
+}
+
+void Ekf::MaskEarthSensor(double from, double to) {
+  if (to > from) masks_.emplace_back(from, to);
+}
+
+bool Ekf::EarthSensorMasked(double t) const {
+  return std::any_of(masks_.begin(), masks_.end(), [t](const auto& m) { return t >= m.first && t < m.second; });
+}
+
 void Ekf::ProcessFrame(const sim::TelemetryFrame& frame, const sim::ActuatorTimeline& timeline) {
   Predict(frame.t_s, timeline);
   pivot_ = frame.pivot_rad;
+  const bool earth = std::isfinite(frame.roll_meas_rad) && std::isfinite(frame.pitch_meas_rad);
+  if (!earth || (!masks_.empty() && EarthSensorMasked(frame.t_s))) {
+    UpdateMomentum(frame.h_meas_Nms);
+    return;
+  }
   Update(Eigen::Vector3d(frame.pitch_meas_rad, frame.roll_meas_rad, frame.h_meas_Nms));
 }
 

@@ -14,6 +14,9 @@
 
 #include <Eigen/Dense>
 
+#include <utility>
+#include <vector>
+
 #include "sim/actuators.hpp"
 #include "sim/environment.hpp"
 #include "sim/scenario.hpp"
@@ -34,8 +37,16 @@ class Ekf {
   void Predict(double t, const sim::ActuatorTimeline& timeline);
   // Measurement update with [θ, φ, h] (Eq. 35).
   void Update(const Eigen::Vector3d& z);
-  // Predict to the frame's time, then update with its measurements and pivot angle.
+  // Measurement update with h alone (the Earth sensor masked or without data).
+  void UpdateMomentum(double h_meas);
+  // Predict to the frame's time, then update with its measurements and pivot angle; with
+  // the Earth sensor masked at the frame's time, or no roll/pitch in it (NaN), h alone.
   void ProcessFrame(const sim::TelemetryFrame& frame, const sim::ActuatorTimeline& timeline);
+  // Frames with t in [from, to) update h only: a Sun or Moon intrusion predicted there
+  // would pull the attitude by a spike that is not the Earth (issue 11, sensor_intrusion).
+  void MaskEarthSensor(double from, double to);
+  bool EarthSensorMasked(double t) const;
+  const std::vector<std::pair<double, double>>& earth_sensor_masks() const { return masks_; }
 
   double time() const { return t_; }
   const EkfVector& x() const { return x_; }
@@ -66,6 +77,7 @@ class Ekf {
   double pivot_ = 0.0;
   Eigen::Vector3d innovation_ = Eigen::Vector3d::Zero();
   double nis_ = 0.0;
+  std::vector<std::pair<double, double>> masks_;
 };
 
 }  // namespace tiltops::control

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "control/detection.hpp"
 #include "sim/units.hpp"
 
 namespace tiltops::control {
@@ -21,12 +22,14 @@ const std::array<LimitDef, kLimitCount> kDefinitions = {{
     {"yaw_err", "yaw_err", "deg", false, "yaw estimate − reference"},
     {"pivot", "pivot_limit", "deg", false, "pivot angle"},
     {"wheel", "wheel_range", "N·m·s", true, "wheel momentum margin to its range"},
-    {"nis", "ekf_divergence", "", false, "estimator mean NIS over 60 s"},
-    {"tlm_age", "tlm_age", "s", false, "telemetry age"},
+    {"nis", "ekf_divergence", "", false, "estimator mean NIS over 60 s", "sensor_intrusion"},
+    {"tlm_age", "tlm_age", "s", false, "telemetry age", "telemetry_gap"},
     {"schedule", "schedule_dry", "s", true, "time until the pivot schedule runs dry"},
     {"beam_err", "beam_err", "km", false, "beam centre (estimate) to target distance"},
     {"eirp_loss", "eirp_loss", "dB", false, "EIRP loss (estimate) at the target"},
     {"pol_err", "pol_err", "deg", false, "polarization error (estimate) at the target"},
+    {"pivot_disagree", "pivot_disagree", "deg", false, "telemetered − expected pivot", "pivot_anomaly"},
+    {"es_jump", "earth_sensor_jump", "deg", false, "Earth-sensor jump beyond the dynamics", "sensor_intrusion"},
 }};
 
 std::string Value(double v, std::string_view unit) {
@@ -88,6 +91,9 @@ Limits::Limits(const sim::Scenario& s) {
   if (beam_km > 0.0) values_[kLimBeamErr] = {beam_km, 2.0 * beam_km};
   if (tol.eirp_loss_max_dB > 0.0) values_[kLimEirpLoss] = {tol.eirp_loss_max_dB, 2.0 * tol.eirp_loss_max_dB};
   pointing(kLimPolErr, tol.pol_error_max_rad);
+  values_[kLimPivotDisagree] = {0.01, 0.05};
+  const double jump_deg = DefaultEarthSensorJumpDeg(s);
+  values_[kLimEarthSensorJump] = {jump_deg, 2.0 * jump_deg};
   for (const sim::LimitSetting& setting : s.limits) {
     const std::optional<LimitId> id = FindLimit(setting.name);
     if (!id) throw std::invalid_argument("limits." + setting.name + ": unknown limit (known: " + LimitNames() + ")");

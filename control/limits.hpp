@@ -13,6 +13,9 @@
 //   beam_err   beam_err        beam centre to target, estimate's view    km      above
 //   eirp_loss  eirp_loss       EIRP loss at the target, estimate's view  dB      above
 //   pol_err    pol_err         |polarization error| at the target, est.  deg     above
+//   pivot_disagree pivot_disagree |telemetered − expected pivot|         deg     above
+//   es_jump    earth_sensor_jump Earth-sensor jump beyond the dynamics    deg     above
+//   (the detectors of control/detection.hpp; each alarm names the procedure that answers it)
 //
 // Defaults (a scenario's `limits = { yaw_err = { yellow = 0.3, red = 0.5 }, ... }` and the
 // operator's `limit yaw_err red 0.4` change them; "off" or false switches a level off):
@@ -28,6 +31,7 @@
 //   yellow = tolerances.pol_error_max_deg; beam_err: yellow = the ground distance at which
 //   the beam centre's miss alone costs eirp_loss_max_dB at the sub-satellite point,
 //   (a − Re)·tan(θ3dB·√(L/12)) (S.672 main lobe: 541 km for 3°, 1 dB, GEO); red = twice.
+//   pivot_disagree: 0.01 / 0.05 deg; es_jump: 6·√2·σ_es (at least 0.01 deg) / twice that.
 // A raised level clears only once the value is back by 10 % of its limit (hysteresis:
 // noise on a limit does not raise and clear it every frame).
 #pragma once
@@ -46,7 +50,7 @@ enum class AlarmLevel { kNone = 0, kYellow = 1, kRed = 2 };
 std::string_view ToString(AlarmLevel level);
 
 enum LimitId : int { kLimRollErr, kLimPitchErr, kLimYawErr, kLimPivot, kLimWheel, kLimNis, kLimTlmAge, kLimSchedule,
-                     kLimBeamErr, kLimEirpLoss, kLimPolErr, kLimitCount };
+                     kLimBeamErr, kLimEirpLoss, kLimPolErr, kLimPivotDisagree, kLimEarthSensorJump, kLimitCount };
 
 struct LimitDef {
   std::string_view name;       // scenario limits.NAME, `limit NAME yellow|red VALUE`
@@ -54,6 +58,7 @@ struct LimitDef {
   std::string_view unit;
   bool below;                  // alarm when the value falls below the limit (else: above)
   std::string_view what;       // for messages: "yaw estimate − reference"
+  std::string_view procedure = {};  // the recovery procedure its alarm suggests (procedures/NAME.lua)
 };
 
 const std::array<LimitDef, kLimitCount>& LimitDefinitions();

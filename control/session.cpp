@@ -69,7 +69,9 @@ Session::Session(sim::Scenario scenario)
       torquer_(scenario_.control.torquer.threshold_rad,
                scenario_.control.torquer.delay_s > 0.0 ? scenario_.control.torquer.delay_s : half_nutation_s_,
                ReleaseBandOf(scenario_.control.torquer.law)),
-      limits_(scenario_) {
+      limits_(scenario_),
+      verifier_(DefaultVerificationParams(scenario_)),
+      detection_(scenario_) {
   next_pivot_slot_ = scenario_.control.pivot.first_s;
   if (const sim::ServiceParams& sv = scenario_.service; sv.target_given) {  // issue 14
     reference_.FollowTarget(std::make_shared<TargetReference>(scenario_.orbit, sv.target_lat_rad, sv.target_lon_rad));
@@ -278,6 +280,7 @@ void Session::ProcessFrame() {
   pivot_tlm_rad_ = f.pivot_rad;
   last_frame_t_ = t_;
   if (scenario_.estimator.enabled) nis_window_.Add(ekf_.nis());
+  RunDetection(r);
   CheckLimits(&r);
   if (host_ != nullptr) {
     ScopedTimer proc_timer(timing_.procedure_s);
@@ -643,6 +646,7 @@ void Session::Execute(Command& c) {
       break;
   }
   Transition(c, CommandState::kExecuted);
+  StartVerification(c);
 }
 
 void Session::ProcessDueCommands() {

@@ -9,6 +9,7 @@
 // validate → send → execute) → procedures whose wake-up time has come.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <functional>
 #include <memory>
@@ -18,6 +19,8 @@
 #include "control/alarms.hpp"
 #include "control/command.hpp"
 #include "control/command_queue.hpp"
+#include "control/command_verification.hpp"
+#include "control/detection.hpp"
 #include "control/ekf.hpp"
 #include "control/event_log.hpp"
 #include "control/innovation_window.hpp"
@@ -173,6 +176,16 @@ class Session {
   // std::invalid_argument naming what is wrong. Logged; takes effect at the next check.
   void SetLimit(LimitId id, AlarmLevel level, double value, const std::string& origin);
 
+  // --- verification and detection (issue 11; control/session_detection.cpp) ---
+  const CommandVerifier& verifier() const { return verifier_; }
+  const Detection& detection() const { return detection_; }
+  // Frames in [from, to) update the filter with h only; returns a message for the log.
+  std::string MaskEarthSensor(double from, double to, const std::string& origin);
+  // The telemetered pivot of the next frame becomes the expected one (pivot_anomaly).
+  void RealignPivot(const std::string& origin);
+  // Commands by verification state: none, pending, verified, failed.
+  std::array<int, 4> VerificationCounts() const;
+
   void SetProcedureHost(ProcedureHost* host) { host_ = host; }
   // Stream the run folder (telemetry.csv, events.csv; the rest at Finish).
   void AttachRecorder(std::unique_ptr<Recorder> recorder);
@@ -206,6 +219,10 @@ class Session {
   std::string ValidatePredicted(const Command& c) const;
   std::string ValidateAtSend(const Command& c) const;
   void Transition(Command& c, CommandState state, const std::string& reason = {});
+  void StartVerification(const Command& c);        // c has just executed
+  void RunDetection(const FrameRecord& r);         // every frame: verification, detectors
+  void ApplyVerification(const VerificationOutcome& o);
+  void EvaluateLimit(LimitId id, double value);
   // Every limit against the frame just recorded (nullptr: only the clock-driven ones,
   // telemetry age and the pivot schedule, between frames).
   void CheckLimits(const FrameRecord* r);
@@ -230,6 +247,9 @@ class Session {
   Limits limits_;
   AlarmBoard alarms_;
   InnovationWindow nis_window_{30};
+  CommandVerifier verifier_;
+  Detection detection_;
+  bool pitch_verification_failing_ = false;  // one alarm per run of failed pitch updates
   std::vector<CheckRecord> checks_;
   std::vector<std::pair<double, std::string>> operator_inputs_;
   std::unique_ptr<Recorder> recorder_;

@@ -113,9 +113,12 @@ nlohmann::ordered_json Session::SummaryObject(double wall_s, const std::string& 
     ++by_state[std::string(ToString(c.state))];
     if (c.kind != CommandKind::kPitchReference) ++by_source[std::string(ToString(c.source))];
   }
+  const std::array<int, 4> verification = VerificationCounts();  // issue 11
   j["commands"] = Json{{"total", queue_.all().size()},
                        {"by_state", Json(by_state)},
-                       {"by_source_excluding_pitch_ref", Json(by_source)}};
+                       {"by_source_excluding_pitch_ref", Json(by_source)},
+                       {"verification", Json{{"verified", verification[2]}, {"failed", verification[3]},
+                                             {"pending", verification[1]}, {"unchecked", verification[0]}}}};
   Json list = Json::array();
   for (const CheckRecord& c : checks_) {
     list.push_back(Json{{"t_s", Fixed(c.t_s, 3)}, {"procedure", c.procedure}, {"passed", c.passed}, {"text", c.text}});

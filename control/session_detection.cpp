@@ -1,0 +1,98 @@
+// Session members of issue 11: command verification (control/command_verification.hpp)
+// and the detectors (control/detection.hpp), run at one call site per frame
+// (RunDetection, from ProcessFrame) and one per executed command (StartVerification).
+#include "control/session.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <fmt/format.h>
+
+#include "sim/units.hpp"
+
+namespace tiltops::control {
+
+void Session::StartVerification(const Command& c) {
+  // The ground's own record of what the pivot should do (the pulses Execute commanded).
+  if (c.kind == CommandKind::kPivotPair) {
+    detection_.AddExpectedPulse({t_, t_ + c.tau, c.rate});
+    detection_.AddExpectedPulse({t_ + c.gap, t_ + c.gap + c.tau, c.rate});
+  } else if (c.kind == CommandKind::kPivotStep) {
+    const double rate_max = scenario_.spacecraft.pivot_rate_max_rad_s;
+    detection_.AddExpectedPulse({t_, t_ + std::abs(c.value) / rate_max, std::copysign(rate_max, c.value)});
+  }
+  ExecutionContext ctx;
+  ctx.pivot_tlm_rad = pivot_tlm_rad_;
+  ctx.pitch_ref_rad = pitch_ref_uplinked_;
+  ctx.pitch_rate_rad_s = pitch_rate_uplinked_;
+  std::vector<VerificationOutcome> superseded;
+  const VerificationState state = verifier_.Start(c, t_, ctx, &superseded);
+  for (const VerificationOutcome& o : superseded) ApplyVerification(o);
+  Command* stored = queue_.Find(c.id);
+  if (stored != nullptr) stored->verification = state;
+}
+
+void Session::ApplyVerification(const VerificationOutcome& o) {
+  Command* c = queue_.Find(o.command_id);
+  if (c == nullptr) return;
+  c->verification = o.state;
+  c->t_verified = o.t_s;
+  c->verification_reason = o.reason;
+  const bool pitch = AxisOf(c->kind) == Axis::kPitch;
+  const bool failed = o.state == VerificationState::kFailed;
+  const std::string what = o.state == VerificationState::kNone ? "not verified" : std::string(ToString(o.state));
+  // Routine pitch updates are logged only when they fail (as their life cycle is).
+  if (!(pitch && c->kind == CommandKind::kPitchReference && !failed)) {
+    Log(EventKind::kCommand, c->origin,
+        fmt::format("#{} {} {}{}: {}", c->id, ToString(c->kind), what, failed ? " verification" : "", o.reason), c->id);
+  }
+  if (pitch) {
+    const bool first = failed && !pitch_verification_failing_;
+    pitch_verification_failing_ = failed || (o.state == VerificationState::kNone && pitch_verification_failing_);
+    if (!first) return;
+  }
+  if (!failed) return;
+  const std::string procedure = AxisOf(c->kind) == Axis::kPivot ? "pivot_anomaly" : "";
+  const Alarm& a = alarms_.RaiseEvent(
+      t_, fmt::format("command_unverified#{}", c->id),
+      fmt::format("#{} {} failed verification: {}", c->id, ToString(c->kind), o.reason), procedure);
+  Log(EventKind::kAlarm, "session", a.text, c->id);
+}
+
+void Session::EvaluateLimit(LimitId id, double value) {
+  const AlarmChange c = alarms_.Evaluate(t_, id, value, limits_);
+  if (c.kind == AlarmChange::Kind::kRaised) Log(EventKind::kAlarm, "session", c.text);
+  if (c.kind == AlarmChange::Kind::kCleared) Log(EventKind::kInfo, "session", c.text);
+}
+
+void Session::RunDetection(const FrameRecord& r) {
+  for (const VerificationOutcome& o : verifier_.OnFrame(r)) ApplyVerification(o);
+  const DetectionValues v = detection_.OnFrame(r);
+  EvaluateLimit(kLimPivotDisagree, v.pivot_disagree_deg);
+  EvaluateLimit(kLimEarthSensorJump, v.es_jump_deg);
+}
+
+std::string Session::MaskEarthSensor(double from, double to, const std::string& origin) {
+  if (!std::isfinite(from) || !std::isfinite(to) || !(to > from)) {
+    throw std::invalid_argument(fmt::format("Earth-sensor mask: the window must end after it starts, got [{}, {}] s", from, to));
+  }
+  ekf_.MaskEarthSensor(from, to);
+  const std::string text =
+      fmt::format("Earth sensor masked in the filter from t={:.0f} s to t={:.0f} s ({:.0f} min): h-only updates", from, to,
+                  (to - from) / 60.0);
+  Log(EventKind::kProcedure, origin, text);
+  return text;
+}
+
+void Session::RealignPivot(const std::string& origin) {
+  detection_.RealignPivot();
+  Log(EventKind::kProcedure, origin,
+      fmt::format("expected pivot realigned on the telemetered {:+.4f} deg", deg(pivot_tlm_rad_)));
+}
+
+std::array<int, 4> Session::VerificationCounts() const {
+  std::array<int, 4> n{};
+  for (const Command& c : queue_.all()) ++n[static_cast<size_t>(c.verification)];
+  return n;
+}
+
+}  // namespace tiltops::control
