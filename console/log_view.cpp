@@ -35,7 +35,7 @@ int DrawHistory(Canvas& canvas, const Rect& r, const std::vector<HistoryRow>& ro
     const bool u = g.utf8;
     w.Col("closed", time_w, Style::kDim, u).Col("id", id_w, Style::kDim, u).Col("command", 10, Style::kDim, u);
     w.Col("planned", 13, Style::kDim, u).Col("final", 13, Style::kDim, u).Col("source", 11, Style::kDim, u);
-    w.Col("state", 9, Style::kDim, u).Rest("reason / why", Style::kDim, u);
+    w.Col("state", 9, Style::kDim, u).Col("verify", 9, Style::kDim, u).Rest("reason / why", Style::kDim, u);
   }
   for (int i = first; i < last; ++i) {
     const HistoryRow& row = rows[static_cast<size_t>(i)];
@@ -45,7 +45,11 @@ int DrawHistory(Canvas& canvas, const Rect& r, const std::vector<HistoryRow>& ro
     RowWriter w(canvas, r.x + 1, y, r.right());
     w.Col(row.time, time_w, Style::kDim, g.utf8).Col("#" + std::to_string(row.id), id_w, Style::kDim, g.utf8);
     w.Col(row.command, 10, base, g.utf8).Col(row.planned, 13, base, g.utf8).Col(row.final_value, 13, base, g.utf8);
-    w.Col(row.source, 11, base, g.utf8).Col(row.state, 9, state, g.utf8).Rest(row.reason, Style::kDim, g.utf8);
+    const Style verify = row.verification == "verified" ? Style::kGood
+                         : row.verification == "failed"  ? Style::kError
+                                                         : Style::kDim;
+    w.Col(row.source, 11, base, g.utf8).Col(row.state, 9, state, g.utf8).Col(row.verification, 9, verify, g.utf8);
+    w.Rest(row.reason, Style::kDim, g.utf8);
     if (i == selected && (focused || match)) canvas.Restyle({r.x + 1, y, r.w - 2, 1}, Style::kSelected);
   }
   return selected;

@@ -22,6 +22,10 @@ std::string CommandRecordText(const control::Session& session, int id) {
   s += "armed " + At(c->t_armed) + "   sent " + At(c->t_sent) + "   executed " + At(c->t_executed) + "   closed " +
        At(c->t_closed) + "\n";
   s += "arguments: " + control::DescribeArgs(*c) + (c->closed_loop ? " (closed loop, Eq. 37)" : "") + "\n";
+  if (c->verification != control::VerificationState::kNone || !c->verification_reason.empty()) {  // issue 11
+    s += "verification: " + std::string(control::ToString(c->verification)) + " at " + At(c->t_verified) +
+         (c->verification_reason.empty() ? "" : " — " + c->verification_reason) + "\n";
+  }
   auto value = [&](double v) -> std::string {
     if (std::isnan(v)) return "-";
     switch (c->kind) {

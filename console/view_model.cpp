@@ -286,7 +286,9 @@ void BuildHistory(const control::Session& s, size_t limit, std::vector<HistoryRo
     r.source = std::string(control::ToString(c.source));
     r.origin = c.origin;
     r.state = std::string(control::ToString(c.state));
+    r.verification = std::string(control::ToString(c.verification));
     r.reason = c.reason.empty() ? c.why : c.reason;
+    if (c.verification == control::VerificationState::kFailed) r.reason = c.verification_reason;
     out.push_back(std::move(r));
   }
   // Commands close in time order except when ids and closing times interleave (a

@@ -138,6 +138,7 @@ struct HistoryRow {
   std::string time;
   int id = 0;
   std::string command, planned, final_value, source, origin, state, reason;
+  std::string verification;       // "-", "pending", "verified", "failed" (issue 11)
 };
 
 struct LogRow {

@@ -35,8 +35,8 @@ std::string AlarmText(LimitId id, AlarmLevel level, double value, double limit) 
     case kLimPivotDisagree:
       return fmt::format("pivot {:.4f} deg off the commanded ({} beyond {:.4f} deg)", value, lvl, limit);
     case kLimEarthSensorJump:
-      return fmt::format("Earth sensor jumped {:.3f} deg in one frame, more than the dynamics allow ({} beyond {:.3f} deg)",
-                         value, lvl, limit);
+      return fmt::format("Earth sensor {:.3f} deg off what the dynamics predict over 30 s ({} beyond {:.3f} deg)", value,
+                         lvl, limit);
     case kLimitCount: break;
   }
   return fmt::format("{} {} ({} {})", d.what, value, lvl, limit);

@@ -19,12 +19,12 @@ double Overlap(const sim::PivotPulse& p, double a, double b) {
 }  // namespace
 
 double DefaultEarthSensorJumpDeg(const sim::Scenario& s) {
-  const double sigma_deg = deg(std::sqrt(std::max(0.0, s.sensors.earth_sensor_noise_var_rad2)));
-  return std::max(6.0 * std::sqrt(2.0) * sigma_deg, 0.01);
+  const double var = std::max({0.0, s.sensors.earth_sensor_noise_var_rad2, s.estimator.R_diag[1]});
+  return std::max(6.0 * deg(std::sqrt(var)) / std::sqrt(static_cast<double>(kInnovationFrames)), 0.001);
 }
 
 Detection::Detection(const sim::Scenario& s)
-    : pivot_max_deg_(deg(s.spacecraft.pivot_max_rad)), frame_s_(s.sensors.telemetry_period_s) {}
+    : pivot_max_deg_(deg(s.spacecraft.pivot_max_rad)) {}
 
 void Detection::AddExpectedPulse(const sim::PivotPulse& pulse) {
   if (pulse.t_end > pulse.t_start && pulse.rate_rad_s != 0.0) pulses_.push_back(pulse);
@@ -37,7 +37,7 @@ double Detection::ExpectedPivotDeg(double t) const {
   return std::clamp(g, -pivot_max_deg_, pivot_max_deg_);
 }
 
-DetectionValues Detection::OnFrame(const FrameRecord& r) {
+DetectionValues Detection::OnFrame(const FrameRecord& r, double roll_innovation_rad, double pitch_innovation_rad) {
   const double t = r[kChT];
   if (!anchored_ || realign_) {
     anchored_ = true;
@@ -59,13 +59,22 @@ DetectionValues Detection::OnFrame(const FrameRecord& r) {
     }
   }
   v.es_jump_deg = kNaN;
-  if (have_prev_ && t - prev_[kChT] <= 1.5 * frame_s_) {
-    const double roll = (r[kChRollMeas] - prev_[kChRollMeas]) - (r[kChRollEst] - prev_[kChRollEst]);
-    const double pitch = (r[kChPitchMeas] - prev_[kChPitchMeas]) - (r[kChPitchEst] - prev_[kChPitchEst]);
-    if (std::isfinite(roll) && std::isfinite(pitch)) v.es_jump_deg = std::max(std::abs(roll), std::abs(pitch));
+  if (!std::isfinite(roll_innovation_rad) || !std::isfinite(pitch_innovation_rad)) {
+    innovations_.clear();  // the window restarts with the next frame that has data
+    return v;
   }
-  prev_ = r;
-  have_prev_ = true;
+  innovations_.emplace_back(roll_innovation_rad, pitch_innovation_rad);
+  if (innovations_.size() > static_cast<size_t>(kInnovationFrames)) innovations_.pop_front();
+  if (innovations_.size() == static_cast<size_t>(kInnovationFrames)) {
+    // Summed afresh (15 terms): a running sum would drift by rounding over a long run.
+    double roll = 0.0, pitch = 0.0;
+    for (const auto& [a, b] : innovations_) {
+      roll += a;
+      pitch += b;
+    }
+    const double n = static_cast<double>(kInnovationFrames);
+    v.es_jump_deg = deg(std::max(std::abs(roll), std::abs(pitch)) / n);
+  }
   return v;
 }
 

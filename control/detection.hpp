@@ -17,14 +17,20 @@
 // the travel. The anchor is the first frame's pivot, or the telemetered pivot when a
 // procedure realigns it (a stuck or drifting pivot is then judged from there on).
 //
-// Earth-sensor plausibility: between consecutive frames (Δt ≤ 1.5 periods) the measured
-// roll and pitch change as the attitude does; the estimate's change over the same frame
-// carries the dynamics (rates of a few µdeg/s), so
-//   jump = max over roll, pitch of |Δ measured − Δ estimated|
-// is noise, √2·σ_es, unless something other than the Earth is in the sensor. Default
-// yellow 6·√2·σ_es (false alarm ≈ 2e-9 a frame), red twice that.
+// Earth-sensor plausibility: the innovation ν = z − h(x̂⁻) is what the Earth sensor says
+// beyond what the dynamics predict from the previous frame (Eq. 36). For a consistent
+// filter ν is white with variance S ≈ σ_es², so its mean over the last N = 15 frames (30 s)
+// is N(0, S/N):
+//   es_jump = max over roll, pitch of |mean ν over 15 frames|
+// A step (a bias, a spike) shows at once; a Sun or Moon intrusion that ramps over minutes
+// shows as the filter's lag behind it, long before the window NIS would (the mean of ν²
+// needs a bias of 3 σ, the mean of ν 6/√15 = 1.5 σ). Default yellow 6·σ_es/√15 (false
+// alarm ≈ 2e-9 a window), red twice that. Frames without Earth-sensor data (a dropout, the
+// filter's mask) leave the window unfilled: NaN until 15 frames with data follow.
 #pragma once
 
+#include <deque>
+#include <utility>
 #include <vector>
 
 #include "control/telemetry_history.hpp"
@@ -35,8 +41,10 @@ namespace tiltops::control {
 
 struct DetectionValues {
   double pivot_disagree_deg = 0.0;  // NaN: no frame yet
-  double es_jump_deg = 0.0;         // NaN: no previous frame, a gap, or no measurement
+  double es_jump_deg = 0.0;         // NaN: fewer than 15 frames with Earth-sensor data in a row
 };
+
+inline constexpr int kInnovationFrames = 15;
 
 class Detection {
  public:
@@ -44,8 +52,9 @@ class Detection {
 
   // A pivot pulse the ground commanded (executed on board as far as it knows).
   void AddExpectedPulse(const sim::PivotPulse& pulse);
-  // A telemetry frame: the detector values for it.
-  DetectionValues OnFrame(const FrameRecord& r);
+  // A telemetry frame and the filter's Earth-sensor innovation for it (roll, pitch; rad;
+  // NaN when the frame had none): the detector values.
+  DetectionValues OnFrame(const FrameRecord& r, double roll_innovation_rad, double pitch_innovation_rad);
   // Take the telemetered pivot of the next frame as the new anchor.
   void RealignPivot() { realign_ = true; }
   // The pivot the ground expects at t (deg; NaN before the first frame).
@@ -53,16 +62,15 @@ class Detection {
 
  private:
   double pivot_max_deg_;
-  double frame_s_;
   bool anchored_ = false, realign_ = false;
   double t_anchor_ = 0.0, pivot_anchor_deg_ = 0.0;
   double done_deg_ = 0.0;  // pivot change of the pulses over since the anchor
   std::vector<sim::PivotPulse> pulses_;  // not yet over at the latest frame
-  bool have_prev_ = false;
-  FrameRecord prev_{};
+  std::deque<std::pair<double, double>> innovations_;  // the last frames', rad
 };
 
-// Default yellow of es_jump (deg) for a scenario: 6·√2·σ_es, at least 0.01 deg.
+// Default yellow of es_jump (deg) for a scenario: 6·σ/√15 with σ² the larger of the
+// Earth-sensor noise and the filter's R (roll), at least 0.001 deg.
 double DefaultEarthSensorJumpDeg(const sim::Scenario& scenario);
 
 }  // namespace tiltops::control

@@ -188,7 +188,7 @@ void Ekf::Update(const Eigen::Vector3d& z) {
   P_ = 0.5 * (P_ + P_.transpose());
 }
 
-void Ekf::UpdateMomentum(double h_meas) {
+void Ekf::UpdateWheelOnly(double h_meas) {
   // Scalar update: H = e_h, S = P_hh + R_hh, L = P e_h / S (Joseph form as above).
   const double S = P_(sim::kH, sim::kH) + R_(2, 2);
   const EkfVector Ph = P_.col(sim::kH);
@@ -219,7 +219,7 @@ void Ekf::ProcessFrame(const sim::TelemetryFrame& frame, const sim::ActuatorTime
   pivot_ = frame.pivot_rad;
   const bool earth = std::isfinite(frame.roll_meas_rad) && std::isfinite(frame.pitch_meas_rad);
   if (!earth || (!masks_.empty() && EarthSensorMasked(frame.t_s))) {
-    UpdateMomentum(frame.h_meas_Nms);
+    UpdateWheelOnly(frame.h_meas_Nms);
     return;
   }
   Update(Eigen::Vector3d(frame.pitch_meas_rad, frame.roll_meas_rad, frame.h_meas_Nms));

@@ -38,7 +38,7 @@ class Ekf {
   // Measurement update with [θ, φ, h] (Eq. 35).
   void Update(const Eigen::Vector3d& z);
   // Measurement update with h alone (the Earth sensor masked or without data).
-  void UpdateMomentum(double h_meas);
+  void UpdateWheelOnly(double h_meas);
   // Predict to the frame's time, then update with its measurements and pivot angle; with
   // the Earth sensor masked at the frame's time, or no roll/pitch in it (NaN), h alone.
   void ProcessFrame(const sim::TelemetryFrame& frame, const sim::ActuatorTimeline& timeline);

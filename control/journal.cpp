@@ -32,7 +32,8 @@ CREATE TABLE events(seq INTEGER PRIMARY KEY, t_s REAL NOT NULL, kind TEXT NOT NU
 CREATE TABLE commands(id INTEGER PRIMARY KEY, kind TEXT, source TEXT, origin TEXT,
                       t_tag REAL, state TEXT, t_created REAL, t_armed REAL, t_sent REAL,
                       t_executed REAL, t_closed REAL, planned REAL, final_value REAL,
-                      args TEXT, why TEXT, reason TEXT);
+                      args TEXT, why TEXT, reason TEXT, verification TEXT,
+                      t_verified REAL, verification_reason TEXT);
 CREATE TABLE alarms(id INTEGER PRIMARY KEY, key TEXT, text TEXT, t_raised REAL,
                     active INTEGER, acknowledged INTEGER);
 CREATE TABLE checks(seq INTEGER PRIMARY KEY, t_s REAL, procedure TEXT, text TEXT,
@@ -108,8 +109,9 @@ Journal::Journal(const std::string& path, const JournalRunInfo& info) : path_(pa
     insert_input_ = Prepare("INSERT INTO inputs(seq, t_s, line) VALUES(?, ?, ?)");
     upsert_command_ = Prepare(
         "INSERT OR REPLACE INTO commands(id, kind, source, origin, t_tag, state, t_created, "
-        "t_armed, t_sent, t_executed, t_closed, planned, final_value, args, why, reason) "
-        "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        "t_armed, t_sent, t_executed, t_closed, planned, final_value, args, why, reason, "
+        "verification, t_verified, verification_reason) "
+        "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     upsert_alarm_ = Prepare(
         "INSERT OR REPLACE INTO alarms(id, key, text, t_raised, active, acknowledged) "
         "VALUES(?, ?, ?, ?, ?, ?)");
@@ -174,7 +176,8 @@ void Journal::WriteCommands(const Session& session) {
   for (int id : touched_commands_) {
     const Command* c = session.queue().Find(id);
     if (!c) continue;
-    if (c->is_open()) open_commands_.push_back(id);
+    // A verification still pending keeps the row open: it changes without an event.
+    if (c->is_open() || c->verification == VerificationState::kPending) open_commands_.push_back(id);
     sqlite3_stmt* s = upsert_command_;
     sqlite3_bind_int(s, 1, c->id);
     BindText(s, 2, std::string(ToString(c->kind)));
@@ -192,6 +195,9 @@ void Journal::WriteCommands(const Session& session) {
     BindText(s, 14, DescribeArgs(*c));
     BindText(s, 15, c->why);
     BindText(s, 16, c->reason);
+    BindText(s, 17, std::string(ToString(c->verification)));
+    BindReal(s, 18, c->t_verified);
+    BindText(s, 19, c->verification_reason);
     if (sqlite3_step(s) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db_));
     sqlite3_reset(s);
   }

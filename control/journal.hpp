@@ -29,7 +29,8 @@ namespace tiltops::control {
 
 class Session;
 
-inline constexpr int kJournalSchemaVersion = 1;
+// 2: commands.verification, t_verified, verification_reason (issue 11).
+inline constexpr int kJournalSchemaVersion = 2;
 
 struct JournalRunInfo {
   std::string scenario_name;

@@ -29,7 +29,7 @@ const std::array<LimitDef, kLimitCount> kDefinitions = {{
     {"eirp_loss", "eirp_loss", "dB", false, "EIRP loss (estimate) at the target"},
     {"pol_err", "pol_err", "deg", false, "polarization error (estimate) at the target"},
     {"pivot_disagree", "pivot_disagree", "deg", false, "telemetered − expected pivot", "pivot_anomaly"},
-    {"es_jump", "earth_sensor_jump", "deg", false, "Earth-sensor jump beyond the dynamics", "sensor_intrusion"},
+    {"es_jump", "earth_sensor_jump", "deg", false, "Earth-sensor mean innovation over 30 s", "sensor_intrusion"},
 }};
 
 std::string Value(double v, std::string_view unit) {

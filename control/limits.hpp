@@ -14,7 +14,7 @@
 //   eirp_loss  eirp_loss       EIRP loss at the target, estimate's view  dB      above
 //   pol_err    pol_err         |polarization error| at the target, est.  deg     above
 //   pivot_disagree pivot_disagree |telemetered − expected pivot|         deg     above
-//   es_jump    earth_sensor_jump Earth-sensor jump beyond the dynamics    deg     above
+//   es_jump    earth_sensor_jump |mean Earth-sensor innovation| over 30 s deg     above
 //   (the detectors of control/detection.hpp; each alarm names the procedure that answers it)
 //
 // Defaults (a scenario's `limits = { yaw_err = { yellow = 0.3, red = 0.5 }, ... }` and the
@@ -31,7 +31,7 @@
 //   yellow = tolerances.pol_error_max_deg; beam_err: yellow = the ground distance at which
 //   the beam centre's miss alone costs eirp_loss_max_dB at the sub-satellite point,
 //   (a − Re)·tan(θ3dB·√(L/12)) (S.672 main lobe: 541 km for 3°, 1 dB, GEO); red = twice.
-//   pivot_disagree: 0.01 / 0.05 deg; es_jump: 6·√2·σ_es (at least 0.01 deg) / twice that.
+//   pivot_disagree: 0.01 / 0.05 deg; es_jump: 6·σ_es/√15 (0.025 deg for KOREASAT) / twice that.
 // A raised level clears only once the value is back by 10 % of its limit (hysteresis:
 // noise on a limit does not raise and clear it every frame).
 #pragma once

@@ -66,7 +66,11 @@ void Session::EvaluateLimit(LimitId id, double value) {
 
 void Session::RunDetection(const FrameRecord& r) {
   for (const VerificationOutcome& o : verifier_.OnFrame(r)) ApplyVerification(o);
-  const DetectionValues v = detection_.OnFrame(r);
+  // Ekf::innovation() is [θ, φ, h]; NaN or an h-only update: no Earth-sensor innovation.
+  const bool earth = scenario_.estimator.enabled && !ekf_.EarthSensorMasked(t_) && std::isfinite(r[kChRollMeas]) &&
+                     std::isfinite(r[kChPitchMeas]);
+  const DetectionValues v = earth ? detection_.OnFrame(r, ekf_.innovation()(1), ekf_.innovation()(0))
+                                  : detection_.OnFrame(r, kNaN, kNaN);
   EvaluateLimit(kLimPivotDisagree, v.pivot_disagree_deg);
   EvaluateLimit(kLimEarthSensorJump, v.es_jump_deg);
 }

@@ -97,6 +97,9 @@ int L_command_index(lua_State* L) {
   else if (k == "deg") lua_pushnumber(L, c->kind == CommandKind::kPivotPair ? deg(c->pivot_delta()) : deg(c->value));
   else if (k == "polarity") lua_pushinteger(L, c->polarity);
   else if (k == "closed_loop") lua_pushboolean(L, c->closed_loop);
+  else if (k == "verification") PushView(L, control::ToString(c->verification));  // issue 11
+  else if (k == "verification_reason") PushView(L, c->verification_reason);
+  else if (k == "t_verified") PushTimeOrNil(L, c->t_verified);
   else return luaL_error(L, "command #%d has no field '%s'", h->id, key);
   return 1;
 }

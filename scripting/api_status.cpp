@@ -35,8 +35,9 @@ int L_status_alarms(lua_State* L) {
   lua_createtable(L, static_cast<int>(alarms.size()), 0);
   lua_Integer n = 0;
   for (const control::Alarm& a : alarms) {
-    lua_createtable(L, 0, 5);
+    lua_createtable(L, 0, 6);
     SetString(L, "key", a.key);
+    SetString(L, "procedure", a.procedure);  // the suggested recovery procedure (issue 11)
     SetString(L, "text", a.text);
     SetNumber(L, "t_s", a.t_raised);
     SetBool(L, "active", a.active);

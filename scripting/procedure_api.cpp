@@ -29,7 +29,8 @@ const std::vector<const ApiLibrary*>& Libraries() {
   static const std::vector<const ApiLibrary*> libs = {
       &TimeGlobals(),     &TlmGlobals(),     &TlmLibrary(),      &WaitGlobals(),    &CheckGlobals(),
       &PromptGlobals(),   &CommandGlobals(), &RequireGlobals(),  &OrbitLibrary(),   &PivotLibrary(),
-      &CmdLibrary(),      &ScheduleLibrary(), &WatchdogLibrary(), &OutputLibrary(), &StatusLibrary()};
+      &CmdLibrary(),      &ScheduleLibrary(), &WatchdogLibrary(), &OutputLibrary(), &StatusLibrary(),
+      &EkfLibrary(),      &DetectionLibrary()};
   return libs;
 }
 
