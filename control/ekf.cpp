@@ -3,11 +3,14 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace tiltops::control {
 namespace {
 
 using Ad = Eigen::AutoDiffScalar<EkfVector>;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The seven estimated states as the truth's eight (γ appended: a known input).
 template <typename T>
@@ -190,7 +193,25 @@ void Ekf::Update(const Eigen::Vector3d& z) {
 void Ekf::ProcessFrame(const sim::TelemetryFrame& frame, const sim::ActuatorTimeline& timeline) {
   Predict(frame.t_s, timeline);
   pivot_ = frame.pivot_rad;
-  Update(Eigen::Vector3d(frame.pitch_meas_rad, frame.roll_meas_rad, frame.h_meas_Nms));
+  if (std::isfinite(frame.roll_meas_rad) && std::isfinite(frame.pitch_meas_rad)) {
+    Update(Eigen::Vector3d(frame.pitch_meas_rad, frame.roll_meas_rad, frame.h_meas_Nms));
+  } else {
+    UpdateWheelOnly(frame.h_meas_Nms);
+  }
+}
+
+void Ekf::UpdateWheelOnly(double h_meas) {
+  // Scalar update on h (H = e_h): L = P e_h / s, Joseph form as in Update.
+  const EkfVector Ph = P_.col(sim::kH);
+  const double s = Ph(sim::kH) + R_(2, 2);
+  const EkfVector L = Ph / s;
+  innovation_ = Eigen::Vector3d(kNaN, kNaN, h_meas - x_(sim::kH));
+  x_ += L * innovation_(2);
+  EkfMatrix IKH = EkfMatrix::Identity();
+  IKH.col(sim::kH) -= L;
+  P_ = IKH * P_ * IKH.transpose() + (R_(2, 2) * L) * L.transpose();
+  P_ = 0.5 * (P_ + P_.transpose());
+  nis_ = kNaN;  // no Earth sensor: the 3-measurement consistency test has nothing to test
 }
 
 }  // namespace tiltops::control

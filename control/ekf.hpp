@@ -34,7 +34,10 @@ class Ekf {
   void Predict(double t, const sim::ActuatorTimeline& timeline);
   // Measurement update with [θ, φ, h] (Eq. 35).
   void Update(const Eigen::Vector3d& z);
-  // Predict to the frame's time, then update with its measurements and pivot angle.
+  // Without the Earth sensor (its roll and pitch NaN: a dropout), the wheel momentum alone.
+  void UpdateWheelOnly(double h_meas_Nms);
+  // Predict to the frame's time, then update with its measurements and pivot angle (h
+  // alone when the frame has no roll/pitch).
   void ProcessFrame(const sim::TelemetryFrame& frame, const sim::ActuatorTimeline& timeline);
 
   double time() const { return t_; }

@@ -42,6 +42,10 @@ CREATE TABLE telemetry(t_s REAL PRIMARY KEY, roll_est_deg REAL, pitch_est_deg RE
                        yaw_ref_deg REAL, roll_err_deg REAL, pitch_err_deg REAL,
                        yaw_err_deg REAL, h_est_Nms REAL, pivot_deg REAL, torquer REAL,
                        nis REAL);
+CREATE TABLE faults(id INTEGER PRIMARY KEY, kind TEXT NOT NULL, text TEXT NOT NULL,
+                    origin TEXT NOT NULL, start_t_s REAL, end_t_s REAL, cleared INTEGER);
+CREATE TABLE fault_events(seq INTEGER PRIMARY KEY, t_s REAL NOT NULL, fault_id INTEGER,
+                          text TEXT NOT NULL);
 CREATE INDEX events_by_command ON events(command_id) WHERE command_id > 0;
 CREATE VIEW transitions AS
   SELECT seq, t_s, command_id, text FROM events WHERE kind = 'command' AND command_id > 0;
@@ -262,6 +266,7 @@ void Journal::Flush(const Session& session) {
       sqlite3_reset(s);
     }
     tlm_pending_.clear();
+    WriteFaults(session);  // issue 11: the instructor's record (journal_faults.cpp)
     sqlite3_bind_double(update_flushed_, 1, session.time());
     if (sqlite3_step(update_flushed_) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db_));
     sqlite3_reset(update_flushed_);

@@ -70,6 +70,7 @@ class Journal {
   void Exec(const char* sql);
   sqlite3_stmt* Prepare(const char* sql);
   void WriteCommands(const Session& session);
+  void WriteFaults(const Session& session);  // journal_faults.cpp (issue 11)
 
   std::string path_;
   sqlite3* db_ = nullptr;
@@ -83,6 +84,9 @@ class Journal {
   sqlite3_stmt* update_flushed_ = nullptr;  // run.flushed_t_s: the simulated time of the last flush
 
   size_t events_done_ = 0, inputs_done_ = 0, checks_done_ = 0;
+  size_t fault_events_done_ = 0;
+  sqlite3_stmt* insert_fault_event_ = nullptr;  // prepared at the first fault
+  sqlite3_stmt* upsert_fault_ = nullptr;
   std::vector<int> touched_commands_;  // ids named by events since the last flush
   std::vector<int> open_commands_;     // ids still open at the last flush
   size_t commands_seen_ = 0;

@@ -266,6 +266,8 @@ Parsed Parse(const std::string& line, double now) {
     p.text = line.substr(line.find("note") + 4);
     if (p.text.find_first_not_of(' ') == std::string::npos) throw std::invalid_argument("note needs a text");
     p.text = p.text.substr(p.text.find_first_not_of(' '));
+  } else if (v == "fault") {  // issue 11: control/instructor_language.hpp
+    throw std::invalid_argument("fault is an instructor command (start tiltops --instructor; a scenario schedules faults with faults = {...})");
   } else {
     throw std::invalid_argument("unknown command '" + v + "' (type ? or help for the list)");
   }

@@ -158,7 +158,7 @@ Eigen::Vector3d Session::FeedbackAttitude() const {
 
 double Session::ProjectedPivot() const {
   // The pivot now, plus what running or scheduled pulses and sent commands still add.
-  double pivot = sim_.state()(sim::kPivot) + sim_.timeline().RemainingPivotChange(t_);
+  double pivot = sim_.state()(sim::kPivot) + link_.commanded().RemainingPivotChange(t_);
   for (const Command* c : queue_.Upcoming()) {
     if (c->state == CommandState::kSent) pivot += c->pivot_delta();
   }
@@ -179,11 +179,11 @@ AdvanceResult Session::AdvanceTo(double t_end) {
       const double t_frame = static_cast<double>(frame_index_) * frame_dt;
       const double t_pitch = static_cast<double>(pitch_index_) * pitch_dt;
       const double t_torquer = static_cast<double>(torquer_index_) * torquer_dt;
-      double t_next = std::min({t_frame, t_pitch, t_torquer, queue_.NextEventTime(scenario_.control.uplink_delay_s)});
+      double t_next = std::min({t_frame, t_pitch, t_torquer, queue_.NextEventTime(scenario_.control.uplink_delay_s), link_.NextDelivery()});
       if (host_ != nullptr) t_next = std::min(t_next, host_->NextWakeTime());
       t_next = std::max(t_next, t_);
       // Where an input may change without a restart: the solver must not step past it.
-      const double t_hold = std::min(t_pitch, queue_.NextEventTime(scenario_.control.uplink_delay_s));
+      const double t_hold = std::min({t_pitch, queue_.NextEventTime(scenario_.control.uplink_delay_s), link_.NextDelivery()});
       if (t_next > t_end) {
         ScopedTimer timer(timing_.sim_s);
         sim_.AdvanceTo(t_end, t_hold);
@@ -195,6 +195,7 @@ AdvanceResult Session::AdvanceTo(double t_end) {
         sim_.AdvanceTo(t_next, t_hold);
       }
       t_ = t_next;
+      link_.DeliverDue();  // issue 11: delayed commands reaching the spacecraft now
       if (t_ == t_frame) {
         ProcessFrame();
         ++frame_index_;
@@ -243,15 +244,16 @@ AdvanceResult Session::AdvanceTo(double t_end) {
 
 void Session::ProcessFrame() {
   const sim::TelemetryFrame f = sim_.SampleTelemetry();
+  if (!link_.Downlinks()) return OnFrameLost();  // issue 11: a telemetry gap
   if (scenario_.estimator.enabled) {
     ScopedTimer timer(timing_.ekf_s);
-    ekf_.ProcessFrame(f, sim_.timeline());
+    ekf_.ProcessFrame(f, link_.commanded());
   }
   ScopedTimer timer(timing_.record_s);
   FrameInputs in;
   in.t_s = t_;
   in.ref = reference_.PaperAt(t_, &in.t_node_s);
-  in.pivot_rate_rad_s = sim_.inputs().pivot_rate;
+  in.pivot_rate_rad_s = link_.commanded().At(t_).pivot_rate;
   FrameRecord r = MakeFrameRecord(in, f, ekf_);
   if (!knowledge_is_truth_) {
     // Pointing errors against the truth orbit's reference (issue 13); the ref channels are
@@ -461,7 +463,7 @@ std::string Session::ValidateAtSend(const Command& c) const {
     if (c.kind == CommandKind::kPivotPair && !(std::abs(c.rate) <= sc.pivot_rate_max_rad_s)) {
       return fmt::format("pivot rate {:+.4f} deg/s beyond the limit ±{:.4f} deg/s", deg(c.rate), deg(sc.pivot_rate_max_rad_s));
     }
-    const double busy = sim_.timeline().PivotBusyUntil();
+    const double busy = link_.commanded().PivotBusyUntil();
     if (busy > t_) return fmt::format("pivot busy until t={:.1f} s (a pulse is still running)", busy);
     for (const Command* other : queue_.Upcoming()) {
       if (other->id != c.id && other->state == CommandState::kSent && AxisOf(other->kind) == Axis::kPivot) {
@@ -617,28 +619,28 @@ void Session::Execute(Command& c) {
       pitch_ref_uplinked_ = c.value + pitch_bias_;
       pitch_rate_uplinked_ = c.rate;
       c.final_value = pitch_ref_uplinked_;
-      sim_.SetPitchReference(pitch_ref_uplinked_, c.rate);
+      link_.SetPitchReference(pitch_ref_uplinked_, c.rate);
       break;
     case CommandKind::kPitchBias: {
       const double delta = c.value - pitch_bias_;
       pitch_bias_ = c.value;
       pitch_ref_uplinked_ += delta;
-      sim_.SetPitchReference(pitch_ref_uplinked_, pitch_rate_uplinked_);
+      link_.SetPitchReference(pitch_ref_uplinked_, pitch_rate_uplinked_);
       break;
     }
     case CommandKind::kPivotPair:
       last_pivot_pair_t_ = t_;
-      sim_.AddPivotPulse({t_, t_ + c.tau, c.rate});
-      sim_.AddPivotPulse({t_ + c.gap, t_ + c.gap + c.tau, c.rate});
+      link_.AddPivotPulse({t_, t_ + c.tau, c.rate});
+      link_.AddPivotPulse({t_ + c.gap, t_ + c.gap + c.tau, c.rate});
       break;
     case CommandKind::kPivotStep: {
       const double rate_max = scenario_.spacecraft.pivot_rate_max_rad_s;
-      sim_.AddPivotPulse({t_, t_ + std::abs(c.value) / rate_max, std::copysign(rate_max, c.value)});
+      link_.AddPivotPulse({t_, t_ + std::abs(c.value) / rate_max, std::copysign(rate_max, c.value)});
       break;
     }
     case CommandKind::kTorquer:
       commanded_polarity_ = c.polarity;
-      sim_.SetTorquerPolarity(c.polarity);
+      link_.SetTorquerPolarity(c.polarity);
       if (c.source != CommandSource::kGroundLoop) torquer_.Reset(c.polarity);
       break;
   }

@@ -26,6 +26,7 @@
 #include "control/pivot_control.hpp"
 #include "control/reference.hpp"
 #include "control/service.hpp"
+#include "control/space_link.hpp"
 #include "control/run_verdict.hpp"
 #include "control/telemetry_history.hpp"
 #include "control/torquer_control.hpp"
@@ -129,6 +130,16 @@ class Session {
   const FrameRecord* latest() const { return history_.empty() ? nullptr : &history_.latest(); }
   const Ekf& ekf() const { return ekf_; }
   const sim::Simulator& truth() const { return sim_; }  // instructor view, tests
+  // --- faults (issue 11; control/session_faults.cpp): truth side, instructor only ---
+  // Schedules a fault (spec.at_s before now: now). Throws std::invalid_argument. Recorded in
+  // the instructor's record (journal, summary "instructor"), never in the operator's log.
+  int InjectFault(const sim::FaultSpec& spec, const std::string& origin);
+  bool ClearFault(int id);
+  const std::vector<sim::FaultStatus>& faults() const { return sim_.faults().statuses(); }
+  const std::vector<sim::FaultEvent>& fault_events() const { return sim_.faults().events(); }
+  const SpaceLink& link() const { return link_; }
+  // summary.json's "instructor" section: the faults and what the link lost.
+  nlohmann::ordered_json InstructorSummary() const;
   double half_nutation_s() const { return half_nutation_s_; }
   const TorquerController& torquer_logic() const { return torquer_; }
   const PivotController& pivot_controller() const { return pivot_; }
@@ -195,6 +206,7 @@ class Session {
 
  private:
   void ProcessFrame();
+  void OnFrameLost();  // a frame the telemetry gap swallowed (session_faults.cpp)
   void PitchCycle();
   void TorquerCycle();
   void TopUpPivotSchedule();
@@ -213,6 +225,7 @@ class Session {
 
   sim::Scenario scenario_;
   sim::Simulator sim_;
+  SpaceLink link_{sim_};            // issue 11: the ground's record of its commands; uplink/downlink faults
   ReferenceModel reference_;        // ground knowledge
   ReferenceModel truth_reference_;  // truth orbit (issue 13)
   bool knowledge_is_truth_ = true;

@@ -152,6 +152,7 @@ nlohmann::ordered_json Session::SummaryObject(double wall_s, const std::string& 
   }
 
   j["service"] = service_.Summary();  // issue 14 (control/service.hpp)
+  if (sim_.faults().any()) j["instructor"] = InstructorSummary();  // issue 11 (session_faults.cpp)
   const sim::IntegratorStats st = sim_.stats();
   j["performance"] = Json{{"wall_s", Fixed(wall_s, 4)},
                           {"speed_factor", Fixed(wall_s > 0.0 ? t_ / wall_s : 0.0, 0)},

@@ -323,6 +323,7 @@ sim::Scenario BuildScenario(const Table& root, const std::string& file, const So
   ReadTolerances(top, s.tolerances);
   ReadService(top, s.orbit, s.service);  // issue 14
   ReadLimits(top, s.limits);             // issue 9
+  ReadFaults(top, s.faults);             // issue 11
   top.Finish();
   if (checker.count() == 0) CheckLimits(checker, s);
   checker.ThrowIfAny();

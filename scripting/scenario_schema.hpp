@@ -33,6 +33,8 @@ void ReadTruthOrbit(Reader& top, sim::OrbitOffset& offset);
 //   scenario_schema_limits.cpp (issue 9)
 void ReadLimits(Reader& top, std::vector<sim::LimitSetting>& limits);
 void CheckLimits(Checker& checker, const sim::Scenario& s);
+//   scenario_schema_faults.cpp (issue 11)
+void ReadFaults(Reader& top, std::vector<sim::FaultSpec>& faults);
 
 // The time grammar the schema uses (defined in scenario_loader.cpp). why says what is wrong.
 // "90", "90s", "15m", "6h", "3d", "1.5d" -> seconds.

@@ -51,6 +51,10 @@ struct PiecewiseInputs {
   int torquer_polarity = 0; // −1, 0, +1
   double pitch_ref = 0.0;   // θ_ref uplinked by the ground (ZOH), incl. any operator bias
   double pitch_ref_rate = 0.0;  // θ̇_ref
+  // Truth only (sim/faults.hpp): what a fault leaves of the wheel's torque and of the
+  // geomagnetic field. The ground's replay of its commands always has 1.
+  double wheel_torque_factor = 1.0;
+  double field_factor = 1.0;
 };
 
 // Euler-angle rates from body rates (Eq. 12 inverted exactly).
@@ -89,6 +93,7 @@ T CalcWheelTorque(const RigidBodyModel& m, const T& pitch, const T& pitch_rate, 
   if (hdot > m.wheel_torque_max) hdot = T(m.wheel_torque_max);
   if (hdot < -m.wheel_torque_max) hdot = T(-m.wheel_torque_max);
   if ((h >= m.h_max && hdot > 0.0) || (h <= m.h_min && hdot < 0.0)) hdot = T(0.0);
+  if (u.wheel_torque_factor != 1.0) hdot *= u.wheel_torque_factor;
   return hdot;
 }
 

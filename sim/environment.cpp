@@ -29,9 +29,9 @@ Eigen::Vector3d Environment::FieldBody(double t, const Vector8<double>& x) const
   return CalcOrbitFromBody(x(kYaw), x(kRoll), x(kPitch)).transpose() * B_orbit;
 }
 
-Eigen::Vector3d Environment::Torque(double t, const Vector8<double>& x, int polarity) const {
+Eigen::Vector3d Environment::Torque(double t, const Vector8<double>& x, int polarity, double field_factor) const {
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();
-  if (polarity != 0) torque += CalcTorquerTorque(model_, polarity, FieldBody(t, x));
+  if (polarity != 0) torque += CalcTorquerTorque(model_, polarity, field_factor * FieldBody(t, x));
   if (params_.gravity_gradient || params_.solar_pressure) {
     const Eigen::Matrix3d C_bo = CalcOrbitFromBody(x(kYaw), x(kRoll), x(kPitch)).transpose();
     if (params_.gravity_gradient) {

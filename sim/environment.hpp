@@ -21,8 +21,9 @@ class Environment {
   Environment(const Scenario& scenario, const RigidBodyModel& model);
 
   Eigen::Vector3d FieldBody(double t, const Vector8<double>& x) const;
-  // Torquer torque for `polarity` plus the enabled disturbances, body axes.
-  Eigen::Vector3d Torque(double t, const Vector8<double>& x, int polarity) const;
+  // Torquer torque for `polarity` plus the enabled disturbances, body axes. field_factor
+  // scales the field the torquer works against (a geomagnetic disturbance, sim/faults.hpp).
+  Eigen::Vector3d Torque(double t, const Vector8<double>& x, int polarity, double field_factor = 1.0) const;
   // True when the torque is independent of the attitude (the paper's case).
   bool body_fixed() const { return body_fixed_; }
 

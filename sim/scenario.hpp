@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/fault_spec.hpp"
+
 namespace tiltops::sim {
 
 struct SpacecraftParams {
@@ -201,6 +203,7 @@ struct Scenario {
   Tolerances tolerances;
   ServiceParams service;
   std::vector<LimitSetting> limits;
+  std::vector<FaultSpec> faults;  // issue 11: scheduled faults (truth only; sim/faults.hpp)
 };
 
 }  // namespace tiltops::sim

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "sim/units.hpp"
@@ -47,6 +48,7 @@ Simulator::Simulator(const Scenario& scenario)
     : scenario_(scenario),
       model_(MakeRigidBodyModel(scenario)),
       environment_(scenario, model_),
+      faults_(scenario),
       x_(MakeInitialState(scenario, model_)),
       rng_(scenario.seed),
       sigma_es_(std::sqrt(scenario.sensors.earth_sensor_noise_var_rad2)),
@@ -63,7 +65,7 @@ void Simulator::Rhs(double t, const double* y, double* ydot, void* self) {
   const Eigen::Map<const Vector8<double>> x(y);
   const PiecewiseInputs& u = me->segment_inputs_;
   const double pivot_rate = CalcPivotRate(me->model_, x(kPivot), u.pivot_rate);
-  const Vector3<double> torque = me->environment_.Torque(t, x, u.torquer_polarity);
+  const Vector3<double> torque = me->environment_.Torque(t, x, u.torquer_polarity, u.field_factor);
   Eigen::Map<Vector8<double>> xdot(ydot);
   xdot = CalcStateDerivative<double>(me->model_, x, u, torque, x(kPivot), pivot_rate);
 }
@@ -72,11 +74,11 @@ void Simulator::AdvanceTo(double t_end, double t_hold) {
   if (t_end < t_) throw std::logic_error("Simulator::AdvanceTo backwards in time");
   while (t_ < t_end) {
     if (needs_reinit_) {
-      segment_inputs_ = timeline_.At(t_);
+      segment_inputs_ = faults_.ApplyToInputs(timeline_.At(t_), t_);
       integrator_->Reinitialize(t_, x_.data());
       needs_reinit_ = false;
     }
-    const double edge = timeline_.NextEdgeAfter(t_);
+    const double edge = std::min(timeline_.NextEdgeAfter(t_), faults_.NextDynamicsEdgeAfter(t_));
     const double t_out = std::min(t_end, edge);
     // With no edge ahead, a stop time far beyond the output keeps CVODE from stopping.
     double t_stop = edge == kNever ? t_out + 1e9 : edge;
@@ -89,6 +91,19 @@ void Simulator::AdvanceTo(double t_end, double t_hold) {
   }
   // Keep the pivot inside its stops exactly (the integrator may overshoot by its tolerance).
   x_(kPivot) = std::clamp(x_(kPivot), -model_.pivot_max, model_.pivot_max);
+  if (faults_.any()) faults_.Update(t_);
+}
+
+int Simulator::InjectFault(const FaultSpec& spec, const std::string& origin) {
+  const int id = faults_.Add(spec, origin, t_);
+  needs_reinit_ = true;  // the inputs in force may change now
+  return id;
+}
+
+bool Simulator::ClearFault(int id) {
+  const bool cleared = faults_.Clear(id, t_);
+  if (cleared) needs_reinit_ = true;
+  return cleared;
 }
 
 void Simulator::SetTorquerPolarity(int polarity) {
@@ -109,7 +124,7 @@ void Simulator::SetPitchReference(double ref_rad, double rate_rad_s) {
   const double hdot_step = std::abs(model_.Kp * ((ref_rad - before.pitch_ref) +
                                                  model_.Kd * (rate_rad_s - before.pitch_ref_rate)));
   if (landed_exactly_ && !needs_reinit_ && hdot_step < kSmallWheelTorqueStep_Nm) {
-    segment_inputs_ = timeline_.At(t_);
+    segment_inputs_ = faults_.ApplyToInputs(timeline_.At(t_), t_);
   } else {
     needs_reinit_ = true;
   }
@@ -123,7 +138,7 @@ void Simulator::AddPivotPulse(const PivotPulse& pulse) {
 }
 
 double Simulator::wheel_torque() const {
-  const PiecewiseInputs u = timeline_.At(t_);
+  const PiecewiseInputs u = faults_.ApplyToInputs(timeline_.At(t_), t_);
   const Vector3<double> w = x_.segment<3>(kWx);
   const Vector3<double> rates = CalcEulerRates<double>(x_(kYaw), x_(kRoll), w, model_.omega0);
   return CalcWheelTorque<double>(model_, x_(kPitch), rates(2), x_(kH), u);
@@ -134,11 +149,26 @@ TelemetryFrame Simulator::SampleTelemetry() {
   f.t_s = t_;
   f.seq = seq_++;
   f.truth = x_;
-  f.roll_meas_rad = x_(kRoll) + sigma_es_ * normal_(rng_);
-  f.pitch_meas_rad = x_(kPitch) + sigma_es_ * normal_(rng_);
+  // The same draws with or without faults: a fault changes only what it acts on.
+  const double n_roll = normal_(rng_), n_pitch = normal_(rng_);
+  f.roll_meas_rad = x_(kRoll) + sigma_es_ * n_roll;
+  f.pitch_meas_rad = x_(kPitch) + sigma_es_ * n_pitch;
   f.h_meas_Nms = x_(kH) + sigma_h_ * normal_(rng_);
+  if (faults_.any()) {
+    const double extra = sigma_es_ * (faults_.EarthSensorNoiseFactor(t_) - 1.0);
+    const Eigen::Vector2d offset = faults_.EarthSensorOffset(t_);
+    f.roll_meas_rad += extra * n_roll + offset(0);
+    f.pitch_meas_rad += extra * n_pitch + offset(1);
+    if (faults_.EarthSensorDropped(t_)) f.roll_meas_rad = f.pitch_meas_rad = std::numeric_limits<double>::quiet_NaN();
+  }
   f.pivot_rad = x_(kPivot);
+  // The torquer flag is the coil-current sense: it shows a failed or stuck driver, but not
+  // a harness reversed after the sensor (that shows only in the attitude).
   f.torquer = timeline_.At(t_).torquer_polarity;
+  if (faults_.any()) {
+    const int applied = applied_inputs().torquer_polarity;
+    f.torquer = faults_.Active(FaultKind::kTorquerReversed, t_) ? -applied : applied;
+  }
   f.wheel_torque_Nm = wheel_torque();
   return f;
 }

@@ -1,6 +1,8 @@
 // The truth simulator: exact nonlinear attitude dynamics (sim/dynamics.hpp) integrated by
 // CVODE across the actuator timeline, the onboard pitch loop, actuator limits, and the
-// telemetry the spacecraft downlinks (Earth sensor with seeded Gaussian noise).
+// telemetry the spacecraft downlinks (Earth sensor with seeded Gaussian noise), and the
+// faults an instructor injects (sim/faults.hpp): the timeline holds what the spacecraft
+// received; the fault model turns it into what the spacecraft does.
 #pragma once
 
 #include <memory>
@@ -9,6 +11,7 @@
 #include "sim/actuators.hpp"
 #include "sim/dynamics.hpp"
 #include "sim/environment.hpp"
+#include "sim/faults.hpp"
 #include "sim/integrator.hpp"
 #include "sim/scenario.hpp"
 #include "sim/telemetry.hpp"
@@ -33,7 +36,11 @@ class Simulator {
   double time() const { return t_; }
   const Vector8<double>& state() const { return x_; }
   const ActuatorTimeline& timeline() const { return timeline_; }
-  PiecewiseInputs inputs() const { return timeline_.At(t_); }
+  PiecewiseInputs inputs() const { return timeline_.At(t_); }  // as received on board
+  // The inputs the spacecraft really applies now (after the faults).
+  PiecewiseInputs applied_inputs() const { return faults_.ApplyToInputs(timeline_.At(t_), t_); }
+  // The geomagnetic field at the spacecraft now, body axes (after the faults), T.
+  Eigen::Vector3d field_body() const { return applied_inputs().field_factor * environment_.FieldBody(t_, x_); }
   double wheel_torque() const;
 
   // Integrates to t (>= time()), stopping exactly at every input edge on the way. The
@@ -48,8 +55,15 @@ class Simulator {
   // A pivot pulse executed by the onboard timer, starting at or after now.
   void AddPivotPulse(const PivotPulse& pulse);
 
-  // The frame downlinked at the current time (draws the sensor noise).
+  // The frame downlinked at the current time (draws the sensor noise). Earth-sensor faults
+  // act here; a dropout gives NaN roll and pitch.
   TelemetryFrame SampleTelemetry();
+
+  // --- faults (instructor only) ---
+  const FaultModel& faults() const { return faults_; }
+  // Schedules a fault (at or after now); throws std::invalid_argument for a bad spec.
+  int InjectFault(const FaultSpec& spec, const std::string& origin);
+  bool ClearFault(int id);
 
   IntegratorStats stats() const;
 
@@ -60,6 +74,7 @@ class Simulator {
   RigidBodyModel model_;
   Environment environment_;
   ActuatorTimeline timeline_;
+  FaultModel faults_;
   std::unique_ptr<CvodeIntegrator> integrator_;
   PiecewiseInputs segment_inputs_;  // inputs of the segment being integrated
   double t_ = 0.0;
