@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace tiltops::control {
 namespace {
 
 using Ad = Eigen::AutoDiffScalar<EkfVector>;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The seven estimated states as the truth's eight (γ appended: a known input).
 template <typename T>
@@ -188,24 +190,6 @@ void Ekf::Update(const Eigen::Vector3d& z) {
   P_ = 0.5 * (P_ + P_.transpose());
 }
 
-void Ekf::UpdateWheelOnly(double h_meas) {
-  // Scalar update: H = e_h, S = P_hh + R_hh, L = P e_h / S (Joseph form as above).
-  const double S = P_(sim::kH, sim::kH) + R_(2, 2);
-  const EkfVector Ph = P_.col(sim::kH);
-  const EkfVector L = Ph / S;
-  const double nu = h_meas - x_(sim::kH);
-  innovation_ = Eigen::Vector3d(0.0, 0.0, nu);
-  nis_ = nu * nu / S;
-  x_ += L * nu;
-  EkfMatrix M = P_;
-  M.noalias() -= L * Ph.transpose();
-  const EkfVector Mh = M.col(sim::kH);
-  P_ = M;
-  P_.noalias() -= Mh * L.transpose();
-  P_.noalias() += (R_(2, 2) * L) * L.transpose();
-  P_ = 0.5 * (P_ + P_.transpose());
-}
-
 void Ekf::MaskEarthSensor(double from, double to) {
   if (to > from) masks_.emplace_back(from, to);
 }
@@ -223,6 +207,20 @@ void Ekf::ProcessFrame(const sim::TelemetryFrame& frame, const sim::ActuatorTime
     return;
   }
   Update(Eigen::Vector3d(frame.pitch_meas_rad, frame.roll_meas_rad, frame.h_meas_Nms));
+}
+
+void Ekf::UpdateWheelOnly(double h_meas) {
+  // Scalar update on h (H = e_h): L = P e_h / s, Joseph form as in Update.
+  const EkfVector Ph = P_.col(sim::kH);
+  const double s = Ph(sim::kH) + R_(2, 2);
+  const EkfVector L = Ph / s;
+  innovation_ = Eigen::Vector3d(kNaN, kNaN, h_meas - x_(sim::kH));
+  x_ += L * innovation_(2);
+  EkfMatrix IKH = EkfMatrix::Identity();
+  IKH.col(sim::kH) -= L;
+  P_ = IKH * P_ * IKH.transpose() + (R_(2, 2) * L) * L.transpose();
+  P_ = 0.5 * (P_ + P_.transpose());
+  nis_ = kNaN;  // no Earth sensor: the 3-measurement consistency test has nothing to test
 }
 
 }  // namespace tiltops::control

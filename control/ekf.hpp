@@ -37,10 +37,10 @@ class Ekf {
   void Predict(double t, const sim::ActuatorTimeline& timeline);
   // Measurement update with [θ, φ, h] (Eq. 35).
   void Update(const Eigen::Vector3d& z);
-  // Measurement update with h alone (the Earth sensor masked or without data).
-  void UpdateWheelOnly(double h_meas);
-  // Predict to the frame's time, then update with its measurements and pivot angle; with
-  // the Earth sensor masked at the frame's time, or no roll/pitch in it (NaN), h alone.
+  // Without the Earth sensor (its roll and pitch NaN: a dropout, or masked), the wheel momentum alone.
+  void UpdateWheelOnly(double h_meas_Nms);
+  // Predict to the frame's time, then update with its measurements and pivot angle; h
+  // alone when the frame has no roll/pitch or the Earth sensor is masked at its time.
   void ProcessFrame(const sim::TelemetryFrame& frame, const sim::ActuatorTimeline& timeline);
   // Frames with t in [from, to) update h only: a Sun or Moon intrusion predicted there
   // would pull the attitude by a spike that is not the Earth (issue 11, sensor_intrusion).
