@@ -9,11 +9,14 @@
 //   detection.realign_pivot()                    the next frame's pivot becomes the expected one
 //   detection.expected_pivot_deg() -> number|nil the pivot the ground's command record expects
 //   detection.verification() -> table            {verified, failed, pending, unchecked}
+//   detection.intrusion_windows(body, from, to)  {from, to, peak_s} per window in which "sun" or
+//                                                "moon" is in the Earth sensor's view (control/intrusion_forecast.hpp)
 #include "scripting/api_support.hpp"
 
 #include <cmath>
 #include <string>
 
+#include "control/intrusion_forecast.hpp"
 #include "control/session.hpp"
 
 namespace tiltops::scripting {
@@ -95,6 +98,39 @@ int L_detection_expected_pivot_deg(lua_State* L) {
   return 1;
 }
 
+// detection.intrusion_windows(body, from, to) -> { {from, to, peak_s}, ... }
+int L_detection_intrusion_windows(lua_State* L) {
+  const char* name = luaL_checkstring(L, 1);
+  const double from = TimeArg(L, 2, "detection.intrusion_windows: from");
+  const double to = TimeArg(L, 3, "detection.intrusion_windows: to");
+  const std::string body_name = name;
+  if (body_name != "sun" && body_name != "moon") {
+    return luaL_error(L, "detection.intrusion_windows: body must be \"sun\" or \"moon\", got \"%s\"", name);
+  }
+  if (!(to - from <= 30.0 * 86400.0)) return luaL_error(L, "detection.intrusion_windows: at most 30 days at a time");
+  std::vector<control::IntrusionWindow> windows;
+  ErrorText err;
+  {
+    try {
+      windows = control::PredictIntrusionWindows(EngineOf(L)->session.scenario(),
+                                                 body_name == "sun" ? sim::FaultBody::kSun : sim::FaultBody::kMoon, from, to);
+    } catch (const std::exception& ex) {
+      err.From(ex);
+    }
+  }
+  if (err.set) return luaL_error(L, "detection.intrusion_windows: %s", err.text);
+  lua_createtable(L, static_cast<int>(windows.size()), 0);
+  lua_Integer i = 0;
+  for (const control::IntrusionWindow& w : windows) {
+    lua_createtable(L, 0, 3);
+    SetNumber(L, "from", w.from_s);
+    SetNumber(L, "to", w.to_s);
+    SetNumber(L, "peak_s", w.peak_s);
+    lua_rawseti(L, -2, ++i);
+  }
+  return 1;
+}
+
 int L_detection_verification(lua_State* L) {
   const std::array<int, 4> n = EngineOf(L)->session.VerificationCounts();
   lua_createtable(L, 0, 4);
@@ -113,6 +149,7 @@ const luaL_Reg kDetection[] = {{"alarm", L_detection_alarm},
                                {"realign_pivot", L_detection_realign_pivot},
                                {"expected_pivot_deg", L_detection_expected_pivot_deg},
                                {"verification", L_detection_verification},
+                               {"intrusion_windows", L_detection_intrusion_windows},
                                {nullptr, nullptr}};
 
 }  // namespace
