@@ -68,7 +68,9 @@ Session::Session(sim::Scenario scenario)
       torquer_(scenario_.control.torquer.threshold_rad,
                scenario_.control.torquer.delay_s > 0.0 ? scenario_.control.torquer.delay_s : half_nutation_s_,
                ReleaseBandOf(scenario_.control.torquer.law)),
-      limits_(scenario_) {
+      limits_(scenario_),
+      verifier_(DefaultVerificationParams(scenario_)),
+      detection_(scenario_) {
   next_pivot_slot_ = scenario_.control.pivot.first_s;
   if (const sim::ServiceParams& sv = scenario_.service; sv.target_given) {  // issue 14
     reference_.FollowTarget(std::make_shared<TargetReference>(scenario_.orbit, sv.target_lat_rad, sv.target_lon_rad));
@@ -157,7 +159,7 @@ Eigen::Vector3d Session::FeedbackAttitude() const {
 
 double Session::ProjectedPivot() const {
   // The pivot now, plus what running or scheduled pulses and sent commands still add.
-  double pivot = sim_.state()(sim::kPivot) + sim_.timeline().RemainingPivotChange(t_);
+  double pivot = sim_.state()(sim::kPivot) + link_.commanded().RemainingPivotChange(t_);
   for (const Command* c : queue_.Upcoming()) {
     if (c->state == CommandState::kSent) pivot += c->pivot_delta();
   }
@@ -178,11 +180,11 @@ AdvanceResult Session::AdvanceTo(double t_end) {
       const double t_frame = static_cast<double>(frame_index_) * frame_dt;
       const double t_pitch = static_cast<double>(pitch_index_) * pitch_dt;
       const double t_torquer = static_cast<double>(torquer_index_) * torquer_dt;
-      double t_next = std::min({t_frame, t_pitch, t_torquer, queue_.NextEventTime(scenario_.control.uplink_delay_s)});
+      double t_next = std::min({t_frame, t_pitch, t_torquer, queue_.NextEventTime(scenario_.control.uplink_delay_s), link_.NextDelivery()});
       if (host_ != nullptr) t_next = std::min(t_next, host_->NextWakeTime());
       t_next = std::max(t_next, t_);
       // Where an input may change without a restart: the solver must not step past it.
-      const double t_hold = std::min(t_pitch, queue_.NextEventTime(scenario_.control.uplink_delay_s));
+      const double t_hold = std::min({t_pitch, queue_.NextEventTime(scenario_.control.uplink_delay_s), link_.NextDelivery()});
       if (t_next > t_end) {
         ScopedTimer timer(timing_.sim_s);
         sim_.AdvanceTo(t_end, t_hold);
@@ -194,6 +196,7 @@ AdvanceResult Session::AdvanceTo(double t_end) {
         sim_.AdvanceTo(t_next, t_hold);
       }
       t_ = t_next;
+      link_.DeliverDue();  // issue 11: delayed commands reaching the spacecraft now
       if (t_ == t_frame) {
         ProcessFrame();
         ++frame_index_;
@@ -242,15 +245,16 @@ AdvanceResult Session::AdvanceTo(double t_end) {
 
 void Session::ProcessFrame() {
   const sim::TelemetryFrame f = sim_.SampleTelemetry();
+  if (!link_.Downlinks()) return OnFrameLost();  // issue 11: a telemetry gap
   if (scenario_.estimator.enabled) {
     ScopedTimer timer(timing_.ekf_s);
-    ekf_.ProcessFrame(f, sim_.timeline());
+    ekf_.ProcessFrame(f, link_.commanded());
   }
   ScopedTimer timer(timing_.record_s);
   FrameInputs in;
   in.t_s = t_;
   in.ref = reference_.PaperAt(t_, &in.t_node_s);
-  in.pivot_rate_rad_s = sim_.inputs().pivot_rate;
+  in.pivot_rate_rad_s = link_.commanded().At(t_).pivot_rate;
   FrameRecord r = MakeFrameRecord(in, f, ekf_);
   if (!knowledge_is_truth_) {
     // Pointing errors against the truth orbit's reference (issue 13); the ref channels are
@@ -277,6 +281,7 @@ void Session::ProcessFrame() {
   pivot_tlm_rad_ = f.pivot_rad;
   last_frame_t_ = t_;
   if (scenario_.estimator.enabled) nis_window_.Add(ekf_.nis());
+  RunDetection(r);
   CheckLimits(&r);
   if (host_ != nullptr) {
     ScopedTimer proc_timer(timing_.procedure_s);
@@ -425,7 +430,7 @@ std::string Session::ValidateAtSend(const Command& c) const {
     if (c.kind == CommandKind::kPivotPair && !(std::abs(c.rate) <= sc.pivot_rate_max_rad_s)) {
       return fmt::format("pivot rate {:+.4f} deg/s beyond the limit ±{:.4f} deg/s", deg(c.rate), deg(sc.pivot_rate_max_rad_s));
     }
-    const double busy = sim_.timeline().PivotBusyUntil();
+    const double busy = link_.commanded().PivotBusyUntil();
     // (a feed-forward pulse ends at the next update up to rounding: 1 ns is not "busy")
     if (busy > t_ + 1e-9) return fmt::format("pivot busy until t={:.1f} s (a pulse is still running)", busy);
     for (const Command* other : queue_.Upcoming()) {
@@ -599,36 +604,37 @@ void Session::Execute(Command& c) {
       pitch_ref_uplinked_ = c.value + pitch_bias_;
       pitch_rate_uplinked_ = c.rate;
       c.final_value = pitch_ref_uplinked_;
-      sim_.SetPitchReference(pitch_ref_uplinked_, c.rate);
+      link_.SetPitchReference(pitch_ref_uplinked_, c.rate);
       break;
     case CommandKind::kPitchBias: {
       const double delta = c.value - pitch_bias_;
       pitch_bias_ = c.value;
       pitch_ref_uplinked_ += delta;
-      sim_.SetPitchReference(pitch_ref_uplinked_, pitch_rate_uplinked_);
+      link_.SetPitchReference(pitch_ref_uplinked_, pitch_rate_uplinked_);
       break;
     }
     case CommandKind::kPivotPair:
       last_pivot_pair_t_ = t_;
-      sim_.AddPivotPulse({t_, t_ + c.tau, c.rate});
-      sim_.AddPivotPulse({t_ + c.gap, t_ + c.gap + c.tau, c.rate});
+      link_.AddPivotPulse({t_, t_ + c.tau, c.rate});
+      link_.AddPivotPulse({t_ + c.gap, t_ + c.gap + c.tau, c.rate});
       break;
     case CommandKind::kPivotStep: {
       if (c.closed_loop) {  // the continuous feed-forward: its own rate, until the next update
-        sim_.AddPivotPulse({t_, t_ + c.tau, c.rate});
+        link_.AddPivotPulse({t_, t_ + c.tau, c.rate});
         break;
       }
       const double rate_max = scenario_.spacecraft.pivot_rate_max_rad_s;
-      sim_.AddPivotPulse({t_, t_ + std::abs(c.value) / rate_max, std::copysign(rate_max, c.value)});
+      link_.AddPivotPulse({t_, t_ + std::abs(c.value) / rate_max, std::copysign(rate_max, c.value)});
       break;
     }
     case CommandKind::kTorquer:
       commanded_polarity_ = c.polarity;
-      sim_.SetTorquerPolarity(c.polarity);
+      link_.SetTorquerPolarity(c.polarity);
       if (c.source != CommandSource::kGroundLoop) torquer_.Reset(c.polarity);
       break;
   }
   Transition(c, CommandState::kExecuted);
+  StartVerification(c);
 }
 
 void Session::ProcessDueCommands() {

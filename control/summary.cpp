@@ -113,9 +113,12 @@ nlohmann::ordered_json Session::SummaryObject(double wall_s, const Json& extra) 
     ++by_state[std::string(ToString(c.state))];
     if (c.kind != CommandKind::kPitchReference) ++by_source[std::string(ToString(c.source))];
   }
+  const std::array<int, 4> verification = VerificationCounts();  // issue 11
   j["commands"] = Json{{"total", queue_.all().size()},
                        {"by_state", Json(by_state)},
-                       {"by_source_excluding_pitch_ref", Json(by_source)}};
+                       {"by_source_excluding_pitch_ref", Json(by_source)},
+                       {"verification", Json{{"verified", verification[2]}, {"failed", verification[3]},
+                                             {"pending", verification[1]}, {"unchecked", verification[0]}}}};
   Json list = Json::array();
   for (const CheckRecord& c : checks_) {
     list.push_back(Json{{"t_s", Fixed(c.t_s, 3)}, {"procedure", c.procedure}, {"passed", c.passed}, {"text", c.text}});
@@ -151,6 +154,7 @@ nlohmann::ordered_json Session::SummaryObject(double wall_s, const Json& extra) 
   }
 
   j["service"] = service_.Summary();  // issue 14 (control/service.hpp)
+  if (sim_.faults().any()) j["instructor"] = InstructorSummary();  // issue 11 (session_faults.cpp)
   const sim::IntegratorStats st = sim_.stats();
   j["performance"] = Json{{"wall_s", Fixed(wall_s, 4)},
                           {"speed_factor", Fixed(wall_s > 0.0 ? t_ / wall_s : 0.0, 0)},
