@@ -8,6 +8,7 @@
 #include "console/console_controller.hpp"
 #include "console/record_view.hpp"
 #include "console/search.hpp"
+#include "console/service_view.hpp"
 #include "control/operator_language.hpp"
 #include "scripting/scenario_loader.hpp"
 
@@ -319,6 +320,7 @@ void ConsoleController::ShowRecord() {
       if (i >= 0 && i < static_cast<int>(last_vm_.log.size())) text = LogRecordText(last_vm_.log[static_cast<size_t>(i)]);
       break;
     case Panel::kProcedure: text = ProcedureRecordText(last_vm_.procedure); break;
+    case Panel::kService: text = ServiceRecordText(last_vm_.service); break;  // issue 14
   }
   if (text.empty()) {
     Message(std::string("no row to show in the ") + PanelName(p) + " panel", true);

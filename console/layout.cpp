@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "console/service_view.hpp"
+
 namespace tiltops::console {
 
 Layout ComputeLayout(int width, int height, bool truth_columns) {
@@ -20,6 +22,10 @@ Layout ComputeLayout(int width, int height, bool truth_columns) {
   const int att_w = std::min(wanted, std::max(40, w - 28));
   l.attitude = {0, 2, std::min(att_w, w), top_h};
   l.charts = {l.attitude.right() + 1, 2, std::max(0, w - l.attitude.right() - 1), top_h};
+  if (l.wide) {  // issue 14: the Service panel beside the charts
+    l.charts.w = std::max(0, l.charts.w - kServicePanelWidth - 1);
+    l.service = {l.charts.right() + 1, 2, w - l.charts.right() - 1, top_h};
+  }
 
   const int lower_y = 2 + top_h;
   const int lower_h = std::max(0, h - 1 - lower_y);

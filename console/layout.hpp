@@ -7,6 +7,9 @@
 //  │ schedule (next commands)            │ wide: procedure                           │
 //  │ narrow: history | log | procedure   │ wide: history  │  log                     │
 //  └ status line / the : command line                                               ┘
+// The Service panel (issue 14): in the wide layout a column of kServicePanelWidth at the
+// right of the top band, beside the attitude and the charts; in the narrow layout the fourth
+// tab of the lower panel (history | log | procedure | service).
 #pragma once
 
 #include "console/canvas.hpp"
@@ -25,6 +28,7 @@ struct Layout {
   Rect schedule;
   Rect history, log, procedure;  // wide layout only
   Rect tabbed;                   // narrow layout: the second lower panel
+  Rect service;                  // wide layout only (narrow: a tab of `tabbed`)
   Rect status;                   // the bottom row
 };
 

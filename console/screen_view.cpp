@@ -10,6 +10,7 @@
 #include "console/log_view.hpp"
 #include "console/procedure_view.hpp"
 #include "console/schedule_view.hpp"
+#include "console/service_view.hpp"
 
 namespace tiltops::console {
 
@@ -64,6 +65,7 @@ PanelMetrics DrawScreen(Canvas& c, const Layout& L, const ViewModel& vm, const U
         DrawProcedure(c, r, vm.procedure, scroll, focused, g, tabs);
         m.visible[idx(p)] = std::max(1, r.h - 2);
         break;
+      case Panel::kService: DrawService(c, r, vm.service, focused, g, tabs); break;  // issue 14
       case Panel::kSchedule: break;
     }
   };
@@ -71,11 +73,12 @@ PanelMetrics DrawScreen(Canvas& c, const Layout& L, const ViewModel& vm, const U
     draw_lower(Panel::kHistory, L.history, {});
     draw_lower(Panel::kLog, L.log, {});
     draw_lower(Panel::kProcedure, L.procedure, {});
+    draw_lower(Panel::kService, L.service, {});
   } else {
     // One of history / log / procedure below the schedule, as tabs.
     const Panel p = ui.focus == Panel::kSchedule ? ui.lower_tab : ui.focus;
     std::string tabs;
-    for (Panel q : {Panel::kHistory, Panel::kLog, Panel::kProcedure}) {
+    for (Panel q : {Panel::kHistory, Panel::kLog, Panel::kProcedure, Panel::kService}) {
       if (!tabs.empty()) tabs += " ";
       tabs += q == p ? std::string("[") + PanelName(q) + "]" : std::string(PanelName(q));
     }

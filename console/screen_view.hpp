@@ -26,7 +26,7 @@ struct ScreenOverlay {
 // Rows per panel and how many fit, for the operator's scroll limits.
 struct PanelMetrics {
   std::array<int, kPanelCount> rows{}, visible{};
-  std::array<int, kPanelCount> selected{-1, -1, -1, -1};  // the row Enter shows (index into the view model's rows)
+  std::array<int, kPanelCount> selected{-1, -1, -1, -1, -1};  // the row Enter shows (index into the view model's rows)
   int help_scroll = 0;  // clamped
 };
 

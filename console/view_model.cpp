@@ -351,6 +351,7 @@ const char* PanelName(Panel p) {
     case Panel::kHistory: return "History";
     case Panel::kLog: return "Log";
     case Panel::kProcedure: return "Procedure";
+    case Panel::kService: return "Service";
   }
   return "?";
 }
@@ -421,6 +422,7 @@ ViewModel BuildViewModel(const control::Session& session, const scripting::Proce
   BuildSchedule(session, vm.schedule);
   BuildHistory(session, options.history_rows, vm.history);
   BuildLog(session, options.log_rows, vm.log, vm.alarms);
+  vm.service = BuildServicePanel(session, ui.instructor && ui.show_truth);  // issue 14
   if (procedure != nullptr && procedure->state != scripting::ProcedureState::kNone) {
     vm.procedure.loaded = true;
     vm.procedure.view = *procedure;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "console/canvas.hpp"
+#include "console/service_model.hpp"
 #include "control/session.hpp"
 #include "scripting/procedure_engine.hpp"
 
@@ -20,8 +21,8 @@ namespace tiltops::console {
 
 inline constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
 
-enum class Panel { kSchedule = 0, kHistory, kLog, kProcedure };
-inline constexpr int kPanelCount = 4;
+enum class Panel { kSchedule = 0, kHistory, kLog, kProcedure, kService };  // kService: issue 14
+inline constexpr int kPanelCount = 5;
 const char* PanelName(Panel p);
 
 enum class RunMode { kPaused, kRunning, kToNextCommand };
@@ -171,6 +172,7 @@ struct ViewModel {
   std::vector<LogRow> log;              // oldest first (the tail of the event log)
   std::vector<AlarmRow> alarms;         // unacknowledged or still active
   ProcedureModel procedure;
+  ServicePanelModel service;            // issue 14 (console/service_model.hpp)
 };
 
 struct BuildOptions {

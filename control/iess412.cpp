@@ -1,7 +1,10 @@
 // IESS-412 11-parameter ephemeris: evaluation and least-squares fit (see control/iess412.hpp).
-// The model is linear in its 11 parameters once the inclination correction Δλi (a product of
-// latitude terms) is moved to the data side: the latitude is fitted first (4 parameters), its
-// Δλi subtracted from the longitude samples, and the longitude fitted (7 parameters).
+// For a given W the model is linear in its parameters once Δλi (a product of the constant
+// latitude amplitudes) is moved to the data side: the latitude is fitted first (4 parameters),
+// its Δλi subtracted from the longitude samples, and the longitude fitted (7 parameters).
+// W = 360.98564 + LM1 depends on the fitted drift, so the two fits repeat with the new W
+// until LM1 stops changing (a fixed point: LM1 is set by the longitude's secular trend, on
+// which W has almost no influence; three or four rounds).
 #include "control/iess412.hpp"
 
 #include <algorithm>
@@ -17,22 +20,26 @@
 namespace tiltops::control {
 namespace {
 
-constexpr double kW_rad_day = 2.0 * kPi * 1.00273781191135448;
 constexpr double kDay_s = 86400.0;
+constexpr int kMaxIterations = 20;
+constexpr double kLm1Converged_deg_day = 1e-12;
 
-double InclinationTerm(double lat_deg, double lat_quad_deg) { return -(kPi / 360.0) * lat_deg * lat_quad_deg; }
+double W_rad_day(double lm1_deg_day) { return rad(kIess412EarthRate_deg_day + lm1_deg_day); }
+
+double InclinationTerm(const Iess412Elements& p, double w_t) {
+  return kIess412K * (0.5 * (p.LATC * p.LATC - p.LATS * p.LATS) * std::sin(2.0 * w_t) - p.LATC * p.LATS * std::cos(2.0 * w_t));
+}
 
 }  // namespace
 
 Iess412Position EvaluateIess412(const Iess412Elements& p, double unix_s) {
   const double t = (unix_s - p.epoch_unix_s) / kDay_s;
-  const double c = std::cos(kW_rad_day * t), s = std::sin(kW_rad_day * t);
-  const double latc = p.LATC + p.LATC1 * t, lats = p.LATS + p.LATS1 * t;
+  const double w_t = W_rad_day(p.LM1) * t;
+  const double c = std::cos(w_t), s = std::sin(w_t);
   Iess412Position out;
-  out.lat_deg = latc * c + lats * s;
-  const double lat_quad = lats * c - latc * s;
+  out.lat_deg = (p.LATC + p.LATC1 * t) * c + (p.LATS + p.LATS1 * t) * s;
   out.lon_deg = p.LM0 + p.LM1 * t + p.LM2 * t * t + (p.LONC + p.LONC1 * t) * c + (p.LONS + p.LONS1 * t) * s +
-                InclinationTerm(out.lat_deg, lat_quad);
+                InclinationTerm(p, w_t);
   return out;
 }
 
@@ -54,29 +61,34 @@ Iess412Fit FitIess412(const sim::OrbitParams& orbit, double t0_s, double span_s,
     lon[i] = prev = l;
     lat[i] = deg(p.lat_rad);
   }
-  Eigen::MatrixXd A_lat(n, 4), A_lon(n, 7);
-  Eigen::VectorXd b_lat(n), b_lon(n);
-  for (int k = 0; k < n; ++k) {
-    const double tk = t[static_cast<size_t>(k)];
-    const double c = std::cos(kW_rad_day * tk), s = std::sin(kW_rad_day * tk);
-    A_lat.row(k) << c, tk * c, s, tk * s;
-    b_lat(k) = lat[static_cast<size_t>(k)];
-  }
-  const Eigen::VectorXd x_lat = A_lat.colPivHouseholderQr().solve(b_lat);
   Iess412Fit fit;
   Iess412Elements& e = fit.elements;
   e.epoch_unix_s = orbit.epoch_unix_s + t0_s;
-  e.LATC = x_lat(0), e.LATC1 = x_lat(1), e.LATS = x_lat(2), e.LATS1 = x_lat(3);
-  for (int k = 0; k < n; ++k) {
-    const double tk = t[static_cast<size_t>(k)];
-    const double c = std::cos(kW_rad_day * tk), s = std::sin(kW_rad_day * tk);
-    const double latc = e.LATC + e.LATC1 * tk, lats = e.LATS + e.LATS1 * tk;
-    A_lon.row(k) << 1.0, tk, tk * tk, c, tk * c, s, tk * s;
-    b_lon(k) = lon[static_cast<size_t>(k)] - InclinationTerm(latc * c + lats * s, lats * c - latc * s);
+  Eigen::MatrixXd A_lat(n, 4), A_lon(n, 7);
+  Eigen::VectorXd b_lat(n), b_lon(n);
+  for (fit.iterations = 1; fit.iterations <= kMaxIterations; ++fit.iterations) {
+    const double w = W_rad_day(e.LM1);
+    for (int k = 0; k < n; ++k) {
+      const double tk = t[static_cast<size_t>(k)];
+      const double c = std::cos(w * tk), s = std::sin(w * tk);
+      A_lat.row(k) << c, tk * c, s, tk * s;
+      b_lat(k) = lat[static_cast<size_t>(k)];
+    }
+    const Eigen::VectorXd x_lat = A_lat.colPivHouseholderQr().solve(b_lat);
+    e.LATC = x_lat(0), e.LATC1 = x_lat(1), e.LATS = x_lat(2), e.LATS1 = x_lat(3);
+    for (int k = 0; k < n; ++k) {
+      const double tk = t[static_cast<size_t>(k)];
+      const double c = std::cos(w * tk), s = std::sin(w * tk);
+      A_lon.row(k) << 1.0, tk, tk * tk, c, tk * c, s, tk * s;
+      b_lon(k) = lon[static_cast<size_t>(k)] - InclinationTerm(e, w * tk);
+    }
+    const Eigen::VectorXd x_lon = A_lon.colPivHouseholderQr().solve(b_lon);
+    const double lm1_before = e.LM1;
+    e.LM0 = x_lon(0), e.LM1 = x_lon(1), e.LM2 = x_lon(2);
+    e.LONC = x_lon(3), e.LONC1 = x_lon(4), e.LONS = x_lon(5), e.LONS1 = x_lon(6);
+    if (std::abs(e.LM1 - lm1_before) < kLm1Converged_deg_day) break;
   }
-  const Eigen::VectorXd x_lon = A_lon.colPivHouseholderQr().solve(b_lon);
-  e.LM0 = x_lon(0), e.LM1 = x_lon(1), e.LM2 = x_lon(2);
-  e.LONC = x_lon(3), e.LONC1 = x_lon(4), e.LONS = x_lon(5), e.LONS1 = x_lon(6);
+  fit.iterations = std::min(fit.iterations, kMaxIterations);
   // Keep LM0 in (−180, 180]; the unwrapped samples stay consistent with it by whole turns.
   const double turn = e.LM0 - std::remainder(e.LM0, 360.0);
   e.LM0 -= turn;

@@ -12,6 +12,9 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
+#include "sim/earth.hpp"
 #include "sim/ephemeris.hpp"
 #include "sim/units.hpp"
 
@@ -76,15 +79,39 @@ void ReadStation(Checker& checker, const Value& item, const std::string& path, s
   r.Finish();
 }
 
+// The beam's aim point must see the satellite: seen from the target, the slot (on the
+// equator at the slot's longitude, at the orbit's radius: where a fixed antenna points, as in
+// control/service.hpp) must be above the geodetic horizon. Beyond it the boresight would have
+// to look past the Earth's limb to reach the target; the beam geometry has no answer there.
+void CheckTargetVisible(Reader& target, Num& lat_deg, Num& lon_deg, const sim::OrbitParams& orbit) {
+  const sim::OrbitElements& el = orbit.elements;
+  if (!lat_deg.ok || !lon_deg.ok || orbit.epoch_utc.empty() || !(el.a_m > kEarthRadius_m) ||
+      !(el.e >= 0.0 && el.e < 1.0)) {
+    return;  // the orbit's own errors are reported where it is read
+  }
+  const double slot = std::isfinite(orbit.slot_lon_rad) ? orbit.slot_lon_rad : sim::Ephemeris(orbit).MeanLongitudeRad(0.0);
+  const Eigen::Vector3d sat(el.a_m * std::cos(slot), el.a_m * std::sin(slot), 0.0);
+  const double el_deg = deg(sim::LookAngles(rad(*lat_deg), rad(*lon_deg), 0.0, sat).el_rad);
+  if (el_deg >= 0.0) return;
+  const double lon_slot = std::remainder(deg(slot), 360.0);
+  target.checker()->Error(
+      fmt::format("{} = {}, {} = {} must be visible from the slot ({:.3f} deg E, radius {:.1f} km): the satellite is "
+                  "at elevation {:.2f} deg there, below the horizon (beyond the Earth's limb)",
+                  target.PathOf("lat_deg"), FormatNumber(*lat_deg), target.PathOf("lon_deg"), FormatNumber(*lon_deg),
+                  lon_slot, el.a_m / 1e3, el_deg),
+      lat_deg.origin);
+}
+
 void ReadService(Reader& top, const sim::OrbitParams& orbit, sim::ServiceParams& sv) {
-  (void)orbit;
   Reader r = top.Sub("service", false);
   if (r.present()) {
     Reader target = r.Sub("target", false);
     if (target.present()) {
       sv.target_given = true;
-      sv.target_lat_rad = rad(*Latitude(target, "lat_deg"));
-      sv.target_lon_rad = rad(*Longitude(target, "lon_deg"));
+      Num lat = Latitude(target, "lat_deg"), lon = Longitude(target, "lon_deg");
+      sv.target_lat_rad = rad(*lat);
+      sv.target_lon_rad = rad(*lon);
+      CheckTargetVisible(target, lat, lon, orbit);
       target.Finish();
     }
     Reader beam = r.Sub("beam", false);

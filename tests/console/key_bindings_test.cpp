@@ -101,7 +101,7 @@ std::map<Action, Expectation> Expectations() {
                              EXPECT_EQ(c.ui().focus, Panel::kHistory);
                            }};
   e[Action::kFocusPrevious] = {{"previous panel"}, false, false, nullptr, [](ConsoleController& c, int, HandlerResult) {
-                                 EXPECT_EQ(c.ui().focus, Panel::kProcedure);
+                                 EXPECT_EQ(c.ui().focus, Panel::kService);  // the last panel (issue 14 added it)
                                }};
   e[Action::kFocusPanel] = {{"schedule, history, log, procedure"}, false, false, nullptr,
                             [](ConsoleController& c, int key, HandlerResult) {

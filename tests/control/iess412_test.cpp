@@ -1,10 +1,16 @@
-// Facts about control/iess412.cpp: the 11 parameters fitted to the project's own ephemeris
-// reproduce it (propagated with the IESS-412 formulas) to ≤ 0.005° over 7 days at i = 2°,
+// Facts about control/iess412.cpp: the evaluation reproduces Intelsat's own calculator for a
+// published set; W turns with the satellite (360.98564 + LM1 deg/day) as IESS-412 has it; the
+// 11 parameters fitted to the project's own ephemeris reproduce it (propagated with the
+// IESS-412 formulas) to ≤ 0.005° over 7 days at i = 2°,
 // between the fit's samples as well as on them; the parameters mean what they say (LM0 the
 // slot, LM1 the drift of a non-synchronous a, the latitude amplitude the inclination).
 #include "control/iess412.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+
+#include <Eigen/Dense>
 
 #include <gtest/gtest.h>
 
@@ -47,16 +53,79 @@ TEST(Iess412, ElevenParametersReproduceTheEphemerisOverSevenDays) {
 
 TEST(Iess412, TheInclinationTermIsWhatMakesAnInclinedOrbitFit) {
   // At i = 0.1° the libration term is 4e-5°; at 2° it is 0.0175°: a fit without it could
-  // not reach 0.005°. Check it is there: the same parameters with the latitude terms zeroed
-  // move the longitude by exactly −(π/360)·θ·θ̃.
+  // not reach 0.005°. Check it is there in the standard's form: the same parameters with the
+  // latitude terms zeroed move the longitude by exactly K [½(LATC² − LATS²) sin 2Wt −
+  // LATC·LATS cos 2Wt], with W = 360.98564 + LM1 deg/day and the constant amplitudes only.
   const Iess412Fit fit = FitIess412(PaperOrbit(), 0.0, 7 * 86400.0, 600.0);
   Iess412Elements flat = fit.elements;
   flat.LATC = flat.LATC1 = flat.LATS = flat.LATS1 = 0.0;
   const double t = fit.elements.epoch_unix_s + 0.3 * 86400.0;
   const Iess412Position p = EvaluateIess412(fit.elements, t), q = EvaluateIess412(flat, t);
-  const double w = 2.0 * kPi * 1.00273781191135448 * 0.3;
-  const double lat_quad = fit.elements.LATS * std::cos(w) - fit.elements.LATC * std::sin(w);
-  EXPECT_NEAR(p.lon_deg - q.lon_deg, -(kPi / 360.0) * p.lat_deg * lat_quad, 2e-6);  // LATC1/LATS1 are tiny
+  const double w2 = 2.0 * rad(360.98564 + fit.elements.LM1) * 0.3;
+  const double c = fit.elements.LATC, s = fit.elements.LATS;
+  EXPECT_NEAR(p.lon_deg - q.lon_deg, (kPi / 360.0) * (0.5 * (c * c - s * s) * std::sin(w2) - c * s * std::cos(w2)), 1e-12);
+  // Its size is the paper's Eq. 4 libration (i²/4)·(π/180) at i = 2°: 0.01745°.
+  EXPECT_NEAR((kPi / 360.0) * 0.5 * (c * c + s * s), 0.25 * 4.0 * kPi / 180.0, 2e-5);
+}
+
+TEST(Iess412, ReproducesIntelsatsOwnCalculator) {
+  // A published set (Intelsat spacecraft 4521, epoch 2023-12-04T00:00:00Z) and the position
+  // Intelsat's online calculator gives for epoch + 170 h, 301.9191° E 0.0257° N (the values
+  // Orekit's IntelsatElevenElementsPropagatorTest checks against; 4 decimals as printed).
+  Iess412Elements e;
+  e.epoch_unix_s = sim::ParseIsoUtc("2023-12-04T00:00:00Z");
+  e.LM0 = 302.0058, e.LM1 = -0.0096, e.LM2 = -0.000629;
+  e.LONC = 0.0297, e.LONC1 = -0.0004, e.LONS = -0.0194, e.LONS1 = 0.0007;
+  e.LATC = 0.0378, e.LATC1 = -0.0018, e.LATS = -0.0011, e.LATS1 = 0.0015;
+  const Iess412Position p = EvaluateIess412(e, e.epoch_unix_s + 170 * 3600.0);
+  EXPECT_NEAR(p.lon_deg, 301.9191, 1e-4);
+  EXPECT_NEAR(p.lat_deg, 0.0257, 1e-4);
+  const Iess412Position p0 = EvaluateIess412(e, e.epoch_unix_s);
+  EXPECT_NEAR(p0.lat_deg, 0.0378, 1e-12);  // at the epoch: LATC
+}
+
+TEST(Iess412, TheDailyTermsTurnAtTheSatellitesOwnRate) {
+  // W = 360.98564 + LM1 deg/day. A drifting set (1°/day) with only LATS = 1° reads, one day
+  // after its epoch, sin(361.98564°), not sin(360.98564°): 1° of phase is 0.017° of latitude.
+  Iess412Elements e;
+  e.LM1 = 1.0;
+  e.LATS = 1.0;
+  EXPECT_NEAR(EvaluateIess412(e, 86400.0).lat_deg, std::sin(rad(361.98564)), 1e-12);
+  EXPECT_GT(std::abs(EvaluateIess412(e, 86400.0).lat_deg - std::sin(rad(360.98564))), 0.017);
+}
+
+TEST(Iess412, ALatitudeFittedWithTheEarthsRateAloneMissesWhenAnAcuReadsIt) {
+  // Why W matters at i = 2°: fit θ = (LATC + LATC1 t) cos ωt + (LATS + LATS1 t) sin ωt with
+  // the Earth's rate ω (what this file did before it followed the standard), hand the
+  // numbers to the standard's formula (W = ω + LM1), and the 7-day latitude is off by more
+  // than the 0.005° an ACU's 170-h check allows; the fit with the standard's W is within it.
+  const sim::OrbitParams orbit = PaperOrbit();
+  const Iess412Fit fit = FitIess412(orbit, 0.0, 7 * 86400.0, 600.0);
+  const sim::Ephemeris eph(orbit);
+  const int n = 7 * 144 + 1;
+  Eigen::MatrixXd A(n, 4);
+  Eigen::VectorXd b(n);
+  const double w_earth = rad(360.98564);
+  for (int k = 0; k < n; ++k) {
+    const double t = k / 144.0;
+    A.row(k) << std::cos(w_earth * t), t * std::cos(w_earth * t), std::sin(w_earth * t), t * std::sin(w_earth * t);
+    b(k) = deg(eph.SubSatelliteAt(t * 86400.0).lat_rad);
+  }
+  const Eigen::VectorXd x = A.colPivHouseholderQr().solve(b);
+  Iess412Elements wrong = fit.elements;
+  wrong.LATC = x(0), wrong.LATC1 = x(1), wrong.LATS = x(2), wrong.LATS1 = x(3);
+  double worst_wrong = 0.0, worst_right = 0.0;
+  for (double t = 0.0; t <= 7 * 86400.0; t += 300.0) {
+    const double truth = deg(eph.SubSatelliteAt(t).lat_rad);
+    worst_wrong = std::max(worst_wrong, std::abs(EvaluateIess412(wrong, orbit.epoch_unix_s + t).lat_deg - truth));
+    worst_right = std::max(worst_right, std::abs(EvaluateIess412(fit.elements, orbit.epoch_unix_s + t).lat_deg - truth));
+  }
+  std::printf("latitude over 7 d: Earth-rate fit read by the standard %.4f deg, standard fit %.5f deg\n", worst_wrong,
+              worst_right);
+  EXPECT_GT(worst_wrong, 0.005);
+  EXPECT_LE(worst_right, 0.005);
+  EXPECT_GE(fit.iterations, 2);  // W was refined with the fitted drift
+  EXPECT_LT(fit.iterations, 20);
 }
 
 TEST(Iess412, RefusesAWindowShorterThanTheParameters) {

@@ -3,8 +3,11 @@
 // read in SI, and bad fields are refused with the field named.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "scripting/scenario_loader.hpp"
 #include "sim/ephemeris.hpp"
@@ -81,3 +84,35 @@ TEST(ServiceScenario, BadStationAndBeamFieldsAreRefusedWithTheFieldNamed) {
 
 }  // namespace
 }  // namespace tiltops::scripting
+
+TEST(ServiceScenario, ATargetTheSatelliteCannotSeeIsRefusedWithItsElevation) {
+  // On the equator the visible cap from a = 42166.9 km ends where cos γ = Re/a (γ = 81.30°
+  // east or west of the slot); the elevation there is atan2(cos γ − Re/a, sin γ).
+  const double re = 6378.137, a = 42166.9;
+  const double gamma_max = deg(std::acos(re / a));
+  const auto at = [](double lat, double lon) {
+    return "return { extends = 'koreasat_i2', service = { target = { lat_deg = " + std::to_string(lat) +
+           ", lon_deg = " + std::to_string(lon) + " } } }";
+  };
+  EXPECT_NO_THROW(LoadScenarioString(at(0.0, 116.0 + gamma_max - 0.1), "child.lua"));
+  EXPECT_NO_THROW(LoadScenarioString(at(0.0, 116.0 - gamma_max + 0.1), "child.lua"));
+  const double beyond = gamma_max + 0.5;
+  const double el = deg(std::atan2(std::cos(rad(beyond)) - re / a, std::sin(rad(beyond))));
+  std::string e = ErrorOf(at(0.0, 116.0 + beyond));
+  EXPECT_NE(e.find("service.target.lat_deg = 0, service.target.lon_deg = "), std::string::npos) << e;
+  EXPECT_NE(e.find("must be visible from the slot (116.000 deg E, radius 42166.9 km)"), std::string::npos) << e;
+  const std::string want = fmt::format("elevation {:.2f} deg", el);
+  EXPECT_NE(e.find(want), std::string::npos) << e << " (want " << want << ")";
+  EXPECT_NE(e.find("beyond the Earth's limb"), std::string::npos) << e;
+  // Near the pole of the slot's meridian: geodetic latitude 85° is past the limb (81.3° of
+  // arc, a little less in geodetic latitude), 80° is not.
+  EXPECT_NO_THROW(LoadScenarioString(at(80.0, 116.0), "child.lua"));
+  e = ErrorOf(at(85.0, 116.0));
+  EXPECT_NE(e.find("service.target.lat_deg = 85"), std::string::npos) << e;
+  EXPECT_NE(e.find("below the horizon"), std::string::npos) << e;
+  // A quarter of the way round (γ = 90°: −8.60°) and the antipode (straight down: −90°).
+  e = ErrorOf(at(0.0, 206.0));
+  EXPECT_NE(e.find("elevation -8.60 deg"), std::string::npos) << e;
+  e = ErrorOf(at(0.0, -64.0));
+  EXPECT_NE(e.find("elevation -90.00 deg"), std::string::npos) << e;
+}
