@@ -82,9 +82,6 @@ TEST(ServiceScenario, BadStationAndBeamFieldsAreRefusedWithTheFieldNamed) {
   EXPECT_NE(e.find("stations[1].name must be a name of letters, digits and _"), std::string::npos) << e;
 }
 
-}  // namespace
-}  // namespace tiltops::scripting
-
 TEST(ServiceScenario, ATargetTheSatelliteCannotSeeIsRefusedWithItsElevation) {
   // On the equator the visible cap from a = 42166.9 km ends where cos γ = Re/a (γ = 81.30°
   // east or west of the slot); the elevation there is atan2(cos γ − Re/a, sin γ).
@@ -116,3 +113,6 @@ TEST(ServiceScenario, ATargetTheSatelliteCannotSeeIsRefusedWithItsElevation) {
   e = ErrorOf(at(0.0, -64.0));
   EXPECT_NE(e.find("elevation -90.00 deg"), std::string::npos) << e;
 }
+
+}  // namespace
+}  // namespace tiltops::scripting
