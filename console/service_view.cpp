@@ -54,9 +54,9 @@ Line StationLine(const ServiceStationRow& s, int name_w, bool wide, const Glyphs
   if (wide) {
     return {{Fit(s.name, name_w, g.utf8) + " ", Style::kBold},
             {fmt::format("{:<8}", s.tracking), Style::kDim},
-            {fmt::format("{:.1f} m  az {:7.3f}  el {:6.3f}  ", s.diameter_m, s.az_deg, s.el_deg), Style::kNormal},
-            {fmt::format("loss {:6.3f} dB", s.loss_dB), loss_style},
-            {fmt::format(" (limit {:.1f})  ", s.loss_limit_dB), Style::kDim},
+            {fmt::format("{:.1f} m  az {:6.2f} el {:5.2f}  ", s.diameter_m, s.az_deg, s.el_deg), Style::kNormal},
+            {fmt::format("loss {:5.2f} dB", s.loss_dB), loss_style},
+            {fmt::format(" / {:.1f}  ", s.loss_limit_dB), Style::kDim},
             {s.link ? "link" : "LOST", mark_style}};
   }
   return {{Fit(s.name, name_w, g.utf8) + " ", Style::kBold},
@@ -102,7 +102,7 @@ std::vector<Line> ColumnLines(const ServicePanelModel& m, int width, const Glyph
   return out;
 }
 
-std::vector<Line> WideLines(const ServicePanelModel& m, const Glyphs& g) {
+std::vector<Line> WideLines(const ServicePanelModel& m, int width, const Glyphs& g) {
   std::vector<Line> out;
   if (!m.have_frame) {
     out.push_back({{"no telemetry yet; target " + Target(m, g), Style::kDim}});
@@ -125,7 +125,10 @@ std::vector<Line> WideLines(const ServicePanelModel& m, const Glyphs& g) {
   first.push_back({"  links ", Style::kBold});
   first.push_back({fmt::format("{}/{}", m.links_kept, m.stations.size()),
                    m.links_kept < static_cast<int>(m.stations.size()) ? Style::kWarn : Style::kGood});
-  first.push_back({"  target " + Target(m, g), Style::kDim});
+  int used = 1;
+  for (const Piece& p : first) used += Columns(p.text);
+  const std::string target = "  target " + Target(m, g);
+  if (used + Columns(target) <= width) first.push_back({target, Style::kDim});  // when it fits
   out.push_back(std::move(first));
   if (m.show_truth) out.push_back(beam(m.truth, true));
   int name_w = 7;
@@ -143,7 +146,7 @@ void DrawService(Canvas& canvas, const Rect& r, const ServicePanelModel& m, bool
   DrawPanelTitle(canvas, r, tabs.empty() ? "Service" : tabs, focused, g, extra,
                  m.show_truth ? Style::kTruth : Style::kDim);
   const bool wide = r.w >= 70;
-  const std::vector<Line> lines = wide ? WideLines(m, g) : ColumnLines(m, r.w, g);
+  const std::vector<Line> lines = wide ? WideLines(m, r.w, g) : ColumnLines(m, r.w, g);
   for (size_t i = 0; i < lines.size() && r.y + 1 + static_cast<int>(i) < r.bottom(); ++i) {
     DrawLine(canvas, r.x + 1, r.y + 1 + static_cast<int>(i), r.right(), lines[i]);
   }

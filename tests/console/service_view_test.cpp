@@ -171,7 +171,16 @@ TEST_F(ServiceViewTest, At80x24ItIsTheFourthLowerTab) {
   const ServicePanelModel m = BuildViewModel(session, nullptr, ui).service;
   EXPECT_TRUE(Contains(text, "beam " + fmt::format("{:.1f} km", m.est.beam_error_km))) << text;
   EXPECT_TRUE(Contains(text, "links " + fmt::format("{}/3", m.links_kept)));
-  for (const char* name : {"seoul_1m2", "seoul_4m5", "seoul_9m"}) EXPECT_TRUE(Contains(text, name)) << name << "\n" << text;
+  // Each station's line is whole at 80 columns: mode, look angles, loss against its limit, link.
+  for (const ServiceStationRow& st : m.stations) {
+    const auto line = std::find_if(lines.begin(), lines.end(), [&](const std::string& l) { return Contains(l, st.name); });
+    ASSERT_NE(line, lines.end()) << st.name << "\n" << text;
+    EXPECT_TRUE(Contains(*line, st.tracking));
+    EXPECT_TRUE(Contains(*line, fmt::format("az {:6.2f} el {:5.2f}", st.az_deg, st.el_deg))) << *line;
+    EXPECT_TRUE(Contains(*line, fmt::format("loss {:5.2f} dB / {:.1f}", st.loss_dB, st.loss_limit_dB))) << *line;
+    const std::string end = st.link ? "link" : "LOST";
+    EXPECT_EQ(line->substr(line->size() - end.size()), end) << *line;
+  }
   // Everything else an operator needs is still there.
   EXPECT_TRUE(Contains(text, "YAW"));
   EXPECT_TRUE(Contains(text, "Schedule"));
