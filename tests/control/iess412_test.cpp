@@ -128,6 +128,20 @@ TEST(Iess412, ALatitudeFittedWithTheEarthsRateAloneMissesWhenAnAcuReadsIt) {
   EXPECT_LT(fit.iterations, 20);
 }
 
+TEST(Iess412, ATwoBodyOrbitHasConstantLatitudeAmplitudes) {
+  // Nothing changes the inclination of a two-body orbit: with the standard's W the fitted
+  // rates LATC1, LATS1 are ~0 (they would be ≈ i·LM1 = 1.2e-3 deg/day if the daily terms
+  // turned at the Earth's rate and the rates had to absorb the drift's phase), and the
+  // amplitude is i: θ = i sin u with u = ω + ν advancing at W (LATC = i sin u0, LATS = i cos u0).
+  const sim::OrbitParams orbit = PaperOrbit();
+  const Iess412Fit fit = FitIess412(orbit, 0.0, 7 * 86400.0, 600.0);
+  EXPECT_LT(std::abs(fit.elements.LATC1), 2e-5);
+  EXPECT_LT(std::abs(fit.elements.LATS1), 2e-5);
+  const double u0 = std::atan2(fit.elements.LATC, fit.elements.LATS);
+  const sim::SubSatellitePoint p0 = sim::Ephemeris(orbit).SubSatelliteAt(0.0);
+  EXPECT_NEAR(2.0 * std::sin(u0), deg(p0.lat_rad), 1e-3);
+}
+
 TEST(Iess412, RefusesAWindowShorterThanTheParameters) {
   EXPECT_THROW(FitIess412(PaperOrbit(), 0.0, 3600.0, 600.0), std::invalid_argument);
 }
