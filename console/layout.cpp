@@ -2,8 +2,6 @@
 
 #include <algorithm>
 
-#include "console/service_view.hpp"
-
 namespace tiltops::console {
 
 Layout ComputeLayout(int width, int height, bool truth_columns) {

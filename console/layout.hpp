@@ -19,6 +19,7 @@ namespace tiltops::console {
 inline constexpr int kMinWidth = 80;
 inline constexpr int kMinHeight = 24;
 inline constexpr int kWideWidth = 150;
+inline constexpr int kServicePanelWidth = 40;  // issue 14: the Service column in the wide layout
 
 struct Layout {
   int width = 0, height = 0;

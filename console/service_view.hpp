@@ -4,7 +4,8 @@
 // loss and tracking mode and whether it keeps the link. Values beyond a limit are coloured as
 // the attitude limits are (yellow: kWarn, red: kAlarm); the truth column appears only for an
 // instructor who toggled it on.
-//   narrow rects (a 40-column panel beside the charts in the wide layout): one value a row;
+//   narrow rects (the kServicePanelWidth column beside the charts in the wide layout,
+//   console/layout.hpp): one value a row;
 //   wide rects (the narrow layout's fourth lower tab, 80 columns and more): one line for the
 //   beam, one per station.
 #pragma once
@@ -15,8 +16,6 @@
 #include "console/service_model.hpp"
 
 namespace tiltops::console {
-
-inline constexpr int kServicePanelWidth = 40;
 
 // tabs: the narrow layout's tab line ("History Log Procedure [Service]"), empty for a panel
 // of its own.

@@ -6,7 +6,7 @@
 //   W    = 360.98564 + LM1  deg/day: the satellite's own rate (the Earth's sidereal rate plus
 //          the drift), not the Earth's alone: the daily terms turn with the satellite, and a
 //          set fitted with the Earth's rate is read by an ACU with a phase error of LM1·t
-//          (0.25° after 7 days at −0.035°/day: 0.009° in latitude at i = 2°).
+//          (0.25° after 7 days at −0.035°/day: 0.008° in latitude at i = 2°).
 //   λ(t) = LM0 + LM1 t + LM2 t² + (LONC + LONC1 t) cos Wt + (LONS + LONS1 t) sin Wt + Δλi
 //   Δλi  = K [½ (LATC² − LATS²) sin 2Wt − LATC·LATS cos 2Wt],  K = π/360
 //   θ(t) = (LATC + LATC1 t) cos Wt + (LATS + LATS1 t) sin Wt
