@@ -75,7 +75,7 @@ PanelMetrics DrawScreen(Canvas& c, const Layout& L, const ViewModel& vm, const U
     draw_lower(Panel::kProcedure, L.procedure, {});
     draw_lower(Panel::kService, L.service, {});
   } else {
-    // One of history / log / procedure below the schedule, as tabs.
+    // One of history / log / procedure / service below the schedule, as tabs.
     const Panel p = ui.focus == Panel::kSchedule ? ui.lower_tab : ui.focus;
     std::string tabs;
     for (Panel q : {Panel::kHistory, Panel::kLog, Panel::kProcedure, Panel::kService}) {
