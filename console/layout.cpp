@@ -20,7 +20,7 @@ Layout ComputeLayout(int width, int height, bool truth_columns) {
   const int att_w = std::min(wanted, std::max(40, w - 28));
   l.attitude = {0, 2, std::min(att_w, w), top_h};
   l.charts = {l.attitude.right() + 1, 2, std::max(0, w - l.attitude.right() - 1), top_h};
-  if (l.wide) {  // issue 14: the Service panel beside the charts
+  if (l.wide || l.charts.w - kServicePanelWidth - 1 >= kMinChartsBesideService) {  // issue 14: Service beside the charts
     l.charts.w = std::max(0, l.charts.w - kServicePanelWidth - 1);
     l.service = {l.charts.right() + 1, 2, w - l.charts.right() - 1, top_h};
   }

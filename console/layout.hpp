@@ -7,9 +7,10 @@
 //  │ schedule (next commands)            │ wide: procedure                           │
 //  │ narrow: history | log | procedure   │ wide: history  │  log                     │
 //  └ status line / the : command line                                               ┘
-// The Service panel (issue 14): in the wide layout a column of kServicePanelWidth at the
-// right of the top band, beside the attitude and the charts; in the narrow layout the fourth
-// tab of the lower panel (history | log | procedure | service).
+// The Service panel (issue 14): a column of kServicePanelWidth at the right of the top band,
+// beside the attitude and the charts, in the wide layout and wherever the charts keep
+// kMinChartsBesideService columns beside it (from 130 columns without the truth columns);
+// otherwise the fourth tab of the lower panel (history | log | procedure | service).
 #pragma once
 
 #include "console/canvas.hpp"
@@ -19,7 +20,8 @@ namespace tiltops::console {
 inline constexpr int kMinWidth = 80;
 inline constexpr int kMinHeight = 24;
 inline constexpr int kWideWidth = 150;
-inline constexpr int kServicePanelWidth = 40;  // issue 14: the Service column in the wide layout
+inline constexpr int kServicePanelWidth = 40;  // issue 14: the Service column
+inline constexpr int kMinChartsBesideService = 40;  // narrow layout: the column only if the charts keep this
 
 struct Layout {
   int width = 0, height = 0;
@@ -29,7 +31,7 @@ struct Layout {
   Rect schedule;
   Rect history, log, procedure;  // wide layout only
   Rect tabbed;                   // narrow layout: the second lower panel
-  Rect service;                  // wide layout only (narrow: a tab of `tabbed`)
+  Rect service;                  // empty: a tab of `tabbed` instead
   Rect status;                   // the bottom row
 };
 

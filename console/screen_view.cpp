@@ -76,9 +76,13 @@ PanelMetrics DrawScreen(Canvas& c, const Layout& L, const ViewModel& vm, const U
     draw_lower(Panel::kService, L.service, {});
   } else {
     // One of history / log / procedure / service below the schedule, as tabs.
-    const Panel p = ui.focus == Panel::kSchedule ? ui.lower_tab : ui.focus;
+    // Issue 14: the service panel in its column when the layout has one, else a tab.
+    if (!L.service.empty()) draw_lower(Panel::kService, L.service, {});
+    Panel p = ui.focus == Panel::kSchedule ? ui.lower_tab : ui.focus;
+    if (p == Panel::kService && !L.service.empty()) p = Panel::kLog;
     std::string tabs;
     for (Panel q : {Panel::kHistory, Panel::kLog, Panel::kProcedure, Panel::kService}) {
+      if (q == Panel::kService && !L.service.empty()) continue;  // it has its column
       if (!tabs.empty()) tabs += " ";
       tabs += q == p ? std::string("[") + PanelName(q) + "]" : std::string(PanelName(q));
     }

@@ -111,11 +111,15 @@ TEST_F(ServiceViewTest, BeforeTheFirstFrameThereIsNothingToShow) {
 }
 
 TEST(ServiceLayoutTest, AColumnBesideTheChartsInTheWideLayoutNothingTakenInTheNarrowOne) {
-  for (auto [w, h] : {std::pair{80, 24}, {100, 30}, {149, 50}, {150, 40}, {200, 50}, {200, 60}}) {
+  for (auto [w, h] : {std::pair{80, 24}, {100, 30}, {120, 40}, {129, 40}, {130, 40}, {149, 50}, {150, 40}, {200, 50},
+                       {200, 60}}) {
     for (bool truth : {false, true}) {
       const Layout l = ComputeLayout(w, h, truth);
-      if (!l.wide) {
+      // A column where the charts keep 40 columns beside it (always in the wide layout).
+      const int charts_alone = w - l.attitude.right() - 1;
+      if (!l.wide && charts_alone - kServicePanelWidth - 1 < kMinChartsBesideService) {
         EXPECT_TRUE(l.service.empty()) << w << "x" << h;  // a tab of the lower panel instead
+        EXPECT_EQ(l.charts.right(), w);
         continue;
       }
       ASSERT_FALSE(l.service.empty()) << w << "x" << h;
@@ -124,7 +128,7 @@ TEST(ServiceLayoutTest, AColumnBesideTheChartsInTheWideLayoutNothingTakenInTheNa
       EXPECT_EQ(l.service.y, l.charts.y);
       EXPECT_EQ(l.service.h, l.charts.h);
       EXPECT_EQ(l.charts.right() + 1, l.service.x);  // one blank column between
-      EXPECT_GE(l.charts.w, 30) << w << "x" << h << " the charts keep room";
+      EXPECT_GE(l.charts.w, l.wide ? 30 : kMinChartsBesideService) << w << "x" << h << " the charts keep room";
       EXPECT_GE(l.service.h, 12) << "every line of the default scenario's panel";
       for (const Rect& o : {l.header, l.attitude, l.schedule, l.history, l.log, l.procedure, l.status}) {
         const bool apart = o.right() <= l.service.x || l.service.right() <= o.x || o.bottom() <= l.service.y ||
@@ -133,9 +137,24 @@ TEST(ServiceLayoutTest, AColumnBesideTheChartsInTheWideLayoutNothingTakenInTheNa
       }
     }
   }
-  // The narrow layout is as it was without the panel.
-  const Layout n = ComputeLayout(80, 24, false);
-  EXPECT_EQ(n.charts.right(), 80);
+  // 80×24 and 100×30 are as they were without the panel; 132 columns (a VT100's wide mode)
+  // have the column, with the truth columns on they do not.
+  EXPECT_EQ(ComputeLayout(80, 24, false).charts.right(), 80);
+  EXPECT_TRUE(ComputeLayout(100, 30, false).service.empty());
+  EXPECT_FALSE(ComputeLayout(132, 40, false).service.empty());
+  EXPECT_TRUE(ComputeLayout(132, 40, true).service.empty());
+}
+
+TEST_F(ServiceViewTest, At132ColumnsThePanelHasItsColumnAndLeavesTheTabs) {
+  const std::string text = Render(session, ui, 132, 40);
+  EXPECT_TRUE(Contains(text, "─ Service ─ from the estimate")) << text;
+  EXPECT_TRUE(Contains(text, "History [Log] Procedure ─")) << text;  // no Service tab
+  EXPECT_FALSE(Contains(text, "[Service]"));
+  ui.focus = Panel::kService;  // focused in its column: the tab shows the log
+  ui.lower_tab = Panel::kService;
+  const std::string focused = Render(session, ui, 132, 40);
+  EXPECT_TRUE(Contains(focused, "History [Log] Procedure ─")) << focused;
+  EXPECT_TRUE(Contains(focused, "seoul_9m"));
 }
 
 TEST_F(ServiceViewTest, At200x50ThePanelShowsBeamPolarizationAndEveryStation) {
