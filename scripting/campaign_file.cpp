@@ -659,11 +659,10 @@ void ValidateCampaign(const Campaign& c, const std::vector<RunSpec>& runs) {
     probe.params = {{path, Typical(d)}};
     load(probe, "monte_carlo.vary[\"" + path + "\"]");
   }
+  // A case's values belong together (an interval and the lead it allows): each case whole.
   for (std::size_t k = 0; k < c.cases.size(); ++k) {
-    for (const auto& [path, value] : c.cases[k]) {
-      probe.params = {{path, value}};
-      load(probe, "cases[" + std::to_string(k + 1) + "][\"" + path + "\"]");
-    }
+    probe.params = c.cases[k];
+    load(probe, "cases[" + std::to_string(k + 1) + "] (" + ParamsText(probe.params) + ")");
   }
   if (c.sweep.empty() && c.vary.empty() && c.cases.empty()) load(probe, "scenario");
   for (const RunSpec& r : runs) load(r, "run " + r.id + " (" + ParamsText(r.params) + ")");

@@ -57,13 +57,17 @@ TEST(PivotFeedForwardSession, ThePivotFollowsTheIdealProfile) {
   const double first = s.control.pivot.first_s, dt = s.control.pivot.update_s;
   ASSERT_GT(std::abs(pc.IdealPivot(first, session.reference())), rad(0.01));
   double worst_edge = 0.0, worst_mid = 0.0;
-  // Six hours: at each update the pivot is on γ*; halfway it is on the chord, within
+  // Six hours: at each update the pivot is on γ*; halfway (from the second pulse on) it is on the chord, within
   // Δ²/8 · max|γ̈*| (≈ 1e-5 deg at one day's period) of the curve.
   for (int k = 1; k <= 360; ++k) {
     const double edge = first + k * dt;
     ASSERT_TRUE(session.AdvanceTo(edge - 0.5 * dt).ok());
-    worst_mid = std::max(worst_mid, std::abs(session.truth().state()(sim::kPivot) -
-                                             pc.IdealPivot(session.time(), session.reference())));
+    const double off_mid = std::abs(session.truth().state()(sim::kPivot) - pc.IdealPivot(session.time(), session.reference()));
+    if (k == 1) {
+      EXPECT_GT(deg(off_mid), 0.1);  // the first pulse is still removing the initial offset
+    } else {
+      worst_mid = std::max(worst_mid, off_mid);
+    }
     ASSERT_TRUE(session.AdvanceTo(edge).ok());
     worst_edge = std::max(worst_edge, std::abs(session.truth().state()(sim::kPivot) -
                                                pc.IdealPivot(session.time(), session.reference())));

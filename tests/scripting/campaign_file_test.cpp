@@ -127,7 +127,7 @@ TEST(CampaignFile, RefusesBadEntriesNamingThem) {
 
 TEST(CampaignFile, CasesAreRunsInTheirOrderWithTheUnionOfTheirPaths) {
   const Campaign c = FromText(R"(cases = {
-      { ["control.pivot.mode"] = "pairs", ["control.pivot.interval_s"] = 600 },
+      { ["control.pivot.mode"] = "pairs", ["control.pivot.interval_s"] = 1200 },
       { ["control.pivot.mode"] = "continuous", ["control.pivot.update_s"] = 120 } }, seed = 3)");
   const std::vector<RunSpec> runs = ExpandRuns(c);
   ASSERT_EQ(runs.size(), 2u);
@@ -141,7 +141,7 @@ TEST(CampaignFile, CasesAreRunsInTheirOrderWithTheUnionOfTheirPaths) {
   const sim::Scenario s0 = LoadScenarioString(DerivedScenarioSource(c, runs[0]), "runs/0000/scenario.lua");
   const sim::Scenario s1 = LoadScenarioString(DerivedScenarioSource(c, runs[1]), "runs/0001/scenario.lua");
   EXPECT_EQ(s0.control.pivot.mode, sim::PivotMode::kPairs);
-  EXPECT_DOUBLE_EQ(s0.control.pivot.interval_s, 600.0);
+  EXPECT_DOUBLE_EQ(s0.control.pivot.interval_s, 1200.0);
   EXPECT_EQ(s1.control.pivot.mode, sim::PivotMode::kContinuous);
   EXPECT_DOUBLE_EQ(s1.control.pivot.update_s, 120.0);
   EXPECT_DOUBLE_EQ(s1.control.pivot.interval_s, 1800.0);
@@ -153,9 +153,12 @@ TEST(CampaignFile, RefusesBadCasesNamingThem) {
   EXPECT_NE(RefusalOf(R"(cases = { { ["orbit.i_deg"] = 1 }, {} })").find("cases[2] must be a non-empty table"),
             std::string::npos);
   EXPECT_NE(RefusalOf(R"(cases = { { ["control.pivot.mode"] = "continous" } })")
-                .find("cases[1][\"control.pivot.mode\"]: scenario runs/check/scenario.lua: control.pivot.mode must "
-                      "be one of \"pairs\", \"continuous\""),
+                .find("cases[1] (control.pivot.mode = \"continous\"): scenario runs/check/scenario.lua: "
+                      "control.pivot.mode must be one of \"pairs\", \"continuous\""),
             std::string::npos);
+  // Values valid together are not judged one at a time (600 s allows a 300 s lead, 1800 s's default 900 not).
+  EXPECT_EQ(RefusalOf(R"(cases = { { ["control.pivot.interval_s"] = 600, ["control.pivot.lead_s"] = 300 } })"),
+            "accepted");
   EXPECT_NE(RefusalOf(R"(cases = { { ["orbit.i_deg"] = 1 } }, sweep = { ["orbit.i_deg"] = { 1 } })")
                 .find("needs exactly one of sweep = {...}, cases = {...} or monte_carlo = {...}"),
             std::string::npos);
