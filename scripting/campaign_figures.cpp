@@ -119,7 +119,7 @@ std::vector<std::string> WriteCampaignFigures(const FigureInput& in, std::vector
       std::vector<double> vals;
       bool numeric = true;
       for (const Json& row : in.rows) {
-        const Json& v = row["params"][p];
+        const Json v = row["params"].value(p, Json());  // a case may not set p
         if (!v.is_number()) numeric = false;
         else vals.push_back(v.get<double>());
       }
@@ -136,7 +136,7 @@ std::vector<std::string> WriteCampaignFigures(const FigureInput& in, std::vector
       for (const Json& row : in.rows) {
         std::string key;
         for (const std::string& p : params) {
-          if (p != x) key += (key.empty() ? "" : ", ") + p + " = " + Label(row["params"][p]);
+          if (p != x) key += (key.empty() ? "" : ", ") + p + " = " + Label(row["params"].value(p, Json()));
         }
         groups[key].push_back(&row);
       }
@@ -176,8 +176,9 @@ std::vector<std::string> WriteCampaignFigures(const FigureInput& in, std::vector
         const Json& row = in.rows[i];
         std::string label;
         for (const std::string& p : params) {
-          const Json& v = row["params"][p];
-          if (!v.is_null()) label += (label.empty() ? "" : " ") + p.substr(p.rfind('.') + 1) + "=" + Label(v);
+          const Json v = row["params"].value(p, Json());  // (a const lookup of a missing key is undefined)
+          if (v.is_null()) continue;  // not set by this case
+          label += (label.empty() ? "" : " ") + p.substr(p.rfind('.') + 1) + "=" + (v.is_number() ? Num(v.get<double>()) : Label(v));
         }
         const Json& v = row["metrics"][k];
         dat += std::to_string(i) + " " + (v.is_number() ? Num(v.get<double>()) : "NaN") + " \"" + label + "\"\n";
@@ -185,9 +186,9 @@ std::vector<std::string> WriteCampaignFigures(const FigureInput& in, std::vector
       const std::string name = "cases_" + FileName(k);
       WriteFile(fig + "/" + name + ".dat", dat);
       gp += "\nset output " + GpString(name + ".png") + "\nset title " + GpString(k + " by run") +
-            "\nset xlabel ''\nset ylabel " + GpString(k) + "\nset xtics rotate by -30\nset style fill solid 0.5\n"
+            "\nset xlabel ''\nset ylabel " + GpString(k) + "\nset xtics rotate by -20\nset bmargin 8\nset style fill solid 0.5\n"
             "set boxwidth 0.7\nplot " + GpString(name + ".dat") + " using 1:2:xticlabels(3) with boxes notitle\n"
-            "set style fill empty\nset xtics norotate\n";
+            "set style fill empty\nset xtics norotate\nset bmargin\n";
       pngs.push_back(fig + "/" + name + ".png");
     }
   }

@@ -253,7 +253,7 @@ ReportFiles WriteCampaignReport(const std::string& dir, bool figures) {
       std::vector<Json> values;
       bool numeric = true;
       for (const Json& row : rows) {
-        values.push_back(row["params"][p]);
+        values.push_back(row["params"].value(p, Json()));  // a case may not set p
         numeric = numeric && values.back().is_number();
       }
       if (!numeric) continue;
@@ -263,7 +263,7 @@ ReportFiles WriteCampaignReport(const std::string& dir, bool figures) {
       for (const Json& v : values) {
         bool all_pass = true;
         for (const Json& row : rows) {
-          if (row["params"][p] == v && row["result"] != "pass") all_pass = false;
+          if (row["params"].value(p, Json()) == v && row["result"] != "pass") all_pass = false;
         }
         if (!all_pass) break;
         best = v;
