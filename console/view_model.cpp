@@ -283,7 +283,9 @@ void BuildHistory(const control::Session& s, size_t limit, std::vector<HistoryRo
     r.source = std::string(control::ToString(c.source));
     r.origin = c.origin;
     r.state = std::string(control::ToString(c.state));
+    r.verification = std::string(control::ToString(c.verification));
     r.reason = c.reason.empty() ? c.why : c.reason;
+    if (c.verification == control::VerificationState::kFailed) r.reason = c.verification_reason;
     out.push_back(std::move(r));
   }
   // Commands close in time order except when ids and closing times interleave (a
@@ -348,6 +350,7 @@ const char* PanelName(Panel p) {
     case Panel::kHistory: return "History";
     case Panel::kLog: return "Log";
     case Panel::kProcedure: return "Procedure";
+    case Panel::kService: return "Service";
   }
   return "?";
 }
@@ -409,6 +412,7 @@ ViewModel BuildViewModel(const control::Session& session, const scripting::Proce
   BuildSchedule(session, vm.schedule);
   BuildHistory(session, options.history_rows, vm.history);
   BuildLog(session, options.log_rows, vm.log, vm.alarms);
+  vm.service = BuildServicePanel(session, ui.instructor && ui.show_truth);  // issue 14
   if (procedure != nullptr && procedure->state != scripting::ProcedureState::kNone) {
     vm.procedure.loaded = true;
     vm.procedure.view = *procedure;
