@@ -29,9 +29,9 @@ VerificationState CommandVerifier::Start(const Command& c, double t, const Execu
   switch (c.kind) {
     case CommandKind::kPivotPair:
     case CommandKind::kPivotStep: {
-      const double span = c.kind == CommandKind::kPivotPair
-                              ? c.gap + c.tau
-                              : (p_.pivot_rate_max_rad_s > 0.0 ? std::abs(c.value) / p_.pivot_rate_max_rad_s : 0.0);
+      const double span = c.kind == CommandKind::kPivotPair ? c.gap + c.tau
+                          : c.closed_loop                   ? c.tau  // the continuous feed-forward's own pulse
+                          : (p_.pivot_rate_max_rad_s > 0.0 ? std::abs(c.value) / p_.pivot_rate_max_rad_s : 0.0);
       p.pivot_before_deg = deg(ctx.pivot_tlm_rad);
       p.delta_deg = deg(c.pivot_delta());
       p.tol_deg = std::max(p_.pivot_tol_frac * std::abs(p.delta_deg), p_.pivot_tol_deg);
