@@ -23,14 +23,6 @@ Eigen::Vector3d GeodeticNorth(double lat, double lon) {
   return {-std::sin(lat) * std::cos(lon), -std::sin(lat) * std::sin(lon), std::cos(lat)};
 }
 
-// Unit vector from az/el at a station (ENU -> ECEF).
-Eigen::Vector3d DirectionFromAzEl(double lat, double lon, double az, double el) {
-  const Eigen::Vector3d east(-std::sin(lon), std::cos(lon), 0.0);
-  const Eigen::Vector3d north = GeodeticNorth(lat, lon);
-  const Eigen::Vector3d up(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat));
-  return std::cos(el) * (std::sin(az) * east + std::cos(az) * north) + std::sin(el) * up;
-}
-
 // The ideal body frame (columns x, y, z in ECEF): −x from `sat` to `target`, z in the plane of
 // x and the Earth's axis: the geometric reference of control/reference.hpp.
 Eigen::Matrix3d PointingFrame(const Eigen::Vector3d& sat, const Eigen::Vector3d& target) {
@@ -53,12 +45,24 @@ void WaveFrontAxes(const Eigen::Vector3d& north, const Eigen::Vector3d& k, Eigen
 
 double Round(double v, double scale) { return std::isfinite(v) ? std::round(v * scale) / scale : v; }
 
+// Haversine with cos(lat2) given: the target's is fixed, so the monitor computes it once.
+double GreatCircle(double lat1, double lon1, double lat2, double lon2, double cos_lat2) {
+  const double s_lat = std::sin(0.5 * (lat2 - lat1)), s_lon = std::sin(0.5 * (lon2 - lon1));
+  const double h = s_lat * s_lat + std::cos(lat1) * cos_lat2 * s_lon * s_lon;
+  return 2.0 * kMeanEarthRadius_m * std::asin(std::min(1.0, std::sqrt(h)));
+}
+
+// The first side lobe below the peak, (20 log(D/λ) + 7.7) − (2 + 15 log(D/λ)) dB (S.465/S.580).
+double FirstSidelobeDb(double diameter_m, double frequency_GHz) {
+  const double lambda = kLightSpeed_m_s / (frequency_GHz * 1e9);
+  const double d_over_lambda = diameter_m / lambda;
+  return (20.0 * std::log10(d_over_lambda) + 7.7) - (2.0 + 15.0 * std::log10(d_over_lambda));
+}
+
 }  // namespace
 
 double GreatCircleDistanceM(double lat1, double lon1, double lat2, double lon2) {
-  const double s_lat = std::sin(0.5 * (lat2 - lat1)), s_lon = std::sin(0.5 * (lon2 - lon1));
-  const double h = s_lat * s_lat + std::cos(lat1) * std::cos(lat2) * s_lon * s_lon;
-  return 2.0 * kMeanEarthRadius_m * std::asin(std::min(1.0, std::sqrt(h)));
+  return GreatCircle(lat1, lon1, lat2, lon2, std::cos(lat2));
 }
 
 std::optional<Eigen::Vector3d> EllipsoidIntercept(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) {
@@ -91,9 +95,7 @@ double DishBeamwidthRad(double diameter_m, double frequency_GHz) {
 }
 
 double DishPointingLossDb(double error_rad, double diameter_m, double frequency_GHz) {
-  const double lambda = kLightSpeed_m_s / (frequency_GHz * 1e9);
-  const double d_over_lambda = diameter_m / lambda;
-  const double first_sidelobe_dB = (20.0 * std::log10(d_over_lambda) + 7.7) - (2.0 + 15.0 * std::log10(d_over_lambda));
+  const double first_sidelobe_dB = FirstSidelobeDb(diameter_m, frequency_GHz);
   const double q = error_rad / DishBeamwidthRad(diameter_m, frequency_GHz);
   return std::min(12.0 * q * q, first_sidelobe_dB);
 }
@@ -112,34 +114,48 @@ ServiceModel::ServiceModel(const sim::Scenario& sc) : params_(sc.service), ephem
   WaveFrontAxes(GeodeticNorth(target_lat_, target_lon_), k, v, h);
   const Eigen::Vector3d p = std::cos(params_.pol_angle_rad) * v + std::sin(params_.pol_angle_rad) * h;
   pol_body_ = ideal.transpose() * p;
+  target_north_ = GeodeticNorth(target_lat_, target_lon_);
+  cos_target_lat_ = std::cos(target_lat_);
 }
 
 BeamSample ServiceModel::Beam(double t_s, const sim::CartesianState& s_eci, const Attitude321& attitude) const {
-  const Eigen::Matrix3d R = sim::EciToEcef(ephemeris_.unix_at(t_s));
-  const Eigen::Matrix3d B = R * BodyAxesInEci(s_eci, attitude);
-  const Eigen::Vector3d sat = R * s_eci.r_m;
+  return Beam(Geometry(t_s, s_eci), attitude);
+}
+
+BeamGeometry ServiceModel::Geometry(double t_s, const sim::CartesianState& s_eci) const {
+  BeamGeometry g;
+  g.eci_to_ecef = sim::EciToEcef(ephemeris_.unix_at(t_s));
+  g.orbit_eci = sim::OrbitFrame(s_eci);
+  g.sat_ecef = g.eci_to_ecef * s_eci.r_m;
+  g.k = (target_ecef_ - g.sat_ecef).normalized();
+  WaveFrontAxes(target_north_, g.k, g.v, g.h);
+  return g;
+}
+
+BeamSample ServiceModel::Beam(const BeamGeometry& g, const Attitude321& attitude, bool polarization_losses) const {
+  const Eigen::Matrix3d body_eci = g.orbit_eci * DcmFromEuler(attitude).transpose();  // BodyAxesInEci
+  const Eigen::Matrix3d B = g.eci_to_ecef * body_eci;
   const Eigen::Vector3d bore = -B.col(0);
   BeamSample out;
-  if (const auto hit = EllipsoidIntercept(sat, bore)) {
+  if (const auto hit = EllipsoidIntercept(g.sat_ecef, bore)) {
     double lat = 0, lon = 0, alt = 0;
     sim::EcefToGeodetic(*hit, lat, lon, alt);
     out.lat_deg = deg(lat);
     out.lon_deg = deg(lon);
-    out.beam_error_km = GreatCircleDistanceM(lat, lon, target_lat_, target_lon_) / 1e3;
+    out.beam_error_km = GreatCircle(lat, lon, target_lat_, target_lon_, cos_target_lat_) / 1e3;
   } else {
     out.lat_deg = out.lon_deg = out.beam_error_km = kNaN;
   }
-  const Eigen::Vector3d k = (target_ecef_ - sat).normalized();
+  const Eigen::Vector3d& k = g.k;
   const double psi = AngleBetween(bore, k);
   out.off_axis_deg = deg(psi);
   out.eirp_loss_dB = S672LossDb(psi, params_.beamwidth_3dB_rad);
 
   const Eigen::Vector3d p = B * pol_body_;
   const Eigen::Vector3d p_t = p - p.dot(k) * k;
-  Eigen::Vector3d v, h;
-  WaveFrontAxes(GeodeticNorth(target_lat_, target_lon_), k, v, h);
-  const double delta = std::remainder(std::atan2(p_t.dot(h), p_t.dot(v)) - params_.pol_angle_rad, kPi);
+  const double delta = std::remainder(std::atan2(p_t.dot(g.h), p_t.dot(g.v)) - params_.pol_angle_rad, kPi);
   out.pol_error_deg = deg(delta);
+  if (!polarization_losses) return out;
   out.pol_loss_dB = -20.0 * std::log10(std::abs(std::cos(delta)));
   const double t = std::abs(std::tan(delta));
   out.xpd_dB = t > 0.0 ? std::min(kXpdCap_dB, -20.0 * std::log10(t)) : kXpdCap_dB;
@@ -174,14 +190,27 @@ ServiceMonitor::ServiceMonitor(const sim::Scenario& sc) : model_(sc), settle_s_(
   program_nodes_.assign(n, ProgramNodes{});
   all_.stations.resize(n);
   settled_.stations.resize(n);
+  station_geometry_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const sim::StationParams& st = sc.service.stations[i];
+    StationGeometry& g = station_geometry_[i];
+    g.frame = sim::MakeTopocentricFrame(st.lat_rad, st.lon_rad, st.alt_m);
+    g.fixed_pointing = (model_.slot_ecef() - g.frame.origin_ecef).normalized();
+    g.beamwidth_rad = DishBeamwidthRad(st.antenna_diameter_m, st.frequency_GHz);
+    g.first_sidelobe_dB = FirstSidelobeDb(st.antenna_diameter_m, st.frequency_GHz);
+  }
+}
+
+double ServiceMonitor::StationGeometry::LossDb(double error_rad) const {
+  const double q = error_rad / beamwidth_rad;  // as DishPointingLossDb, with its constants kept
+  return std::min(12.0 * q * q, first_sidelobe_dB);
 }
 
 Eigen::Vector3d ServiceMonitor::ProgramPointing(size_t i, const sim::StationParams& st, double t_s) {
   const double step = st.program_step_s;
   const double t0 = std::floor(t_s / step) * step;
-  const auto look = [&](double t) {
-    return sim::LookAngles(st.lat_rad, st.lon_rad, st.alt_m, model_.ephemeris().EcefAt(t));
-  };
+  const sim::TopocentricFrame& enu = station_geometry_[i].frame;
+  const auto look = [&](double t) { return sim::LookAngles(enu, model_.ephemeris().EcefAt(t)); };
   ProgramNodes& nodes = program_nodes_[i];
   if (nodes.t0 != t0) {
     nodes.a = nodes.t0 >= 0.0 && nodes.t0 + step == t0 ? nodes.b : look(t0);
@@ -193,32 +222,32 @@ Eigen::Vector3d ServiceMonitor::ProgramPointing(size_t i, const sim::StationPara
   const double f = (t_s - t0) / step;
   const double az = a.az_rad + f * std::remainder(b.az_rad - a.az_rad, 2.0 * kPi);
   const double el = a.el_rad + f * (b.el_rad - a.el_rad);
-  return DirectionFromAzEl(st.lat_rad, st.lon_rad, az, el);
+  // DirectionFromAzEl with the station's axes kept.
+  return std::cos(el) * (std::sin(az) * enu.east + std::cos(az) * enu.north) + std::sin(el) * enu.up;
 }
 
 void ServiceMonitor::Update(double t_s, const Attitude321& truth, const Attitude321& estimate) {
-  const sim::CartesianState s = model_.ephemeris().EciAt(t_s);
-  truth_ = model_.Beam(t_s, s, truth);
-  estimate_ = model_.Beam(t_s, s, estimate);
-  const Eigen::Vector3d sat = sim::EciToEcef(model_.ephemeris().unix_at(t_s)) * s.r_m;
+  const BeamGeometry g = model_.Geometry(t_s, model_.ephemeris().EciAt(t_s));
+  truth_ = model_.Beam(g, truth);
+  estimate_ = model_.Beam(g, estimate, false);
+  const Eigen::Vector3d& sat = g.sat_ecef;
   const auto& list = model_.params().stations;
   for (size_t i = 0; i < list.size(); ++i) {
     const sim::StationParams& st = list[i];
+    const StationGeometry& geo = station_geometry_[i];
     StationSample& out = stations_[i];
-    const sim::AzElRange look = sim::LookAngles(st.lat_rad, st.lon_rad, st.alt_m, sat);
+    const sim::AzElRange look = sim::LookAngles(geo.frame, sat);
     out.az_deg = deg(look.az_rad);
     out.el_deg = deg(look.el_rad);
     out.range_km = look.range_m / 1e3;
-    const Eigen::Vector3d stn = sim::GeodeticToEcef(st.lat_rad, st.lon_rad, st.alt_m);
-    const Eigen::Vector3d u = (sat - stn).normalized();
+    const Eigen::Vector3d u = (sat - geo.frame.origin_ecef).normalized();
     Eigen::Vector3d pointing;
     switch (st.tracking) {
-      case sim::TrackingMode::kFixed: pointing = (model_.slot_ecef() - stn).normalized(); break;
+      case sim::TrackingMode::kFixed: pointing = geo.fixed_pointing; break;
       case sim::TrackingMode::kProgram: pointing = ProgramPointing(i, st, t_s); break;
       case sim::TrackingMode::kStep: {
         Eigen::Vector3d& p = step_pointing_[i];
-        if (p.isZero() || DishPointingLossDb(AngleBetween(p, u), st.antenna_diameter_m, st.frequency_GHz) >
-                              st.step_threshold_dB) {
+        if (p.isZero() || geo.LossDb(AngleBetween(p, u)) > st.step_threshold_dB) {
           if (!p.isZero()) ++repeaks_[i];
           p = u;  // the ACU steps onto the signal peak
         }
@@ -228,7 +257,7 @@ void ServiceMonitor::Update(double t_s, const Attitude321& truth, const Attitude
     }
     const double err = AngleBetween(pointing, u);
     out.pointing_error_deg = deg(err);
-    out.loss_dB = DishPointingLossDb(err, st.antenna_diameter_m, st.frequency_GHz);
+    out.loss_dB = geo.LossDb(err);
     out.link = out.loss_dB <= st.loss_limit_dB && look.el_rad > 0.0;
   }
   AddTo(all_, truth_, estimate_, stations_);

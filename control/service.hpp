@@ -62,12 +62,27 @@ struct StationSample {
   bool link = true;
 };
 
+// What does not depend on the attitude at one instant: computed once per frame and shared by
+// the truth's and the estimate's beam (the Earth rotation, the orbit frame, the line of sight
+// to the target and its wave-front axes).
+struct BeamGeometry {
+  Eigen::Matrix3d eci_to_ecef = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d orbit_eci = Eigen::Matrix3d::Identity();  // sim::OrbitFrame of the state
+  Eigen::Vector3d sat_ecef = Eigen::Vector3d::Zero();
+  Eigen::Vector3d k = Eigen::Vector3d::UnitX();  // unit, satellite -> target
+  Eigen::Vector3d v = Eigen::Vector3d::UnitY(), h = Eigen::Vector3d::UnitZ();  // wave front at the target
+};
+
 // The immutable geometry of a scenario's service.
 class ServiceModel {
  public:
   explicit ServiceModel(const sim::Scenario& scenario);
 
   BeamSample Beam(double t_s, const sim::CartesianState& s_eci, const Attitude321& attitude) const;
+  BeamGeometry Geometry(double t_s, const sim::CartesianState& s_eci) const;
+  // The same sample as Beam(t, s, a) from the frame's geometry; without `polarization_losses`
+  // pol_loss_dB and xpd_dB are left 0 (the estimate's are not recorded).
+  BeamSample Beam(const BeamGeometry& g, const Attitude321& attitude, bool polarization_losses = true) const;
   const sim::Ephemeris& ephemeris() const { return ephemeris_; }
   const sim::ServiceParams& params() const { return params_; }
   double target_lat_rad() const { return target_lat_; }
@@ -85,6 +100,8 @@ class ServiceModel {
   Eigen::Vector3d target_ecef_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d slot_ecef_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d pol_body_ = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d target_north_ = Eigen::Vector3d::UnitZ();  // geodetic north at the target
+  double cos_target_lat_ = 1.0;
 };
 
 // Per frame: the beam on the target for the truth (instructor) and the estimate (operator),
@@ -130,6 +147,15 @@ class ServiceMonitor {
   // The program-track table between its two nodes around t (interpolated in az/el); the
   // nodes of the current table step are remembered per station (a pure function of t).
   Eigen::Vector3d ProgramPointing(size_t i, const sim::StationParams& st, double t_s);
+  // A station's fixed geometry, computed once: its ENU frame, where a fixed antenna points,
+  // and its dish's beamwidth and side-lobe cap (DishPointingLossDb without the logarithms).
+  struct StationGeometry {
+    sim::TopocentricFrame frame;
+    Eigen::Vector3d fixed_pointing = Eigen::Vector3d::UnitX();  // unit ECEF, toward the slot
+    double beamwidth_rad = 1.0, first_sidelobe_dB = 0.0;
+    double LossDb(double error_rad) const;
+  };
+  std::vector<StationGeometry> station_geometry_;
 
   ServiceModel model_;
   double settle_s_ = 0.0;

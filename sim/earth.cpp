@@ -105,19 +105,29 @@ void EcefToGeodetic(const Eigen::Vector3d& r, double& lat_rad, double& lon_rad, 
   alt_m = p * std::cos(lat) + r.z() * sl - kWgs84A_m * std::sqrt(1.0 - kWgs84E2 * sl * sl);
 }
 
-AzElRange LookAngles(double lat_rad, double lon_rad, double alt_m, const Eigen::Vector3d& sat_ecef) {
-  const Eigen::Vector3d rho = sat_ecef - GeodeticToEcef(lat_rad, lon_rad, alt_m);
+TopocentricFrame MakeTopocentricFrame(double lat_rad, double lon_rad, double alt_m) {
   const double sl = std::sin(lat_rad), cl = std::cos(lat_rad);
   const double so = std::sin(lon_rad), co = std::cos(lon_rad);
-  const Eigen::Vector3d east(-so, co, 0.0);
-  const Eigen::Vector3d north(-sl * co, -sl * so, cl);
-  const Eigen::Vector3d up(cl * co, cl * so, sl);
-  const double e = rho.dot(east), n = rho.dot(north), u = rho.dot(up);
+  TopocentricFrame f;
+  f.origin_ecef = GeodeticToEcef(lat_rad, lon_rad, alt_m);
+  f.east = Eigen::Vector3d(-so, co, 0.0);
+  f.north = Eigen::Vector3d(-sl * co, -sl * so, cl);
+  f.up = Eigen::Vector3d(cl * co, cl * so, sl);
+  return f;
+}
+
+AzElRange LookAngles(const TopocentricFrame& station, const Eigen::Vector3d& sat_ecef) {
+  const Eigen::Vector3d rho = sat_ecef - station.origin_ecef;
+  const double e = rho.dot(station.east), n = rho.dot(station.north), u = rho.dot(station.up);
   AzElRange out;
   out.range_m = rho.norm();
   out.az_rad = WrapTwoPi(std::atan2(e, n));
   out.el_rad = std::atan2(u, std::hypot(e, n));
   return out;
+}
+
+AzElRange LookAngles(double lat_rad, double lon_rad, double alt_m, const Eigen::Vector3d& sat_ecef) {
+  return LookAngles(MakeTopocentricFrame(lat_rad, lon_rad, alt_m), sat_ecef);
 }
 
 double ParseIsoUtc(const std::string& s) {

@@ -50,6 +50,14 @@ struct AzElRange {
   double range_m = 0.0;
 };
 AzElRange LookAngles(double lat_rad, double lon_rad, double alt_m, const Eigen::Vector3d& sat_ecef);
+// A station's ENU axes and ECEF position, computed once: what LookAngles needs per call
+// (a monitor looking from fixed stations every frame keeps one per station).
+struct TopocentricFrame {
+  Eigen::Vector3d origin_ecef = Eigen::Vector3d::Zero();
+  Eigen::Vector3d east = Eigen::Vector3d::UnitX(), north = Eigen::Vector3d::UnitY(), up = Eigen::Vector3d::UnitZ();
+};
+TopocentricFrame MakeTopocentricFrame(double lat_rad, double lon_rad, double alt_m);
+AzElRange LookAngles(const TopocentricFrame& station, const Eigen::Vector3d& sat_ecef);
 
 // "YYYY-MM-DDTHH:MM:SSZ" (proleptic Gregorian, UTC) <-> Unix seconds. ParseIsoUtc throws
 // std::invalid_argument saying what is wrong; FormatIsoUtc rounds to the nearest second.
