@@ -52,8 +52,14 @@ PiecewiseInputs ActuatorTimeline::At(double t) const {
 
 double ActuatorTimeline::NextEdgeAfter(double t) const {
   double next = kNever;
-  for (const auto& c : torquer_) if (c.t > t) { next = std::min(next, c.t); break; }
-  for (const auto& c : pitch_) if (c.t > t) { next = std::min(next, c.t); break; }
+  // The first change after t (both lists are sorted by time; an hour of 20-s pitch updates
+  // is 180 entries, asked for at every frame and every solver segment).
+  const auto after = [t](const auto& v) {
+    const auto it = std::upper_bound(v.begin(), v.end(), t, [](double tt, const auto& x) { return tt < x.t; });
+    return it == v.end() ? kNever : it->t;
+  };
+  next = std::min(next, after(torquer_));
+  next = std::min(next, after(pitch_));
   for (const PivotPulse& p : pulses_) {
     if (p.t_start > t) { next = std::min(next, p.t_start); break; }
     if (p.t_end > t) next = std::min(next, p.t_end);
