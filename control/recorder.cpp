@@ -1,6 +1,5 @@
 #include "control/recorder.hpp"
 
-#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cstring>
@@ -27,12 +26,6 @@ std::string Num(double v, int decimals) {
 
 char* WriteFixed(char* out, double v, int decimals) {
   static constexpr double kPow10[] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
-  static constexpr unsigned long long kPow10u[] = {1ULL, 10ULL, 100ULL, 1000ULL, 10000ULL, 100000ULL,
-                                                   1000000ULL, 10000000ULL, 100000000ULL, 1000000000ULL,
-                                                   10000000000ULL, 100000000000ULL, 1000000000000ULL,
-                                                   10000000000000ULL, 100000000000000ULL,
-                                                   1000000000000000ULL, 10000000000000000ULL,
-                                                   100000000000000000ULL, 1000000000000000000ULL};
   static constexpr char kPairs[] =
       "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
       "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
@@ -48,53 +41,44 @@ char* WriteFixed(char* out, double v, int decimals) {
   }
   // Round half away from zero, as llround does.
   const long long q = static_cast<long long>(scaled < 0 ? scaled - 0.5 : scaled + 0.5);
-  if (q < 0) *out++ = '-';
-  unsigned long long u = q < 0 ? static_cast<unsigned long long>(-q) : static_cast<unsigned long long>(q);
-  // The digit count (at least one before the point), then digits right to left, two at a
-  // time, straight into place.
-  int digits = 1;
-  while (digits < 19 && u >= kPow10u[digits]) ++digits;
-  digits = std::max(digits, decimals + 1);
-  char* const end = out + digits + (decimals > 0 ? 1 : 0);
+  // Digits right to left (two at a time) into a small buffer, then one fixed-size copy: at
+  // most 19 characters (|q| <= 9e15 is 16 digits, the point, a sign, a leading 0), and the
+  // caller's room is 48, so the copy's tail is scratch that the next value overwrites.
+  constexpr size_t kCopy = 24;
+  char buf[2 * kCopy];
+  char* const end = buf + kCopy;
+  std::memset(end, 0, kCopy);  // what the copy reads past the digits
   char* p = end;
-  // Below 2^32 the divisions by 100 are 32-bit (most values of a row).
-  const auto pairs = [&p](auto& n, int count) {
-    for (int k = 0; k < count; ++k) {
-      const unsigned d = static_cast<unsigned>(n % 100);
-      n /= 100;
-      *--p = kPairs[2 * d + 1];
-      *--p = kPairs[2 * d];
-    }
-  };
-  const auto rest = [&p](auto n) {
-    while (n >= 100) {
-      const unsigned d = static_cast<unsigned>(n % 100);
-      n /= 100;
-      *--p = kPairs[2 * d + 1];
-      *--p = kPairs[2 * d];
-    }
-    if (n >= 10) {
-      *--p = kPairs[2 * n + 1];
-      *--p = kPairs[2 * n];
-    } else {
-      *--p = static_cast<char>('0' + n);
-    }
-  };
-  const auto write = [&](auto n) {
-    pairs(n, decimals / 2);
-    if (decimals % 2 != 0) {
-      *--p = static_cast<char>('0' + n % 10);
-      n /= 10;
-    }
-    if (decimals > 0) *--p = '.';
-    rest(n);
-  };
-  if (u <= 0xffffffffULL) {
-    write(static_cast<unsigned>(u));
-  } else {
-    write(u);
+  const bool negative = q < 0;
+  unsigned long long u = negative ? static_cast<unsigned long long>(-q) : static_cast<unsigned long long>(q);
+  int k = 0;
+  for (; k + 2 <= decimals; k += 2) {
+    const unsigned d = static_cast<unsigned>(u % 100);
+    u /= 100;
+    *--p = kPairs[2 * d + 1];
+    *--p = kPairs[2 * d];
   }
-  return end;
+  if (k < decimals) {
+    *--p = static_cast<char>('0' + u % 10);
+    u /= 10;
+  }
+  if (decimals > 0) *--p = '.';
+  while (u >= 100) {
+    const unsigned d = static_cast<unsigned>(u % 100);
+    u /= 100;
+    *--p = kPairs[2 * d + 1];
+    *--p = kPairs[2 * d];
+  }
+  if (u >= 10) {
+    *--p = kPairs[2 * u + 1];
+    *--p = kPairs[2 * u];
+  } else {
+    *--p = static_cast<char>('0' + u);
+  }
+  if (negative) *--p = '-';
+  const size_t n = static_cast<size_t>(end - p);
+  std::memcpy(out, p, kCopy);  // a constant size: a few moves, no call
+  return out + n;
 }
 
 void AppendFixed(std::string& out, double v, int decimals) {
