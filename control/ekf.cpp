@@ -116,19 +116,24 @@ void Ekf::PropagatePiece(double dt, const sim::PiecewiseInputs& commanded) {
   // Covariance first, with F at the start of the piece.
   // Φ = exp(F Δt) to second order: ‖F Δt‖ ≈ σΔt = 0.06 for the 220-s nutation, so the
   // dropped cubic term is 4e-5 of Φ per 2-s step, and every step's update corrects P.
-  const EkfMatrix F = CalcJacobian(x_, u, pivot_) * dt;
+  const EkfMatrix F = CalcJacobian(x_, sim::OnboardInputs(model_, u, t_), pivot_) * dt;
   EkfMatrix Phi = F * (0.5 * F);
   Phi += F;
   Phi.diagonal().array() += 1.0;
   const EkfMatrix PhiP = Phi * P_;
   P_.noalias() = PhiP * Phi.transpose();
   P_ += Q_ * (dt / telemetry_period_);
-  // State by classical RK4.
+  // State by classical RK4. With the ramp profile the onboard pitch reference moves within
+  // the piece: each stage sees it at its own time (the step profile's is constant).
   const double g0 = pivot_, gr = u.pivot_rate;
-  const EkfVector k1 = CalcDerivative(x_, u, g0);
-  const EkfVector k2 = CalcDerivative(x_ + 0.5 * dt * k1, u, g0 + 0.5 * dt * gr);
-  const EkfVector k3 = CalcDerivative(x_ + 0.5 * dt * k2, u, g0 + 0.5 * dt * gr);
-  const EkfVector k4 = CalcDerivative(x_ + dt * k3, u, g0 + dt * gr);
+  const bool ramp = model_.pitch_ramp;
+  const sim::PiecewiseInputs u_mid = ramp ? sim::OnboardInputs(model_, u, t_ + 0.5 * dt) : u;
+  const sim::PiecewiseInputs u_end = ramp ? sim::OnboardInputs(model_, u, t_ + dt) : u;
+  const sim::PiecewiseInputs u_start = ramp ? sim::OnboardInputs(model_, u, t_) : u;
+  const EkfVector k1 = CalcDerivative(x_, u_start, g0);
+  const EkfVector k2 = CalcDerivative(x_ + 0.5 * dt * k1, u_mid, g0 + 0.5 * dt * gr);
+  const EkfVector k3 = CalcDerivative(x_ + 0.5 * dt * k2, u_mid, g0 + 0.5 * dt * gr);
+  const EkfVector k4 = CalcDerivative(x_ + dt * k3, u_end, g0 + dt * gr);
   x_ += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   pivot_ = std::clamp(g0 + dt * gr, -model_.pivot_max, model_.pivot_max);
   t_ += dt;

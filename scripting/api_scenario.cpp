@@ -43,9 +43,10 @@ void BuildScenarioTable(lua_State* L, const control::Session& s) {
   SetNumber(L, "dipole_Am2", sc.spacecraft.torquer_dipole_Am2);
   SetNumber(L, "skew_deg", deg(sc.spacecraft.torquer_skew_rad));
   lua_setfield(L, -2, "torquer");
-  lua_createtable(L, 0, 2);
+  lua_createtable(L, 0, 3);
   SetBool(L, "enabled", sc.control.pitch.enabled);
   SetNumber(L, "update_s", sc.control.pitch.update_s);
+  SetString(L, "profile", sc.control.pitch.profile == sim::PitchProfile::kRamp ? "ramp" : "step");  // issue 10
   lua_setfield(L, -2, "pitch");
   lua_createtable(L, 0, 4);
   SetNumber(L, "h_nominal_Nms", sc.spacecraft.h_nominal_Nms);

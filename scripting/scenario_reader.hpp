@@ -189,10 +189,11 @@ class Reader {
   }
 
   // One of a fixed set of strings.
-  std::optional<std::string> Choice(std::string_view key, const std::vector<std::string>& choices) {
+  std::optional<std::string> Choice(std::string_view key, const std::vector<std::string>& choices,
+                                    std::optional<std::string> fallback = std::nullopt) {
     std::string list;
     for (const std::string& c : choices) list += (list.empty() ? "" : ", ") + Quote(c);
-    const std::optional<std::string> s = String(key, "one of " + list);
+    const std::optional<std::string> s = String(key, "one of " + list, fallback);
     if (!s) return s;
     if (std::find(choices.begin(), choices.end(), *s) != choices.end()) return s;
     std::string msg = PathOf(key) + " must be one of " + list + ", got " + Quote(*s);

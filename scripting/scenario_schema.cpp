@@ -212,6 +212,8 @@ void ReadControl(Reader& top, sim::ControlParams& control) {
     control.pitch.Kp_Nm_rad = *p.Number("Kp_Nm_rad", "N·m/rad").Positive();
     control.pitch.Kd_s = *p.Number("Kd_s", "s").Positive();
     control.pitch.update_s = *p.Number("update_s", "s").Positive();
+    const auto profile = p.Choice("profile", {"step", "ramp"}, "step");  // issue 10, optional
+    if (profile) control.pitch.profile = *profile == "ramp" ? sim::PitchProfile::kRamp : sim::PitchProfile::kStep;
     p.Finish();
   }
   {

@@ -42,6 +42,7 @@ PiecewiseInputs ActuatorTimeline::At(double t) const {
   if (long k = LastAtOrBefore(pitch_, t); k >= 0) {
     u.pitch_ref = pitch_[k].ref;
     u.pitch_ref_rate = pitch_[k].rate;
+    u.pitch_ref_t_s = pitch_[k].t;
   }
   for (const PivotPulse& p : pulses_) {
     if (p.t_start > t) break;

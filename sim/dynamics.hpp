@@ -41,6 +41,7 @@ struct RigidBodyModel {
   double wheel_torque_max = 0.0;
   double h_min = 0.0, h_max = 0.0;
   double pivot_max = 0.0;
+  bool pitch_ramp = false;  // control.pitch.profile = "ramp" (see OnboardInputs)
   // Skewed torquer dipole for polarity +1, body frame (Eq. 17): (−M sin β, M cos β, 0).
   Eigen::Vector3d dipole_Am2 = Eigen::Vector3d::Zero();
 };
@@ -51,7 +52,15 @@ struct PiecewiseInputs {
   int torquer_polarity = 0; // −1, 0, +1
   double pitch_ref = 0.0;   // θ_ref uplinked by the ground (ZOH), incl. any operator bias
   double pitch_ref_rate = 0.0;  // θ̇_ref
+  double pitch_ref_t_s = 0.0;   // when pitch_ref took effect (the ramp profile's origin)
 };
+
+// The inputs the onboard processor applies at time t: with the ramp profile the pitch
+// reference moves on at its uplinked rate between updates, θ_k + θ̇_k (t − t_k).
+inline PiecewiseInputs OnboardInputs(const RigidBodyModel& m, PiecewiseInputs u, double t) {
+  if (m.pitch_ramp) u.pitch_ref += u.pitch_ref_rate * (t - u.pitch_ref_t_s);
+  return u;
+}
 
 // Euler-angle rates from body rates (Eq. 12 inverted exactly).
 template <typename T>

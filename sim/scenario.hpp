@@ -90,8 +90,14 @@ struct EstimatorParams {
 
 enum class FeedbackSource { kEstimate, kTruth };
 
+// How the onboard processor holds an uplinked pitch reference between updates: kStep as
+// uplinked (zero-order hold, the paper's); kRamp advances it at the uplinked rate,
+// θ_ref(t) = θ_k + θ̇_k (t − t_k) (issue 10: the solver then sees no 20-s steps).
+enum class PitchProfile { kStep, kRamp };
+
 struct PitchControlParams {
   bool enabled = true;          // ground updates of the pitch reference (Eq. 20–21)
+  PitchProfile profile = PitchProfile::kStep;  // control.pitch.profile = "step" | "ramp"
   double Kp_Nm_rad = 0.0;       // onboard loop, Eq. 19
   double Kd_s = 0.0;
   double update_s = 20.0;       // ground reference update interval

@@ -23,6 +23,7 @@ RigidBodyModel MakeRigidBodyModel(const Scenario& s) {
   m.h_min = s.spacecraft.h_min_Nms;
   m.h_max = s.spacecraft.h_max_Nms;
   m.pivot_max = s.spacecraft.pivot_max_rad;
+  m.pitch_ramp = s.control.pitch.profile == PitchProfile::kRamp;
   const double M = s.spacecraft.torquer_dipole_Am2, beta = s.spacecraft.torquer_skew_rad;
   m.dipole_Am2 = Eigen::Vector3d(-M * std::sin(beta), M * std::cos(beta), 0.0);  // Eq. 17
   return m;
@@ -61,7 +62,11 @@ Simulator::Simulator(const Scenario& scenario)
 void Simulator::Rhs(double t, const double* y, double* ydot, void* self) {
   const auto* me = static_cast<const Simulator*>(self);
   const Eigen::Map<const Vector8<double>> x(y);
-  const PiecewiseInputs& u = me->segment_inputs_;
+  // The ramp profile's reference moves with t inside a segment; the step profile's is the
+  // segment's own (no copy on the hot path).
+  const PiecewiseInputs ramped = me->model_.pitch_ramp ? OnboardInputs(me->model_, me->segment_inputs_, t)
+                                                       : PiecewiseInputs{};
+  const PiecewiseInputs& u = me->model_.pitch_ramp ? ramped : me->segment_inputs_;
   const double pivot_rate = CalcPivotRate(me->model_, x(kPivot), u.pivot_rate);
   const Vector3<double> torque = me->environment_.Torque(t, x, u.torquer_polarity);
   Eigen::Map<Vector8<double>> xdot(ydot);
@@ -99,7 +104,7 @@ void Simulator::SetTorquerPolarity(int polarity) {
 }
 
 void Simulator::SetPitchReference(double ref_rad, double rate_rad_s) {
-  const PiecewiseInputs before = timeline_.At(t_);
+  const PiecewiseInputs before = OnboardInputs(model_, timeline_.At(t_), t_);  // what is applied now
   timeline_.SetPitchReference(t_, ref_rad, rate_rad_s);
   timeline_.Prune(t_ - 3600.0);
   // A routine 20-s update steps the reference by ~1e-7 rad, ḣ by ~1e-8 N·m: when the solver
@@ -123,7 +128,7 @@ void Simulator::AddPivotPulse(const PivotPulse& pulse) {
 }
 
 double Simulator::wheel_torque() const {
-  const PiecewiseInputs u = timeline_.At(t_);
+  const PiecewiseInputs u = OnboardInputs(model_, timeline_.At(t_), t_);
   const Vector3<double> w = x_.segment<3>(kWx);
   const Vector3<double> rates = CalcEulerRates<double>(x_(kYaw), x_(kRoll), w, model_.omega0);
   return CalcWheelTorque<double>(model_, x_(kPitch), rates(2), x_(kH), u);
