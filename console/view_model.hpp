@@ -13,15 +13,17 @@
 #include <vector>
 
 #include "console/canvas.hpp"
+#include "console/service_model.hpp"
 #include "control/session.hpp"
 #include "scripting/procedure_engine.hpp"
+#include "util/time_grammar.hpp"
 
 namespace tiltops::console {
 
 inline constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
 
-enum class Panel { kSchedule = 0, kHistory, kLog, kProcedure };
-inline constexpr int kPanelCount = 4;
+enum class Panel { kSchedule = 0, kHistory, kLog, kProcedure, kService };  // kService: issue 14
+inline constexpr int kPanelCount = 5;
 const char* PanelName(Panel p);
 
 enum class RunMode { kPaused, kRunning, kToNextCommand };
@@ -138,6 +140,7 @@ struct HistoryRow {
   std::string time;
   int id = 0;
   std::string command, planned, final_value, source, origin, state, reason;
+  std::string verification;       // "-", "pending", "verified", "failed" (issue 11)
 };
 
 struct LogRow {
@@ -171,6 +174,7 @@ struct ViewModel {
   std::vector<LogRow> log;              // oldest first (the tail of the event log)
   std::vector<AlarmRow> alarms;         // unacknowledged or still active
   ProcedureModel procedure;
+  ServicePanelModel service;            // issue 14 (console/service_model.hpp)
 };
 
 struct BuildOptions {
@@ -188,8 +192,9 @@ ViewModel BuildViewModel(const control::Session& session, const scripting::Proce
                          const UiState& ui, const BuildOptions& options = {});
 
 // --- formatting shared by the views (tested) ---
-// "[Nd]HH:MM:SS" as the operator language reads it: "01:23:45", "1d02:03:04".
-std::string FormatClock(double seconds);
+// "[Nd]HH:MM:SS" as the operator language reads it: "01:23:45", "1d02:03:04" (the one
+// clock format, util's).
+using util::FormatClock;
 // Time to go: "00:12:34", "1d 02:03", "now" (less than half a second), "-00:00:05" late.
 std::string FormatCountdown(double seconds);
 std::string FormatUtc(double unix_s);  // "2026-03-20 01:23:45Z"

@@ -229,6 +229,7 @@ void ReadControl(Reader& top, sim::ControlParams& control) {
     control.pivot.interval_s = *interval;
     control.pivot.tau_s = *tau;
     control.pivot.lead_s = *p.Number("lead_s", "s").NonNegative();
+    ReadPivotMode(p, control);  // scenario_schema_pivot.cpp
     p.Finish();
   }
   {
@@ -325,6 +326,7 @@ sim::Scenario BuildScenario(const Table& root, const std::string& file, const So
   ReadTolerances(top, s.tolerances);
   ReadService(top, s.orbit, s.service);  // issue 14
   ReadLimits(top, s.limits);             // issue 9
+  ReadFaults(top, s.faults);             // issue 11
   top.Finish();
   if (checker.count() == 0) CheckLimits(checker, s);
   checker.ThrowIfAny();

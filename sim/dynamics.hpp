@@ -53,6 +53,10 @@ struct PiecewiseInputs {
   double pitch_ref = 0.0;   // θ_ref uplinked by the ground (ZOH), incl. any operator bias
   double pitch_ref_rate = 0.0;  // θ̇_ref
   double pitch_ref_t_s = 0.0;   // when pitch_ref took effect (the ramp profile's origin)
+  // Truth only (sim/faults.hpp): what a fault leaves of the wheel's torque and of the
+  // geomagnetic field. The ground's replay of its commands always has 1.
+  double wheel_torque_factor = 1.0;
+  double field_factor = 1.0;
 };
 
 // The inputs the onboard processor applies at time t: with the ramp profile the pitch
@@ -98,6 +102,7 @@ T CalcWheelTorque(const RigidBodyModel& m, const T& pitch, const T& pitch_rate, 
   if (hdot > m.wheel_torque_max) hdot = T(m.wheel_torque_max);
   if (hdot < -m.wheel_torque_max) hdot = T(-m.wheel_torque_max);
   if ((h >= m.h_max && hdot > 0.0) || (h <= m.h_min && hdot < 0.0)) hdot = T(0.0);
+  if (u.wheel_torque_factor != 1.0) hdot *= u.wheel_torque_factor;
   return hdot;
 }
 
