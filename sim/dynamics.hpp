@@ -52,11 +52,12 @@ struct PiecewiseInputs {
   int torquer_polarity = 0; // −1, 0, +1
   double pitch_ref = 0.0;   // θ_ref uplinked by the ground (ZOH), incl. any operator bias
   double pitch_ref_rate = 0.0;  // θ̇_ref
-  double pitch_ref_t_s = 0.0;   // when pitch_ref took effect (the ramp profile's origin)
   // Truth only (sim/faults.hpp): what a fault leaves of the wheel's torque and of the
   // geomagnetic field. The ground's replay of its commands always has 1.
   double wheel_torque_factor = 1.0;
   double field_factor = 1.0;
+  // Last, so that positional initializers of the fields above keep their meaning.
+  double pitch_ref_t_s = 0.0;   // when pitch_ref took effect (the ramp profile's origin)
 };
 
 // The inputs the onboard processor applies at time t: with the ramp profile the pitch
