@@ -1,5 +1,6 @@
 #include "control/recorder.hpp"
 
+#include <array>
 #include <charconv>
 #include <cstring>
 #include <cmath>
@@ -40,9 +41,13 @@ char* WriteFixed(char* out, double v, int decimals) {
   }
   // Round half away from zero, as llround does.
   const long long q = static_cast<long long>(scaled < 0 ? scaled - 0.5 : scaled + 0.5);
-  // Digits right to left into a small buffer (two at a time), then copied out.
-  char buf[40];
-  char* end = buf + sizeof buf;
+  // Digits right to left (two at a time) into a small buffer, then one fixed-size copy: at
+  // most 19 characters (|q| <= 9e15 is 16 digits, the point, a sign, a leading 0), and the
+  // caller's room is 48, so the copy's tail is scratch that the next value overwrites.
+  constexpr size_t kCopy = 24;
+  char buf[2 * kCopy];
+  char* const end = buf + kCopy;
+  std::memset(end, 0, kCopy);  // what the copy reads past the digits
   char* p = end;
   const bool negative = q < 0;
   unsigned long long u = negative ? static_cast<unsigned long long>(-q) : static_cast<unsigned long long>(q);
@@ -72,7 +77,7 @@ char* WriteFixed(char* out, double v, int decimals) {
   }
   if (negative) *--p = '-';
   const size_t n = static_cast<size_t>(end - p);
-  std::memcpy(out, p, n);
+  std::memcpy(out, p, kCopy);  // a constant size: a few moves, no call
   return out + n;
 }
 
@@ -175,9 +180,14 @@ void Recorder::WriteFrame(const FrameRecord& r, const std::vector<double>& extra
   // At most 48 characters a value: the row fits what is reserved.
   char* const row = telemetry_.Reserve((kChannelCount + extra_columns_.size()) * 48 + 2);
   char* p = row;
+  static const std::array<int, kChannelCount> kDecimals = [] {
+    std::array<int, kChannelCount> d{};
+    for (int i = 0; i < kChannelCount; ++i) d[static_cast<size_t>(i)] = InfoOf(static_cast<Channel>(i)).decimals;
+    return d;
+  }();
   for (int i = 0; i < kChannelCount; ++i) {
     if (i > 0) *p++ = ',';
-    p = WriteFixed(p, r[static_cast<size_t>(i)], InfoOf(static_cast<Channel>(i)).decimals);
+    p = WriteFixed(p, r[static_cast<size_t>(i)], kDecimals[static_cast<size_t>(i)]);
   }
   // Issue 14: the per-station columns; a frame replayed from history has no values (nan).
   for (size_t i = 0; i < extra_columns_.size(); ++i) {
