@@ -40,6 +40,7 @@ struct Command {
   // What the schedule shows: the value planned when it was created and the final value
   // when it was armed (rate for pairs, Δγ for steps, polarity, reference).
   double planned = kNaN, final_value = kNaN;
+  int orbit_knowledge = 0;   // issue 13: K<n>, the orbit knowledge it was planned with
   std::string why;           // why it is commanded (the controller's reasoning)
   std::string reason;        // why it was cancelled or rejected
 

@@ -2,9 +2,11 @@
 #include "control/orbit_knowledge.hpp"
 
 #include <cmath>
+#include <memory>
 #include <fmt/format.h>
 #include <stdexcept>
 
+#include "control/reference.hpp"
 #include "control/session.hpp"
 #include "sim/opm.hpp"
 #include "sim/orbit.hpp"
@@ -35,6 +37,13 @@ sim::OrbitParams KnowledgeAtScenarioEpoch(const sim::OrbitParams& message,
   sim::OrbitParams k = scenario_orbit;
   k.elements = sim::PropagateElements(message.elements, dt);
   return k;
+}
+
+void ApplyOrbitModel(ReferenceModel& reference, sim::OrbitParams knowledge,
+                     const sim::OrbitParams& scenario_orbit) {
+  if (scenario_orbit.model != sim::OrbitModel::kSecular) return;
+  if (!std::isfinite(knowledge.slot_lon_rad)) knowledge.slot_lon_rad = scenario_orbit.slot_lon_rad;
+  reference.PropagateSecular(std::make_shared<sim::SecularOrbit>(knowledge, scenario_orbit.epoch_unix_s));
 }
 
 std::string DescribeKnowledge(const sim::OrbitParams& message, const sim::OrbitParams& at_epoch,

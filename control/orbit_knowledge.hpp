@@ -30,6 +30,15 @@ sim::OrbitParams KnowledgeAtScenarioEpoch(const sim::OrbitParams& message,
 std::string DescribeKnowledge(const sim::OrbitParams& message, const sim::OrbitParams& at_epoch,
                               const sim::OrbitParams& truth);
 
+class ReferenceModel;
+
+// Issue 13: with scenario orbit.model = "secular" the reference's elements drift by the
+// secular model (sim/secular_orbit.hpp) from `knowledge`, elements at its own epoch (the
+// station-keeping cycle tied to the scenario epoch; a message without a slot takes the
+// scenario's). With "two_body" the reference is left as it is.
+void ApplyOrbitModel(ReferenceModel& reference, sim::OrbitParams knowledge,
+                     const sim::OrbitParams& scenario_orbit);
+
 class Session;
 
 // `orbit update FILE.opm` and orbit.update(path): reads a CCSDS OPM (sim/opm.hpp; the path

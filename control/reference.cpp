@@ -111,7 +111,14 @@ ReferenceModel::ReferenceModel(const sim::OrbitParams& orbit, double omega0_rad_
 }
 
 sim::OrbitElements ReferenceModel::ElementsAt(double t_s) const {
+  if (secular_) return secular_->ElementsAt(orbit_.epoch_unix_s + t_s);  // issue 13
   return sim::PropagateElements(orbit_.elements, t_s);
+}
+
+void ReferenceModel::PropagateSecular(std::shared_ptr<const sim::SecularOrbit> secular) {
+  secular_ = std::move(secular);
+  cache_ = {};  // what was remembered came from the other model
+  cache_next_ = 0;
 }
 
 sim::CartesianState ReferenceModel::StateAt(double t_s) const {

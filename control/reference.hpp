@@ -18,6 +18,7 @@
 
 #include "sim/orbit.hpp"
 #include "sim/scenario.hpp"
+#include "sim/secular_orbit.hpp"
 
 namespace tiltops::control {
 
@@ -61,6 +62,10 @@ class ReferenceModel {
   // exact geometric reference toward it (control/target_reference.hpp) instead of Eqs. 5–7.
   void FollowTarget(std::shared_ptr<const TargetReference> target) { target_ = std::move(target); }
   bool follows_target() const { return target_ != nullptr; }
+  // Issue 13: the elements drift by the secular model (sim/secular_orbit.hpp) instead of the
+  // two-body propagation of the elements; t_s = 0 is orbit.epoch_unix_s.
+  void PropagateSecular(std::shared_ptr<const sim::SecularOrbit> secular);
+  const sim::SecularOrbit* secular() const { return secular_.get(); }
 
   ReferenceSample At(double t_s) const;
   // Only the paper's reference (what the control tracks) and t_node: one Kepler solve,
@@ -88,6 +93,7 @@ class ReferenceModel {
   sim::OrbitParams orbit_;
   double omega0_;
   std::shared_ptr<const TargetReference> target_;  // issue 14
+  std::shared_ptr<const sim::SecularOrbit> secular_;  // issue 13
   // The last instants PaperAt solved (a pure function of t: the cache changes no number).
   // Not thread-safe: a ReferenceModel belongs to one session's thread.
   mutable std::array<CacheEntry, 8> cache_{};

@@ -74,6 +74,9 @@ Session::Session(sim::Scenario scenario)
   if (const sim::ServiceParams& sv = scenario_.service; sv.target_given) {  // issue 14
     reference_.FollowTarget(std::make_shared<TargetReference>(scenario_.orbit, sv.target_lat_rad, sv.target_lon_rad));
   }
+  ApplyOrbitModel(reference_, scenario_.orbit, scenario_.orbit);  // issue 13: orbit.model
+  orbit_knowledge_id_ = "K0 scenario " + scenario_.orbit.epoch_utc;
+  ApplyOrbitModel(truth_reference_, ApplyTruthOffset(scenario_.orbit, scenario_.truth_orbit), scenario_.orbit);
   if (!scenario_.estimator.enabled) scenario_.control.feedback = sim::FeedbackSource::kTruth;
   Log(EventKind::kInfo, "session",
       fmt::format("scenario {}: half nutation period {:.1f} s, torquer delay {:.1f} s, feedback on {}",
@@ -91,8 +94,10 @@ void Session::AttachJournal(std::unique_ptr<Journal> journal) {
 void Session::UpdateOrbitKnowledge(const sim::OrbitParams& message, const std::string& source) {
   const sim::OrbitParams k = KnowledgeAtScenarioEpoch(message, scenario_.orbit);
   reference_ = ReferenceModel(k, kEarthRate_rad_s);
+  ApplyOrbitModel(reference_, message, scenario_.orbit);  // from the message's own epoch
   knowledge_is_truth_ = false;
   ++orbit_updates_;
+  orbit_knowledge_id_ = fmt::format("K{} {} {}", orbit_updates_, source, message.epoch_utc);
   Log(EventKind::kInfo, source,
       DescribeKnowledge(message, k, ApplyTruthOffset(scenario_.orbit, scenario_.truth_orbit)));
 }
@@ -275,6 +280,7 @@ void Session::ProcessFrame() {
   history_.Append(r);
   if (recorder_) recorder_->WriteFrame(r, service_.Values());
   if (journal_) journal_->OnFrame(*this);
+  orbit_log_.OnFrame(t_, reference_, f.pivot_rad);  // issue 13
   pivot_tlm_rad_ = f.pivot_rad;
   last_frame_t_ = t_;
   if (scenario_.estimator.enabled) nis_window_.Add(ekf_.nis());
@@ -510,6 +516,7 @@ Command Session::MakeCommand(const CommandRequest& r) const {
   c.polarity = r.polarity;
   c.closed_loop = r.closed_loop;
   c.why = r.why;
+  c.orbit_knowledge = orbit_updates_;  // issue 13: K<n> of orbit_knowledge_id()
   if (c.kind == CommandKind::kPivotPair) {
     c.tau = std::isnan(r.tau) ? scenario_.control.pivot.tau_s : r.tau;
     c.gap = half_nutation_s_;

@@ -22,6 +22,7 @@
 #include "control/event_log.hpp"
 #include "control/innovation_window.hpp"
 #include "control/limits.hpp"
+#include "control/orbit_log.hpp"
 #include "control/pitch_control.hpp"
 #include "control/pivot_control.hpp"
 #include "control/reference.hpp"
@@ -125,6 +126,10 @@ class Session {
   // its own epoch); the truth orbit never changes. Throws std::invalid_argument.
   void UpdateOrbitKnowledge(const sim::OrbitParams& message, const std::string& source);
   int orbit_updates() const { return orbit_updates_; }
+  // The knowledge in force: "K0 scenario EPOCH", then "K<n> <message epoch>" per update;
+  // every command carries the id it was made with (Command::orbit).
+  const std::string& orbit_knowledge_id() const { return orbit_knowledge_id_; }
+  const OrbitLog& orbit_log() const { return orbit_log_; }  // summary.json "orbit"
   const TelemetryHistory& history() const { return history_; }
   const FrameRecord* latest() const { return history_.empty() ? nullptr : &history_.latest(); }
   const Ekf& ekf() const { return ekf_; }
@@ -217,6 +222,8 @@ class Session {
   ReferenceModel truth_reference_;  // truth orbit (issue 13)
   bool knowledge_is_truth_ = true;
   int orbit_updates_ = 0;
+  std::string orbit_knowledge_id_;
+  OrbitLog orbit_log_;
   ServiceMonitor service_;  // issue 14: beam, EIRP, polarization, stations
   sim::Environment ekf_environment_;  // the filter's model of the environment
   Ekf ekf_;

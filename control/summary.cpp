@@ -152,6 +152,7 @@ nlohmann::ordered_json Session::SummaryObject(double wall_s, const std::string& 
   }
 
   j["service"] = service_.Summary();  // issue 14 (control/service.hpp)
+  j["orbit"] = orbit_log_.ToJson(scenario_.orbit.model == sim::OrbitModel::kSecular ? "secular" : "two_body");  // issue 13
   const sim::IntegratorStats st = sim_.stats();
   j["performance"] = Json{{"wall_s", Fixed(wall_s, 4)},
                           {"speed_factor", Fixed(wall_s > 0.0 ? t_ / wall_s : 0.0, 0)},

@@ -79,6 +79,7 @@ void ReadOrbit(Reader& top, sim::OrbitParams& orbit, const std::string& file) {
       ReadOrbitOem(r, *oem, file, orbit);
     }
     ReadSlot(r, orbit);
+    ReadOrbitModel(r, orbit);  // issue 13
     r.Finish();
     return;
   }
@@ -109,6 +110,7 @@ void ReadOrbit(Reader& top, sim::OrbitParams& orbit, const std::string& file) {
   el.argp_rad = rad(*r.Number("argp_deg", kDeg));
   el.nu_rad = rad(*r.Number("nu_deg", kDeg));
   ReadSlot(r, orbit);  // issue 14 (scenario_schema_service.cpp)
+  ReadOrbitModel(r, orbit);  // issue 13
   r.Finish();
 }
 

@@ -30,6 +30,8 @@ void ReadService(Reader& top, const sim::OrbitParams& orbit, sim::ServiceParams&
 void ReadOrbitOpm(Reader& r, const Value& v, const std::string& file, sim::OrbitParams& orbit);
 void ReadOrbitOem(Reader& r, const Value& v, const std::string& file, sim::OrbitParams& orbit);
 void ReadTruthOrbit(Reader& top, sim::OrbitOffset& offset);
+// orbit.model = "two_body" (default) | "secular" (issue 13).
+void ReadOrbitModel(Reader& orbit_reader, sim::OrbitParams& orbit);
 //   scenario_schema_limits.cpp (issue 9)
 void ReadLimits(Reader& top, std::vector<sim::LimitSetting>& limits);
 void CheckLimits(Checker& checker, const sim::Scenario& s);

@@ -52,6 +52,13 @@ void ReadOrbitOem(Reader& r, const Value& v, const std::string& file, sim::Orbit
   }
 }
 
+void ReadOrbitModel(Reader& r, sim::OrbitParams& orbit) {
+  if (r.Get("model") == nullptr) return;
+  if (const auto m = r.Choice("model", {"two_body", "secular"})) {
+    orbit.model = *m == "secular" ? sim::OrbitModel::kSecular : sim::OrbitModel::kTwoBody;
+  }
+}
+
 void ReadTruthOrbit(Reader& top, sim::OrbitOffset& offset) {
   Reader r = top.Sub("truth_orbit", false);
   if (!r.present()) return;

@@ -36,6 +36,10 @@ struct OrbitElements {
   double nu_rad = 0.0;    // true anomaly ν at the epoch
 };
 
+// Issue 13: how the orbit is propagated during a run. Two-body (the paper's figures) or the
+// secular model of sim/secular_orbit.hpp (Sun, Moon, J2, triaxiality with station keeping).
+enum class OrbitModel { kTwoBody, kSecular };
+
 struct OrbitParams {
   std::string epoch_utc;       // ISO 8601, e.g. "2000-03-21T00:00:00Z"
   double epoch_unix_s = 0.0;   // the same instant, seconds since 1970-01-01T00:00:00Z
@@ -43,6 +47,7 @@ struct OrbitParams {
   // The orbital slot (east longitude); NaN: none given (no slot check). A scenario whose
   // mean longitude at the epoch is more than 0.05° from it is refused (scenario loader).
   double slot_lon_rad = std::numeric_limits<double>::quiet_NaN();
+  OrbitModel model = OrbitModel::kTwoBody;  // issue 13: orbit.model
   // Target longitude offset is implicit: the target is the sub-satellite point of the
   // equatorial (i = 0) station the satellite is kept at.
 };

@@ -56,6 +56,18 @@ Eigen::Vector3d NormalOfDate(const Eigen::Vector3d& w_eme2000, double t_unix_s) 
   return PrecessionMatrix(TtSecondsSinceJ2000(t_unix_s)) * w_eme2000;
 }
 
+Eigen::Vector3d StepOrbitNormal(const Eigen::Vector3d& w, double t, double h, double a_m,
+                                const SecularTerms& terms) {
+  const auto f = [&](double tt, const Eigen::Vector3d& ww) {
+    return CalcOrbitNormalRate(ww, tt, a_m, terms);
+  };
+  const Eigen::Vector3d k1 = f(t, w);
+  const Eigen::Vector3d k2 = f(t + 0.5 * h, w + 0.5 * h * k1);
+  const Eigen::Vector3d k3 = f(t + 0.5 * h, w + 0.5 * h * k2);
+  const Eigen::Vector3d k4 = f(t + h, w + h * k3);
+  return (w + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)).normalized();
+}
+
 std::vector<SecularSample> PropagateOrbitNormal(const Eigen::Vector3d& w0, double t0_unix_s,
                                                 double t1_unix_s, double a_m,
                                                 double output_step_s, const SecularTerms& terms,
@@ -72,18 +84,11 @@ std::vector<SecularSample> PropagateOrbitNormal(const Eigen::Vector3d& w0, doubl
   Eigen::Vector3d w = w0.normalized();
   double t = t0_unix_s;
   out.push_back({t, w});
-  const auto f = [&](double tt, const Eigen::Vector3d& ww) {
-    return CalcOrbitNormalRate(ww, tt, a_m, terms);
-  };
   for (long k = 1;; ++k) {
     const double t_out = std::min(t0_unix_s + static_cast<double>(k) * output_step_s, t1_unix_s);
     while (t < t_out) {
       const double h = std::min(step_s, t_out - t);
-      const Eigen::Vector3d k1 = f(t, w);
-      const Eigen::Vector3d k2 = f(t + 0.5 * h, w + 0.5 * h * k1);
-      const Eigen::Vector3d k3 = f(t + 0.5 * h, w + 0.5 * h * k2);
-      const Eigen::Vector3d k4 = f(t + h, w + h * k3);
-      w = (w + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)).normalized();
+      w = StepOrbitNormal(w, t, h, a_m, terms);
       t = (h == t_out - t) ? t_out : t + h;
     }
     out.push_back({t, w});

@@ -52,6 +52,10 @@ struct SecularSample {
   Eigen::Vector3d w;  // EME2000
 };
 
+// One RK4 step of dw/dt from (t, w) over h seconds, renormalized.
+Eigen::Vector3d StepOrbitNormal(const Eigen::Vector3d& w, double t_unix_s, double h_s, double a_m,
+                                const SecularTerms& terms = {});
+
 // Samples every output_step_s from t0 to t1 (inclusive of both ends), RK4 at step_s.
 std::vector<SecularSample> PropagateOrbitNormal(const Eigen::Vector3d& w0, double t0_unix_s,
                                                 double t1_unix_s, double a_m,
