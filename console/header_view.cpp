@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include <fmt/format.h>
+
 namespace tiltops::console {
 
 std::string RunStateText(const HeaderModel& h, const Glyphs& g) {
@@ -25,6 +27,7 @@ void DrawHeader(Canvas& canvas, const Rect& r, const HeaderModel& h, const Glyph
     std::snprintf(phase, sizeof phase, " (%.1f%s)", h.orbit_phase_deg, g.utf8 ? "°" : " deg");
     clocks += "  node+" + FormatClock(h.since_node_s) + phase;
   }
+  if (!std::isnan(h.inclination_deg)) clocks += fmt::format("  i {:.4f}{}", h.inclination_deg, g.utf8 ? "°" : " deg");  // issue 13
   std::string alarms = h.alarms_unacknowledged > 0 ? "ALARMS " + std::to_string(h.alarms_unacknowledged) + " (a: ack)"
                        : h.alarms_active > 0       ? "alarms " + std::to_string(h.alarms_active) + " active"
                                                    : "no alarms";

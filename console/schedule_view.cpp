@@ -39,6 +39,8 @@ int DrawSchedule(Canvas& canvas, const Rect& r, const std::vector<ScheduleRow>& 
     ids.push_back("#" + std::to_string(row.id));
     ats.push_back(row.at);
   }
+  bool show_orbit = false;  // issue 13: which orbit knowledge, once there is more than one
+  for (const ScheduleRow& row : rows) show_orbit = show_orbit || !row.orbit.empty();
   const int in_w = ColumnWidth("in", 10, ins), id_w = ColumnWidth("id", 6, ids), at_w = ColumnWidth("at", 10, ats);
   {
     RowWriter w(canvas, r.x + 1, r.y + 1, right);
@@ -46,7 +48,9 @@ int DrawSchedule(Canvas& canvas, const Rect& r, const std::vector<ScheduleRow>& 
     w.Col("in", in_w, Style::kDim, u).Col("id", id_w, Style::kDim, u).Col("command", 10, Style::kDim, u);
     if (show_at) w.Col("at", at_w, Style::kDim, u);
     w.Col("planned", 13, Style::kDim, u).Col("final", 13, Style::kDim, u).Col("source", 11, Style::kDim, u);
-    w.Col("state", 9, Style::kDim, u).Rest("why", Style::kDim, u);
+    w.Col("state", 9, Style::kDim, u);
+    if (show_orbit) w.Col("orbit", 5, Style::kDim, u);
+    w.Rest("why", Style::kDim, u);
   }
   int selected = -1;
   for (int i = 0; i < visible && first + i < static_cast<int>(rows.size()); ++i) {
@@ -70,6 +74,7 @@ int DrawSchedule(Canvas& canvas, const Rect& r, const std::vector<ScheduleRow>& 
     w.Col(row.final_value, 13, row.final_value.rfind("auto", 0) == 0 ? Style::kDim : base, g.utf8);
     w.Col(row.source, 11, base, g.utf8);
     w.Col(row.state, 9, row.suspended ? Style::kAlarm : base, g.utf8);
+    if (show_orbit) w.Col(row.orbit, 5, Style::kDim, g.utf8);
     // Why it is commanded; else who, when that says more than the source does.
     const bool plain_origin = row.origin == "operator" || row.origin == "ground loop" || row.origin == row.source;
     w.Rest(!row.why.empty() ? row.why : plain_origin ? std::string() : row.origin, Style::kDim, g.utf8);

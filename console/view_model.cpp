@@ -66,6 +66,9 @@ void BuildHeader(const control::Session& s, const scripting::ProcedureView* proc
     h.since_node_s = (*f)[control::kChTNode] + (s.time() - (*f)[control::kChT]);
     h.orbit_phase_deg = std::fmod(deg(kEarthRate_rad_s * h.since_node_s), 360.0);
   }
+  if (s.reference().secular() != nullptr || s.orbit_updates() > 0) {  // issue 13
+    h.inclination_deg = deg(s.reference().ElementsAt(s.time()).i_rad);
+  }
   h.mode = ui.mode;
   h.warp = ui.warp;
   h.effective_warp = ui.effective_warp;
@@ -265,6 +268,7 @@ void BuildSchedule(const control::Session& s, std::vector<ScheduleRow>& out) {
                   s.held(control::AxisOf(c->kind));
     r.state = r.suspended ? "suspended" : std::string(control::ToString(c->state));
     r.why = c->why;
+    if (s.reference().secular() != nullptr || s.orbit_updates() > 0) r.orbit = "K" + std::to_string(c->orbit_knowledge);
     out.push_back(std::move(r));
   }
 }

@@ -61,6 +61,7 @@ struct HeaderModel {
   std::string elapsed;            // "T+0d01:23:45"
   double since_node_s = kNoValue; // time since the last ascending node (Eq. 8)
   double orbit_phase_deg = kNoValue;
+  double inclination_deg = kNoValue;  // issue 13: shown when the orbit drifts (secular) or was updated
   RunMode mode = RunMode::kRunning;
   double warp = 0.0, effective_warp = 0.0;
   bool lagging = false;
@@ -130,6 +131,7 @@ struct ScheduleRow {
   std::string state;              // planned, armed, sent, suspended
   bool suspended = false;         // its axis is held: it will be cancelled when due
   std::string why;
+  std::string orbit;              // issue 13: "K1", the orbit knowledge it was planned with (empty: only K0 exists)
   std::string text;               // kSummary / kHold rows
 };
 

@@ -32,7 +32,7 @@ CREATE TABLE events(seq INTEGER PRIMARY KEY, t_s REAL NOT NULL, kind TEXT NOT NU
 CREATE TABLE commands(id INTEGER PRIMARY KEY, kind TEXT, source TEXT, origin TEXT,
                       t_tag REAL, state TEXT, t_created REAL, t_armed REAL, t_sent REAL,
                       t_executed REAL, t_closed REAL, planned REAL, final_value REAL,
-                      args TEXT, why TEXT, reason TEXT);
+                      args TEXT, why TEXT, reason TEXT, orbit TEXT);
 CREATE TABLE alarms(id INTEGER PRIMARY KEY, key TEXT, text TEXT, t_raised REAL,
                     active INTEGER, acknowledged INTEGER);
 CREATE TABLE checks(seq INTEGER PRIMARY KEY, t_s REAL, procedure TEXT, text TEXT,
@@ -108,8 +108,8 @@ Journal::Journal(const std::string& path, const JournalRunInfo& info) : path_(pa
     insert_input_ = Prepare("INSERT INTO inputs(seq, t_s, line) VALUES(?, ?, ?)");
     upsert_command_ = Prepare(
         "INSERT OR REPLACE INTO commands(id, kind, source, origin, t_tag, state, t_created, "
-        "t_armed, t_sent, t_executed, t_closed, planned, final_value, args, why, reason) "
-        "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        "t_armed, t_sent, t_executed, t_closed, planned, final_value, args, why, reason, orbit) "
+        "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     upsert_alarm_ = Prepare(
         "INSERT OR REPLACE INTO alarms(id, key, text, t_raised, active, acknowledged) "
         "VALUES(?, ?, ?, ?, ?, ?)");
@@ -192,6 +192,7 @@ void Journal::WriteCommands(const Session& session) {
     BindText(s, 14, DescribeArgs(*c));
     BindText(s, 15, c->why);
     BindText(s, 16, c->reason);
+    BindText(s, 17, "K" + std::to_string(c->orbit_knowledge));  // issue 13: the knowledge it was planned with
     if (sqlite3_step(s) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db_));
     sqlite3_reset(s);
   }

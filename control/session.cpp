@@ -104,7 +104,12 @@ void Session::UpdateOrbitKnowledge(const sim::OrbitParams& message, const std::s
 
 void Session::AttachRecorder(std::unique_ptr<Recorder> recorder) {
   recorder_ = std::move(recorder);
-  recorder_->SetExtraColumns(service_.Columns());  // issue 14: per-station columns
+  std::vector<std::string> columns = service_.Columns();  // issue 14: per-station columns
+  if (reference_.secular() != nullptr) {  // issue 13: the drifting orbit (ground knowledge)
+    columns.push_back("i_deg");
+    columns.push_back("raan_deg");
+  }
+  recorder_->SetExtraColumns(std::move(columns));
   for (const Event& e : events_.events()) recorder_->WriteEvent(e);
   for (size_t i = 0; i < history_.size(); ++i) {
     if (history_.retained(i)) recorder_->WriteFrame(history_[i]);
@@ -278,7 +283,15 @@ void Session::ProcessFrame() {
     r[kChPolErrEst] = service_.estimate().pol_error_deg;
   }
   history_.Append(r);
-  if (recorder_) recorder_->WriteFrame(r, service_.Values());
+  if (recorder_) {
+    std::vector<double> extra = service_.Values();
+    if (reference_.secular() != nullptr) {  // issue 13
+      const sim::OrbitElements el = reference_.ElementsAt(t_);
+      extra.push_back(deg(el.i_rad));
+      extra.push_back(deg(el.raan_rad));
+    }
+    recorder_->WriteFrame(r, extra);
+  }
   if (journal_) journal_->OnFrame(*this);
   orbit_log_.OnFrame(t_, reference_, f.pivot_rad);  // issue 13
   pivot_tlm_rad_ = f.pivot_rad;

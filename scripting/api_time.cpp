@@ -106,7 +106,7 @@ int L_orbit_update(lua_State* L) {
 int L_orbit_elements(lua_State* L) {
   const double t = OptTime(L, 1, "orbit.elements");
   const sim::OrbitElements el = EngineOf(L)->session.reference().ElementsAt(t);
-  lua_createtable(L, 0, 7);
+  lua_createtable(L, 0, 8);
   SetNumber(L, "t_s", t);
   SetNumber(L, "a_km", el.a_m / 1000.0);
   SetNumber(L, "e", el.e);
@@ -114,6 +114,7 @@ int L_orbit_elements(lua_State* L) {
   SetNumber(L, "raan_deg", deg(el.raan_rad));
   SetNumber(L, "argp_deg", deg(el.argp_rad));
   SetNumber(L, "nu_deg", deg(el.nu_rad));
+  SetString(L, "knowledge", EngineOf(L)->session.orbit_knowledge_id());  // issue 13: K<n> source epoch
   return 1;
 }
 

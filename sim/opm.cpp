@@ -1,6 +1,9 @@
 // CCSDS OPM (KVN) reader; see sim/opm.hpp.
 #include "sim/opm.hpp"
 
+#include "sim/xml_lite.hpp"
+
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -93,28 +96,40 @@ class Reader {
         unit = Trim(std::string_view(value).substr(lb + 1, value.size() - lb - 2));
         value = Trim(std::string_view(value).substr(0, lb));
       }
-      if (value.empty()) Fail(line_no, key, "has an empty value");
-      const auto known = Known().find(key);
-      if (known == Known().end()) {
-        if (IgnoredFamily(key)) continue;
-        Fail(line_no, key, "is not an OPM keyword this reader supports");
-      }
-      if (!unit.empty()) {
-        std::string a = unit, b = known->second;
-        for (auto& c : a) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-        for (auto& c : b) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-        if (a != b) {
-          Fail(line_no, key, "unit [" + unit + "] is not the standard's" +
-                                 (known->second.empty() ? std::string(" (none)") : " [" + known->second + "]"));
-        }
-      }
-      if (entries_.count(key) != 0) {
-        Fail(line_no, key, "appears twice (first on line " + std::to_string(entries_[key].line) + ")");
-      }
-      entries_[key] = Entry{value, unit, line_no};
-      last_line_ = line_no;
+      Add(line_no, key, value, unit);
     }
     if (entries_.empty()) Fail(line_no, "CCSDS_OPM_VERS", "missing: the message is empty");
+  }
+
+  // One KEYWORD = value [unit] of the message (a KVN line or an XML element) on `line`.
+  void Add(int line, const std::string& key, const std::string& value, const std::string& unit) {
+    if (entries_.empty() && key != "CCSDS_OPM_VERS") {
+      Fail(line, key, "before CCSDS_OPM_VERS: an OPM starts with its version line");
+    }
+    if (value.empty()) Fail(line, key, "has an empty value");
+    const auto known = Known().find(key);
+    if (known == Known().end()) {
+      if (IgnoredFamily(key)) return;
+      Fail(line, key, "is not an OPM keyword this reader supports");
+    }
+    if (!unit.empty()) {
+      std::string a = unit, b = known->second;
+      for (auto& c : a) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+      for (auto& c : b) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+      if (a != b) {
+        Fail(line, key, "unit [" + unit + "] is not the standard's" +
+                               (known->second.empty() ? std::string(" (none)") : " [" + known->second + "]"));
+      }
+    }
+    if (entries_.count(key) != 0) {
+      Fail(line, key, "appears twice (first on line " + std::to_string(entries_[key].line) + ")");
+    }
+    entries_[key] = Entry{value, unit, line};
+    last_line_ = line;
+  }
+  // The end of the message: it must have had something in it.
+  void Finish(int line) const {
+    if (entries_.empty()) Fail(line, "CCSDS_OPM_VERS", "missing: the message is empty");
   }
 
   bool Has(const std::string& key) const { return entries_.count(key) != 0; }
@@ -140,6 +155,55 @@ class Reader {
   std::map<std::string, Entry> entries_;
   int last_line_ = 0;
 };
+
+// The XML form (CCSDS 502.0-B-2 annex, 505.0-B): <opm id="CCSDS_OPM_VERS" version="2.0">
+// <header>…</header><body><segment><metadata>…</metadata><data><stateVector>…</stateVector>
+// [<keplerianElements>…</keplerianElements>] …</data></segment></body></opm>. Each leaf element
+// is the KVN keyword of its name, its text the value and its units attribute the unit; the
+// keyword checks are the KVN reader's, with the element's line.
+void ReadXml(Reader& r, const XmlElement& root, const std::string& source) {
+  const auto fail = [&](int line, const std::string& what, const std::string& why) {
+    throw std::invalid_argument(source + ":" + std::to_string(line) + ": " + what + " " + why);
+  };
+  if (root.name != "opm") fail(root.line, "<" + root.name + ">", "is not an OPM: the root element must be <opm>");
+  const std::string* version = root.Attribute("version");
+  if (version == nullptr) fail(root.line, "<opm>", "needs its version attribute (version=\"2.0\")");
+  r.Add(root.line, "CCSDS_OPM_VERS", *version, "");
+  // Which containers may hold which: the rest of the tree is keyword leaves.
+  static const std::map<std::string, std::vector<std::string>> kContainers = {
+      {"opm", {"header", "body"}},
+      {"body", {"segment"}},
+      {"segment", {"metadata", "data"}},
+      {"data", {"stateVector", "keplerianElements", "spacecraftParameters", "covarianceMatrix",
+                "maneuverParameters", "userDefinedParameters"}},
+      {"header", {}}, {"metadata", {}}, {"stateVector", {}}, {"keplerianElements", {}},
+      {"spacecraftParameters", {}}, {"covarianceMatrix", {}}, {"maneuverParameters", {}},
+      {"userDefinedParameters", {}}};
+  const auto walk = [&](const auto& self, const XmlElement& e) -> void {
+    const auto& allowed = kContainers.at(e.name);
+    const bool holds_keywords = allowed.empty();
+    if (!e.text.empty()) fail(e.line, "<" + e.name + ">", "holds text \"" + e.text.substr(0, 40) + "\": only elements go there");
+    for (const XmlElement& c : e.children) {
+      if (c.name == "COMMENT") continue;
+      if (kContainers.count(c.name) != 0) {
+        if (std::find(allowed.begin(), allowed.end(), c.name) == allowed.end()) {
+          fail(c.line, "<" + c.name + ">", "does not belong inside <" + e.name + ">");
+        }
+        self(self, c);
+        continue;
+      }
+      if (!holds_keywords) {
+        fail(c.line, "<" + c.name + ">", "does not belong inside <" + e.name + ">" +
+                                            (Known().count(c.name) ? " (keywords go inside its sections)" : ""));
+      }
+      if (!c.children.empty()) fail(c.line, "<" + c.name + ">", "is a keyword: it holds a value, not elements");
+      if (c.name == "USER_DEFINED") continue;
+      const std::string* units = c.Attribute("units");
+      r.Add(c.line, c.name, c.text, units ? *units : std::string());
+    }
+  };
+  walk(walk, root);
+}
 
 double ParseEpoch(const Reader& r, const std::string& text, int line) {
   // YYYY-MM-DDThh:mm:ss[.d...][Z]
@@ -187,7 +251,13 @@ void CheckElliptic(const Opm& opm, const OrbitElements* el, const CartesianState
 
 Opm ParseOpm(std::string_view text, const std::string& source) {
   Reader r(source);
-  r.Parse(text);
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string_view::npos && text[first] == '<') {  // the XML form
+    ReadXml(r, ParseXml(text, source), source);
+    r.Finish(1);
+  } else {
+    r.Parse(text);
+  }
   Opm o;
   o.source = source;
   o.version = r.Get("CCSDS_OPM_VERS").value;

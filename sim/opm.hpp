@@ -16,6 +16,9 @@
 //     (≤ 17″ in longitude, 9″ in obliquity), polar motion (≤ 0.5″), UT1 − UTC (< 0.9 s)
 //     neglected: ≲ 5 km of position at GEO, < 0.005° of inclination.
 //   Keplerian elements are accepted only in an inertial frame (they mean nothing in ITRF).
+// The XML form (<opm version="2.0"><header>…<body><segment><metadata>…<data><stateVector>…)
+// is read too (sim/xml_lite.hpp): each keyword is the element of its name, its unit the
+// units attribute; a message starting with '<' is taken as XML.
 // Refused, with the line number and keyword: anything malformed or unsupported, another
 // centre than the Earth, another time system than UTC, a hyperbolic or parabolic orbit.
 #pragma once

@@ -138,6 +138,10 @@ function M.report(p, day)
     row(pair.t, "pivot_pair_" .. i, string.format("%+.6f", pair.rate_deg_s), "deg/s")
     row(pair.t, "pivot_after_pair_" .. i, string.format("%+.4f", pair.pivot_deg), "deg")
   end
+  -- Which orbit knowledge the day was planned with (issue 13), and its elements then.
+  row(p.t0, "orbit_knowledge", '"' .. p.elements.knowledge .. '"', "")
+  row(p.t0, "inclination", string.format("%.6f", p.elements.i_deg), "deg")
+  row(p.t0, "node", string.format("%.4f", p.elements.raan_deg), "deg")
   row(p.t0, "pivot_excursion", string.format("%+.4f..%+.4f", p.pivot_min, p.pivot_max), "deg")
   row(p.t0, "wheel_momentum", string.format("%.4f..%.4f", p.h_min, p.h_max), "N.m.s")
   row(p.t0, "pitch_reference_updates", tostring(p.pitch_updates), "every " .. scenario.pitch.update_s .. " s")
