@@ -1,7 +1,5 @@
 #include "console/header_view.hpp"
 
-#include <cstdio>
-
 #include <fmt/format.h>
 
 namespace tiltops::console {
@@ -23,8 +21,7 @@ void DrawHeader(Canvas& canvas, const Rect& r, const HeaderModel& h, const Glyph
   // Row 0: clocks and orbit phase; the alarm count right-aligned.
   std::string clocks = " tiltops  " + h.utc + "  " + h.elapsed;
   if (!std::isnan(h.since_node_s)) {
-    char phase[48];
-    std::snprintf(phase, sizeof phase, " (%.1f%s)", h.orbit_phase_deg, g.utf8 ? "°" : " deg");
+    const std::string phase = fmt::format(" ({:.1f}{})", h.orbit_phase_deg, g.utf8 ? "°" : " deg");
     clocks += "  node+" + FormatClock(h.since_node_s) + phase;
   }
   if (!std::isnan(h.inclination_deg)) clocks += fmt::format("  i {:.4f}{}", h.inclination_deg, g.utf8 ? "°" : " deg");  // issue 13

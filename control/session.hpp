@@ -9,6 +9,7 @@
 // validate → send → execute) → procedures whose wake-up time has come.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <functional>
 #include <memory>
@@ -18,6 +19,8 @@
 #include "control/alarms.hpp"
 #include "control/command.hpp"
 #include "control/command_queue.hpp"
+#include "control/command_verification.hpp"
+#include "control/detection.hpp"
 #include "control/ekf.hpp"
 #include "control/event_log.hpp"
 #include "control/innovation_window.hpp"
@@ -27,6 +30,7 @@
 #include "control/pivot_control.hpp"
 #include "control/reference.hpp"
 #include "control/service.hpp"
+#include "control/space_link.hpp"
 #include "control/run_verdict.hpp"
 #include "control/telemetry_history.hpp"
 #include "control/torquer_control.hpp"
@@ -134,6 +138,16 @@ class Session {
   const FrameRecord* latest() const { return history_.empty() ? nullptr : &history_.latest(); }
   const Ekf& ekf() const { return ekf_; }
   const sim::Simulator& truth() const { return sim_; }  // instructor view, tests
+  // --- faults (issue 11; control/session_faults.cpp): truth side, instructor only ---
+  // Schedules a fault (spec.at_s before now: now). Throws std::invalid_argument. Recorded in
+  // the instructor's record (journal, summary "instructor"), never in the operator's log.
+  int InjectFault(const sim::FaultSpec& spec, const std::string& origin);
+  bool ClearFault(int id);
+  const std::vector<sim::FaultStatus>& faults() const { return sim_.faults().statuses(); }
+  const std::vector<sim::FaultEvent>& fault_events() const { return sim_.faults().events(); }
+  const SpaceLink& link() const { return link_; }
+  // summary.json's "instructor" section: the faults and what the link lost.
+  nlohmann::ordered_json InstructorSummary() const;
   double half_nutation_s() const { return half_nutation_s_; }
   const TorquerController& torquer_logic() const { return torquer_; }
   const PivotController& pivot_controller() const { return pivot_; }
@@ -178,6 +192,16 @@ class Session {
   // std::invalid_argument naming what is wrong. Logged; takes effect at the next check.
   void SetLimit(LimitId id, AlarmLevel level, double value, const std::string& origin);
 
+  // --- verification and detection (issue 11; control/session_detection.cpp) ---
+  const CommandVerifier& verifier() const { return verifier_; }
+  const Detection& detection() const { return detection_; }
+  // Frames in [from, to) update the filter with h only; returns a message for the log.
+  std::string MaskEarthSensor(double from, double to, const std::string& origin);
+  // The telemetered pivot of the next frame becomes the expected one (pivot_anomaly).
+  void RealignPivot(const std::string& origin);
+  // Commands by verification state: none, pending, verified, failed.
+  std::array<int, 4> VerificationCounts() const;
+
   void SetProcedureHost(ProcedureHost* host) { host_ = host; }
   // Stream the run folder (telemetry.csv, events.csv; the rest at Finish).
   void AttachRecorder(std::unique_ptr<Recorder> recorder);
@@ -187,22 +211,26 @@ class Session {
   Journal* journal() { return journal_.get(); }
   // Write commands.csv, operator.txt and summary.json. Safe to call more than once. Without
   // a verdict the checks decide the result (the console); a headless run passes its own.
-  void Finish(double wall_s, const std::string& extra_json = {});
-  void Finish(double wall_s, const std::string& extra_json, const RunVerdict& verdict, const RunFacts& facts);
-  std::string SummaryJson(double wall_s, const std::string& extra_json = {}) const;
-  std::string SummaryJson(double wall_s, const std::string& extra_json, const RunVerdict& verdict,
+  // `extra`: an object whose members are added to the summary (the procedure's, the console's).
+  void Finish(double wall_s, const nlohmann::ordered_json& extra = nlohmann::ordered_json::object());
+  void Finish(double wall_s, const nlohmann::ordered_json& extra, const RunVerdict& verdict, const RunFacts& facts);
+  std::string SummaryJson(double wall_s, const nlohmann::ordered_json& extra = nlohmann::ordered_json::object()) const;
+  std::string SummaryJson(double wall_s, const nlohmann::ordered_json& extra, const RunVerdict& verdict,
                           const RunFacts& facts) const;
-  // Everything but the verdict, as a JSON value (extra_json: "key": value members to add).
-  nlohmann::ordered_json SummaryObject(double wall_s, const std::string& extra_json = {}) const;
+  // Everything but the verdict, as a JSON value.
+  nlohmann::ordered_json SummaryObject(double wall_s,
+                                       const nlohmann::ordered_json& extra = nlohmann::ordered_json::object()) const;
   const SessionTiming& timing() const { return timing_; }
   // The instant at which the (estimated or true) attitude the controllers use is taken.
   Eigen::Vector3d FeedbackAttitude() const;  // (yaw, roll, pitch) rad
 
  private:
   void ProcessFrame();
+  void OnFrameLost();  // a frame the telemetry gap swallowed (session_faults.cpp)
   void PitchCycle();
   void TorquerCycle();
   void TopUpPivotSchedule();
+  double PivotCadence() const;  // interval_s (pairs) or update_s (continuous)
   void ProcessDueCommands();
   bool ArmAndSend(Command& c);
   void Execute(Command& c);
@@ -211,6 +239,10 @@ class Session {
   std::string ValidatePredicted(const Command& c) const;
   std::string ValidateAtSend(const Command& c) const;
   void Transition(Command& c, CommandState state, const std::string& reason = {});
+  void StartVerification(const Command& c);        // c has just executed
+  void RunDetection(const FrameRecord& r);         // every frame: verification, detectors
+  void ApplyVerification(const VerificationOutcome& o);
+  void EvaluateLimit(LimitId id, double value);
   // Every limit against the frame just recorded (nullptr: only the clock-driven ones,
   // telemetry age and the pivot schedule, between frames).
   void CheckLimits(const FrameRecord* r);
@@ -218,6 +250,7 @@ class Session {
 
   sim::Scenario scenario_;
   sim::Simulator sim_;
+  SpaceLink link_{sim_};            // issue 11: the ground's record of its commands; uplink/downlink faults
   ReferenceModel reference_;        // ground knowledge
   ReferenceModel truth_reference_;  // truth orbit (issue 13)
   bool knowledge_is_truth_ = true;
@@ -237,6 +270,9 @@ class Session {
   Limits limits_;
   AlarmBoard alarms_;
   InnovationWindow nis_window_{30};
+  CommandVerifier verifier_;
+  Detection detection_;
+  bool pitch_verification_failing_ = false;  // one alarm per run of failed pitch updates
   std::vector<CheckRecord> checks_;
   std::vector<std::pair<double, std::string>> operator_inputs_;
   std::unique_ptr<Recorder> recorder_;

@@ -32,9 +32,13 @@ void ReadOrbitOem(Reader& r, const Value& v, const std::string& file, sim::Orbit
 void ReadTruthOrbit(Reader& top, sim::OrbitOffset& offset);
 // orbit.model = "two_body" (default) | "secular" (issue 13).
 void ReadOrbitModel(Reader& orbit_reader, sim::OrbitParams& orbit);
+//   scenario_schema_pivot.cpp (issue 12): control.pivot.mode and update_s
+void ReadPivotMode(Reader& p, sim::ControlParams& control);
 //   scenario_schema_limits.cpp (issue 9)
 void ReadLimits(Reader& top, std::vector<sim::LimitSetting>& limits);
 void CheckLimits(Checker& checker, const sim::Scenario& s);
+//   scenario_schema_faults.cpp (issue 11)
+void ReadFaults(Reader& top, std::vector<sim::FaultSpec>& faults);
 
 // The time grammar the schema uses (defined in scenario_loader.cpp). why says what is wrong.
 // "90", "90s", "15m", "6h", "3d", "1.5d" -> seconds.
