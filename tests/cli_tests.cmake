@@ -14,3 +14,7 @@ set_tests_properties(install PROPERTIES LABELS cli TIMEOUT 300)
 # An OEM written by `tiltops ephemeris --format oem` is the orbit of another run (issue 13).
 add_test(NAME oem COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/oem_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
 set_tests_properties(oem PROPERTIES LABELS cli TIMEOUT 300)
+
+# A run on the secular orbit follows the forecast's inclination; the plan names its orbit knowledge (issue 13).
+add_test(NAME secular COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/secular_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(secular PROPERTIES LABELS cli TIMEOUT 600)

@@ -67,14 +67,22 @@ const std::string kGood =
     "<RA_OF_ASC_NODE units=\"deg\">235</RA_OF_ASC_NODE>\n"            // 28
     "<ARG_OF_PERICENTER units=\"deg\">0</ARG_OF_PERICENTER>\n"        // 29
     "<TRUE_ANOMALY units=\"deg\">0</TRUE_ANOMALY>\n"                  // 30
-    "</keplerianElements>\n"                                          // 31
-    "</data></segment></body>\n"                                      // 32
-    "</opm>\n";                                                       // 33
+    "<GM units=\"km**3/s**2\">398600.4418</GM>\n"                    // 31
+    "</keplerianElements>\n"                                          // 32
+    "</data></segment></body>\n"                                      // 33
+    "</opm>\n";                                                       // 34
 
 TEST(OpmXml, TheGoodMessageParsesWithItsEntities) {
   const Opm o = ParseOpm(kGood, "m.xml");
   EXPECT_EQ(o.originator, "T & C");
   EXPECT_TRUE(o.has_keplerian);
+  // Another root is not an OPM (an OEM in XML, say).
+  try {
+    ParseOpm("<?xml version=\"1.0\"?>\n<oem version=\"2.0\"/>\n", "r.xml");
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("r.xml:2: <oem> is not an OPM"), std::string::npos) << e.what();
+  }
 }
 
 TEST(OpmXml, MalformedMessagesAreRefusedWithTheElementAndLine) {
@@ -85,11 +93,11 @@ TEST(OpmXml, MalformedMessagesAreRefusedWithTheElementAndLine) {
   };
   const std::vector<Bad> bad = {
       {"mismatched end tag", "</ORIGINATOR>", "</ORIGINATR>", 5, "</ORIGINATR>"},
-      {"unclosed element", "<OBJECT_ID>1</OBJECT_ID>", "<OBJECT_ID>1", 10, "<OBJECT_ID>"},
+      {"unclosed element", "<OBJECT_ID>1</OBJECT_ID>", "<OBJECT_ID>1", 14, "</metadata> closes <OBJECT_ID> (opened on line 10)"},
       {"unknown entity", "T &amp; C", "T &and; C", 5, "<ORIGINATOR>"},
       {"bad attribute", "units=\"km\">0</Y>", "units=km>0</Y>", 18, "<Y>"},
       {"duplicate attribute", "<Z units=\"km\">", "<Z units=\"km\" units=\"km\">", 19, "<Z>"},
-      {"not an OPM root", "<opm id=\"CCSDS_OPM_VERS\" version=\"2.0\">", "<oem version=\"2.0\">", 2, "<oem>"},
+      {"no space between attributes", "<Z units=\"km\">", "<Z units=\"km\"id=\"z\">", 19, "<Z>"},
       {"no version", "<opm id=\"CCSDS_OPM_VERS\" version=\"2.0\">", "<opm>", 2, "<opm>"},
       {"unknown version", "version=\"2.0\">", "version=\"7.0\">", 2, "CCSDS_OPM_VERS"},
       {"misplaced section", "<body><segment>\n", "<body><segment><header/>\n", 7, "<header>"},
@@ -103,7 +111,7 @@ TEST(OpmXml, MalformedMessagesAreRefusedWithTheElementAndLine) {
       {"empty value", "<OBJECT_NAME>S</OBJECT_NAME>", "<OBJECT_NAME></OBJECT_NAME>", 9, "OBJECT_NAME"},
       {"duplicate keyword", "<OBJECT_ID>1</OBJECT_ID>", "<OBJECT_ID>1</OBJECT_ID><OBJECT_ID>2</OBJECT_ID>", 10, "OBJECT_ID"},
       {"hyperbolic Keplerian", "<ECCENTRICITY>0.001", "<ECCENTRICITY>1.2", 26, "ECCENTRICITY"},
-      {"content after the root", "</opm>\n", "</opm>\n<opm/>\n", 34, "<opm>"},
+      {"content after the root", "</opm>\n", "</opm>\n<opm/>\n", 35, "<opm>"},
       {"a DOCTYPE", "<?xml version=\"1.0\"?>\n", "<!DOCTYPE opm>\n", 1, "<!DOCTYPE>"},
       {"unclosed comment", "</header>\n", "</header><!-- \n", 6, "<!-- comment"},
   };
