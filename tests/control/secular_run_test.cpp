@@ -4,6 +4,7 @@
 // propagated from its own epoch, and each command says which knowledge it was planned with.
 // Two-body stays what it was.
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -63,11 +64,21 @@ TEST(SecularRun, ReferencesFollowTheSecularDriftFor60Days) {
   // another time of the sidereal day).
   const double i0 = deg(s.reference().ElementsAt(0.0).i_rad), i60 = deg(s.reference().ElementsAt(60 * kDay).i_rad);
   EXPECT_GT(std::abs(i60 - i0), 0.02) << i0 << " -> " << i60;
-  const double phase0 = std::fmod(s.reference().NextAscendingNode(0.0), kSiderealDay_s);
-  const double phase60 = std::fmod(s.reference().NextAscendingNode(60 * kDay), kSiderealDay_s);
-  EXPECT_GT(std::abs(std::remainder(phase60 - phase0, kSiderealDay_s)), 600.0);
-  // Two-body: no drift at all.
+  // Against the two-body orbit of the same epoch state: the node crossing 60 days on comes
+  // ΔΩ/n earlier when Ω falls (u = l − Ω: the mean longitude keeps its pace while the node moves).
   Session two_body(testing::KoreasatScenario());
+  const double node_secular = s.reference().NextAscendingNode(60 * kDay);
+  const double node_two_body = two_body.reference().NextAscendingNode(60 * kDay);
+  const double d_raan = std::remainder(s.reference().ElementsAt(60 * kDay).raan_rad - s.reference().ElementsAt(0.0).raan_rad, 2 * kPi);
+  // (relative to the same difference at the epoch, where the frames of date and J2000 differ)
+  const double d_node0 = std::remainder(s.reference().NextAscendingNode(0.0) - two_body.reference().NextAscendingNode(0.0), kSiderealDay_s);
+  const double d_node = std::remainder(node_secular - node_two_body, kSiderealDay_s) - d_node0;
+  std::printf("60 d: i %.4f -> %.4f deg, node moved %+.3f deg, node crossing %+.0f s from two-body\n", i0, i60,
+              deg(d_raan), d_node);
+  EXPECT_GT(std::abs(deg(d_raan)), 1.0);
+  const double n = sim::MeanMotion(sc.orbit.elements.a_m);
+  EXPECT_NEAR(d_node / (d_raan / n), 1.0, 0.2);  // u = l − Ω grows as Ω falls: the node comes ΔΩ/n earlier
+  // Two-body: no drift at all.
   EXPECT_EQ(two_body.reference().secular(), nullptr);
   const sim::OrbitElements e60 = two_body.reference().ElementsAt(60 * kDay);
   const sim::OrbitElements k60 = sim::PropagateElements(testing::KoreasatScenario().orbit.elements, 60 * kDay);
