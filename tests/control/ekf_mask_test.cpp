@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/koreasat_model.hpp"
+#include "sim/simulator.hpp"
 #include "test_helpers.hpp"
 
 namespace tiltops::control {
