@@ -24,6 +24,7 @@ void DrawHeader(Canvas& canvas, const Rect& r, const HeaderModel& h, const Glyph
     const std::string phase = fmt::format(" ({:.1f}{})", h.orbit_phase_deg, g.utf8 ? "°" : " deg");
     clocks += "  node+" + FormatClock(h.since_node_s) + phase;
   }
+  if (!std::isnan(h.inclination_deg)) clocks += fmt::format("  i {:.4f}{}", h.inclination_deg, g.utf8 ? "°" : " deg");  // issue 13
   std::string alarms = h.alarms_unacknowledged > 0 ? "ALARMS " + std::to_string(h.alarms_unacknowledged) + " (a: ack)"
                        : h.alarms_active > 0       ? "alarms " + std::to_string(h.alarms_active) + " active"
                                                    : "no alarms";

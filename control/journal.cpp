@@ -33,7 +33,7 @@ CREATE TABLE commands(id INTEGER PRIMARY KEY, kind TEXT, source TEXT, origin TEX
                       t_tag REAL, state TEXT, t_created REAL, t_armed REAL, t_sent REAL,
                       t_executed REAL, t_closed REAL, planned REAL, final_value REAL,
                       args TEXT, why TEXT, reason TEXT, verification TEXT,
-                      t_verified REAL, verification_reason TEXT);
+                      t_verified REAL, verification_reason TEXT, orbit TEXT);
 CREATE TABLE alarms(id INTEGER PRIMARY KEY, key TEXT, text TEXT, t_raised REAL,
                     active INTEGER, acknowledged INTEGER);
 CREATE TABLE checks(seq INTEGER PRIMARY KEY, t_s REAL, procedure TEXT, text TEXT,
@@ -114,8 +114,8 @@ Journal::Journal(const std::string& path, const JournalRunInfo& info) : path_(pa
     upsert_command_ = Prepare(
         "INSERT OR REPLACE INTO commands(id, kind, source, origin, t_tag, state, t_created, "
         "t_armed, t_sent, t_executed, t_closed, planned, final_value, args, why, reason, "
-        "verification, t_verified, verification_reason) "
-        "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        "verification, t_verified, verification_reason, orbit) "
+        "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     upsert_alarm_ = Prepare(
         "INSERT OR REPLACE INTO alarms(id, key, text, t_raised, active, acknowledged) "
         "VALUES(?, ?, ?, ?, ?, ?)");
@@ -202,6 +202,7 @@ void Journal::WriteCommands(const Session& session) {
     BindText(s, 17, std::string(ToString(c->verification)));
     BindReal(s, 18, c->t_verified);
     BindText(s, 19, c->verification_reason);
+    BindText(s, 20, "K" + std::to_string(c->orbit_knowledge));  // issue 13: the knowledge it was planned with
     if (sqlite3_step(s) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db_));
     sqlite3_reset(s);
   }

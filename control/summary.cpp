@@ -154,6 +154,7 @@ nlohmann::ordered_json Session::SummaryObject(double wall_s, const Json& extra) 
   }
 
   j["service"] = service_.Summary();  // issue 14 (control/service.hpp)
+  j["orbit"] = orbit_log_.ToJson(scenario_.orbit.model == sim::OrbitModel::kSecular ? "secular" : "two_body");  // issue 13
   if (sim_.faults().any()) j["instructor"] = InstructorSummary();  // issue 11 (session_faults.cpp)
   const sim::IntegratorStats st = sim_.stats();
   j["performance"] = Json{{"wall_s", Fixed(wall_s, 4)},
