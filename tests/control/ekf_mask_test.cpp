@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/environment.hpp"
 #include "sim/koreasat_model.hpp"
+#include "sim/simulator.hpp"
 #include "test_helpers.hpp"
 
 namespace tiltops::control {

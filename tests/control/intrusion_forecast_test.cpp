@@ -11,6 +11,7 @@
 
 #include "sim/koreasat_model.hpp"
 #include "sim/faults.hpp"
+#include "sim/orbit.hpp"
 #include "sim/sun_moon.hpp"
 #include "sim/units.hpp"
 
@@ -21,8 +22,11 @@ TEST(IntrusionForecast, TwoSunWindowsANightAtTheEquinoxAtTheLimbHourAngles) {
   const sim::Scenario s = testing::KoreasatScenario();  // epoch 2026-03-20
   const std::vector<IntrusionWindow> w = PredictIntrusionWindows(s, sim::FaultBody::kSun, 0.0, 86400.0);
   ASSERT_EQ(w.size(), 2u);
-  const Eigen::Vector3d sun = sim::SunPositionEme2000(sim::TtSecondsSinceJ2000(s.orbit.epoch_unix_s + w[0].peak_s));
-  const double delta = std::asin(sun.z() / sun.norm());
+  // The Sun's declination from the orbit plane (the orbit is inclined: not the equator's).
+  const double t_mid = 0.5 * (w[0].peak_s + w[1].peak_s);
+  const sim::CartesianState sc = sim::ElementsToState(sim::PropagateElements(s.orbit.elements, t_mid));
+  const Eigen::Vector3d sun = sim::SunPositionEme2000(sim::TtSecondsSinceJ2000(s.orbit.epoch_unix_s + t_mid));
+  const double delta = std::asin(sun.normalized().dot(sc.r_m.cross(sc.v_m_s).normalized()));
   const double rho = std::asin(kEarthRadius_m / s.orbit.elements.a_m);
   const double H = std::acos(std::cos(rho) / std::cos(delta));
   const double omega_sun = 2.0 * kPi / 86400.0;
