@@ -233,6 +233,14 @@ void ConsoleController::DispatchAction(Action action, int k) {
         Message(ui_.show_truth ? "truth shown (instructor)" : "truth hidden");
       }
       break;
+    case Action::kToggleInstructor:  // issue 11 (console/instructor_view.hpp)
+      if (!ui_.instructor) {
+        Message("the Instructor panel is for instructors only (start with tiltops --instructor)", true);
+      } else {
+        ui_.show_instructor = !ui_.show_instructor;
+        Message(ui_.show_instructor ? "Instructor panel shown" : "strip charts shown");
+      }
+      break;
     case Action::kHelp:
       help_open_ = true;
       help_scroll_ = 0;
@@ -358,7 +366,7 @@ void ConsoleController::Render(Canvas& canvas) {
   dirty_ = false;
   const int w = canvas.width(), h = canvas.height();
   if (w <= 0 || h <= 0) return;
-  const Layout layout = ComputeLayout(w, h, ui_.instructor && ui_.show_truth);
+  const Layout layout = ComputeLayout(w, h, ui_.instructor && ui_.show_truth, ui_.instructor && ui_.show_instructor);
   BuildOptions bo;
   bo.chart_columns = ChartDataColumns(layout.charts, ui_.utf8);
   // Rows enough for where the operator has scrolled to (a search match far back), and no

@@ -98,6 +98,7 @@ class ConsoleController {
   // hazardous commands after a confirmation; everything else through the language.
   void SubmitLine(const std::string& line, bool from_line);
   void RunOperatorLine(const std::string& line, bool from_line);
+  void RunInstructorLine(const std::string& line, bool from_line);  // instructor_input.cpp
   bool ConsoleCommand(const std::string& line);
   void LineError(const std::string& line, const std::string& error);
   void ConfirmAbort();

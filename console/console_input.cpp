@@ -8,6 +8,7 @@
 #include "console/console_controller.hpp"
 #include "console/record_view.hpp"
 #include "console/search.hpp"
+#include "control/instructor_language.hpp"
 #include "control/operator_language.hpp"
 #include "scripting/scenario_loader.hpp"
 
@@ -144,6 +145,7 @@ void ConsoleController::SubmitLine(const std::string& line, bool from_line) {
 }
 
 void ConsoleController::RunOperatorLine(const std::string& line, bool from_line) {
+  if (ui_.instructor && control::IsInstructorLine(line)) return RunInstructorLine(line, from_line);  // issue 11
   const control::OperatorResult r = control::ExecuteOperatorLine(*session_, line, engine_.get());
   if (r.ok) {
     if (from_line) {

@@ -6,6 +6,7 @@
 #include "console/dialog_view.hpp"
 #include "console/key_bindings.hpp"
 #include "console/panel_view.hpp"
+#include "control/instructor_language.hpp"
 #include "control/operator_language.hpp"
 
 namespace tiltops::console {
@@ -68,6 +69,12 @@ std::vector<std::string> HelpLines(bool instructor) {
   out.push_back("  stay until acknowledged with a.");
   out.push_back(instructor ? "  Instructor mode: t shows the truth columns and chart traces (never an operator's view)."
                            : "  Truth is never shown to an operator (instructors: tiltops --instructor, then t).");
+  if (instructor) {  // issue 11: the instructor's fault lines (control/instructor_language.hpp)
+    out.push_back("");
+    out.push_back("INSTRUCTOR COMMANDS (: line)");
+    std::istringstream in(control::InstructorLanguageHelp());
+    for (std::string l; std::getline(in, l);) out.push_back("  " + l);
+  }
   return out;
 }
 

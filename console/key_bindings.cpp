@@ -46,6 +46,8 @@ const std::vector<KeyBinding>& KeyBindings() {
       row({'x'}, "x", kProcedureAbort, "abort the procedure, after confirming (= :proc abort)"),
       row({'r'}, "r", kAnswerPrompt, "answer the procedure's question (ask / confirm dialog; sent as :answer KEY VALUE)"),
       row({'t'}, "t", kToggleTruth, "truth columns on / off (instructor mode: tiltops --instructor)"),
+      row({'i'}, "i", kToggleInstructor,
+       "Instructor panel (faults, truth beside the ground's values) or the strip charts (instructor mode)"),
       row({'?', key::kF1}, "? F1", kHelp, "this help (Esc, q or ? closes it)", "?", "help", 1),
       row({key::Ctrl('l')}, "Ctrl-L", kRepaint, "repaint the whole screen"),
       row({'q', 'Q'}, "q", kQuit, "quit (asks first while a procedure runs); the run folder is written", "q", "quit", 7),

@@ -32,6 +32,7 @@ enum class Action {
   kProcedureAbort,
   kAnswerPrompt,
   kToggleTruth,
+  kToggleInstructor,  // issue 11
   kHelp,
   kRepaint,
   kQuit,

@@ -4,7 +4,7 @@
 
 namespace tiltops::console {
 
-Layout ComputeLayout(int width, int height, bool truth_columns) {
+Layout ComputeLayout(int width, int height, bool truth_columns, bool instructor_panel) {
   Layout l;
   l.width = std::max(1, width);
   l.height = std::max(1, height);
@@ -20,6 +20,12 @@ Layout ComputeLayout(int width, int height, bool truth_columns) {
   const int att_w = std::min(wanted, std::max(40, w - 28));
   l.attitude = {0, 2, std::min(att_w, w), top_h};
   l.charts = {l.attitude.right() + 1, 2, std::max(0, w - l.attitude.right() - 1), top_h};
+  if (instructor_panel) {
+    // Wide: the charts keep their left part while at least 40 columns remain for them.
+    const int panel_w = l.charts.w - 64 >= 40 ? 64 : l.charts.w;
+    l.instructor = {l.charts.right() - panel_w, 2, panel_w, top_h};
+    l.charts.w = panel_w == l.charts.w ? 0 : l.charts.w - panel_w - 1;
+  }
 
   const int lower_y = 2 + top_h;
   const int lower_h = std::max(0, h - 1 - lower_y);

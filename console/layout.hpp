@@ -26,9 +26,12 @@ struct Layout {
   Rect history, log, procedure;  // wide layout only
   Rect tabbed;                   // narrow layout: the second lower panel
   Rect status;                   // the bottom row
+  Rect instructor;               // instructor mode: in the charts' place (issue 11)
 };
 
 // truth_columns: the instructor's truth columns are on (the attitude table is wider).
-Layout ComputeLayout(int width, int height, bool truth_columns);
+// instructor_panel: the Instructor panel takes the charts' place (on wide terminals, their
+// right part).
+Layout ComputeLayout(int width, int height, bool truth_columns, bool instructor_panel = false);
 
 }  // namespace tiltops::console

@@ -6,6 +6,7 @@
 #include "console/chart_view.hpp"
 #include "console/header_view.hpp"
 #include "console/help_view.hpp"
+#include "console/instructor_view.hpp"
 #include "console/key_bindings.hpp"
 #include "console/log_view.hpp"
 #include "console/procedure_view.hpp"
@@ -38,6 +39,7 @@ PanelMetrics DrawScreen(Canvas& c, const Layout& L, const ViewModel& vm, const U
   auto idx = [](Panel p) { return static_cast<size_t>(p); };
   DrawHeader(c, L.header, vm.header, g);
   DrawAttitude(c, L.attitude, vm.attitude, g);
+  DrawInstructor(c, L.instructor, vm.instructor, g);  // issue 11
   DrawCharts(c, L.charts, vm.charts,
              kChartWindows_s[static_cast<size_t>(std::clamp(ui.chart_window, 0, static_cast<int>(kChartWindows_s.size()) - 1))],
              g);

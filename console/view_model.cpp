@@ -421,6 +421,7 @@ ViewModel BuildViewModel(const control::Session& session, const scripting::Proce
   BuildSchedule(session, vm.schedule);
   BuildHistory(session, options.history_rows, vm.history);
   BuildLog(session, options.log_rows, vm.log, vm.alarms);
+  if (ui.instructor && ui.show_instructor) vm.instructor = BuildInstructorModel(session);  // issue 11
   if (procedure != nullptr && procedure->state != scripting::ProcedureState::kNone) {
     vm.procedure.loaded = true;
     vm.procedure.view = *procedure;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "console/canvas.hpp"
+#include "console/instructor_view.hpp"
 #include "control/session.hpp"
 #include "scripting/procedure_engine.hpp"
 
@@ -48,6 +49,7 @@ struct UiState {
   std::array<int, kPanelCount> scroll{};  // rows scrolled (log: back from the newest)
   bool instructor = false;        // started with --instructor
   bool show_truth = false;        // the instructor toggled the truth columns on
+  bool show_instructor = true;    // instructor mode: the Instructor panel in the charts' place (i)
   int chart_window = 1;           // index into kChartWindows_s (3 h)
   bool utf8 = true;
   long highlight_log_seq = -1;    // the `/` search's match in the log (event seq), -1 none
@@ -171,6 +173,7 @@ struct ViewModel {
   std::vector<LogRow> log;              // oldest first (the tail of the event log)
   std::vector<AlarmRow> alarms;         // unacknowledged or still active
   ProcedureModel procedure;
+  InstructorModel instructor;           // instructor mode only (issue 11)
 };
 
 struct BuildOptions {

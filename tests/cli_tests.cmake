@@ -14,3 +14,7 @@ set_tests_properties(install PROPERTIES LABELS cli TIMEOUT 300)
 # An OEM written by `tiltops ephemeris --format oem` is the orbit of another run (issue 13).
 add_test(NAME oem COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/oem_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
 set_tests_properties(oem PROPERTIES LABELS cli TIMEOUT 300)
+
+# Faults scheduled in a scenario, headless (issue 11): effects in telemetry, the instructor's record only.
+add_test(NAME faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(faults PROPERTIES LABELS cli TIMEOUT 300)

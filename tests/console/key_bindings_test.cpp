@@ -171,6 +171,10 @@ std::map<Action, Expectation> Expectations() {
   e[Action::kToggleTruth] = {{"truth", "instructor"}, false, true, nullptr, [](ConsoleController& c, int, HandlerResult) {
                                EXPECT_TRUE(c.ui().show_truth);
                              }};
+  e[Action::kToggleInstructor] = {{"Instructor panel", "instructor mode"}, false, true, nullptr,
+                                  [](ConsoleController& c, int, HandlerResult) {
+                                    EXPECT_FALSE(c.ui().show_instructor) << "shown by default, the key hides it";
+                                  }};
   e[Action::kHelp] = {{"this help"}, false, false, nullptr, [](ConsoleController& c, int, HandlerResult) {
                         EXPECT_TRUE(c.help_open());
                       }};

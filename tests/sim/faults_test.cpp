@@ -3,6 +3,7 @@
 #include "sim/faults.hpp"
 
 #include <cmath>
+#include <limits>
 #include <set>
 #include <stdexcept>
 
@@ -154,9 +155,10 @@ TEST(Faults, PivotDriftAddsItsRate) {
 }
 
 // Twin runs: the first with a torquer fault, the second commanded what the fault makes the
-// torquer do; the states agree to the integrator's tolerance.
-void ExpectSameTruth(const Simulator& a, const Simulator& b) {
-  for (int i = 0; i < kTruthStateSize; ++i) EXPECT_NEAR(a.state()(i), b.state()(i), 1e-10) << "state " << i;
+// torquer do; the states agree to the integrator's accuracy (an hour with restarts at
+// different instants: ~1e-9 rad, docs/design.md "Dynamics").
+void ExpectSameTruth(const Simulator& a, const Simulator& b, double tol = 1e-10) {
+  for (int i = 0; i < kTruthStateSize; ++i) EXPECT_NEAR(a.state()(i), b.state()(i), tol) << "state " << i;
 }
 
 TEST(Faults, TorquerReversedFlipsTheTorqueSign) {
@@ -194,7 +196,7 @@ TEST(Faults, TorquerFailedOffAndStuckOn) {
   stuck.SetTorquerPolarity(0);  // the driver does not let go
   stuck.AdvanceTo(3600.0);
   stuck_twin.AdvanceTo(3600.0);
-  ExpectSameTruth(stuck, stuck_twin);
+  ExpectSameTruth(stuck, stuck_twin, 1e-8);
   EXPECT_EQ(stuck.SampleTelemetry().torquer, -1);
 
   Simulator from_off(s);  // stuck while off: it comes on at +1
@@ -210,11 +212,10 @@ TEST(Faults, WheelTorqueDegradationScalesTheWheelTorque) {
   faulty.InjectFault(Spec(FaultKind::kWheelTorqueDegradation, 0.0, 0.0, 0.25), "test");
   EXPECT_NEAR(faulty.wheel_torque(), 0.25 * plain.wheel_torque(), 1e-18);
   EXPECT_NE(plain.wheel_torque(), 0.0);
-  plain.AdvanceTo(300.0);
-  faulty.AdvanceTo(300.0);
-  // The loop corrects the pitch error a quarter as hard: the wheel momentum changes less.
-  const double dh_plain = plain.state()(kH) - s.initial.h_Nms, dh_faulty = faulty.state()(kH) - s.initial.h_Nms;
-  EXPECT_LT(std::abs(dh_faulty), std::abs(dh_plain));
+  plain.AdvanceTo(100.0);
+  faulty.AdvanceTo(100.0);
+  // The loop pulls a quarter as hard (ωn halved): the pitch error is still larger.
+  EXPECT_GT(std::abs(faulty.state()(kPitch)), 1.5 * std::abs(plain.state()(kPitch)));
 }
 
 TEST(Faults, GeomagneticDisturbanceScalesTheField) {
