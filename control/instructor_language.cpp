@@ -128,7 +128,7 @@ OperatorResult ExecuteInstructorLine(Session& session, const std::string& line) 
     }
     if (w.size() >= 2 && w[1] == "clear") {
       if (w.size() != 3) throw std::invalid_argument("fault clear takes a fault number (fault list shows them)");
-      const double id = Number(w[2][0] == '#' ? w[2].substr(1) : w[2], "fault clear: the fault number");
+      const double id = Number(w[2], "fault clear: the fault number");
       if (id != std::floor(id) || id < 1 || id > 1e6) throw std::invalid_argument("fault clear: the fault number must be a whole number >= 1");
       if (!session.ClearFault(static_cast<int>(id))) {
         return {false, fmt::format("fault #{} is not active or scheduled (fault list shows them)", static_cast<int>(id))};

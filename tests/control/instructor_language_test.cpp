@@ -78,7 +78,7 @@ TEST(InstructorLanguage, InjectClearList) {
   EXPECT_EQ(r.message, "fault #1 pivot_stuck from 00:01:00 to 02:01:00");
   r = ExecuteInstructorLine(s, "fault list");
   EXPECT_NE(r.message.find("#1 pivot_stuck  00:01:00 to 02:01:00  ACTIVE (instructor)"), std::string::npos) << r.message;
-  EXPECT_TRUE(ExecuteInstructorLine(s, "fault clear #1").ok);
+  EXPECT_TRUE(ExecuteInstructorLine(s, "fault clear 1").ok);
   EXPECT_FALSE(ExecuteInstructorLine(s, "fault clear 1").ok);
   EXPECT_FALSE(ExecuteInstructorLine(s, "fault clear x").ok);
   EXPECT_TRUE(s.faults()[0].cleared);

@@ -36,7 +36,7 @@ sim::FaultSpec Spec(sim::FaultKind kind, double value = 0.0) {
 bool InWindow(double t) { return t >= kOnset && t < kOnset + kLength; }
 
 // Runs `s` to kEnd (with `setup` applied to the session at the start) and returns it.
-std::unique_ptr<Session> Run(const sim::Scenario& s, const std::function<void(Session&)>& setup = {}) {
+std::unique_ptr<Session> RunFor(const sim::Scenario& s, const std::function<void(Session&)>& setup = {}) {
   auto session = std::make_unique<Session>(s);
   if (setup) setup(*session);
   const AdvanceResult r = session->AdvanceTo(kEnd);
@@ -73,7 +73,7 @@ TEST(SessionFaults, EarthSensorBiasShiftsTheTelemeteredRoll) {
   f.axis = sim::FaultAxis::kRoll;
   sim::Scenario faulty = s;
   faulty.faults = {f};
-  auto a = Run(faulty), b = Run(s);
+  auto a = RunFor(faulty), b = RunFor(s);
   // The noise draws are the same: measured minus true roll differs by the bias, in the window only.
   const int n = ForFrames(*a, *b, [](const FrameRecord& x, const FrameRecord& y) {
     const double shift = (x[kChRollMeas] - x[kChRoll]) - (y[kChRollMeas] - y[kChRoll]);
@@ -86,7 +86,7 @@ TEST(SessionFaults, EarthSensorBiasShiftsTheTelemeteredRoll) {
 TEST(SessionFaults, EarthSensorNoiseFactorMultipliesTheNoise) {
   sim::Scenario faulty = Base();
   faulty.faults = {Spec(sim::FaultKind::kEarthSensorNoise, 4.0)};
-  auto a = Run(faulty), b = Run(Base());
+  auto a = RunFor(faulty), b = RunFor(Base());
   ForFrames(*a, *b, [](const FrameRecord& x, const FrameRecord& y) {
     const double k = InWindow(x[kChT]) ? 4.0 : 1.0;
     EXPECT_NEAR(x[kChPitchMeas] - x[kChPitch], k * (y[kChPitchMeas] - y[kChPitch]), 1e-9) << x[kChT];
@@ -96,7 +96,7 @@ TEST(SessionFaults, EarthSensorNoiseFactorMultipliesTheNoise) {
 TEST(SessionFaults, DropoutLeavesNoRollPitchAndTheFilterCoasts) {
   sim::Scenario faulty = Base();
   faulty.faults = {Spec(sim::FaultKind::kEarthSensorDropout)};
-  auto a = Run(faulty);
+  auto a = RunFor(faulty);
   int dropped = 0;
   for (size_t i = 0; i < a->history().size(); ++i) {
     const FrameRecord& r = a->history()[i];
@@ -143,7 +143,7 @@ TEST(SessionFaults, SunIntrusionSpikesAtThePredictedTimes) {
 TEST(SessionFaults, TelemetryGapStopsFramesAndRaisesTheAgeAlarm) {
   sim::Scenario faulty = Base();
   faulty.faults = {Spec(sim::FaultKind::kTelemetryGap)};
-  auto a = Run(faulty);
+  auto a = RunFor(faulty);
   for (size_t i = 0; i < a->history().size(); ++i) EXPECT_FALSE(InWindow(a->history()[i][kChT]));
   EXPECT_EQ(a->history().size(), static_cast<size_t>(kEnd / 2.0) + 1 - static_cast<size_t>(kLength / 2.0));
   EXPECT_EQ(a->link().frames_lost(), static_cast<long>(kLength / 2.0));
@@ -155,7 +155,7 @@ TEST(SessionFaults, TelemetryGapStopsFramesAndRaisesTheAgeAlarm) {
 TEST(SessionFaults, UplinkLossKeepsCommandsOffTheSpacecraft) {
   sim::Scenario faulty = Base();
   faulty.faults = {Spec(sim::FaultKind::kUplinkLoss)};
-  auto a = Run(faulty);
+  auto a = RunFor(faulty);
   EXPECT_GT(a->link().lost(), 0);
   // The ground's record has the pivot pairs of the window; the spacecraft never ran them.
   int pairs = 0;
@@ -176,7 +176,7 @@ TEST(SessionFaults, UplinkLossKeepsCommandsOffTheSpacecraft) {
 TEST(SessionFaults, UplinkDelayStartsThePulsesLate) {
   sim::Scenario faulty = Base();
   faulty.faults = {Spec(sim::FaultKind::kUplinkDelay, 30.0)};
-  auto a = Run(faulty);
+  auto a = RunFor(faulty);
   EXPECT_GT(a->link().delayed(), 0);
   int pairs = 0;
   for (const Command& c : a->queue().all()) {
@@ -191,7 +191,7 @@ TEST(SessionFaults, UplinkDelayStartsThePulsesLate) {
 TEST(SessionFaults, WheelTorqueFailureShowsInTheWheelTorque) {
   sim::Scenario faulty = Base();
   faulty.faults = {Spec(sim::FaultKind::kWheelTorqueDegradation, 0.0)};
-  auto a = Run(faulty);
+  auto a = RunFor(faulty);
   double outside = 0.0;
   for (size_t i = 0; i < a->history().size(); ++i) {
     const FrameRecord& r = a->history()[i];
@@ -204,7 +204,7 @@ TEST(SessionFaults, WheelTorqueFailureShowsInTheWheelTorque) {
 TEST(SessionFaults, PivotStuckHoldsTheTelemeteredPivot) {
   sim::Scenario faulty = Base();
   faulty.faults = {Spec(sim::FaultKind::kPivotStuck)};
-  auto a = Run(faulty), b = Run(Base());
+  auto a = RunFor(faulty), b = RunFor(Base());
   const auto moved = [&](const Session& s) {
     return s.history()[s.history().LowerBound(kOnset + kLength - 2.0)][kChPivot] -
            s.history()[s.history().LowerBound(kOnset)][kChPivot];
@@ -218,7 +218,7 @@ TEST(SessionFaults, PivotDriftMovesThePivotAtItsRate) {
   s.control.pivot.enabled = false;  // only the drift moves it
   sim::Scenario faulty = s;
   faulty.faults = {Spec(sim::FaultKind::kPivotDrift, rad(0.0005))};
-  auto a = Run(faulty);
+  auto a = RunFor(faulty);
   const FrameRecord& end = a->history()[a->history().LowerBound(kOnset + kLength)];
   EXPECT_NEAR(end[kChPivot] - a->history()[a->history().LowerBound(kOnset)][kChPivot], 0.0005 * kLength, 1e-9);
 }
@@ -249,8 +249,8 @@ void ExpectSameRoll(const Session& a, const Session& b) {
 TEST(SessionFaults, TorquerReversedActsLikeTheOppositeCommand) {
   sim::Scenario faulty = OpenLoop();
   faulty.faults = {Spec(sim::FaultKind::kTorquerReversed)};
-  auto a = Run(faulty, [](Session& s) { Torquer(s, 1, kOnset); });
-  auto b = Run(OpenLoop(), [](Session& s) { Torquer(s, -1, kOnset), Torquer(s, 1, kOnset + kLength); });
+  auto a = RunFor(faulty, [](Session& s) { Torquer(s, 1, kOnset); });
+  auto b = RunFor(OpenLoop(), [](Session& s) { Torquer(s, -1, kOnset), Torquer(s, 1, kOnset + kLength); });
   ExpectSameRoll(*a, *b);
   EXPECT_EQ(a->history()[a->history().LowerBound(kOnset + 10.0)][kChTorquer], 1.0);  // the flag shows what was commanded
 }
@@ -258,15 +258,15 @@ TEST(SessionFaults, TorquerReversedActsLikeTheOppositeCommand) {
 TEST(SessionFaults, TorquerFailedOffAndStuckOnShowInTheFlag) {
   sim::Scenario off = OpenLoop();
   off.faults = {Spec(sim::FaultKind::kTorquerFailedOff)};
-  auto a = Run(off, [](Session& s) { Torquer(s, 1, 600.0); });
-  auto b = Run(OpenLoop(), [](Session& s) { Torquer(s, 1, 600.0), Torquer(s, 0, kOnset), Torquer(s, 1, kOnset + kLength); });
+  auto a = RunFor(off, [](Session& s) { Torquer(s, 1, 600.0); });
+  auto b = RunFor(OpenLoop(), [](Session& s) { Torquer(s, 1, 600.0), Torquer(s, 0, kOnset), Torquer(s, 1, kOnset + kLength); });
   ExpectSameRoll(*a, *b);
   EXPECT_EQ(a->history()[a->history().LowerBound(kOnset + 10.0)][kChTorquer], 0.0);
 
   sim::Scenario stuck = OpenLoop();
   stuck.faults = {Spec(sim::FaultKind::kTorquerStuckOn)};
-  auto c = Run(stuck, [](Session& s) { Torquer(s, -1, 600.0), Torquer(s, 0, kOnset + 600.0); });
-  auto d = Run(OpenLoop(), [](Session& s) { Torquer(s, -1, 600.0), Torquer(s, 0, kOnset + kLength); });
+  auto c = RunFor(stuck, [](Session& s) { Torquer(s, -1, 600.0), Torquer(s, 0, kOnset + 600.0); });
+  auto d = RunFor(OpenLoop(), [](Session& s) { Torquer(s, -1, 600.0), Torquer(s, 0, kOnset + kLength); });
   ExpectSameRoll(*c, *d);
   EXPECT_EQ(c->history()[c->history().LowerBound(kOnset + 900.0)][kChTorquer], -1.0);
 }
@@ -279,8 +279,8 @@ TEST(SessionFaults, GeomagneticDisturbanceActsLikeAStrongerField) {
   faulty.faults = {f};
   sim::Scenario twin = OpenLoop();
   twin.environment.field_Bz_T *= 2.5;
-  auto a = Run(faulty, [](Session& s) { Torquer(s, 1, 600.0); });
-  auto b = Run(twin, [](Session& s) { Torquer(s, 1, 600.0); });
+  auto a = RunFor(faulty, [](Session& s) { Torquer(s, 1, 600.0); });
+  auto b = RunFor(twin, [](Session& s) { Torquer(s, 1, 600.0); });
   ExpectSameRoll(*a, *b);
 }
 
@@ -305,7 +305,7 @@ TEST(SessionFaults, LiveInjectionAndClear) {
   EXPECT_THROW(s.InjectFault(Spec(sim::FaultKind::kUplinkDelay, -1.0), "instructor"), std::invalid_argument);
   const nlohmann::ordered_json summary = s.InstructorSummary();
   EXPECT_EQ(summary["faults"].size(), 2u);
-  EXPECT_EQ(summary["frames_lost"], 54);  // 102 .. 208 s
+  EXPECT_EQ(summary["frames_lost"], 50);  // 102 .. 200 s (the frame at 200 s came before the clear)
   ExpectFaultHiddenFromOperator(s);
 }
 
