@@ -31,7 +31,8 @@
 //   yellow = tolerances.pol_error_max_deg; beam_err: yellow = the ground distance at which
 //   the beam centre's miss alone costs eirp_loss_max_dB at the sub-satellite point,
 //   (a − Re)·tan(θ3dB·√(L/12)) (S.672 main lobe: 541 km for 3°, 1 dB, GEO); red = twice.
-//   pivot_disagree: 0.01 / 0.05 deg; es_jump: 6·σ_es/√15 (0.025 deg for KOREASAT) / twice that.
+//   pivot_disagree: 0.01 / 0.05 deg; es_jump: 6·σ_es/√15 (0.025 deg for KOREASAT) / twice that,
+//   watched from settle_s on (the innovations are not white while the filter converges).
 // A raised level clears only once the value is back by 10 % of its limit (hysteresis:
 // noise on a limit does not raise and clear it every frame).
 #pragma once

@@ -72,7 +72,9 @@ void Session::RunDetection(const FrameRecord& r) {
   const DetectionValues v = earth ? detection_.OnFrame(r, ekf_.innovation()(1), ekf_.innovation()(0))
                                   : detection_.OnFrame(r, kNaN, kNaN);
   EvaluateLimit(kLimPivotDisagree, v.pivot_disagree_deg);
-  EvaluateLimit(kLimEarthSensorJump, v.es_jump_deg);
+  // Watched once the run has settled, as the pointing limits are: the filter's innovations
+  // are not white while it converges from its initial state.
+  EvaluateLimit(kLimEarthSensorJump, t_ >= limits_.settle_s() ? v.es_jump_deg : kNaN);
 }
 
 std::string Session::MaskEarthSensor(double from, double to, const std::string& origin) {
