@@ -417,6 +417,7 @@ ViewModel BuildViewModel(const control::Session& session, const scripting::Proce
   BuildHistory(session, options.history_rows, vm.history);
   BuildLog(session, options.log_rows, vm.log, vm.alarms);
   vm.service = BuildServicePanel(session, ui.instructor && ui.show_truth);  // issue 14
+  if (ui.instructor && ui.show_instructor) vm.instructor = BuildInstructorModel(session);  // issue 11
   if (procedure != nullptr && procedure->state != scripting::ProcedureState::kNone) {
     vm.procedure.loaded = true;
     vm.procedure.view = *procedure;

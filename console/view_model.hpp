@@ -14,6 +14,7 @@
 
 #include "console/canvas.hpp"
 #include "console/service_model.hpp"
+#include "console/instructor_view.hpp"
 #include "control/session.hpp"
 #include "scripting/procedure_engine.hpp"
 #include "util/time_grammar.hpp"
@@ -50,6 +51,7 @@ struct UiState {
   std::array<int, kPanelCount> scroll{};  // rows scrolled (log: back from the newest)
   bool instructor = false;        // started with --instructor
   bool show_truth = false;        // the instructor toggled the truth columns on
+  bool show_instructor = true;    // instructor mode: the Instructor panel in the charts' place (i)
   int chart_window = 1;           // index into kChartWindows_s (3 h)
   bool utf8 = true;
   long highlight_log_seq = -1;    // the `/` search's match in the log (event seq), -1 none
@@ -177,6 +179,7 @@ struct ViewModel {
   std::vector<AlarmRow> alarms;         // unacknowledged or still active
   ProcedureModel procedure;
   ServicePanelModel service;            // issue 14 (console/service_model.hpp)
+  InstructorModel instructor;           // instructor mode only (issue 11)
 };
 
 struct BuildOptions {

@@ -18,3 +18,6 @@ set_tests_properties(oem PROPERTIES LABELS cli TIMEOUT 300)
 # A run on the secular orbit follows the forecast's inclination; the plan names its orbit knowledge (issue 13).
 add_test(NAME secular COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/secular_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
 set_tests_properties(secular PROPERTIES LABELS cli TIMEOUT 600)
+# Faults scheduled in a scenario, headless (issue 11): effects in telemetry, the instructor's record only.
+add_test(NAME faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(faults PROPERTIES LABELS cli TIMEOUT 300)

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/environment.hpp"
 #include "sim/koreasat_model.hpp"
 #include "sim/simulator.hpp"
 #include "test_helpers.hpp"
