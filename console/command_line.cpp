@@ -62,7 +62,7 @@ std::vector<std::string> Keywords(const std::vector<std::string>& before) {
 
 }  // namespace
 
-std::vector<std::string> ConsoleCommandWords() { return {"help", "quit", "warp", "window"}; }
+std::vector<std::string> ConsoleCommandWords() { return {"help", "quit", "warp", "window", "rewind"}; }
 
 std::vector<std::string> CompletionCandidates(const std::string& before_cursor) {
   std::vector<std::string> words = Words(before_cursor);
@@ -87,8 +87,14 @@ void CommandLine::Open(const std::string& initial) {
   candidates_.clear();
 }
 
+void CommandLine::StartReverseSearch() {
+  reverse_search_.Start(text());
+  candidates_.clear();
+}
+
 void CommandLine::Close() {
   open_ = false;
+  reverse_search_.Stop();
   text_.clear();
   cursor_ = 0;
   error_.clear();
@@ -144,7 +150,18 @@ void CommandLine::Complete() {
 }
 
 CommandLine::Action CommandLine::HandleKey(int k) {
+  if (reverse_search_.active()) {  // issue 11: Ctrl-R owns the keys until taken or cancelled
+    const HistorySearch::Result r = reverse_search_.HandleKey(k, history_);
+    if (r != HistorySearch::Result::kNone) {
+      SetText(r == HistorySearch::Result::kTake ? reverse_search_.taken() : reverse_search_.saved());
+      if (k == key::kHome) cursor_ = 0;
+      history_pos_ = history_.size();
+      Edited();
+    }
+    return Action::kNone;
+  }
   switch (k) {
+    case key::Ctrl('r'): StartReverseSearch(); return Action::kNone;
     case key::kEnter: return Action::kSubmit;
     case key::kEscape:
     case key::Ctrl('c'): return Action::kCancel;
@@ -222,6 +239,10 @@ CommandLine::Action CommandLine::HandleKey(int k) {
 void DrawCommandLine(Canvas& canvas, const Rect& row, const Rect& above, const CommandLine& line, const Glyphs& g) {
   if (row.empty()) return;
   canvas.Fill(row, U' ', Style::kInput);
+  if (line.reverse_search().active()) {
+    DrawReverseSearch(canvas, row, line.reverse_search());
+    return;
+  }
   const std::u32string text = DecodeUtf8(line.text());
   const int avail = row.w - 2;  // the prompt and the cursor cell at the end
   const int cur = line.cursor();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "console/canvas.hpp"
+#include "console/history_search.hpp"
 
 namespace tiltops::console {
 
@@ -38,6 +39,9 @@ class CommandLine {
   const std::vector<std::string>& candidates() const { return candidates_; }
   void AddHistory(const std::string& line);
   const std::vector<std::string>& history() const { return history_; }
+  // Ctrl-R (issue 11): the reverse incremental search of the history (history_search.hpp).
+  void StartReverseSearch();
+  const HistorySearch& reverse_search() const { return reverse_search_; }
 
  private:
   void Complete();
@@ -52,6 +56,7 @@ class CommandLine {
   std::u32string typed_;    // the line being typed while browsing the history
   std::string error_;
   std::vector<std::string> candidates_;
+  HistorySearch reverse_search_;
 };
 
 // The line in `row` (":" text, the cursor as a highlighted cell), its error or the

@@ -93,13 +93,15 @@ int RunConsole(const ConsoleOptions& options) {
     std::fprintf(stderr, "tiltops: stopped by signal %d; the run folder is complete\n", sig);
     if (code == 0) code = 128 + sig;  // the shell's convention (130 for Ctrl-C)
   }
-  if (!options.out_dir.empty()) {
+  // A rewind moved the session to a branch folder: that is the one to name.
+  const ConsoleOptions& now = console.options();
+  if (!now.out_dir.empty()) {
     const control::Session& s = console.session();
     const bool proc = !options.procedure_path.empty() && !options.no_procedure;
-    std::printf("run folder: %s  (%.0f s simulated, %zu operator input(s))\n", options.out_dir.c_str(), s.time(),
+    std::printf("run folder: %s  (%.0f s simulated, %zu operator input(s))\n", now.out_dir.c_str(), s.time(),
                 s.operator_inputs().size());
     std::printf("replay: tiltops run%s%s --scenario %s --operator %s/operator.txt --duration %.3f\n", proc ? " " : "",
-                proc ? options.procedure_path.c_str() : "", options.scenario_path.c_str(), options.out_dir.c_str(),
+                proc ? options.procedure_path.c_str() : "", options.scenario_path.c_str(), now.out_dir.c_str(),
                 ReplayDuration(s.time()));
   }
   return code;

@@ -1,7 +1,12 @@
 // The operator console: `tiltops` with no subcommand.
 #pragma once
 
+#include <memory>
 #include <string>
+
+namespace tiltops::scripting {
+struct BranchPoint;
+}
 
 namespace tiltops::console {
 
@@ -12,6 +17,9 @@ struct ConsoleOptions {
   double warp = 60.0;           // simulated seconds per wall second
   std::string out_dir;          // the session's run folder
   bool instructor = false;      // the truth column may be toggled on
+  // Issue 11: a branch (--from DIR --at T): the parent's inputs are replayed up to T, then
+  // the operator has the session (console/console_rewind.cpp).
+  std::shared_ptr<const scripting::BranchPoint> branch;
 };
 
 // Runs until the operator quits; the run folder is always written. Returns the exit code.

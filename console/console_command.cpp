@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "console/branch_options.hpp"
 #include "console/console_app.hpp"
 #include "console/subcommand.hpp"
 #include "scripting/scenario_loader.hpp"
@@ -25,6 +26,9 @@ int RunConsoleCommand(int argc, char** argv) {
   app.add_option("--warp", warp_text, "simulated seconds per wall-clock second, 1 to 100000 (default 60)")->type_name("N");
   app.add_option("--out", out, "the session's run folder (default runs/console-<unix time>)")->type_name("DIR");
   app.add_flag("--instructor", instructor, "instructor mode: the truth column may be shown");
+  std::string from, at;  // issue 11
+  app.add_option("--from", from, "rewind a run: replay DIR's journal up to --at, then fly on (new folder DIR-b1)")->type_name("DIR");
+  app.add_option("--at", at, "with --from: the time to rewind to (12:00:00, 1.5h, ...) or a mark's name")->type_name("TIME|MARK");
   bool help = false;
   const std::vector<std::string> extra = ParseSubcommand(app, argc, argv, help);
   if (help) return 0;
@@ -53,6 +57,7 @@ int RunConsoleCommand(int argc, char** argv) {
   }
   o.out_dir = out.empty() ? "runs/console-" + std::to_string(static_cast<long>(std::time(nullptr))) : out;
   o.instructor = instructor;
+  if (!from.empty() || !at.empty()) ApplyConsoleBranchOptions(app, from, at, o);  // issue 11
   return RunConsole(o);
 }
 

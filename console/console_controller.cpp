@@ -11,6 +11,7 @@
 #include "control/operator_language.hpp"
 #include "control/journal.hpp"
 #include "control/recorder.hpp"
+#include "scripting/branch_point.hpp"
 #include "scripting/scenario_loader.hpp"
 
 namespace tiltops::console {
@@ -21,22 +22,34 @@ double Seconds(std::chrono::steady_clock::duration d) { return std::chrono::dura
 }  // namespace
 
 ConsoleController::ConsoleController(const ConsoleOptions& options) : options_(options), search_line_(U'/') {
+  ui_.warp = std::clamp(options.warp, 1.0, 100000.0);
+  ui_.instructor = options.instructor;
+  StartSession();
+}
+
+// The session of options_ (a new one after a rewind: console_rewind.cpp).
+void ConsoleController::StartSession() {
+  const ConsoleOptions& options = options_;
+  const scripting::BranchPoint* branch = options.branch.get();  // issue 11
+  session_wall0_ = Clock::now();
   sim::Scenario scenario = scripting::LoadScenarioFile(options.scenario_path);
+  if (branch != nullptr) scenario.seed = branch->parent.seed;
   session_ = std::make_unique<control::Session>(std::move(scenario));
   if (!options.out_dir.empty()) {
     session_->AttachRecorder(std::make_unique<control::Recorder>(options.out_dir));
     session_->AttachJournal(control::MakeRunJournal(*session_, options.out_dir, "console",
-                                                    options.no_procedure ? std::string() : options.procedure_path));
+                                                    options.no_procedure ? std::string() : options.procedure_path,
+                                                    branch != nullptr ? branch->parent.dir : std::string(),
+                                                    branch != nullptr ? branch->t_s : -1.0));
   }
-  ui_.warp = std::clamp(options.warp, 1.0, 100000.0);
   ui_.effective_warp = ui_.warp;
   pacer_.Reset(ui_.warp);
-  ui_.instructor = options.instructor;
   if (!options.no_procedure && !options.procedure_path.empty()) {
     scripting::EngineOptions eo;
     eo.instructor = options.instructor;
     eo.out_dir = options.out_dir;
     eo.interactive = true;
+    if (branch != nullptr) ReplayEngineOptions(*branch, eo);  // prompts as the parent had them, up to the branch
     engine_ = std::make_unique<scripting::ProcedureEngine>(*session_, eo);  // the session's procedure host
     // As headless: the first telemetry frame, so that the procedure starts with
     // something to read (the same order of work gives the same numbers).
@@ -51,6 +64,7 @@ ConsoleController::ConsoleController(const ConsoleOptions& options) : options_(o
     }
   }
   events_seen_ = session_->events().size();
+  if (branch != nullptr) ReplayBranch(*branch);  // issue 11: console_rewind.cpp
   if (message_.empty()) {
     // The first screen says what is flown (the header keeps the scenario's name).
     const sim::Scenario& sc = session_->scenario();
@@ -80,6 +94,7 @@ void ConsoleController::Finish(double wall_s) {
     const std::string proc = engine_->SummaryJson();
     if (!proc.empty()) extra = proc + ",\n" + extra;
   }
+  if (options_.branch != nullptr) extra += ",\n" + scripting::BranchSummaryJson(*options_.branch);  // issue 11
   session_->Finish(wall_s, extra);
 }
 
@@ -188,6 +203,10 @@ void ConsoleController::DispatchAction(Action action, int k) {
       break;
     case Action::kCommandLine: line_.Open(); break;
     case Action::kSearch: search_line_.Open(); break;
+    case Action::kHistorySearch:
+      line_.Open();
+      line_.StartReverseSearch();
+      break;
     case Action::kSearchOlder: StepSearch(+1); break;
     case Action::kSearchNewer: StepSearch(-1); break;
     case Action::kFocusNext: Focus(static_cast<Panel>((static_cast<int>(ui_.focus) + 1) % kPanelCount)); break;

@@ -24,6 +24,7 @@
 #include "console/screen_view.hpp"
 #include "console/view_model.hpp"
 #include "control/session.hpp"
+#include "scripting/branch_point.hpp"
 #include "scripting/procedure_engine.hpp"
 
 namespace tiltops::console {
@@ -74,6 +75,8 @@ class ConsoleController {
   const std::string& search_pattern() const { return search_.pattern; }
   // Advances the simulated clock to t (tests, the benchmark), as frames would.
   void AdvanceTo(double t);
+  // Issue 11: the run folder and options of the session now flown (a rewind changes them).
+  const ConsoleOptions& options() const { return options_; }
 
  private:
   struct Search {
@@ -83,6 +86,14 @@ class ConsoleController {
     int history_id = 0;   // (history)
   };
 
+  void StartSession();
+  // Issue 11 (console_rewind.cpp): the replay of a branch's parent inputs, frame-free; the
+  // `rewind TIME|MARK` console word; what a rewind resets of the view.
+  static void ReplayEngineOptions(const scripting::BranchPoint& branch, scripting::EngineOptions& eo);
+  void ReplayBranch(const scripting::BranchPoint& branch);
+  void AdvanceSessionTo(double t);
+  void Rewind(const std::string& line, const std::string& at);
+  void ResetView();
   void AdvanceFrame(Clock::time_point now);
   void DispatchAction(Action action, int key);
   HandlerResult HandleDialogKey(int k);
@@ -136,6 +147,7 @@ class ConsoleController {
   bool dirty_ = true;
   bool finished_ = false;
   Clock::time_point last_advance_{}, next_frame_{};
+  Clock::time_point session_wall0_{};  // when this session (or branch) started
   size_t events_seen_ = 0;
   // The last frame: rows per panel (scroll limits), the rows drawn (Enter shows one).
   PanelMetrics metrics_;

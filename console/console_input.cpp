@@ -82,6 +82,10 @@ bool ConsoleController::ConsoleCommand(const std::string& text) {
     RequestQuit();
     return true;
   }
+  if (verb == "rewind") {  // issue 11: console_rewind.cpp
+    Rewind(text, more.empty() ? arg : std::string());
+    return true;
+  }
   if (verb == "warp") {
     if (arg == "next") {
       done();

@@ -29,6 +29,9 @@ const std::vector<KeyBinding>& KeyBindings() {
       row({'/'}, "/", kSearch,
        "search the log (or the history when it has the focus) for a text, as less does; Esc ends the search", "/",
        "search", 8),
+      row({key::Ctrl('r')}, "Ctrl-R", kHistorySearch,
+       "search the command history backwards (also on the : line): type to narrow, Ctrl-R older, Enter takes, Esc "
+       "cancels"),
       search_row({'n'}, "n (after /)", kSearchOlder, "the next match, older"),
       search_row({'N'}, "N (after /)", kSearchNewer, "the previous match, newer"),
       row({key::kTab}, "Tab", kFocusNext, "focus the next panel: schedule, history, log, procedure", "Tab", "focus", 6),

@@ -17,6 +17,7 @@ enum class Action {
   kRunToNext,
   kCommandLine,
   kSearch,
+  kHistorySearch,   // Ctrl-R: the : line's reverse search of its history (issue 11)
   kSearchOlder,
   kSearchNewer,
   kFocusNext,

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "console/branch_options.hpp"
 #include "console/subcommand.hpp"
 #include "scripting/headless_run.hpp"
 #include "scripting/scenario_loader.hpp"
@@ -39,6 +40,9 @@ int RunRunCommand(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress and no run line unless the run fails");
   app.add_option("--opm", opm, "the run's orbit (truth and ground knowledge) from a CCSDS OPM (KVN)")->type_name("FILE.opm");
   app.add_flag("--strict-operator", strict_operator, "any rejected operator line ends the run with exit 2 (for CI)");
+  std::string from, at;  // issue 11
+  app.add_option("--from", from, "branch a run: replay DIR's journal up to --at, then go on (new folder DIR-b1)")->type_name("DIR");
+  app.add_option("--at", at, "with --from: the branch time (12:00:00, 1.5h, ...) or a mark's name")->type_name("TIME|MARK");
   bool help = false;
   const std::vector<std::string> extra = ParseSubcommand(app, argc, argv, help);
   if (help) return 0;
@@ -78,6 +82,7 @@ int RunRunCommand(int argc, char** argv) {
   o.progress = !quiet;
   o.opm_path = opm;
   o.strict_operator = strict_operator;
+  if (!from.empty() || !at.empty()) ApplyBranchOptions(app, from, at, o);  // issue 11: run_branch.cpp
   const scripting::RunOutcome r = scripting::RunHeadless(o, std::cerr);
   // Bad input was reported as it was found (stderr); nothing ran, so no run line.
   if (r.exit_code == 2 && r.sim_s == 0.0) return 2;

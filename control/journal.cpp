@@ -273,7 +273,8 @@ void Journal::Flush(const Session& session) {
 }
 
 std::unique_ptr<Journal> MakeRunJournal(const Session& session, const std::string& dir,
-                                        const std::string& mode, const std::string& procedure) {
+                                        const std::string& mode, const std::string& procedure,
+                                        const std::string& parent_dir, double branch_t_s) {
   JournalRunInfo info;
   const sim::Scenario& sc = session.scenario();
   info.scenario_name = sc.name;
@@ -286,6 +287,8 @@ std::unique_ptr<Journal> MakeRunJournal(const Session& session, const std::strin
   info.seed = sc.seed;
   info.procedure = procedure;
   info.mode = mode;
+  info.parent_dir = parent_dir;
+  info.branch_t_s = branch_t_s;
   return std::make_unique<Journal>((std::filesystem::path(dir) / "session.db").string(), info);
 }
 

@@ -94,8 +94,10 @@ class Journal {
 };
 
 // The journal of a run folder: DIR/session.db for `session`'s scenario (its file read back
-// for the hash), in `mode` ("headless", "console"), running `procedure` (may be empty).
+// for the hash), in `mode` ("headless", "console"), running `procedure` (may be empty); a
+// branch (issue 11) names its parent run folder and the simulated time it left it at.
 std::unique_ptr<Journal> MakeRunJournal(const Session& session, const std::string& dir,
-                                        const std::string& mode, const std::string& procedure);
+                                        const std::string& mode, const std::string& procedure,
+                                        const std::string& parent_dir = {}, double branch_t_s = -1.0);
 
 }  // namespace tiltops::control

@@ -4,6 +4,7 @@
 #include "control/orbit_knowledge.hpp"  // issue 13
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -72,7 +73,7 @@ int ParseCommandId(const std::string& word) {
 
 // A parsed line: what it does, without doing it.
 struct Parsed {
-  enum class Verb { kHold, kRelease, kCommand, kTorquerMode, kCancel, kSchedule, kAck, kProc, kNote, kAnswer, kOrbitUpdate, kLimit } verb;
+  enum class Verb { kHold, kRelease, kCommand, kTorquerMode, kCancel, kSchedule, kAck, kProc, kNote, kAnswer, kOrbitUpdate, kLimit, kMark } verb;
   std::vector<Axis> axes;
   CommandRequest request;
   bool torquer_auto = false;
@@ -261,6 +262,16 @@ Parsed Parse(const std::string& line, double now) {
     p.limit = *id;
     p.limit_level = w[2] == "red" ? AlarmLevel::kRed : AlarmLevel::kYellow;
     p.limit_value = w[3] == "off" ? std::numeric_limits<double>::quiet_NaN() : ParseNumber(w[3], "limit value");
+  } else if (v == "mark") {  // issue 11: an instructor's named point to rewind to
+    if (w.size() != 2) throw std::invalid_argument("mark needs one name, e.g. mark before-node");
+    const std::string& n = w[1];
+    const bool ok = n.size() <= 64 && std::isalpha(static_cast<unsigned char>(n[0])) != 0 &&
+                    std::all_of(n.begin(), n.end(), [](char c) {
+                      return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '-' || c == '_' || c == '.';
+                    });
+    if (!ok) throw std::invalid_argument("mark: the name must start with a letter, then letters, digits, - _ . (at most 64), got '" + n + "'");
+    p.verb = Parsed::Verb::kMark;
+    p.text = n;
   } else if (v == "note") {
     p.verb = Parsed::Verb::kNote;
     p.text = line.substr(line.find("note") + 4);
@@ -345,6 +356,9 @@ OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, Pr
       } catch (const std::invalid_argument& e) {
         return {false, e.what()};
       }
+    case Parsed::Verb::kMark:  // issue 11
+      session.Log(EventKind::kOperator, "operator", "mark " + p.text);
+      return {true, "mark " + p.text + " at " + util::FormatClock(session.time()) + " (rewind " + p.text + " comes back here)"};
     case Parsed::Verb::kNote:
       session.Log(EventKind::kOperator, "operator", "note: " + p.text);
       return {true, "noted"};
@@ -410,7 +424,7 @@ std::string AnswerLine(const std::string& key, const std::string& value) {
 }
 
 std::vector<std::string> OperatorCommandWords() {
-  return {"hold", "release", "pivot", "torquer", "pitch", "cancel", "insert", "schedule", "ack", "proc", "answer", "note", "orbit", "limit"};
+  return {"hold", "release", "pivot", "torquer", "pitch", "cancel", "insert", "schedule", "ack", "proc", "answer", "note", "orbit", "limit", "mark"};
 }
 
 std::string OperatorLanguageHelp() {
@@ -428,6 +442,7 @@ std::string OperatorLanguageHelp() {
          "proc pause|resume|step|abort     control the running procedure\n"
          "answer KEY [VALUE...]            answer the procedure's ask/confirm prompt KEY (no VALUE: its default)\n"
          "note TEXT                        write a note into the log\n"
+         "mark NAME                        a named point of the session (rewind NAME comes back to it)\n"
          "orbit update FILE.opm            replace the ground's orbit knowledge (CCSDS OPM)\n"
 
          "limit NAME yellow|red VALUE|off  change an alarm limit (roll_err, pitch_err, yaw_err deg; pivot deg;\n"

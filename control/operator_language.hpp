@@ -10,6 +10,7 @@
 //   proc pause|resume|step|abort          note TEXT
 //   answer KEY [VALUE...]                 (the running procedure's ask/confirm prompt KEY)
 //   limit NAME yellow|red VALUE|off       (an alarm limit, control/limits.hpp)
+//   mark NAME                             (a named point: `rewind NAME`, `--at NAME`; issue 11)
 // TIME: the one time grammar (util/time_grammar.hpp): seconds since the run start ("5400"),
 // a duration since the start ("1.5h", "90m", "[Nd]HH:MM:SS"), or "+HH:MM:SS" / "+90m"
 // relative to now. A line is text of at most 4096 bytes (TAB is a blank; other control

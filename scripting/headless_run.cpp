@@ -38,10 +38,13 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
     duration = std::isnan(o.duration_s) ? scenario.default_duration_s : o.duration_s;
     if (!(duration > 0.0)) throw std::invalid_argument("duration must be > 0");
     if (!o.operator_path.empty()) operator_lines = control::LoadOperatorFile(o.operator_path);
+    if (o.branch) operator_lines = BranchOperatorLines(*o.branch, o.operator_path, std::move(operator_lines));  // issue 11
     session = std::make_unique<control::Session>(std::move(scenario));
     if (!o.out_dir.empty()) {
       session->AttachRecorder(std::make_unique<control::Recorder>(o.out_dir));
-      session->AttachJournal(control::MakeRunJournal(*session, o.out_dir, "headless", o.procedure_path));
+      session->AttachJournal(control::MakeRunJournal(*session, o.out_dir, "headless", o.procedure_path,
+                                                     o.branch ? o.branch->parent.dir : std::string(),
+                                                     o.branch ? o.branch->t_s : -1.0));
     }
     if (!o.procedure_path.empty()) {
       EngineOptions eo;
@@ -52,6 +55,12 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
       for (const control::TimedOperatorLine& l : operator_lines) {
         // a prompt the file answers later waits for its line, as it did in the console
         if (auto a = control::ParseAnswerLine(l.line)) eo.scheduled_answers.emplace_back(l.t_s, a->first);
+      }
+      if (o.branch) {  // issue 11: up to the branch point, prompts wait as the parent's did
+        eo.interactive = o.branch->parent.mode == "console";
+        if (!eo.interactive) {
+          for (const auto& a : o.branch->parent_answers) eo.scheduled_answers.push_back(a);
+        }
       }
       eo.run_end_s = duration;
       eo.halt_when_done = o.stop_when_done;
@@ -94,7 +103,10 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
     if (SignalGuard::received() != 0) break;
     double target = std::min(duration, session->time() + chunk);
     if (next_line < operator_lines.size()) target = std::min(target, operator_lines[next_line].t_s);
+    const bool before_branch = o.branch && engine && session->time() < o.branch->t_s;  // issue 11
+    if (before_branch) target = std::min(target, o.branch->t_s);
     result = session->AdvanceTo(target);
+    if (before_branch && session->time() >= o.branch->t_s) engine->set_interactive(false);
     if (result.status == control::AdvanceResult::Status::kFailed) break;
     if (result.status == control::AdvanceResult::Status::kHalted) {
       if (o.stop_when_done && procedure_done()) break;
@@ -108,7 +120,9 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
       const control::OperatorResult r = control::ExecuteOperatorLine(*session, line.line, engine.get());
       if (r.ok) continue;
       session->Log(control::EventKind::kError, "operator", line.line + ": " + r.message);
-      const std::string where = o.operator_path + ":" + std::to_string(line.line_no) + ": " + line.line + ": " + r.message;
+      const bool replayed = o.branch && next_line <= o.branch->replay.size();  // issue 11: the parent's input
+      const std::string where = (replayed ? o.branch->parent.db_path + " input " : o.operator_path + ":") +
+                                std::to_string(line.line_no) + ": " + line.line + ": " + r.message;
       log << where << "\n";
       if (facts.rejections.empty()) facts.first_rejection = where;
       facts.rejections.push_back(where);
@@ -149,7 +163,9 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
   }
   control::RunVerdict verdict = control::DecideVerdict(facts);
   try {
-    session->Finish(out.wall_s, engine ? engine->SummaryJson() : std::string(), verdict, facts);
+    std::string extra = engine ? engine->SummaryJson() : std::string();
+    if (o.branch) extra += (extra.empty() ? "" : ",\n") + BranchSummaryJson(*o.branch);  // issue 11
+    session->Finish(out.wall_s, extra, verdict, facts);
   } catch (const std::exception& e) {
     facts.write_failure = e.what();
     verdict = control::DecideVerdict(facts);

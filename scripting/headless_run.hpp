@@ -16,6 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include "scripting/branch_point.hpp"
+
 namespace tiltops::control {
 class Session;
 }
@@ -42,6 +44,11 @@ struct RunOptions {
   bool stop_when_done = false;  // end the run when the procedure ends
   bool strict_operator = false; // a rejected operator line ends the run: exit 2 (CI)
   int instruction_limit = 0;    // 0: the engine's default
+  // Issue 11: a branch (`tiltops run --from DIR --at T`): the parent's inputs before T are
+  // replayed first (operator_path's lines must be at T or later), prompts wait as the parent's
+  // did up to T, and the journal and summary.json name the parent and the branch time.
+  // scenario_path, seed and procedure_path must be the parent's (the caller sets them).
+  std::optional<BranchPoint> branch;
   // Called before the session is destroyed (tests inspect events, commands, checks).
   std::function<void(const control::Session&, const ProcedureEngine*)> inspect;
 };

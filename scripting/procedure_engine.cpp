@@ -496,6 +496,7 @@ void ProcedureEngine::Start(const std::string& path) {
 ProcedureState ProcedureEngine::state() const { return impl_->state; }
 bool ProcedureEngine::active() const { return impl_->active(); }
 bool ProcedureEngine::procedure_paused() const { return impl_->paused; }
+void ProcedureEngine::set_interactive(bool interactive) { impl_->options.interactive = interactive; }
 bool ProcedureEngine::errored() const { return impl_->stop_kind == StopKind::kError; }
 std::string ProcedureEngine::error() const { return impl_->error; }
 std::string ProcedureEngine::traceback() const { return impl_->traceback; }

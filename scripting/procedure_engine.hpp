@@ -104,6 +104,9 @@ class ProcedureEngine final : public control::ProcedureHost, public control::Pro
   // control::ProcedureControl
   std::string ControlProcedure(const std::string& verb) override;
   bool procedure_paused() const override;
+  // Whether prompts opened from now on wait for the operator (EngineOptions::interactive): a
+  // rewind replays a headless parent's prompts as it ran them, then hands over (issue 11).
+  void set_interactive(bool interactive);
   // The operator language's `answer KEY VALUE`: the open prompt must have that key. Uses
   // up the next scheduled answer of KEY (EngineOptions::scheduled_answers) either way.
   std::string AnswerPrompt(const std::string& key, const std::string& value) override;

@@ -1,0 +1,131 @@
+// Rewind and branch in the console (issue 11): `tiltops --from DIR --at T` and the console
+// word `rewind TIME|MARK`. The parent's inputs before the branch point are replayed on a fresh
+// session exactly as the console ran them (advance to the input's time, then execute the line:
+// the order of work of console_controller.cpp's frames and of a headless --operator replay),
+// without frames, pacing or drawing, so a day of history takes a fraction of a second and the
+// branch's telemetry up to the branch point is the parent's, byte for byte. Then the console
+// is the operator's again, paused at the branch point, in a new run folder.
+#include <chrono>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "console/console_controller.hpp"
+#include "control/journal.hpp"
+#include "control/operator_language.hpp"
+#include "util/time_grammar.hpp"
+
+namespace tiltops::console {
+
+void ConsoleController::ReplayEngineOptions(const scripting::BranchPoint& branch, scripting::EngineOptions& eo) {
+  // A console parent's prompts waited for the operator; a headless parent's took their answer
+  // from its operator file's `answer` lines (waiting for them) or the default at once.
+  eo.interactive = branch.parent.mode == "console";
+  if (!eo.interactive) {
+    for (const auto& a : branch.parent_answers) eo.scheduled_answers.push_back(a);
+  }
+}
+
+void ConsoleController::AdvanceSessionTo(double t) {
+  // A halt (a procedure's request) pauses a console frame; the replay goes on as the
+  // operator's Space did. A failed integration ends the replay: the branch cannot be made.
+  while (session_->time() < t) {
+    const control::AdvanceResult r = session_->AdvanceTo(t);
+    if (r.status == control::AdvanceResult::Status::kFailed) {
+      throw std::runtime_error(fmt::format("rewind: the replay failed at {}: {}", util::FormatClock(session_->time()),
+                                           r.message));
+    }
+  }
+}
+
+void ConsoleController::ReplayBranch(const scripting::BranchPoint& branch) {
+  const Clock::time_point wall0 = Clock::now();
+  int rejected = 0;
+  // Started with --from: the parent's lines become the : line's history (Up, Ctrl-R); a
+  // rewind inside a session has them already.
+  const bool fill_history = line_.history().empty();
+  for (const control::TimedOperatorLine& l : branch.replay) {
+    AdvanceSessionTo(l.t_s);
+    const control::OperatorResult r = control::ExecuteOperatorLine(*session_, l.line, engine_.get());
+    if (!r.ok) {
+      // As RunOperatorLine and a headless run record it: events.csv tells the same story.
+      session_->Log(control::EventKind::kError, "operator", l.line + ": " + r.message);
+      ++rejected;
+    }
+    if (fill_history) line_.AddHistory(l.line);
+  }
+  AdvanceSessionTo(branch.t_s);
+  if (engine_ != nullptr) engine_->set_interactive(true);
+  const double wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
+  session_->Log(control::EventKind::kInfo, "console",
+                fmt::format("branch of {} at {} ({}): {} input(s) replayed in {:.2f} s; from here on this run's own",
+                            branch.parent.dir, util::FormatClock(branch.t_s), branch.label, branch.replay.size(), wall_s));
+  // The replay's alarms are history, not news: the status line starts clean.
+  events_seen_ = session_->events().size();
+  ui_.mode = RunMode::kPaused;
+  ui_.run_to_s = kNoValue;
+  last_advance_ = next_frame_ = Clock::now();
+  Message(fmt::format("rewound to {} of {} ({} input(s) replayed{}, {:.2f} s): new run {}; paused, Space runs",
+                      branch.label, branch.parent.dir, branch.replay.size(),
+                      rejected > 0 ? fmt::format(", {} refused as before", rejected) : std::string(), wall_s,
+                      options_.out_dir.empty() ? std::string("(no folder)") : options_.out_dir));
+}
+
+void ConsoleController::ResetView() {
+  // Per-run view state reset by assignment; what the operator chose (warp, layout, instructor
+  // view, character set) carries over to the branch.
+  UiState fresh;
+  fresh.warp = ui_.warp;
+  fresh.effective_warp = ui_.warp;
+  fresh.focus = ui_.focus;
+  fresh.lower_tab = ui_.lower_tab;
+  fresh.instructor = ui_.instructor;
+  fresh.show_truth = ui_.show_truth;
+  fresh.chart_window = ui_.chart_window;
+  fresh.utf8 = ui_.utf8;
+  ui_ = fresh;
+  search_ = {};
+  help_open_ = false;
+  dialog_ = DialogKind::kNone;
+  dialog_model_ = {};
+  pending_line_.clear();
+  prompt_seen_.clear();
+  metrics_ = {};
+  last_vm_ = {};
+  history_cache_.clear();
+  history_key_ = {SIZE_MAX, 0};
+  finished_ = false;
+}
+
+void ConsoleController::Rewind(const std::string& line, const std::string& at) {
+  if (options_.out_dir.empty() || session_->journal() == nullptr) {
+    LineError(line, "rewind needs the session's journal: start the console with a run folder (--out DIR)");
+    return;
+  }
+  // Everything up to now into session.db, then the branch point is planned on it: a bad time
+  // or an unknown mark leaves this session as it was.
+  session_->journal()->Flush(*session_);
+  scripting::BranchPoint branch;
+  try {
+    branch = scripting::PlanBranch(options_.out_dir, at, "rewind");
+  } catch (const std::invalid_argument& e) {
+    LineError(line, e.what());
+    return;
+  }
+  line_.AddHistory(line);
+  line_.Close();
+  const std::string branch_dir = scripting::NextBranchDir(options_.out_dir);
+  session_->Log(control::EventKind::kInfo, "console",
+                fmt::format("rewound to {} ({}): the session goes on in {}", util::FormatClock(branch.t_s),
+                            branch.label, branch_dir));
+  // The parent's run folder is complete before the branch begins.
+  Finish(std::chrono::duration<double>(Clock::now() - session_wall0_).count());
+  engine_.reset();  // before the session it is registered with
+  session_.reset();
+  options_.out_dir = branch_dir;
+  options_.branch = std::make_shared<const scripting::BranchPoint>(std::move(branch));
+  ResetView();
+  StartSession();
+}
+
+}  // namespace tiltops::console

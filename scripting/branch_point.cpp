@@ -1,0 +1,276 @@
+#include "scripting/branch_point.hpp"
+
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+#include "control/journal.hpp"
+#include "scripting/scenario_loader.hpp"
+#include "util/time_grammar.hpp"
+
+namespace tiltops::scripting {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct DbClose {
+  void operator()(sqlite3* db) const { sqlite3_close(db); }
+};
+struct StmtFinalize {
+  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
+};
+using Db = std::unique_ptr<sqlite3, DbClose>;
+using Stmt = std::unique_ptr<sqlite3_stmt, StmtFinalize>;
+
+std::string Text(sqlite3_stmt* s, int i) {
+  const unsigned char* t = sqlite3_column_text(s, i);
+  return t ? reinterpret_cast<const char*>(t) : "";
+}
+
+// One query over the parent's journal; an SQLite failure is bad input (not a journal).
+class Reader {
+ public:
+  Reader(const std::string& what, const std::string& dir, const std::string& path) : what_(what), dir_(dir) {
+    sqlite3* raw = nullptr;
+    const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
+    db_.reset(raw);
+    if (rc != SQLITE_OK) Fail(raw ? sqlite3_errmsg(raw) : "out of memory");
+    sqlite3_busy_timeout(raw, 2000);
+  }
+  Stmt Prepare(const char* sql) {
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(db_.get(), sql, -1, &s, nullptr) != SQLITE_OK || s == nullptr) Fail(sqlite3_errmsg(db_.get()));
+    return Stmt(s);
+  }
+  // SQLITE_ROW or SQLITE_DONE; anything else is reported.
+  bool Step(sqlite3_stmt* s) {
+    const int rc = sqlite3_step(s);
+    if (rc == SQLITE_ROW) return true;
+    if (rc != SQLITE_DONE) Fail(sqlite3_errmsg(db_.get()));
+    return false;
+  }
+  [[noreturn]] void Fail(const std::string& why) const {
+    throw std::invalid_argument(
+        fmt::format("{} {}: session.db is not a readable tiltops journal: {}", what_, dir_, why));
+  }
+
+ private:
+  std::string what_, dir_;
+  Db db_;
+};
+
+double ParseStoredNumber(const std::string& text, const std::string& what, const std::string& dir,
+                         const std::string& key) {
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  throw std::invalid_argument(fmt::format("{} {}: the journal's run.{} must be a number, got {}", what, dir, key,
+                                          util::QuoteForMessage(text)));
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+bool LooksLikeMarkName(const std::string& s) {
+  return !s.empty() && std::isalpha(static_cast<unsigned char>(s[0])) != 0;
+}
+
+}  // namespace
+
+std::string MarkName(const std::string& line) {
+  std::istringstream in(line);
+  std::string verb, name, more;
+  in >> verb >> name >> more;
+  if (verb != "mark" || name.empty() || !more.empty()) return {};
+  return name;
+}
+
+ParentRun ReadParentRun(const std::string& dir, const std::string& what) {
+  if (dir.empty()) throw std::invalid_argument(what + ": needs a run folder");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw std::invalid_argument(fmt::format("{} {}: no such run folder", what, util::QuoteForMessage(dir)));
+  }
+  ParentRun p;
+  p.dir = dir;
+  p.db_path = (fs::path(dir) / "session.db").string();
+  if (!fs::is_regular_file(p.db_path, ec)) {
+    throw std::invalid_argument(fmt::format(
+        "{} {}: not a run folder with a session journal (no session.db; runs since issue 11 keep one)", what, dir));
+  }
+  Reader r(what, dir, p.db_path);
+  {
+    Stmt v = r.Prepare("PRAGMA user_version");
+    const int version = r.Step(v.get()) ? sqlite3_column_int(v.get(), 0) : 0;
+    if (version != control::kJournalSchemaVersion) {
+      throw std::invalid_argument(fmt::format("{} {}: journal schema version {}, this tiltops replays version {}", what,
+                                              dir, version, control::kJournalSchemaVersion));
+    }
+  }
+  bool have_hash = false, have_end = false;
+  {
+    Stmt s = r.Prepare("SELECT key, value FROM run");
+    while (r.Step(s.get())) {
+      const std::string k = Text(s.get(), 0), v = Text(s.get(), 1);
+      if (k == "scenario") p.scenario_name = v;
+      else if (k == "scenario_path") p.scenario_path = v;
+      else if (k == "scenario_hash") p.scenario_hash = v, have_hash = true;
+      else if (k == "seed") p.seed = static_cast<std::uint64_t>(ParseStoredNumber(v, what, dir, k));
+      else if (k == "procedure") p.procedure = v;
+      else if (k == "mode") p.mode = v;
+      else if (k == "flushed_t_s") p.end_t_s = ParseStoredNumber(v, what, dir, k), have_end = true;
+    }
+  }
+  if (!have_hash || !have_end) r.Fail("the run table has no scenario_hash or flushed_t_s");
+  if (p.scenario_path.empty()) {
+    throw std::invalid_argument(fmt::format(
+        "{} {}: the run had no scenario file (an inline test scenario): nothing to replay it from", what, dir));
+  }
+  Stmt in = r.Prepare("SELECT seq, t_s, line FROM inputs ORDER BY seq");
+  while (r.Step(in.get())) {
+    p.inputs.push_back({static_cast<long>(sqlite3_column_int64(in.get(), 0)), sqlite3_column_double(in.get(), 1),
+                        Text(in.get(), 2)});
+  }
+  return p;
+}
+
+std::vector<JournalMark> MarksOf(const ParentRun& parent) {
+  std::vector<JournalMark> marks;
+  for (const JournalInput& i : parent.inputs) {
+    if (std::string name = MarkName(i.line); !name.empty()) marks.push_back({std::move(name), i.t_s, i.seq});
+  }
+  return marks;
+}
+
+BranchPoint PlanBranch(const ParentRun& parent, const std::string& at, const std::string& what) {
+  BranchPoint b;
+  b.parent = parent;
+  const std::string where = fmt::format("{} {}", what, parent.dir);
+  long last_seq = 0;  // the last input replayed (marks); 0: by time
+  if (at.empty()) throw std::invalid_argument(where + ": needs a time (--at 12:00:00) or a mark name");
+  if (LooksLikeMarkName(at)) {
+    const std::vector<JournalMark> marks = MarksOf(parent);
+    const auto it = std::find_if(marks.rbegin(), marks.rend(), [&](const JournalMark& m) { return m.name == at; });
+    if (it == marks.rend()) {
+      std::vector<std::string> names;
+      for (const JournalMark& m : marks) {
+        if (std::find(names.begin(), names.end(), m.name) == names.end()) names.push_back(m.name);
+      }
+      throw std::invalid_argument(fmt::format(
+          "{}: at {}: not a time (e.g. 12:00:00, 1.5h, 1d02:00:00) nor a mark of that run ({})", where,
+          util::QuoteForMessage(at), marks.empty() ? "it has no marks" : fmt::format("marks: {}", fmt::join(names, ", "))));
+    }
+    b.t_s = it->t_s;
+    last_seq = it->seq;
+    b.label = "mark " + at;
+  } else {
+    try {
+      b.t_s = util::ParseTimeTag(at, parent.end_t_s);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("{}: at: {}", where, e.what()));
+    }
+    b.label = util::FormatClock(b.t_s);
+  }
+  // What the parent flushed is what can be replayed (a session killed mid-way included).
+  if (b.t_s > parent.end_t_s + 1e-9) {
+    throw std::invalid_argument(fmt::format("{}: at {} is beyond the end of that run ({}, {:.3f} s)", where,
+                                            util::QuoteForMessage(at), util::FormatClock(parent.end_t_s),
+                                            parent.end_t_s));
+  }
+  // The scenario: the recorded file, else the same name resolved today; its text must be the
+  // text the parent ran, or the replay would not be the parent's history.
+  std::vector<std::string> candidates{parent.scenario_path};
+  try {
+    candidates.push_back(ResolveScenarioPath(parent.scenario_name));
+  } catch (const std::invalid_argument&) {
+  }
+  std::error_code ec;
+  for (const std::string& c : candidates) {
+    if (!c.empty() && fs::is_regular_file(c, ec)) {
+      b.scenario_file = c;
+      break;
+    }
+  }
+  if (b.scenario_file.empty()) {
+    throw std::invalid_argument(fmt::format(
+        "{}: the scenario file {} is gone (the journal keeps its text: tiltops journal {} --sql \"SELECT value FROM "
+        "run WHERE key = 'scenario_text'\")",
+        where, parent.scenario_path, parent.dir));
+  }
+  const std::string hash = control::HashText(ReadFile(b.scenario_file));
+  if (hash != parent.scenario_hash) {
+    throw std::invalid_argument(fmt::format(
+        "{}: scenario {} has changed since that run (journal scenario_hash {}, the file now {}): a replay would not "
+        "be the same session",
+        where, b.scenario_file, parent.scenario_hash, hash));
+  }
+  if (!parent.procedure.empty() && !fs::is_regular_file(parent.procedure, ec)) {
+    throw std::invalid_argument(fmt::format("{}: the run's procedure {} is gone", where, parent.procedure));
+  }
+  int line_no = 0;
+  for (const JournalInput& i : parent.inputs) {
+    ++line_no;
+    if (auto a = control::ParseAnswerLine(i.line)) b.parent_answers.emplace_back(i.t_s, a->first);
+    const bool replayed = last_seq > 0 ? i.seq <= last_seq : i.t_s < b.t_s;
+    if (replayed) b.replay.push_back({i.t_s, i.line, line_no});
+  }
+  return b;
+}
+
+BranchPoint PlanBranch(const std::string& dir, const std::string& at, const std::string& what) {
+  return PlanBranch(ReadParentRun(dir, what), at, what);
+}
+
+std::vector<control::TimedOperatorLine> BranchOperatorLines(const BranchPoint& branch, const std::string& file,
+                                                            std::vector<control::TimedOperatorLine> own) {
+  for (const control::TimedOperatorLine& l : own) {
+    if (l.t_s < branch.t_s) {
+      throw std::invalid_argument(fmt::format(
+          "operator {}:{}: {} is before the branch point {} ({}): up to it the parent's inputs are replayed", file,
+          l.line_no, util::FormatClock(l.t_s), util::FormatClock(branch.t_s), branch.label));
+    }
+  }
+  std::vector<control::TimedOperatorLine> lines = branch.replay;
+  lines.insert(lines.end(), std::make_move_iterator(own.begin()), std::make_move_iterator(own.end()));
+  return lines;
+}
+
+std::string NextBranchDir(const std::string& dir) {
+  std::string base = dir;
+  while (base.size() > 1 && (base.back() == '/' || base.back() == '\\')) base.pop_back();
+  std::error_code ec;
+  for (int n = 1;; ++n) {
+    std::string candidate = fmt::format("{}-b{}", base, n);
+    if (!fs::exists(candidate, ec)) return candidate;
+  }
+}
+
+std::string BranchSummaryJson(const BranchPoint& branch) {
+  nlohmann::ordered_json j;
+  j["parent"] = branch.parent.dir;
+  j["parent_scenario_hash"] = branch.parent.scenario_hash;
+  j["t_s"] = branch.t_s;
+  j["at"] = branch.label;
+  j["inputs_replayed"] = branch.replay.size();
+  return "\"branch\": " + j.dump();
+}
+
+}  // namespace tiltops::scripting
