@@ -57,9 +57,7 @@ void ConsoleController::ReplayBranch(const scripting::BranchPoint& branch) {
   AdvanceSessionTo(branch.t_s);
   if (engine_ != nullptr) engine_->set_interactive(true);
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
-  session_->Log(control::EventKind::kInfo, "console",
-                fmt::format("branch of {} at {} ({}): {} input(s) replayed in {:.2f} s; from here on this run's own",
-                            branch.parent.dir, util::FormatClock(branch.t_s), branch.label, branch.replay.size(), wall_s));
+  session_->Log(control::EventKind::kInfo, "console", scripting::BranchEventText(branch));
   // The replay's alarms are history, not news: the status line starts clean.
   events_seen_ = session_->events().size();
   ui_.mode = RunMode::kPaused;

@@ -356,8 +356,7 @@ OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, Pr
       } catch (const std::invalid_argument& e) {
         return {false, e.what()};
       }
-    case Parsed::Verb::kMark:  // issue 11
-      session.Log(EventKind::kOperator, "operator", "mark " + p.text);
+    case Parsed::Verb::kMark:  // issue 11: the recorded input is the mark (scripting/branch_point.cpp reads it)
       return {true, "mark " + p.text + " at " + util::FormatClock(session.time()) + " (rewind " + p.text + " comes back here)"};
     case Parsed::Verb::kNote:
       session.Log(EventKind::kOperator, "operator", "note: " + p.text);

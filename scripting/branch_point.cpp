@@ -244,8 +244,9 @@ std::vector<control::TimedOperatorLine> BranchOperatorLines(const BranchPoint& b
   for (const control::TimedOperatorLine& l : own) {
     if (l.t_s < branch.t_s) {
       throw std::invalid_argument(fmt::format(
-          "operator {}:{}: {} is before the branch point {} ({}): up to it the parent's inputs are replayed", file,
-          l.line_no, util::FormatClock(l.t_s), util::FormatClock(branch.t_s), branch.label));
+          "operator {}:{}: {} is before the branch point {}{}: up to it the parent's inputs are replayed", file,
+          l.line_no, util::FormatClock(l.t_s), util::FormatClock(branch.t_s),
+          branch.label == util::FormatClock(branch.t_s) ? std::string() : " (" + branch.label + ")"));
     }
   }
   std::vector<control::TimedOperatorLine> lines = branch.replay;
@@ -261,6 +262,11 @@ std::string NextBranchDir(const std::string& dir) {
     std::string candidate = fmt::format("{}-b{}", base, n);
     if (!fs::exists(candidate, ec)) return candidate;
   }
+}
+
+std::string BranchEventText(const BranchPoint& branch) {
+  return fmt::format("branch of {} at {} ({}): {} parent input(s) replayed; from here on this run's own",
+                     branch.parent.dir, util::FormatClock(branch.t_s), branch.label, branch.replay.size());
 }
 
 std::string BranchSummaryJson(const BranchPoint& branch) {

@@ -90,6 +90,10 @@ std::string NextBranchDir(const std::string& dir);
 // "inputs_replayed": N} (a fragment for control::Session::Finish's extra_json).
 std::string BranchSummaryJson(const BranchPoint& branch);
 
+// The event a branch logs where it leaves its parent: "branch of DIR at T (LABEL): N parent
+// input(s) replayed; from here on this run's own".
+std::string BranchEventText(const BranchPoint& branch);
+
 // `mark NAME`'s NAME when `line` is a mark line, else empty.
 std::string MarkName(const std::string& line);
 

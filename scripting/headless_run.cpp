@@ -93,6 +93,7 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
 
   const bool progress = o.progress && isatty(fileno(stderr));
   size_t next_line = 0;
+  bool branched = false;  // issue 11
   const double chunk = 3600.0;
   const SignalGuard signals;
   session->SetStopCheck([] { return SignalGuard::received() != 0; });
@@ -103,10 +104,14 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
     if (SignalGuard::received() != 0) break;
     double target = std::min(duration, session->time() + chunk);
     if (next_line < operator_lines.size()) target = std::min(target, operator_lines[next_line].t_s);
-    const bool before_branch = o.branch && engine && session->time() < o.branch->t_s;  // issue 11
+    const bool before_branch = o.branch && !branched;  // issue 11: stop at the branch point
     if (before_branch) target = std::min(target, o.branch->t_s);
     result = session->AdvanceTo(target);
-    if (before_branch && session->time() >= o.branch->t_s) engine->set_interactive(false);
+    if (before_branch && session->time() >= o.branch->t_s) {
+      branched = true;
+      if (engine) engine->set_interactive(false);
+      session->Log(control::EventKind::kInfo, "session", BranchEventText(*o.branch));
+    }
     if (result.status == control::AdvanceResult::Status::kFailed) break;
     if (result.status == control::AdvanceResult::Status::kHalted) {
       if (o.stop_when_done && procedure_done()) break;

@@ -6,6 +6,11 @@ set_tests_properties(cli PROPERTIES LABELS cli TIMEOUT 300)
 add_test(NAME journal COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/journal_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
 set_tests_properties(journal PROPERTIES LABELS cli TIMEOUT 300)
 
+# Rewind and branch from the command line: a branch's telemetry up to the branch time is its
+# parent's; bad --at values and non-journal folders refused (issue 11).
+add_test(NAME rewind COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/rewind_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(rewind PROPERTIES LABELS cli TIMEOUT 300)
+
 # The installed tree is relocatable and finds its procedures next to the executable.
 add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh ${CMAKE_COMMAND}
   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})

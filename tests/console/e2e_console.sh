@@ -22,6 +22,10 @@
 #      with Tab): recorded as `answer KEY VALUE` in operator.txt; the headless replay waits
 #      for that line, so the procedure's trim happens at the same instant and the telemetry
 #      is byte-identical.
+#   10. Issue 11: Ctrl-R searches the : line's history (type to narrow, Ctrl-R older, Esc
+#      cancels, Enter takes); `:mark NAME` and `:rewind NAME` branch the session into DIR-b1,
+#      paused at the mark; `tiltops --from DIR --at NAME` does the same from the shell, and
+#      Ctrl-R there finds the parent's lines (the history comes from the journal).
 #   9. A long session at 30000x (the effective warp is printed), paused: under 1 % CPU
 #      (/proc/PID/stat over 5 s); Ctrl-C ends it within a second.
 #
@@ -353,6 +357,70 @@ replay_trim=$(grep -E '^[0-9]+,pivot_step,procedure,prompt_trim,' "$WORK/replay3
   fail "the trim differs: console '$console_trim', replay '$replay_trim'"
 n=$(same_prefix "$RUN3/telemetry.csv" "$WORK/replay3/telemetry.csv")
 pass "replay of the prompt session: the trim at the answer's time, $n telemetry rows byte-identical"
+
+# --- 10. Ctrl-R, mark and rewind (issue 11) ------------------------------------------------
+RUN5=$WORK/rewind
+rm -rf "$RUN5" "$RUN5"-b*
+start 100 30 --no-procedure --warp 600 --out "$RUN5"
+wait_for 'T\+00:(0[2-9]|[1-5][0-9]):' 20
+keys ' '
+wait_for 'PAUSED' 5
+command_line "pitch bias 0.01"
+command_line "hold torquer"
+command_line "mark here"
+wait_for 'mark here at' 5
+keys C-r
+wait_for "\(reverse-i-search\)'': " 5
+keys -l 'bias'
+wait_for "\(reverse-i-search\)'bias': pitch bias 0\.01" 5
+keys -l 'zz'
+wait_for "\(failing reverse-i-search\)'biaszz': pitch bias 0\.01" 5
+keys Escape
+sleep 0.2
+capture | grep -q 'reverse-i-search' && fail "Esc did not cancel the reverse search"
+keys Escape
+sleep 0.2
+keys C-r
+keys -l 'o'
+wait_for "\(reverse-i-search\)'o': hold torquer" 5
+keys C-r
+wait_for "\(failing reverse-i-search\)'o': hold torquer" 5
+keys Enter
+sleep 0.2
+capture | grep -q 'reverse-i-search' && fail "Enter did not take the match"
+keys C-u
+keys Escape
+pass "Ctrl-R: narrows as typed, says failing, Esc cancels, Enter takes the match onto the line"
+keys ' '
+wait_for 'RUN 600x' 5
+sleep 2
+keys ' '
+wait_for 'PAUSED' 5
+command_line "rewind here"
+wait_for 'rewound to mark here' 10
+[[ -s $RUN5/summary.json ]] || fail "rewind: the parent's run folder is not complete"
+keys q
+wait_for 'TILTOPS_EXIT=0' 10
+capture | grep -q "run folder: $RUN5-b1" || fail "the console does not name the branch's folder at exit"
+grep -q '"parent": "'"$RUN5"'"' "$RUN5-b1/summary.json" || fail "the branch's summary.json does not name its parent"
+"$BIN" journal "$RUN5-b1" | grep -q "^branch of $RUN5 at " || fail "tiltops journal does not show the branch"
+pass "mark and rewind: the session went on in $RUN5-b1, which names its parent"
+start 100 30 --from "$RUN5" --at here
+wait_for 'rewound to mark here' 15
+keys C-r
+keys -l 'bias'
+wait_for "\(reverse-i-search\)'bias': pitch bias 0\.01" 5
+keys Escape
+keys Escape
+keys q
+wait_for 'TILTOPS_EXIT=0' 10
+capture | grep -q "run folder: $RUN5-b2" || fail "--from --at did not take the next branch folder"
+cmp <(head -n 20 "$RUN5/telemetry.csv") <(head -n 20 "$RUN5-b2/telemetry.csv") || fail "--from: telemetry differs"
+pass "--from DIR --at MARK: a new branch $RUN5-b2, its : history read from the parent's journal"
+start 100 30 --from "$RUN5" --at 30d
+wait_for 'TILTOPS_EXIT=2' 10
+capture | grep -q 'beyond the end of that run' || fail "--at beyond the parent's end: no clear message"
+pass "--at beyond the parent's end: exit 2 with the reason"
 
 # --- 9. a long session: pace at 30000x, under 1 % CPU paused, Ctrl-C within a second ----------
 RUN4=$WORK/long
