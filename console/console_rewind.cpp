@@ -58,11 +58,21 @@ void ConsoleController::ReplayBranch(const scripting::BranchPoint& branch) {
   if (engine_ != nullptr) engine_->set_interactive(true);
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   session_->Log(control::EventKind::kInfo, "console", scripting::BranchEventText(branch));
+  std::string diverged;
+  if (control::Journal* j = session_->journal()) {
+    j->Flush(*session_);
+    diverged = scripting::CheckReplay(branch, j->path());
+    if (!diverged.empty()) session_->Log(control::EventKind::kError, "console", diverged);
+  }
   // The replay's alarms are history, not news: the status line starts clean.
   events_seen_ = session_->events().size();
   ui_.mode = RunMode::kPaused;
   ui_.run_to_s = kNoValue;
   last_advance_ = next_frame_ = Clock::now();
+  if (!diverged.empty()) {
+    Message(diverged, true);
+    return;
+  }
   Message(fmt::format("rewound to {} of {} ({} input(s) replayed{}, {:.2f} s): new run {}; paused, Space runs",
                       branch.label, branch.parent.dir, branch.replay.size(),
                       rejected > 0 ? fmt::format(", {} refused as before", rejected) : std::string(), wall_s,

@@ -48,6 +48,7 @@ std::vector<std::string> HelpLines(bool instructor) {
   out.push_back("  quit                             quit, as q");
   out.push_back("  warp N | next                    set the time warp, or run to the next command");
   out.push_back("  window 1h|3h|6h|12h|1d|2d        strip chart window");
+  out.push_back("  rewind TIME|MARK                 back to a time or a :mark, in a new run folder (<out>-b1)");
   out.push_back("");
   out.push_back("EXAMPLES");
   out.push_back("  :hold pivot          the automatic pivot pairs are suspended (schedule: suspended)");

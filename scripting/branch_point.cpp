@@ -264,6 +264,56 @@ std::string NextBranchDir(const std::string& dir) {
   }
 }
 
+std::string CheckReplay(const BranchPoint& branch, const std::string& branch_db) {
+  const char* kSql = "SELECT * FROM telemetry WHERE t_s < ? ORDER BY t_s";
+  auto rows = [&](const std::string& path, std::vector<std::vector<double>>& out) -> std::string {
+    sqlite3* raw = nullptr;
+    const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
+    Db db(raw);
+    if (rc != SQLITE_OK) return fmt::format("cannot open {}", path);
+    sqlite3_busy_timeout(raw, 2000);
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(raw, kSql, -1, &s, nullptr) != SQLITE_OK || s == nullptr) {
+      return fmt::format("{}: {}", path, sqlite3_errmsg(raw));
+    }
+    Stmt stmt(s);
+    sqlite3_bind_double(s, 1, branch.t_s);
+    const int n = sqlite3_column_count(s);
+    while (sqlite3_step(s) == SQLITE_ROW) {
+      std::vector<double> row;
+      for (int i = 0; i < n; ++i) {
+        row.push_back(sqlite3_column_type(s, i) == SQLITE_NULL ? std::nan("") : sqlite3_column_double(s, i));
+      }
+      out.push_back(std::move(row));
+    }
+    return {};
+  };
+  std::vector<std::vector<double>> parent, own;
+  if (std::string e = rows(branch.parent.db_path, parent); !e.empty()) return "the replay was not checked: " + e;
+  if (std::string e = rows(branch_db, own); !e.empty()) return "the replay was not checked: " + e;
+  auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i) {
+      if (!(a[i] == b[i] || (std::isnan(a[i]) && std::isnan(b[i])))) return false;
+    }
+    return true;
+  };
+  const size_t n = std::min(parent.size(), own.size());
+  for (size_t i = 0; i < n; ++i) {
+    if (!same(parent[i], own[i])) {
+      return fmt::format(
+          "the replay diverged from {} at {}: that run had inputs its journal does not hold (--answer, --opm, "
+          "--instructor?); this branch is not its history",
+          branch.parent.dir, util::FormatClock(own[i].empty() ? 0.0 : own[i][0]));
+    }
+  }
+  if (parent.size() != own.size()) {
+    return fmt::format("the replay has {} minute rows of telemetry before {}, {} has {}", own.size(),
+                       util::FormatClock(branch.t_s), branch.parent.dir, parent.size());
+  }
+  return {};
+}
+
 std::string BranchEventText(const BranchPoint& branch) {
   return fmt::format("branch of {} at {} ({}): {} parent input(s) replayed; from here on this run's own",
                      branch.parent.dir, util::FormatClock(branch.t_s), branch.label, branch.replay.size());

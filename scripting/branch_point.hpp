@@ -90,6 +90,13 @@ std::string NextBranchDir(const std::string& dir);
 // "inputs_replayed": N} (a fragment for control::Session::Finish's extra_json).
 std::string BranchSummaryJson(const BranchPoint& branch);
 
+// After the replay: the branch's journal (`branch_db`, flushed up to the branch point) against
+// the parent's, row by row over the minute telemetry before the branch time. Empty when they
+// agree exactly; else what diverged and where (a parent run with inputs its journal does not
+// hold: --answer, --opm, --instructor for a procedure reading truth). Never throws for a
+// journal it cannot read: that is said in the text.
+std::string CheckReplay(const BranchPoint& branch, const std::string& branch_db);
+
 // The event a branch logs where it leaves its parent: "branch of DIR at T (LABEL): N parent
 // input(s) replayed; from here on this run's own".
 std::string BranchEventText(const BranchPoint& branch);

@@ -111,6 +111,13 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
       branched = true;
       if (engine) engine->set_interactive(false);
       session->Log(control::EventKind::kInfo, "session", BranchEventText(*o.branch));
+      if (control::Journal* j = session->journal()) {
+        j->Flush(*session);
+        if (const std::string diverged = CheckReplay(*o.branch, j->path()); !diverged.empty()) {
+          session->Log(control::EventKind::kError, "session", diverged);
+          log << "tiltops run: " << diverged << "\n";
+        }
+      }
     }
     if (result.status == control::AdvanceResult::Status::kFailed) break;
     if (result.status == control::AdvanceResult::Status::kHalted) {

@@ -78,6 +78,12 @@ std::map<Action, Expectation> Expectations() {
                           EXPECT_EQ(c.search_line().prompt(), U'/');
                           EXPECT_FALSE(c.line().open());
                         }};
+  e[Action::kHistorySearch] = {{"search the command history backwards", "Enter takes", "Esc"}, false, false, nullptr,
+                               [](ConsoleController& c, int, HandlerResult) {  // issue 11
+                                 EXPECT_TRUE(c.line().open());
+                                 EXPECT_EQ(c.line().prompt(), U':');
+                                 EXPECT_TRUE(c.line().reverse_search().active());
+                               }};
   // n and N after a search for "planned" (every command's creation is logged).
   const auto searched = [](ConsoleController& c) {
     Render(c);

@@ -124,8 +124,8 @@ TEST(ConsoleRewind, ABadRewindLeavesTheSessionAsItWas) {
   const fs::path dir = TempDir("bad");
   ConsoleController c(Options(dir));
   c.AdvanceTo(600.0);
-  for (const std::string& bad : {"rewind 02:00:00", "rewind 1x", "rewind nowhere", "rewind"}) {
-    Type(c, ":" + bad + "\n");
+  for (const char* bad : {"rewind 02:00:00", "rewind 1x", "rewind nowhere", "rewind"}) {
+    Type(c, std::string(":") + bad + "\n");
     EXPECT_EQ(c.options().out_dir, dir.string()) << bad;
     EXPECT_TRUE(c.message_error()) << bad << ": " << c.message();
     EXPECT_DOUBLE_EQ(c.session().time(), 600.0);

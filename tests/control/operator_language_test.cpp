@@ -268,5 +268,26 @@ TEST(OperatorLanguage, LineLengthAndNestingAreBounded) {
   EXPECT_NO_THROW(ValidateOperatorLine("note " + std::string(4000, 'x')));
 }
 
+// Issue 11: `mark NAME` is an instructor's named point; it is recorded like any input (the
+// rewind reads it back from the journal) and changes nothing else.
+TEST(OperatorLanguage, AMarkIsARecordedNameAndNothingElse) {
+  Session session(Quiet());
+  (void)session.AdvanceTo(600.0);
+  const size_t commands = session.queue().all().size();
+  const OperatorResult r = ExecuteOperatorLine(session, "mark before-node", nullptr);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.message, "mark before-node at 00:10:00 (rewind before-node comes back here)");
+  ASSERT_EQ(session.operator_inputs().size(), 1u);
+  EXPECT_EQ(session.operator_inputs()[0], (std::pair<double, std::string>{600.0, "mark before-node"}));
+  EXPECT_EQ(session.queue().all().size(), commands) << "no command";
+  for (const std::string& bad : std::vector<std::string>{"mark", "mark a b", "mark 12:00:00", "mark -x", "mark a/b", "mark " + std::string(65, 'a')}) {
+    EXPECT_THROW(ValidateOperatorLine(bad), std::invalid_argument) << bad;
+  }
+  EXPECT_NO_THROW(ValidateOperatorLine("mark node_2.pre-burn"));
+  const std::vector<std::string> words = OperatorCommandWords();
+  EXPECT_NE(std::find(words.begin(), words.end(), "mark"), words.end());
+  EXPECT_NE(OperatorLanguageHelp().find("\nmark NAME"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace tiltops::control

@@ -20,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "control/journal.hpp"
 #include "scripting/headless_run.hpp"
 
 namespace tiltops::scripting {
@@ -215,6 +216,38 @@ TEST(BranchPoint, AHeadlessBranchHasTheParentsTelemetryUpToTheBranchAndItsOwnAft
   EXPECT_TRUE(Contains(own, "pitch bias 0.02") && Contains(own, "mark before-node") && Contains(own, "pitch bias 0.05") &&
               !Contains(own, "pitch bias -0.03"))
       << own;
+}
+
+TEST(BranchPoint, AReplayThatDivergesFromItsParentSaysSo) {
+  // A parent with an input its journal does not hold (its orbit from an OPM): the replay of
+  // its journal is another history, and the branch must not pass for its continuation.
+  const fs::path dir = TempDir("opm");
+  RunOptions po;
+  po.scenario_path = kScenario;
+  po.duration_s = 3600.0;
+  po.opm_path = std::string(TILTOPS_SOURCE_DIR) + "/procedures/orbits/koreasat_116e.opm";
+  po.out_dir = dir.string();
+  std::ostringstream plog;
+  ASSERT_EQ(RunHeadless(po, plog).exit_code, 0) << plog.str();
+  RunOptions o;
+  o.branch = PlanBranch(dir.string(), "00:30:00");
+  o.scenario_path = o.branch->scenario_file;
+  o.seed = o.branch->parent.seed;
+  o.duration_s = 2400.0;
+  o.out_dir = TempDir("opm-b1").string();
+  std::ostringstream log;
+  (void)RunHeadless(o, log);
+  EXPECT_TRUE(Contains(log.str(), "the replay diverged from " + dir.string() + " at 00:0")) << log.str();
+  // And a faithful one is silent (the other tests' branches print nothing of the kind).
+  const Parent p = MakeParent("faithful");
+  RunOptions f;
+  f.branch = PlanBranch(p.dir.string(), "01:00:00");
+  f.scenario_path = f.branch->scenario_file;
+  f.duration_s = 3700.0;
+  f.out_dir = TempDir("faithful-b1").string();
+  std::ostringstream flog;
+  EXPECT_EQ(RunHeadless(f, flog).exit_code, 0) << flog.str();
+  EXPECT_FALSE(Contains(flog.str(), "diverged")) << flog.str();
 }
 
 TEST(BranchPoint, AHeadlessBranchRefusesItsOwnLinesBeforeTheBranchPoint) {
