@@ -319,14 +319,14 @@ std::string BranchEventText(const BranchPoint& branch) {
                      branch.parent.dir, util::FormatClock(branch.t_s), branch.label, branch.replay.size());
 }
 
-std::string BranchSummaryJson(const BranchPoint& branch) {
+nlohmann::ordered_json BranchSummary(const BranchPoint& branch) {
   nlohmann::ordered_json j;
   j["parent"] = branch.parent.dir;
   j["parent_scenario_hash"] = branch.parent.scenario_hash;
   j["t_s"] = branch.t_s;
   j["at"] = branch.label;
   j["inputs_replayed"] = branch.replay.size();
-  return "\"branch\": " + j.dump();
+  return j;
 }
 
 }  // namespace tiltops::scripting

@@ -20,6 +20,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "control/operator_language.hpp"
 
 namespace tiltops::scripting {
@@ -86,9 +88,9 @@ std::vector<control::TimedOperatorLine> BranchOperatorLines(const BranchPoint& b
 // The first free folder DIR-b1, DIR-b2, ... beside DIR.
 std::string NextBranchDir(const std::string& dir);
 
-// summary.json's members for a branch: "branch": {"parent": DIR, "t_s": T, "at": LABEL,
-// "inputs_replayed": N} (a fragment for control::Session::Finish's extra_json).
-std::string BranchSummaryJson(const BranchPoint& branch);
+// summary.json's "branch" member: {"parent": DIR, "parent_scenario_hash": H, "t_s": T,
+// "at": LABEL, "inputs_replayed": N}.
+nlohmann::ordered_json BranchSummary(const BranchPoint& branch);
 
 // After the replay: the branch's journal (`branch_db`, flushed up to the branch point) against
 // the parent's, row by row over the minute telemetry before the branch time. Empty when they

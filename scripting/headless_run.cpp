@@ -42,9 +42,11 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
     session = std::make_unique<control::Session>(std::move(scenario));
     if (!o.out_dir.empty()) {
       session->AttachRecorder(std::make_unique<control::Recorder>(o.out_dir));
-      session->AttachJournal(control::MakeRunJournal(*session, o.out_dir, "headless", o.procedure_path,
-                                                     o.branch ? o.branch->parent.dir : std::string(),
-                                                     o.branch ? o.branch->t_s : -1.0));
+      if (o.journal) {
+        session->AttachJournal(control::MakeRunJournal(*session, o.out_dir, "headless", o.procedure_path,
+                                                       o.branch ? o.branch->parent.dir : std::string(),
+                                                       o.branch ? o.branch->t_s : -1.0));  // issue 11
+      }
     }
     if (!o.procedure_path.empty()) {
       EngineOptions eo;
@@ -175,8 +177,8 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
   }
   control::RunVerdict verdict = control::DecideVerdict(facts);
   try {
-    std::string extra = engine ? engine->SummaryJson() : std::string();
-    if (o.branch) extra += (extra.empty() ? "" : ",\n") + BranchSummaryJson(*o.branch);  // issue 11
+    nlohmann::ordered_json extra = engine ? engine->Summary() : nlohmann::ordered_json::object();
+    if (o.branch) extra["branch"] = BranchSummary(*o.branch);  // issue 11
     session->Finish(out.wall_s, extra, verdict, facts);
   } catch (const std::exception& e) {
     facts.write_failure = e.what();
