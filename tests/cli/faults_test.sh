@@ -19,11 +19,11 @@ base="$(cd "$src" && pwd)/procedures/scenarios/koreasat_i2.lua"
 cat >"$work/faulty.lua" <<LUA
 return {
   extends = "$base",
-  name = "koreasat_faults",
+  name = "koreasat_drill",
   faults = {
     { at = "1h", kind = "telemetry_gap", duration = "10m" },
     { at = "2h", kind = "earth_sensor_dropout", duration = "5m" },
-    { at = "2h30m", kind = "pivot_stuck" },
+    { at = 9000, kind = "pivot_stuck" },
   },
 }
 LUA
