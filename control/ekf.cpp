@@ -190,14 +190,23 @@ void Ekf::Update(const Eigen::Vector3d& z) {
   P_ = 0.5 * (P_ + P_.transpose());
 }
 
+void Ekf::MaskEarthSensor(double from, double to) {
+  if (to > from) masks_.emplace_back(from, to);
+}
+
+bool Ekf::EarthSensorMasked(double t) const {
+  return std::any_of(masks_.begin(), masks_.end(), [t](const auto& m) { return t >= m.first && t < m.second; });
+}
+
 void Ekf::ProcessFrame(const sim::TelemetryFrame& frame, const sim::ActuatorTimeline& timeline) {
   Predict(frame.t_s, timeline);
   pivot_ = frame.pivot_rad;
-  if (std::isfinite(frame.roll_meas_rad) && std::isfinite(frame.pitch_meas_rad)) {
-    Update(Eigen::Vector3d(frame.pitch_meas_rad, frame.roll_meas_rad, frame.h_meas_Nms));
-  } else {
+  const bool earth = std::isfinite(frame.roll_meas_rad) && std::isfinite(frame.pitch_meas_rad);
+  if (!earth || (!masks_.empty() && EarthSensorMasked(frame.t_s))) {
     UpdateWheelOnly(frame.h_meas_Nms);
+    return;
   }
+  Update(Eigen::Vector3d(frame.pitch_meas_rad, frame.roll_meas_rad, frame.h_meas_Nms));
 }
 
 void Ekf::UpdateWheelOnly(double h_meas) {

@@ -46,7 +46,7 @@ std::string Inline(const Json& j) {
     for (size_t i = 0; i < j.size(); ++i) s += (i ? ", " : "") + Inline(j[i]);
     return s + "]";
   }
-  return j.dump();
+  return j.dump(-1, ' ', false, Json::error_handler_t::replace);  // bad UTF-8 from a procedure never throws
 }
 
 }  // namespace
@@ -59,7 +59,7 @@ std::string SummaryText(const nlohmann::ordered_json& summary) {
   return out + "}\n";
 }
 
-nlohmann::ordered_json Session::SummaryObject(double wall_s, const std::string& extra_json) const {
+nlohmann::ordered_json Session::SummaryObject(double wall_s, const Json& extra) const {
   const double window = std::min(86400.0, t_);
   Json j;
   j["scenario"] = scenario_.name;
@@ -113,9 +113,12 @@ nlohmann::ordered_json Session::SummaryObject(double wall_s, const std::string& 
     ++by_state[std::string(ToString(c.state))];
     if (c.kind != CommandKind::kPitchReference) ++by_source[std::string(ToString(c.source))];
   }
+  const std::array<int, 4> verification = VerificationCounts();  // issue 11
   j["commands"] = Json{{"total", queue_.all().size()},
                        {"by_state", Json(by_state)},
-                       {"by_source_excluding_pitch_ref", Json(by_source)}};
+                       {"by_source_excluding_pitch_ref", Json(by_source)},
+                       {"verification", Json{{"verified", verification[2]}, {"failed", verification[3]},
+                                             {"pending", verification[1]}, {"unchecked", verification[0]}}}};
   Json list = Json::array();
   for (const CheckRecord& c : checks_) {
     list.push_back(Json{{"t_s", Fixed(c.t_s, 3)}, {"procedure", c.procedure}, {"passed", c.passed}, {"text", c.text}});
@@ -144,10 +147,9 @@ nlohmann::ordered_json Session::SummaryObject(double wall_s, const std::string& 
                      {"active", alarms_.active()},
                      {"by_key", by_key},
                      {"board", board}};
-  if (!extra_json.empty()) {
-    // A fragment of "key": value members (the procedure engine's).
-    const Json extra = Json::parse("{" + extra_json + "}", nullptr, /*allow_exceptions=*/false);
-    TILTOPS_DEMAND_MSG(extra.is_object(), "the summary fragment must be JSON members");
+  // The members the caller adds (the procedure engine's, the console's).
+  TILTOPS_DEMAND_MSG(extra.is_object() || extra.is_null(), "the summary's extra members must be a JSON object");
+  if (extra.is_object()) {
     for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
   }
 
@@ -170,18 +172,18 @@ nlohmann::ordered_json Session::SummaryObject(double wall_s, const std::string& 
   return j;
 }
 
-std::string Session::SummaryJson(double wall_s, const std::string& extra_json) const {
+std::string Session::SummaryJson(double wall_s, const Json& extra) const {
   // Without a run's facts (the console): the checks decide.
   RunFacts facts;
   facts.requested_s = t_;
   facts.simulated_s = t_;
   facts.checks_failed = failed_checks();
-  return SummaryJson(wall_s, extra_json, DecideVerdict(facts), facts);
+  return SummaryJson(wall_s, extra, DecideVerdict(facts), facts);
 }
 
-std::string Session::SummaryJson(double wall_s, const std::string& extra_json, const RunVerdict& verdict,
+std::string Session::SummaryJson(double wall_s, const Json& extra, const RunVerdict& verdict,
                                  const RunFacts& facts) const {
-  Json j = SummaryObject(wall_s, extra_json);
+  Json j = SummaryObject(wall_s, extra);
   AddVerdict(j, verdict, facts);
   return SummaryText(j);
 }

@@ -72,7 +72,7 @@ TEST(InstructorView, PanelOnlyInInstructorMode) {
     const std::string in = Screen(s, ui, w, h);
     EXPECT_TRUE(Contains(in, "Instructor")) << in;
     EXPECT_TRUE(Contains(in, "ACTIVE")) << in;
-    if (w >= 150) EXPECT_TRUE(Contains(in, "ref")) << "wide: the charts keep their left part\n" << in;
+    if (w >= 150) EXPECT_TRUE(Contains(in, "last 3 h")) << "wide: the charts keep their left part\n" << in;
     ui.show_instructor = false;
     EXPECT_FALSE(Contains(Screen(s, ui, w, h), "Instructor"));
     ui.show_instructor = true;

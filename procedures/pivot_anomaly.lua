@@ -1,0 +1,96 @@
+-- Recovery from a pivot anomaly (issue 11): the pivot_disagree alarm (the telemetered pivot
+-- is not where the commanded pulses put it) and a pivot command that failed its
+-- verification both name this procedure. A stuck or drifting mechanism, or commands that
+-- never reached the spacecraft, look the same from the ground: the pivot does not do what
+-- it is told. So:
+--   1. take the automatic pivot pairs off (pairs computed against a pivot that does not
+--      move would pile up an error the moment it frees; a hold would cancel the tests too);
+--   2. measure the pivot's own drift over drift_window_s;
+--   3. test it with a small nutation-free pair (Eq. 27-28: two pulses half a nutation
+--      period apart) and wait for its verification; repeat every retest_s until one is
+--      verified and the drift is within drift_ok_deg_s (the mechanism answers again);
+--   4. realign the expected pivot on the telemetered one, restore the automatic pairs and
+--      check that the roll comes back within the scenario's tolerance.
+--
+-- Parameters (--answer NAME=VALUE): alarm_wait_s = 86400, test_deg = 0.02,
+-- drift_window_s = 300, drift_ok_deg_s = 2e-5, retest_s = 900, recover_timeout_s = 43200,
+-- settle_s = 7200 (pointing judged this long after the release).
+-- Rehearsal grading: fault_at_s and max_latency_s = 600 check how long the detection took.
+local alarm_wait_s = param("alarm_wait_s", 86400)
+local test_deg = param("test_deg", 0.02)
+local drift_window_s = param("drift_window_s", 300)
+local drift_ok = param("drift_ok_deg_s", 2e-5)
+local retest_s = param("retest_s", 900)
+local recover_timeout_s = param("recover_timeout_s", 12 * 3600)
+local settle_s = param("settle_s", 7200)
+
+local function pivot_alarm()
+  local a = detection.alarm("pivot_disagree")
+  if a ~= nil and a.active then return a end
+  local c = detection.alarm("command_unverified")
+  if c ~= nil and not c.acknowledged and c.procedure == "pivot_anomaly" then return c end
+  return nil
+end
+
+precondition("pivot anomaly alarm (pivot_disagree or a failed pivot verification) raised",
+             function() return pivot_alarm() ~= nil end, alarm_wait_s)
+precondition("pivot commanding not held by the operator", not held("pivot"))
+
+local alarm = pivot_alarm()
+log("pivot anomaly: %s (raised %s); expected pivot %+.4f deg, telemetered %+.4f deg", alarm.text, fmt_time(alarm.t_s),
+    detection.expected_pivot_deg() or 0, tlm("pivot_deg"))
+local fault_at = param("fault_at_s", -1)
+if fault_at >= 0 then
+  local latency = alarm.t_s - fault_at
+  check(latency <= param("max_latency_s", 600), "pivot anomaly detected %.0f s after it began", latency)
+end
+
+local previous_schedule = status.pivot_schedule()
+step("Suspend the automatic pivot pairs", function() cmd.pivot_schedule("off") end)
+
+local tau = scenario.pivot.tau_s
+local function drift_rate()
+  local t0 = now() - drift_window_s
+  return (tlm("pivot_deg") - tlm.at("pivot_deg", t0)) / drift_window_s
+end
+
+local attempts = 0
+step("Test the pivot", function()
+  local deadline = now() + recover_timeout_s
+  while true do
+    wait(drift_window_s)  -- the pivot left alone: its own drift
+    local drift = drift_rate()
+    attempts = attempts + 1
+    local sign = (tlm("pivot_deg") > 0) and -1 or 1  -- toward the middle of the travel
+    local c = assert(cmd.pivot_pair{rate_deg_s = sign * test_deg / (2 * tau), tau_s = tau,
+                                    why = string.format("pivot anomaly test %d", attempts)})
+    local state = c:wait(600)
+    local verified = false
+    if state == "executed" then
+      wait_for(function() return c.verification ~= "pending" end, scenario.half_nutation_s + tau + 120, "test pair verified")
+      verified = c.verification == "verified"
+    end
+    log("test %d: pair #%d %s, verification %s (%s); drift %+.6f deg/s", attempts, c.id, state, c.verification,
+        c.verification_reason, drift)
+    if verified and math.abs(drift) <= drift_ok then return end
+    require_that(now() + retest_s < deadline, "pivot answers again within %s (%d tests)", fmt_time(recover_timeout_s),
+                 attempts)
+    wait(retest_s)
+  end
+end)
+
+step("Realign and restore the pivot schedule", function()
+  detection.realign_pivot()
+  wait(2 * scenario.telemetry_period_s)
+  cmd.pivot_schedule(previous_schedule)
+end)
+
+step("Roll back within tolerance", function()
+  local tol = scenario.tolerances
+  local back = wait_for(function()
+    local a = detection.alarm("pivot_disagree")
+    return (a == nil or not a.active) and tlm.max_abs("roll_est_err_deg", 1800) <= tol.roll_max_deg
+  end, settle_s, "roll within tolerance")
+  check(back, "roll error %.3f deg within %.2f deg and the pivot agreeing with its commands within %s of the release",
+        tlm.max_abs("roll_est_err_deg", 1800), tol.roll_max_deg, fmt_time(settle_s))
+end)
