@@ -72,7 +72,9 @@ TEST(InstructorView, PanelOnlyInInstructorMode) {
     const std::string in = Screen(s, ui, w, h);
     EXPECT_TRUE(Contains(in, "Instructor")) << in;
     EXPECT_TRUE(Contains(in, "ACTIVE")) << in;
-    if (w >= 150) EXPECT_TRUE(Contains(in, "last 3 h")) << "wide: the charts keep their left part\n" << in;
+    if (w >= 150) {
+      EXPECT_TRUE(Contains(in, "last 3 h")) << "wide: the charts keep their left part\n" << in;
+    }
     ui.show_instructor = false;
     EXPECT_FALSE(Contains(Screen(s, ui, w, h), "Instructor"));
     ui.show_instructor = true;
@@ -86,7 +88,9 @@ TEST(LayoutTest, InstructorPanelInsideTheScreenBesideOrInPlaceOfTheCharts) {
     EXPECT_LE(l.instructor.right(), w);
     EXPECT_EQ(l.instructor.y, l.attitude.y);
     EXPECT_GE(l.instructor.x, l.attitude.right());
-    if (!l.charts.empty()) EXPECT_LE(l.charts.right(), l.instructor.x);
+    if (!l.charts.empty()) {
+      EXPECT_LE(l.charts.right(), l.instructor.x);
+    }
     EXPECT_TRUE(ComputeLayout(w, h, false, false).instructor.empty());
   }
 }
