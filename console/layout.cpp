@@ -24,9 +24,9 @@ Layout ComputeLayout(int width, int height, bool truth_columns, bool instructor_
     l.charts.w = std::max(0, l.charts.w - kServicePanelWidth - 1);
     l.service = {l.charts.right() + 1, 2, w - l.charts.right() - 1, top_h};
   }
-  if (instructor_panel) {
-    // Wide: the charts keep their left part while at least 40 columns remain for them.
-    const int panel_w = l.charts.w - 64 >= 40 ? 64 : l.charts.w;
+  if (instructor_panel) {  // issue 11: the Instructor panel in the charts' place
+    // The charts keep their left part while at least 40 columns remain for them.
+    const int panel_w = l.charts.w - kInstructorPanelWidth - 1 >= 40 ? kInstructorPanelWidth : l.charts.w;
     l.instructor = {l.charts.right() - panel_w, 2, panel_w, top_h};
     l.charts.w = panel_w == l.charts.w ? 0 : l.charts.w - panel_w - 1;
   }

@@ -22,6 +22,7 @@ inline constexpr int kMinHeight = 24;
 inline constexpr int kWideWidth = 150;
 inline constexpr int kServicePanelWidth = 40;  // issue 14: the Service column
 inline constexpr int kMinChartsBesideService = 40;  // narrow layout: the column only if the charts keep this
+inline constexpr int kInstructorPanelWidth = 56;  // issue 11: beside the charts when they keep 40 columns
 
 struct Layout {
   int width = 0, height = 0;
@@ -37,8 +38,8 @@ struct Layout {
 };
 
 // truth_columns: the instructor's truth columns are on (the attitude table is wider).
-// instructor_panel: the Instructor panel takes the charts' place (on wide terminals, their
-// right part).
+// instructor_panel: the Instructor panel takes the charts' place (their right part when the
+// charts keep 40 columns beside it).
 Layout ComputeLayout(int width, int height, bool truth_columns, bool instructor_panel = false);
 
 }  // namespace tiltops::console

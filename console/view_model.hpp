@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "console/canvas.hpp"
-#include "console/service_model.hpp"
 #include "console/instructor_view.hpp"
+#include "console/service_model.hpp"
 #include "control/session.hpp"
 #include "scripting/procedure_engine.hpp"
 #include "util/time_grammar.hpp"
