@@ -21,9 +21,10 @@ local sigma_ok = param("sigma_ok_deg", 0.01)
 local settle_s = param("settle_s", 1800)
 local period = scenario.telemetry_period_s
 
+-- Raised, active or not: a procedure's waits are evaluated as frames reach the ground, so
+-- the first chance to see the alarm may be the frame that ends the gap (and clears it).
 precondition("telemetry gap alarm (tlm_age) raised", function()
-  local a = detection.alarm("tlm_age")
-  return a ~= nil and a.active
+  return detection.alarm("tlm_age") ~= nil
 end, alarm_wait_s)
 
 local alarm = detection.alarm("tlm_age")

@@ -45,6 +45,15 @@ class Checker {
 
   std::size_t count() const { return errors_.size() + unknown_.size(); }
 
+  // The path of the file that set a value (origin 0 is the file loaded: `loaded`). A relative
+  // path in a base scenario (an OPM, an OEM) is relative to the base scenario's own file.
+  std::string FileOf(int origin, const std::string& loaded) const {
+    if (origin > 0 && static_cast<std::size_t>(origin) < sources_.files.size()) {
+      return sources_.files[static_cast<std::size_t>(origin)];
+    }
+    return loaded;
+  }
+
   void ThrowIfAny() const {
     if (count() == 0) return;
     std::vector<std::string> all = unknown_;

@@ -28,7 +28,7 @@ void ReadOrbitOpm(Reader& r, const Value& v, const std::string& file, sim::Orbit
     return;
   }
   fs::path path(v.string);
-  if (path.is_relative()) path = fs::path(file).parent_path() / path;
+  if (path.is_relative()) path = fs::path(r.checker()->FileOf(v.origin, file)).parent_path() / path;
   try {
     orbit = sim::OpmToOrbitParams(sim::LoadOpmFile(path.string()));
   } catch (const std::invalid_argument& e) {
@@ -44,7 +44,7 @@ void ReadOrbitOem(Reader& r, const Value& v, const std::string& file, sim::Orbit
     return;
   }
   fs::path path(v.string);
-  if (path.is_relative()) path = fs::path(file).parent_path() / path;
+  if (path.is_relative()) path = fs::path(r.checker()->FileOf(v.origin, file)).parent_path() / path;
   try {
     orbit = sim::OemToOrbitParams(sim::LoadOemFile(path.string()), path.string());
   } catch (const std::invalid_argument& e) {

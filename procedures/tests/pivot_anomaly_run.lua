@@ -1,5 +1,5 @@
 test { scenario = { extends = "koreasat_i2", faults = { { at = "50h", kind = "pivot_stuck", duration = "2h" } } },
-       procedure = "../pivot_anomaly.lua", duration = "3d", answers = { fault_at_s = 180000, max_latency_s = 600 },
+       procedure = "../pivot_anomaly.lua", duration = "3d", answers = { alarm_wait_s = 190000, fault_at_s = 180000, max_latency_s = 600 },
        expect = "pass", expect_state = "finished", expect_checks = { failed = 0 },
        expect_events = { "→ procedure pivot_anomaly", "ground loop pivot schedule off", "failed",
                          "expected pivot realigned", "ground loop schedules the pivot pairs" } }

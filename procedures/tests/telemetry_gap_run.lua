@@ -1,5 +1,5 @@
 test { scenario = { extends = "koreasat_i2", faults = { { at = "50h", kind = "telemetry_gap", duration = "1h" } } },
-       procedure = "../telemetry_gap.lua", duration = "3d", answers = { fault_at_s = 180000, max_latency_s = 30 },
+       procedure = "../telemetry_gap.lua", duration = "3d", answers = { alarm_wait_s = 190000, fault_at_s = 180000, max_latency_s = 30 },
        expect = "pass", expect_state = "finished", expect_checks = { failed = 0 },
        expect_events = { "→ procedure telemetry_gap", "hold pivot", "hold torquer", "telemetry back at",
                          "filter re-converged", "release pivot", "release torquer" } }

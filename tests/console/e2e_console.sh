@@ -370,7 +370,7 @@ command_line "hold torquer"
 command_line "mark here"
 wait_for 'mark here at' 5
 keys C-r
-wait_for "\(reverse-i-search\)'': " 5
+wait_for "\(reverse-i-search\)'':" 5
 keys -l 'bias'
 wait_for "\(reverse-i-search\)'bias': pitch bias 0\.01" 5
 keys -l 'zz'
@@ -419,7 +419,7 @@ cmp <(head -n 20 "$RUN5/telemetry.csv") <(head -n 20 "$RUN5-b2/telemetry.csv") |
 pass "--from DIR --at MARK: a new branch $RUN5-b2, its : history read from the parent's journal"
 start 100 30 --from "$RUN5" --at 30d
 wait_for 'TILTOPS_EXIT=2' 10
-capture | grep -q 'beyond the end of that run' || fail "--at beyond the parent's end: no clear message"
+tmx capture-pane -p -J -t "$PANE" | tr -s ' ' | grep -q 'beyond the end of that run' || fail "--at beyond the parent's end: no clear message"
 pass "--at beyond the parent's end: exit 2 with the reason"
 
 # --- 9. a long session: pace at 30000x, under 1 % CPU paused, Ctrl-C within a second ----------

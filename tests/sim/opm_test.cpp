@@ -32,16 +32,20 @@ void ExpectSameElements(const OrbitElements& a, const OrbitElements& b, double r
 }
 
 TEST(Opm, ShippedMessagesLoadAndBothFormsAgree) {
-  for (const char* name : {"example_geo.opm", "koreasat_116e.opm"}) {
-    SCOPED_TRACE(name);
-    const Opm o = LoadOpmFile(kDir + name);
+  // KOREASAT's message is dated so that its state puts the satellite at the 116.0 deg E slot
+  // (a scenario refuses elements more than 0.05 deg from its slot).
+  struct Case { const char* name; double epoch_unix_s; const char* epoch_utc; };
+  for (const Case& c : {Case{"example_geo.opm", 1773964800.0, "2026-03-20T00:00:00Z"},
+                        Case{"koreasat_116e.opm", 1773964723.0, "2026-03-19T23:58:43Z"}}) {
+    SCOPED_TRACE(c.name);
+    const Opm o = LoadOpmFile(kDir + c.name);
     EXPECT_EQ(o.center_name, "EARTH");
     EXPECT_EQ(o.ref_frame, "EME2000");
-    EXPECT_EQ(o.epoch_unix_s, 1773964800.0);
+    EXPECT_EQ(o.epoch_unix_s, c.epoch_unix_s);
     ASSERT_TRUE(o.has_keplerian);
     ExpectSameElements(OpmElementsFromState(o), OpmElementsFromKeplerian(o), 1e-9);
     const OrbitParams p = OpmToOrbitParams(o);
-    EXPECT_EQ(p.epoch_utc, "2026-03-20T00:00:00Z");
+    EXPECT_EQ(p.epoch_utc, c.epoch_utc);
   }
   const Opm k = LoadOpmFile(kDir + "koreasat_116e.opm");
   EXPECT_EQ(k.object_name, "KOREASAT 1");
