@@ -39,6 +39,15 @@ fi
 case "$mode" in
   test)
     ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900
+    # Then the sim, control and scripting tests again under AddressSanitizer + UBSan
+    # (-O1 -g1: quick to build, line numbers in a report). The long-run memory test is left
+    # out: it measures the peak RSS of the Release binary, which ASan's shadow memory changes.
+    cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_WERROR=ON -DTILTOPS_SANITIZE=ON \
+          -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" >/dev/null
+    cmake --build build-sanitize -j"$jobs" --target tiltops_sim_tests tiltops_control_tests tiltops_scripting_tests
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      ctest --test-dir build-sanitize --output-on-failure -j"$jobs" --timeout 1200 \
+            -L '^(sim|control|scripting)$' -E 'LongRunMemory'
     ;;
   build)
     echo "bootstrap: built build/tiltops"
