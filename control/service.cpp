@@ -227,7 +227,12 @@ Eigen::Vector3d ServiceMonitor::ProgramPointing(size_t i, const sim::StationPara
 }
 
 void ServiceMonitor::Update(double t_s, const Attitude321& truth, const Attitude321& estimate) {
-  const BeamGeometry g = model_.Geometry(t_s, model_.ephemeris().EciAt(t_s));
+  Update(t_s, model_.ephemeris().EciAt(t_s), truth, estimate);
+}
+
+void ServiceMonitor::Update(double t_s, const sim::CartesianState& s_eci, const Attitude321& truth,
+                            const Attitude321& estimate) {
+  const BeamGeometry g = model_.Geometry(t_s, s_eci);
   truth_ = model_.Beam(g, truth);
   estimate_ = model_.Beam(g, estimate, false);
   const Eigen::Vector3d& sat = g.sat_ecef;

@@ -111,6 +111,9 @@ class ServiceMonitor {
   explicit ServiceMonitor(const sim::Scenario& scenario);
 
   void Update(double t_s, const Attitude321& truth, const Attitude321& estimate);
+  // The same with the satellite's ECI state given (a secular truth orbit, issue 13): the
+  // scenario's two-body ephemeris no longer says where the satellite is.
+  void Update(double t_s, const sim::CartesianState& s_eci, const Attitude321& truth, const Attitude321& estimate);
 
   const BeamSample& truth() const { return truth_; }
   const BeamSample& estimate() const { return estimate_; }

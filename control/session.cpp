@@ -276,8 +276,13 @@ void Session::ProcessFrame() {
   }
   {  // issue 14: the service at the target, for the truth and for the estimate
     const EkfVector& xe = ekf_.x();
-    service_.Update(t_, {f.truth(sim::kRoll), f.truth(sim::kPitch), f.truth(sim::kYaw)},
-                    {xe(sim::kRoll), xe(sim::kPitch), xe(sim::kYaw)});
+    const Attitude321 at{f.truth(sim::kRoll), f.truth(sim::kPitch), f.truth(sim::kYaw)};
+    const Attitude321 ae{xe(sim::kRoll), xe(sim::kPitch), xe(sim::kYaw)};
+    if (truth_reference_.secular() != nullptr) {
+      service_.Update(t_, truth_reference_.StateAt(t_), at, ae);  // issue 13: the truth orbit drifts
+    } else {
+      service_.Update(t_, at, ae);
+    }
     r[kChBeamErr] = service_.truth().beam_error_km;
     r[kChEirpLoss] = service_.truth().eirp_loss_dB;
     r[kChPolErr] = service_.truth().pol_error_deg;
@@ -683,19 +688,6 @@ void Session::ProcessDueCommands() {
       }
     }
   }
-}
-
-// --------------------------------------------------------------------------- output
-
-void Session::Finish(double wall_s, const nlohmann::ordered_json& extra) {
-  if (journal_) journal_->Flush(*this);
-  if (recorder_) recorder_->Finish(*this, SummaryJson(wall_s, extra));
-}
-
-void Session::Finish(double wall_s, const nlohmann::ordered_json& extra, const RunVerdict& verdict,
-                     const RunFacts& facts) {
-  if (journal_) journal_->Flush(*this);
-  if (recorder_) recorder_->Finish(*this, SummaryJson(wall_s, extra, verdict, facts));
 }
 
 }  // namespace tiltops::control

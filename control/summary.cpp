@@ -12,6 +12,7 @@
 #include <cmath>
 #include <map>
 
+#include "control/journal.hpp"
 #include "control/peak_rss.hpp"
 #include "control/recorder.hpp"
 #include "control/run_verdict.hpp"
@@ -187,6 +188,17 @@ std::string Session::SummaryJson(double wall_s, const Json& extra, const RunVerd
   Json j = SummaryObject(wall_s, extra);
   AddVerdict(j, verdict, facts);
   return SummaryText(j);
+}
+
+// Writes the journal's last transaction and the run folder's summary and closing files.
+void Session::Finish(double wall_s, const Json& extra) {
+  if (journal_) journal_->Flush(*this);
+  if (recorder_) recorder_->Finish(*this, SummaryJson(wall_s, extra));
+}
+
+void Session::Finish(double wall_s, const Json& extra, const RunVerdict& verdict, const RunFacts& facts) {
+  if (journal_) journal_->Flush(*this);
+  if (recorder_) recorder_->Finish(*this, SummaryJson(wall_s, extra, verdict, facts));
 }
 
 }  // namespace tiltops::control
