@@ -271,7 +271,7 @@ void BuildSchedule(const control::Session& s, std::vector<ScheduleRow>& out) {
 }
 
 void BuildHistory(const control::Session& s, size_t limit, std::vector<HistoryRow>& out) {
-  const std::vector<Command>& all = s.queue().all();
+  const auto& all = s.queue().retained();
   for (auto it = all.rbegin(); it != all.rend() && out.size() < limit; ++it) {
     const Command& c = *it;
     if (c.is_open()) continue;

@@ -6,8 +6,15 @@
 
 namespace tiltops::control {
 
+void AddTo(CommandQueue::Tally& tally, const Command& c) {
+  ++tally.total;
+  ++tally.by_state[static_cast<size_t>(c.state)];
+  if (c.kind != CommandKind::kPitchReference) ++tally.by_source_excluding_pitch[static_cast<size_t>(c.source)];
+  ++tally.by_verification[static_cast<size_t>(c.verification)];
+}
+
 int CommandQueue::Add(Command c) {
-  c.id = static_cast<int>(commands_.size()) + 1;
+  c.id = last_id() + 1;
   commands_.push_back(std::move(c));
   if (commands_.back().is_open()) open_.push_back(commands_.back().id);
   return commands_.back().id;
@@ -30,12 +37,30 @@ void CommandQueue::Transition(int id, CommandState state, double t, std::string 
 }
 
 Command* CommandQueue::Find(int id) {
-  if (id < 1 || id > static_cast<int>(commands_.size())) return nullptr;
-  return &commands_[static_cast<size_t>(id - 1)];
+  if (id < first_id_ || id > last_id()) return nullptr;
+  return &commands_[static_cast<size_t>(id - first_id_)];
 }
 
 const Command* CommandQueue::Find(int id) const {
   return const_cast<CommandQueue*>(this)->Find(id);
+}
+
+void CommandQueue::Retire(double t_before, const std::function<void(const Command&)>& sink) {
+  while (!commands_.empty()) {
+    const Command& c = commands_.front();
+    // `t_closed < t_before` is false for an open command (NaN).
+    if (c.is_open() || c.verification == VerificationState::kPending || !(c.t_closed < t_before)) break;
+    if (sink) sink(c);
+    AddTo(retired_, c);
+    commands_.pop_front();
+    ++first_id_;
+  }
+}
+
+CommandQueue::Tally CommandQueue::Count() const {
+  Tally t = retired_;
+  for (const Command& c : commands_) AddTo(t, c);
+  return t;
 }
 
 std::vector<const Command*> CommandQueue::Upcoming() const {
@@ -50,7 +75,7 @@ std::vector<const Command*> CommandQueue::Upcoming() const {
 double CommandQueue::NextEventTime(double uplink_delay_s) const {
   double next = sim::kNever;
   for (int id : open_) {
-    const Command& c = commands_[static_cast<size_t>(id - 1)];
+    const Command& c = *Find(id);
     if (c.state == CommandState::kPlanned || c.state == CommandState::kArmed) {
       next = std::min(next, c.t_tag);
     } else if (c.state == CommandState::kSent) {

@@ -1,8 +1,12 @@
 // The one command queue. Storage and life cycle only: the session validates and executes.
-// Ids are 1-based and never reused; closed commands stay (commands.csv lists them all).
+// Ids are 1-based and never reused. Memory does not grow with the run (issue 10): a command
+// closed and verified more than kRetention_s ago is retired (handed to a sink that writes
+// it to commands.csv and is already in the journal) and only its counts stay in memory.
 #pragma once
 
 #include <array>
+#include <deque>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -12,12 +16,34 @@ namespace tiltops::control {
 
 class CommandQueue {
  public:
+  // As long as the telemetry window (control/telemetry_history.hpp): the console's history
+  // and procedures' `schedule.list` see every command of the last two days.
+  static constexpr double kRetention_s = 50 * 3600.0;
+
+  // Counts over every command ever added (retired or not), for the summary.
+  struct Tally {
+    int total = 0;
+    std::array<int, 6> by_state{};                  // CommandState
+    std::array<int, 4> by_source_excluding_pitch{};  // CommandSource, routine pitch updates left out
+    std::array<int, 4> by_verification{};           // VerificationState
+  };
+
   int Add(Command c);  // assigns the id
   // Moves a command along its life cycle, stamping the time of the transition.
   void Transition(int id, CommandState state, double t, std::string reason = {});
+  // nullptr for an id never issued or already retired.
   Command* Find(int id);
   const Command* Find(int id) const;
-  const std::vector<Command>& all() const { return commands_; }
+  // The commands in memory, in id order: every open one, and every closed one younger than
+  // the retention (and any closed one behind the oldest open command).
+  const std::deque<Command>& retained() const { return commands_; }
+  int last_id() const { return first_id_ + static_cast<int>(commands_.size()) - 1; }
+  int first_retained_id() const { return first_id_; }
+  // Retires, oldest first, the commands at the front that are closed, not waiting for
+  // verification, and closed before `t_before`; `sink` sees each one first.
+  void Retire(double t_before, const std::function<void(const Command&)>& sink);
+  // Every command ever added, retired or retained.
+  Tally Count() const;
 
   // Open commands, soonest first (by t_tag, then id).
   std::vector<const Command*> Upcoming() const;
@@ -29,9 +55,13 @@ class CommandQueue {
   bool held(Axis a) const { return held_[static_cast<size_t>(a)]; }
 
  private:
-  std::vector<Command> commands_;
+  std::deque<Command> commands_;  // ids first_id_, first_id_ + 1, ...
+  int first_id_ = 1;
+  Tally retired_;
   std::vector<int> open_;  // ids of open commands (the hot path never scans closed ones)
   std::array<bool, kAxisCount> held_{};
 };
+
+void AddTo(CommandQueue::Tally& tally, const Command& c);
 
 }  // namespace tiltops::control

@@ -169,44 +169,50 @@ void Journal::OnFrame(const Session& session) {
 void Journal::WriteCommands(const Session& session) {
   // Every command new since the last flush, every one that was still open then, and every
   // one an event named: the routine pitch updates change state without an event.
-  const auto& all = session.queue().all();
-  for (size_t i = commands_seen_; i < all.size(); ++i) touched_commands_.push_back(all[i].id);
-  commands_seen_ = all.size();
+  const int last = session.queue().last_id();
+  for (int id = last_command_seen_ + 1; id <= last; ++id) touched_commands_.push_back(id);
+  last_command_seen_ = last;
   touched_commands_.insert(touched_commands_.end(), open_commands_.begin(), open_commands_.end());
   open_commands_.clear();
   std::sort(touched_commands_.begin(), touched_commands_.end());
   touched_commands_.erase(std::unique(touched_commands_.begin(), touched_commands_.end()),
                           touched_commands_.end());
+  for (const Command& c : retiring_) WriteCommand(c);
+  retiring_.clear();
   for (int id : touched_commands_) {
     const Command* c = session.queue().Find(id);
-    if (!c) continue;
+    if (!c) continue;  // retired: written from retiring_
     // A verification still pending keeps the row open: it changes without an event.
     if (c->is_open() || c->verification == VerificationState::kPending) open_commands_.push_back(id);
-    sqlite3_stmt* s = upsert_command_;
-    sqlite3_bind_int(s, 1, c->id);
-    BindText(s, 2, std::string(ToString(c->kind)));
-    BindText(s, 3, std::string(ToString(c->source)));
-    BindText(s, 4, c->origin);
-    BindReal(s, 5, c->t_tag);
-    BindText(s, 6, std::string(ToString(c->state)));
-    BindReal(s, 7, c->t_created);
-    BindReal(s, 8, c->t_armed);
-    BindReal(s, 9, c->t_sent);
-    BindReal(s, 10, c->t_executed);
-    BindReal(s, 11, c->t_closed);
-    BindReal(s, 12, c->planned);
-    BindReal(s, 13, c->final_value);
-    BindText(s, 14, DescribeArgs(*c));
-    BindText(s, 15, c->why);
-    BindText(s, 16, c->reason);
-    BindText(s, 17, std::string(ToString(c->verification)));
-    BindReal(s, 18, c->t_verified);
-    BindText(s, 19, c->verification_reason);
-    BindText(s, 20, "K" + std::to_string(c->orbit_knowledge));  // issue 13: the knowledge it was planned with
-    if (sqlite3_step(s) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db_));
-    sqlite3_reset(s);
+    WriteCommand(*c);
   }
   touched_commands_.clear();
+}
+
+void Journal::WriteCommand(const Command& c) {
+  sqlite3_stmt* s = upsert_command_;
+  sqlite3_bind_int(s, 1, c.id);
+  BindText(s, 2, std::string(ToString(c.kind)));
+  BindText(s, 3, std::string(ToString(c.source)));
+  BindText(s, 4, c.origin);
+  BindReal(s, 5, c.t_tag);
+  BindText(s, 6, std::string(ToString(c.state)));
+  BindReal(s, 7, c.t_created);
+  BindReal(s, 8, c.t_armed);
+  BindReal(s, 9, c.t_sent);
+  BindReal(s, 10, c.t_executed);
+  BindReal(s, 11, c.t_closed);
+  BindReal(s, 12, c.planned);
+  BindReal(s, 13, c.final_value);
+  BindText(s, 14, DescribeArgs(c));
+  BindText(s, 15, c.why);
+  BindText(s, 16, c.reason);
+  BindText(s, 17, std::string(ToString(c.verification)));
+  BindReal(s, 18, c.t_verified);
+  BindText(s, 19, c.verification_reason);
+  BindText(s, 20, "K" + std::to_string(c.orbit_knowledge));  // issue 13: the knowledge it was planned with
+  if (sqlite3_step(s) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db_));
+  sqlite3_reset(s);
 }
 
 void Journal::Flush(const Session& session) {

@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "control/command.hpp"
+
 struct sqlite3;
 struct sqlite3_stmt;
 
@@ -61,6 +63,9 @@ class Journal {
   // At every frame: buffers the minute telemetry and flushes when kFlushWall_s of wall
   // time has passed since the last flush.
   void OnFrame(const Session& session);
+  // A command leaving the session's memory (CommandQueue::Retire): kept until the next
+  // flush writes its final row.
+  void OnRetire(const Command& c) { retiring_.push_back(c); }
   // Writes everything new in the session in one transaction.
   void Flush(const Session& session);
   // The last flush that failed (empty when all went well).
@@ -71,6 +76,7 @@ class Journal {
   void Exec(const char* sql);
   sqlite3_stmt* Prepare(const char* sql);
   void WriteCommands(const Session& session);
+  void WriteCommand(const Command& c);
   void WriteFaults(const Session& session);  // journal_faults.cpp (issue 11)
 
   std::string path_;
@@ -90,7 +96,8 @@ class Journal {
   sqlite3_stmt* upsert_fault_ = nullptr;
   std::vector<int> touched_commands_;  // ids named by events since the last flush
   std::vector<int> open_commands_;     // ids still open at the last flush
-  size_t commands_seen_ = 0;
+  int last_command_seen_ = 0;  // the newest command id written
+  std::vector<Command> retiring_;  // retired since the last flush
   std::map<int, std::pair<bool, bool>> alarm_state_;  // id → (active, acknowledged) written
   std::vector<std::vector<double>> tlm_pending_;
   double next_tlm_t_ = 0.0;

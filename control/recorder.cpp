@@ -22,6 +22,20 @@ std::string Num(double v, int decimals) {
   return s;
 }
 
+std::string CommandRow(const Command& c) {
+  const bool pivot_rate = c.kind == CommandKind::kPivotPair;
+  const bool angle = c.kind == CommandKind::kPitchReference || c.kind == CommandKind::kPitchBias ||
+                     c.kind == CommandKind::kPivotStep;
+  const double scale = (pivot_rate || angle) ? kRadToDeg : 1.0;
+  return std::to_string(c.id) + ',' + std::string(ToString(c.kind)) + ',' + std::string(ToString(c.source)) + ',' +
+         CsvQuote(c.origin) + ',' + std::string(ToString(c.state)) + ',' + Num(c.t_created, 3) + ',' +
+         Num(c.t_tag, 3) + ',' + Num(c.t_armed, 3) + ',' + Num(c.t_sent, 3) + ',' + Num(c.t_executed, 3) + ',' +
+         Num(c.t_closed, 3) + ',' + (pivot_rate ? "deg/s" : angle ? "deg" : "polarity") + ',' +
+         Num(c.planned * scale, 7) + ',' + Num(c.final_value * scale, 7) + ',' + (c.closed_loop ? "1" : "0") + ',' +
+         Num(c.tau, 3) + ',' + Num(c.gap, 3) + ',' + CsvQuote(DescribeArgs(c)) + ',' + CsvQuote(c.why) + ',' +
+         CsvQuote(c.reason) + '\n';
+}
+
 }  // namespace
 
 char* WriteFixed(char* out, double v, int decimals) {
@@ -138,8 +152,11 @@ Recorder::Recorder(const std::string& dir) : dir_(dir) {
   events_.Flush();
   operator_.Append("# tiltops operator inputs: simulated time (s since the run start) and the line as typed.\n"
                    "# Replay: tiltops run PROCEDURE --scenario S --seed N --operator operator.txt\n");
-  // commands.csv exists from the start (its rows are written at Finish).
-  if (std::string e = WriteWholeFile(dir + "/commands.csv", kCommandsHeader); !e.empty()) throw std::invalid_argument(e);
+  // commands.csv exists from the start: retired commands' rows as they retire, the others
+  // at Finish.
+  commands_ = RowFile(dir + "/commands.csv", kEventsFlushBytes);
+  commands_.Append(kCommandsHeader);
+  commands_.Flush();
   CheckFiles();
 }
 
@@ -147,7 +164,7 @@ Recorder::~Recorder() = default;
 
 void Recorder::CheckFiles() {
   if (!error_.empty()) return;
-  for (const RowFile* f : {&telemetry_, &events_, &operator_}) {
+  for (const RowFile* f : {&telemetry_, &events_, &operator_, &commands_}) {
     if (f->failed()) {
       error_ = f->error();
       return;
@@ -234,26 +251,18 @@ void Recorder::Flush() {
   CheckFiles();
 }
 
+void Recorder::WriteCommand(const Command& c) {
+  commands_.Append(CommandRow(c));
+  if (commands_.failed()) CheckFiles();
+}
+
 void Recorder::Finish(const Session& session, const std::string& summary_json) {
   Flush();
-  std::string out = kCommandsHeader;
-  for (const Command& c : session.queue().all()) {
-    const bool pivot_rate = c.kind == CommandKind::kPivotPair;
-    const bool angle = c.kind == CommandKind::kPitchReference || c.kind == CommandKind::kPitchBias ||
-                       c.kind == CommandKind::kPivotStep;
-    const double scale = (pivot_rate || angle) ? kRadToDeg : 1.0;
-    out += std::to_string(c.id) + ',' + std::string(ToString(c.kind)) + ',' + std::string(ToString(c.source)) + ',' +
-           CsvQuote(c.origin) + ',' + std::string(ToString(c.state)) + ',' + Num(c.t_created, 3) + ',' +
-           Num(c.t_tag, 3) + ',' + Num(c.t_armed, 3) + ',' + Num(c.t_sent, 3) + ',' + Num(c.t_executed, 3) + ',' +
-           Num(c.t_closed, 3) + ',' + (pivot_rate ? "deg/s" : angle ? "deg" : "polarity") + ',' +
-           Num(c.planned * scale, 7) + ',' + Num(c.final_value * scale, 7) + ',' + (c.closed_loop ? "1" : "0") + ',' +
-           Num(c.tau, 3) + ',' + Num(c.gap, 3) + ',' + CsvQuote(DescribeArgs(c)) + ',' + CsvQuote(c.why) + ',' +
-           CsvQuote(c.reason) + '\n';
-  }
-  for (const auto& [name, text] : {std::pair<const char*, const std::string*>{"/commands.csv", &out},
-                                   std::pair<const char*, const std::string*>{"/summary.json", &summary_json}}) {
-    if (std::string e = WriteWholeFile(dir_ + name, *text); !e.empty() && error_.empty()) error_ = e;
-  }
+  std::string tail;
+  for (const Command& c : session.queue().retained()) tail += CommandRow(c);
+  commands_.WriteTail(tail);
+  CheckFiles();
+  if (std::string e = WriteWholeFile(dir_ + "/summary.json", summary_json); !e.empty() && error_.empty()) error_ = e;
   if (!error_.empty()) throw std::runtime_error(error_);
 }
 

@@ -4,8 +4,9 @@
 //                  written through at every event that is not a routine command transition)
 //   operator.txt   every operator input with its simulated time tag: an --operator file
 //                  (written through at every line)
-//   commands.csv   every command with its times, source, state and arguments (the header
-//                  from the start, the rows at finish)
+//   commands.csv   every command with its times, source, state and arguments, in id order
+//                  (the header from the start; a command's row when it leaves memory, two
+//                  days after it closed; the rest at every Finish)
 //   summary.json   tracking, estimation, actuator use, checks, performance (at finish)
 // Files hold whole rows only, whenever they are read (control/row_file.hpp). Every write
 // is checked: the first failure is kept in error() ("cannot write DIR/telemetry.csv: No
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "control/command.hpp"
 #include "control/event_log.hpp"
 #include "control/row_file.hpp"
 #include "control/telemetry_history.hpp"
@@ -36,8 +38,11 @@ class Recorder {
   void WriteFrame(const FrameRecord& r, const std::vector<double>& extra = {});
   void WriteEvent(const Event& e);
   void WriteOperatorInput(double t, const std::string& line);
-  // Writes commands.csv and summary.json (each replaced whole) and flushes everything
-  // (callable repeatedly). Throws std::runtime_error(error()) when any write failed.
+  // A command leaving the session's memory (CommandQueue::Retire), in id order.
+  void WriteCommand(const Command& c);
+  // Writes the commands still in memory after the retired ones in commands.csv, replaces
+  // summary.json whole, and flushes everything (callable repeatedly). Throws
+  // std::runtime_error(error()) when any write failed.
   void Finish(const Session& session, const std::string& summary_json);
   void Flush();
   const std::string& dir() const { return dir_; }
@@ -49,7 +54,7 @@ class Recorder {
   void CheckFiles();
 
   std::string dir_;
-  RowFile telemetry_, events_, operator_;
+  RowFile telemetry_, events_, operator_, commands_;
   std::string error_;
   void WriteHeaderOnce();
   std::vector<std::string> extra_columns_;

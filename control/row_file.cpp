@@ -96,8 +96,38 @@ void RowFile::Append(std::string_view rows) {
   Commit(p + rows.size());
 }
 
+bool RowFile::CutTail() {
+  if (!has_tail_ || fd_ < 0) return true;
+  has_tail_ = false;
+  if (::ftruncate(fd_, static_cast<off_t>(written_)) != 0 ||
+      ::lseek(fd_, static_cast<off_t>(written_), SEEK_SET) < 0) {
+    if (error_.empty()) error_ = "cannot write " + path_ + ": " + Reason(errno);
+    return false;
+  }
+  return true;
+}
+
+bool RowFile::WriteTail(std::string_view rows) {
+  if (!Flush() || !CutTail()) return false;
+  if (rows.empty()) return true;
+  int err = 0;
+  const size_t k = WriteAll(fd_, rows.data(), rows.size(), &err);
+  has_tail_ = true;  // whatever reached the disk is cut off before the next rows
+  if (err != 0) {
+    CutTail();
+    if (error_.empty()) error_ = "cannot write " + path_ + ": " + Reason(err);
+    return false;
+  }
+  (void)k;
+  return true;
+}
+
 bool RowFile::Flush() {
   if (used_ == 0) return !failed();
+  if (!CutTail()) {
+    used_ = 0;
+    return false;
+  }
   if (failed() || fd_ < 0) {  // a failed file keeps what it has: later rows are dropped
     used_ = 0;
     return false;

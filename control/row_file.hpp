@@ -30,7 +30,12 @@ class RowFile {
   void Commit(const char* end);
   void Append(std::string_view rows);  // one or more whole rows, each ending in '\n'
   // Writes what is collected. Returns false (and keeps error()) when the write failed.
+  // A provisional tail (WriteTail) is cut off first.
   bool Flush();
+  // Writes what is collected, then `rows` after it as a provisional tail: on disk until the
+  // next Flush or WriteTail replaces it (commands.csv: the commands still in memory after
+  // the retired ones). Returns false (and keeps error()) when a write failed.
+  bool WriteTail(std::string_view rows);
 
   bool is_open() const { return fd_ >= 0; }
   bool failed() const { return !error_.empty(); }
@@ -47,6 +52,8 @@ class RowFile {
   std::vector<char> buf_;
   size_t used_ = 0;
   size_t written_ = 0;  // bytes on disk, always a whole number of rows
+  bool has_tail_ = false;  // bytes beyond written_ are a provisional tail
+  bool CutTail();
   std::string error_;
 };
 

@@ -301,6 +301,11 @@ void Session::ProcessFrame() {
     recorder_->WriteFrame(r, extra);
   }
   if (journal_) journal_->OnFrame(*this);
+  // Commands closed two days ago leave memory: their rows go to commands.csv and the journal.
+  queue_.Retire(t_ - CommandQueue::kRetention_s, [this](const Command& c) {
+    if (recorder_) recorder_->WriteCommand(c);
+    if (journal_) journal_->OnRetire(c);
+  });
   orbit_log_.OnFrame(t_, reference_, f.pivot_rad);  // issue 13
   pivot_tlm_rad_ = f.pivot_rad;
   last_frame_t_ = t_;

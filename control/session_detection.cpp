@@ -96,9 +96,7 @@ void Session::RealignPivot(const std::string& origin) {
 }
 
 std::array<int, 4> Session::VerificationCounts() const {
-  std::array<int, 4> n{};
-  for (const Command& c : queue_.all()) ++n[static_cast<size_t>(c.verification)];
-  return n;
+  return queue_.Count().by_verification;
 }
 
 }  // namespace tiltops::control

@@ -109,13 +109,22 @@ nlohmann::ordered_json Session::SummaryObject(double wall_s, const Json& extra) 
   const TelemetryHistory::WindowStats h = history_.Stats(kChH, t_ + 1.0);
   j["wheel"] = Json{{"h_min_Nms", Fixed(h.min)}, {"h_max_Nms", Fixed(h.max)}};
 
+  // Over every command of the run, retired from memory or not.
+  const CommandQueue::Tally tally = queue_.Count();
   std::map<std::string, int> by_state, by_source;
-  for (const Command& c : queue_.all()) {
-    ++by_state[std::string(ToString(c.state))];
-    if (c.kind != CommandKind::kPitchReference) ++by_source[std::string(ToString(c.source))];
+  for (int s = 0; s < static_cast<int>(tally.by_state.size()); ++s) {
+    if (tally.by_state[static_cast<size_t>(s)] > 0) {
+      by_state[std::string(ToString(static_cast<CommandState>(s)))] = tally.by_state[static_cast<size_t>(s)];
+    }
   }
-  const std::array<int, 4> verification = VerificationCounts();  // issue 11
-  j["commands"] = Json{{"total", queue_.all().size()},
+  for (int s = 0; s < static_cast<int>(tally.by_source_excluding_pitch.size()); ++s) {
+    if (tally.by_source_excluding_pitch[static_cast<size_t>(s)] > 0) {
+      by_source[std::string(ToString(static_cast<CommandSource>(s)))] =
+          tally.by_source_excluding_pitch[static_cast<size_t>(s)];
+    }
+  }
+  const std::array<int, 4> verification = tally.by_verification;  // issue 11
+  j["commands"] = Json{{"total", tally.total},
                        {"by_state", Json(by_state)},
                        {"by_source_excluding_pitch_ref", Json(by_source)},
                        {"verification", Json{{"verified", verification[2]}, {"failed", verification[3]},

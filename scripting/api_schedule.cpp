@@ -65,7 +65,7 @@ int L_schedule_list(lua_State* L) {
     if (lua_getfield(L, 1, "to") != LUA_TNIL) to = TimeArg(L, lua_gettop(L), "schedule.list to");
     if (kind != nullptr && !control::ParseCommandKind(kind)) return luaL_error(L, "schedule.list: unknown kind '%s'", kind);
   }
-  const std::vector<control::Command>& all = e->session.queue().all();
+  const auto& all = e->session.queue().retained();
   // Ids in time order (ties by id). The vector is the only C++ object alive while the
   // handles are pushed; those pushes can fail only when Lua is out of memory.
   std::vector<int> ids;

@@ -81,7 +81,7 @@ TEST(ConsoleConsistency, ACommandThatWouldBeRejectedIsRejectedWhenTypedWithoutAQ
   EXPECT_TRUE(c.message_error());
   EXPECT_TRUE(Contains(c.message(), "would reach")) << c.message();
   EXPECT_TRUE(Contains(c.message(), "00:15:00")) << "times as the screen shows them: " << c.message();
-  const control::Command& last = c.session().queue().all().back();
+  const control::Command& last = c.session().queue().retained().back();
   EXPECT_EQ(last.state, control::CommandState::kRejected) << "in the history as rejected";
   // As a headless run records a rejected operator line.
   EXPECT_EQ(Errors(c.session(), "pivot step 99"), 1u);

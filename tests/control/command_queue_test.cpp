@@ -22,10 +22,45 @@ TEST(CommandQueue, IdsAreOneBasedAndNeverReused) {
   EXPECT_EQ(q.Add(At(5.0)), 2);
   q.Transition(1, CommandState::kCancelled, 3.0, "changed my mind");
   EXPECT_EQ(q.Add(At(7.0)), 3);
-  EXPECT_EQ(q.all().size(), 3u);
+  EXPECT_EQ(q.retained().size(), 3u);
   EXPECT_EQ(q.Find(0), nullptr);
   EXPECT_EQ(q.Find(4), nullptr);
   EXPECT_EQ(q.Find(1)->reason, "changed my mind");
+}
+
+// Memory that does not grow with the run: closed, settled commands older than the
+// retention leave, oldest first, through the sink; ids and counts stay whole.
+TEST(CommandQueue, RetireHandsOldClosedCommandsToTheSinkAndKeepsTheCounts) {
+  CommandQueue q;
+  for (int i = 0; i < 5; ++i) q.Add(At(10.0 * i));
+  q.Transition(1, CommandState::kExecuted, 10.0);
+  q.Transition(2, CommandState::kCancelled, 20.0, "no");
+  q.Find(3)->verification = VerificationState::kPending;
+  q.Transition(3, CommandState::kExecuted, 30.0);
+  q.Transition(5, CommandState::kExecuted, 50.0);
+  std::vector<int> sunk;
+  const auto sink = [&](const Command& c) { sunk.push_back(c.id); };
+  q.Retire(15.0, sink);  // only #1 closed before 15
+  EXPECT_EQ(sunk, std::vector<int>({1}));
+  q.Retire(1e9, sink);   // #3 waits for its verification and holds the rest back
+  EXPECT_EQ(sunk, std::vector<int>({1, 2}));
+  EXPECT_EQ(q.Find(1), nullptr);
+  EXPECT_EQ(q.Find(2), nullptr);
+  ASSERT_NE(q.Find(3), nullptr);
+  EXPECT_EQ(q.first_retained_id(), 3);
+  q.Find(3)->verification = VerificationState::kVerified;
+  q.Retire(1e9, sink);   // #4 is still open
+  EXPECT_EQ(sunk, std::vector<int>({1, 2, 3}));
+  EXPECT_EQ(q.retained().size(), 2u);
+  EXPECT_EQ(q.Add(At(60.0)), 6) << "ids go on after retirement";
+  const CommandQueue::Tally t = q.Count();
+  EXPECT_EQ(t.total, 6);
+  EXPECT_EQ(t.by_state[static_cast<size_t>(CommandState::kExecuted)], 3);
+  EXPECT_EQ(t.by_state[static_cast<size_t>(CommandState::kCancelled)], 1);
+  EXPECT_EQ(t.by_state[static_cast<size_t>(CommandState::kPlanned)], 2);
+  EXPECT_EQ(t.by_verification[static_cast<size_t>(VerificationState::kVerified)], 1);
+  EXPECT_EQ(q.Upcoming().size(), 2u);
+  EXPECT_EQ(q.NextEventTime(0.0), 30.0);  // #4, tagged 30
 }
 
 TEST(CommandQueue, UpcomingIsOpenCommandsSoonestFirstThenById) {

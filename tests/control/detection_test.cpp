@@ -156,7 +156,7 @@ TEST(SessionDetection, CleanRunVerifiesEveryCommandWithoutADetectionAlarm) {
   Session s(sc);
   ASSERT_TRUE(s.AdvanceTo(6 * 3600.0).ok());
   int pairs = 0, torquer = 0;
-  for (const Command& c : s.queue().all()) {
+  for (const Command& c : s.queue().retained()) {
     if (c.state != CommandState::kExecuted) continue;
     if (c.kind == CommandKind::kPivotPair && c.t_executed < 6 * 3600.0 - 600.0) {
       ++pairs;

@@ -75,13 +75,13 @@ TEST(Journal, HoldsWhatTheSessionDid) {
   EXPECT_EQ(db.Text("SELECT value FROM run WHERE key = 'scenario_hash'"), HashText("return {}"));
   EXPECT_EQ(db.Text("SELECT value FROM run WHERE key = 'seed'"), "7");
   EXPECT_EQ(db.Scalar("SELECT count(*) FROM events"), static_cast<double>(session.events().size()));
-  EXPECT_EQ(db.Scalar("SELECT count(*) FROM commands"), static_cast<double>(session.queue().all().size()));
+  EXPECT_EQ(db.Scalar("SELECT count(*) FROM commands"), static_cast<double>(session.queue().retained().size()));
   EXPECT_EQ(db.Scalar("SELECT count(*) FROM inputs WHERE line = 'note hello'"), 1.0);
   EXPECT_EQ(db.Scalar("SELECT t_s FROM inputs"), 1800.0);
   EXPECT_EQ(db.Scalar("SELECT count(*) FROM checks WHERE passed = 1"), 1.0);
   // Every command's final state, also the routine pitch updates that log no event.
   int executed = 0;
-  for (const Command& c : session.queue().all()) executed += c.state == CommandState::kExecuted;
+  for (const Command& c : session.queue().retained()) executed += c.state == CommandState::kExecuted;
   EXPECT_GT(executed, 300);  // 20-s pitch updates over 2 h
   EXPECT_EQ(db.Scalar("SELECT count(*) FROM commands WHERE state = 'executed'"), executed);
   // The transitions view: each command event names its command.

@@ -46,17 +46,17 @@ TEST(OperatorLanguage, ParsesAndValidatesLines) {
   EXPECT_TRUE(r.ok) << r.message;
   r = ExecuteOperatorLine(session, "insert +00:30:00 pivot pair rate 0.01", nullptr);
   EXPECT_TRUE(r.ok) << r.message;
-  const Command& inserted = session.queue().all().back();
+  const Command& inserted = session.queue().retained().back();
   EXPECT_EQ(inserted.kind, CommandKind::kPivotPair);
   EXPECT_NEAR(inserted.t_tag, 1900.0, 1e-9);
   EXPECT_EQ(inserted.source, CommandSource::kOperator);
   for (const char* bad : {"hold", "hold yaw", "pivot step", "pivot step abc", "torquer 2", "frobnicate",
                           "cancel x", "insert pivot_pair", "pitch bias"}) {
-    const size_t events = session.events().size(), commands = session.queue().all().size();
+    const size_t events = session.events().size(), commands = session.queue().retained().size();
     r = ExecuteOperatorLine(session, bad, nullptr);
     EXPECT_FALSE(r.ok) << bad;
     EXPECT_FALSE(r.message.empty());
-    EXPECT_EQ(session.queue().all().size(), commands) << bad << ": changed nothing";
+    EXPECT_EQ(session.queue().retained().size(), commands) << bad << ": changed nothing";
     EXPECT_EQ(session.events().size(), events) << bad;
   }
   EXPECT_EQ(ParseTimeTag("1d02:00:00", 0.0), 93600.0);
@@ -216,12 +216,12 @@ TEST(OperatorLanguage, OneTimeGrammarWithTheCommandLine) {
   ASSERT_TRUE(session.AdvanceTo(100.0).ok());
   OperatorResult r = ExecuteOperatorLine(session, "insert 01:30:00 pivot pair", nullptr);
   ASSERT_TRUE(r.ok) << r.message;
-  EXPECT_EQ(session.queue().all().back().t_tag, 5400.0);
+  EXPECT_EQ(session.queue().retained().back().t_tag, 5400.0);
   r = ExecuteOperatorLine(session, "insert 1.5h pitch bias 0.01", nullptr);
   ASSERT_TRUE(r.ok) << r.message;
-  EXPECT_EQ(session.queue().all().back().t_tag, 5400.0);
+  EXPECT_EQ(session.queue().retained().back().t_tag, 5400.0);
   // Refused with the very words `tiltops run --duration 1e300d` uses (util::ParseDuration).
-  const size_t commands = session.queue().all().size();
+  const size_t commands = session.queue().retained().size();
   r = ExecuteOperatorLine(session, "insert +1e300d pivot pair", nullptr);
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.message, ErrorOf([] { util::ParseDuration("1e300d"); }));
@@ -229,7 +229,7 @@ TEST(OperatorLanguage, OneTimeGrammarWithTheCommandLine) {
   r = ExecuteOperatorLine(session, "pivot pair at 1e300d", nullptr);
   EXPECT_FALSE(r.ok);
   EXPECT_THAT(r.message, HasSubstr("longer than 3650 days"));
-  EXPECT_EQ(session.queue().all().size(), commands);
+  EXPECT_EQ(session.queue().retained().size(), commands);
 }
 
 TEST(OperatorLanguage, ControlCharactersAreRefusedSoTheRecordIsTheLine) {
@@ -273,13 +273,13 @@ TEST(OperatorLanguage, LineLengthAndNestingAreBounded) {
 TEST(OperatorLanguage, AMarkIsARecordedNameAndNothingElse) {
   Session session(Quiet());
   (void)session.AdvanceTo(600.0);
-  const size_t commands = session.queue().all().size();
+  const size_t commands = session.queue().retained().size();
   const OperatorResult r = ExecuteOperatorLine(session, "mark before-node", nullptr);
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.message, "mark before-node at 00:10:00 (rewind before-node comes back here)");
   ASSERT_EQ(session.operator_inputs().size(), 1u);
   EXPECT_EQ(session.operator_inputs()[0], (std::pair<double, std::string>{600.0, "mark before-node"}));
-  EXPECT_EQ(session.queue().all().size(), commands) << "no command";
+  EXPECT_EQ(session.queue().retained().size(), commands) << "no command";
   for (const std::string& bad : std::vector<std::string>{"mark", "mark a b", "mark 12:00:00", "mark -x", "mark a/b", "mark " + std::string(65, 'a')}) {
     EXPECT_THROW(ValidateOperatorLine(bad), std::invalid_argument) << bad;
   }

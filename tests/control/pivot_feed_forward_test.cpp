@@ -77,7 +77,7 @@ TEST(PivotFeedForwardSession, ThePivotFollowsTheIdealProfile) {
   EXPECT_GT(deg(worst_mid), 0.0);
   // One feed-forward step per update, all executed, no pairs.
   int executed = 0, other = 0;
-  for (const Command& c : session.queue().all()) {
+  for (const Command& c : session.queue().retained()) {
     if (c.kind == CommandKind::kPivotPair) ++other;
     if (c.kind != CommandKind::kPivotStep) continue;
     if (c.state == CommandState::kExecuted) {
@@ -100,7 +100,7 @@ TEST(PivotFeedForwardSession, WithAnUplinkDelayEveryPulseStillFits) {
   const double end = s.control.pivot.first_s + 60 * 120.0;  // an update: the last pulse just ended
   ASSERT_TRUE(session.AdvanceTo(end).ok());
   int executed = 0;
-  for (const Command& c : session.queue().all()) {
+  for (const Command& c : session.queue().retained()) {
     if (c.kind != CommandKind::kPivotStep) continue;
     EXPECT_TRUE(c.state == CommandState::kExecuted || c.is_open()) << "#" << c.id << ": " << c.reason;
     if (c.state == CommandState::kExecuted) {

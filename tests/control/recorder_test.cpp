@@ -130,6 +130,30 @@ TEST(RowFile, ACutWriteLeavesWholeRowsOnly) {
   EXPECT_GT(n, 100);
 }
 
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// commands.csv: the retired commands' rows stream, the rest is a tail rewritten at every
+// Finish; the file is always whole rows, the tail never stays behind new rows.
+TEST(RowFile, AProvisionalTailIsReplacedNotAppended) {
+  const fs::path dir = TempDir("tail");
+  fs::create_directories(dir);
+  const std::string path = (dir / "c.csv").string();
+  RowFile f(path, 1 << 20);
+  f.Append("header\n");
+  ASSERT_TRUE(f.WriteTail("open 1\nopen 2\n"));
+  EXPECT_EQ(Slurp(path), "header\nopen 1\nopen 2\n");
+  f.Append("retired 1\n");
+  ASSERT_TRUE(f.Flush());
+  EXPECT_EQ(Slurp(path), "header\nretired 1\n");
+  ASSERT_TRUE(f.WriteTail("open 2\n"));
+  ASSERT_TRUE(f.WriteTail("open 2\nopen 3\n"));
+  EXPECT_EQ(Slurp(path), "header\nretired 1\nopen 2\nopen 3\n");
+  EXPECT_EQ(f.bytes_written(), std::string("header\nretired 1\n").size());
+}
+
 TEST(Recorder, CommandsFileExistsFromTheStart) {
   const fs::path dir = TempDir("start");
   Recorder r(dir.string());

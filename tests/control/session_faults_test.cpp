@@ -159,7 +159,7 @@ TEST(SessionFaults, UplinkLossKeepsCommandsOffTheSpacecraft) {
   EXPECT_GT(a->link().lost(), 0);
   // The ground's record has the pivot pairs of the window; the spacecraft never ran them.
   int pairs = 0;
-  for (const Command& c : a->queue().all()) {
+  for (const Command& c : a->queue().retained()) {
     if (c.kind != CommandKind::kPivotPair || c.state != CommandState::kExecuted || !InWindow(c.t_executed)) continue;
     ++pairs;
     const double t = c.t_executed + 1.0;
@@ -179,7 +179,7 @@ TEST(SessionFaults, UplinkDelayStartsThePulsesLate) {
   auto a = RunFor(faulty);
   EXPECT_GT(a->link().delayed(), 0);
   int pairs = 0;
-  for (const Command& c : a->queue().all()) {
+  for (const Command& c : a->queue().retained()) {
     if (c.kind != CommandKind::kPivotPair || c.state != CommandState::kExecuted || !InWindow(c.t_executed)) continue;
     ++pairs;
     EXPECT_EQ(a->truth().timeline().At(c.t_executed + 1.0).pivot_rate, 0.0);

@@ -25,7 +25,7 @@ sim::Scenario Quiet() {
 
 std::vector<const Command*> OfKind(const Session& session, CommandKind kind) {
   std::vector<const Command*> out;
-  for (const Command& c : session.queue().all()) if (c.kind == kind) out.push_back(&c);
+  for (const Command& c : session.queue().retained()) if (c.kind == kind) out.push_back(&c);
   return out;
 }
 

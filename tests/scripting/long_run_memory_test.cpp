@@ -21,6 +21,17 @@ double PeakRss(const std::string& duration) {
   std::ifstream in(out / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   const double mb = j.at("performance").at("peak_rss_MB").get<double>();
+  // Commands retired from memory two days after they closed are all still in commands.csv,
+  // once each, in id order.
+  std::ifstream commands(out / "commands.csv");
+  std::string line;
+  std::getline(commands, line);
+  long expected_id = 1;
+  for (; std::getline(commands, line); ++expected_id) {
+    EXPECT_EQ(std::stol(line.substr(0, line.find(','))), expected_id) << duration;
+    if (std::stol(line.substr(0, line.find(','))) != expected_id) break;
+  }
+  EXPECT_EQ(expected_id - 1, j.at("commands").at("total").get<long>()) << duration;
   fs::remove_all(out);
   return mb;
 }
@@ -29,11 +40,15 @@ TEST(LongRunMemory, PeakRssDoesNotGrowWithTheRun) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "the address sanitizer's shadow memory is not the program's";
 #endif
-  const double one_day = PeakRss("1d"), ten_days = PeakRss("10d");
-  std::printf("peak RSS: 1 d %.1f MB, 10 d %.1f MB\n", one_day, ten_days);
-  // The telemetry window (50 h of frames, 26 MB) fills during the first two days; after
-  // that only the command and event logs grow (≈ 0.4 MB a day).
-  EXPECT_LT(ten_days - one_day, 26.0 + 9 * 1.0);
+  const double one_day = PeakRss("1d"), three_days = PeakRss("3d"), ten_days = PeakRss("10d");
+  std::printf("peak RSS: 1 d %.1f MB, 3 d %.1f MB, 10 d %.1f MB\n", one_day, three_days, ten_days);
+  // The telemetry window (50 h of frames, 29 MB) fills during the first two days: the 1-day
+  // run holds half of it. After that, commands leave memory two days after they close
+  // (control/command_queue.hpp) and only the event log grows (≈ 40 kB a day): from 3 to
+  // 10 days the peak may grow by allocator noise, not by 4320 pitch commands a day
+  // (≈ 1.2 MB a day before they were retired).
+  EXPECT_LT(ten_days - one_day, 22.0);
+  EXPECT_LT(ten_days - three_days, 7 * 0.6);
   EXPECT_LT(ten_days, 80.0);
 }
 

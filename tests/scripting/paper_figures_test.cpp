@@ -48,7 +48,7 @@ TEST(PaperFigures, Fig9AllThreeAxesTrackOnTheEstimatedAttitude) {
   const double limit = run.session.scenario().spacecraft.pivot_max_rad * 180.0 / M_PI;
   EXPECT_LT(run.session.history().Stats(control::kChPivot, kFourDays).max_abs, limit);
   // Nothing was rejected on the way.
-  for (const control::Command& c : run.session.queue().all()) {
+  for (const control::Command& c : run.session.queue().retained()) {
     EXPECT_NE(c.state, control::CommandState::kRejected) << "#" << c.id << " " << c.reason;
   }
 }

@@ -255,7 +255,7 @@ TEST(ProcedureEngine, AScheduledAnswerKeepsThePromptOpenUntilItsOperatorLine) {
   EXPECT_TRUE(Logged(*s, "trim -0.05 at 1200.0"));
   // What it does after the answer happens at the answer's time.
   const control::Command* step = nullptr;
-  for (const control::Command& c : s->queue().all()) {
+  for (const control::Command& c : s->queue().retained()) {
     if (c.kind == control::CommandKind::kPivotStep) step = &c;
   }
   ASSERT_NE(step, nullptr);

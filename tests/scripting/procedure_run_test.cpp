@@ -126,7 +126,7 @@ TEST(HeadlessRun, TheOperatorFileAnswersAPromptAtItsTime) {
   bool asked_at_0 = false, answered_at_t1 = false;
   o.inspect = [&](const control::Session& s, const ProcedureEngine*) {
     trimmed = false;
-    for (const control::Command& c : s.queue().all()) {
+    for (const control::Command& c : s.queue().retained()) {
       if (c.kind != control::CommandKind::kPivotStep) continue;
       trimmed = true;
       trim_created = c.t_created;
