@@ -24,7 +24,7 @@ int RunRunCommand(int argc, char** argv) {
       "Headless run: DIR/telemetry.csv, commands.csv, events.csv, operator.txt, summary.json.\n"
       "Exit 0 every check passed, 1 a check failed, 2 bad input or error.",
       "tiltops run");
-  std::string procedure, scenario, duration, seed, operator_path, out, opm;
+  std::string procedure, scenario, duration, seed, operator_path, out, opm, telemetry_every;
   std::vector<std::string> answers;
   bool instructor = false, quiet = false, strict_operator = false, no_journal = false;
   app.add_option("procedure", procedure, "the procedure to run; none: the ground loop alone")->type_name("PROCEDURE.lua");
@@ -40,6 +40,10 @@ int RunRunCommand(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress and no run line unless the run fails");
   app.add_option("--opm", opm, "the run's orbit (truth and ground knowledge) from a CCSDS OPM (KVN)")->type_name("FILE.opm");
   app.add_flag("--strict-operator", strict_operator, "any rejected operator line ends the run with exit 2 (for CI)");
+  app.add_option("--telemetry-every", telemetry_every,
+                 "telemetry.csv: one row per this period instead of every 2-s frame (1m, 10m: a year's run "
+                 "at 1m is 290 MB instead of 10 GB; the summary, journal and checks still see every frame)")
+      ->type_name("DURATION");
   app.add_flag("--no-journal", no_journal, "no session journal (session.db) in the run folder (what campaign runs do)");
   std::string from, at;  // issue 11
   app.add_option("--from", from, "branch a run: replay DIR's journal up to --at, then go on (new folder DIR-b1)")->type_name("DIR");
@@ -62,6 +66,13 @@ int RunRunCommand(int argc, char** argv) {
       o.duration_s = util::ParseDuration(duration);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string("run: ") + e.what());
+    }
+  }
+  if (app.count("--telemetry-every")) {
+    try {
+      o.telemetry_every_s = util::ParseDuration(telemetry_every);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("run: --telemetry-every: ") + e.what());
     }
   }
   if (app.count("--seed")) {

@@ -192,6 +192,13 @@ void Recorder::WriteHeaderOnce() {
   telemetry_.Flush();
 }
 
+bool Recorder::WantsFrame(double t) {
+  if (telemetry_every_s_ <= 0.0) return true;
+  if (t < next_frame_t_) return false;
+  next_frame_t_ = (std::floor(t / telemetry_every_s_) + 1.0) * telemetry_every_s_;
+  return true;
+}
+
 void Recorder::WriteFrame(const FrameRecord& r, const std::vector<double>& extra) {
   WriteHeaderOnce();
   // At most 48 characters a value: the row fits what is reserved.

@@ -35,6 +35,10 @@ class Recorder {
 
   // Columns after the channels (issue 14: per-station service values); before the first frame.
   void SetExtraColumns(std::vector<std::string> names);
+  // telemetry.csv keeps the first frame at or after each multiple of `every_s` (0: every
+  // frame). WantsFrame(t) says whether the frame at t is one (and moves on when it is).
+  void SetTelemetryEvery(double every_s) { telemetry_every_s_ = every_s; }
+  bool WantsFrame(double t);
   void WriteFrame(const FrameRecord& r, const std::vector<double>& extra = {});
   void WriteEvent(const Event& e);
   void WriteOperatorInput(double t, const std::string& line);
@@ -59,6 +63,7 @@ class Recorder {
   void WriteHeaderOnce();
   std::vector<std::string> extra_columns_;
   bool header_written_ = false;
+  double telemetry_every_s_ = 0.0, next_frame_t_ = -1e300;
 };
 
 // Fixed-point text of v with `decimals` (0–9) digits, rounded half away from zero; general

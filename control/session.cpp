@@ -291,7 +291,7 @@ void Session::ProcessFrame() {
     r[kChPolErrEst] = service_.estimate().pol_error_deg;
   }
   history_.Append(r);
-  if (recorder_) {
+  if (recorder_ && recorder_->WantsFrame(t_)) {
     std::vector<double> extra = service_.Values();
     if (reference_.secular() != nullptr) {  // issue 13
       const sim::OrbitElements el = reference_.ElementsAt(t_);

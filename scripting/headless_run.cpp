@@ -41,7 +41,9 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
     if (o.branch) operator_lines = BranchOperatorLines(*o.branch, o.operator_path, std::move(operator_lines));  // issue 11
     session = std::make_unique<control::Session>(std::move(scenario));
     if (!o.out_dir.empty()) {
-      session->AttachRecorder(std::make_unique<control::Recorder>(o.out_dir));
+      auto recorder = std::make_unique<control::Recorder>(o.out_dir);
+      recorder->SetTelemetryEvery(o.telemetry_every_s);
+      session->AttachRecorder(std::move(recorder));
       if (o.journal) {
         session->AttachJournal(control::MakeRunJournal(*session, o.out_dir, "headless", o.procedure_path,
                                                        o.branch ? o.branch->parent.dir : std::string(),

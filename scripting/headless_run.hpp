@@ -34,6 +34,7 @@ struct RunOptions {
   std::string operator_path;    // time-tagged operator lines; a prompt that one of its
                                 // `answer KEY` lines answers waits for it (console replay)
   std::string out_dir;          // empty: no files
+  double telemetry_every_s = 0.0;  // telemetry.csv: one row per frame (0) or per this period
   bool journal = true;          // with out_dir: the session journal session.db (campaign runs go without)
   std::vector<std::pair<std::string, std::string>> answers;  // for ask/confirm prompts not answered by operator_path
   bool instructor = false;      // procedures may read truth

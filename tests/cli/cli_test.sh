@@ -143,6 +143,21 @@ expect "an unknown limit is named with a suggestion" 2 "unknown field limits.yaw
 geo 'limits = { yaw_err = { yellow = 0.5, red = 0.3 } }' inside_limit
 expect "a scenario red limit inside yellow is refused" 2 "limits: limit yaw_err red 0.300 deg: red must not be inside yellow" -- "$bin" run --scenario "$work/inside_limit.lua" --duration 1h --out "$work/x"
 
+# telemetry decimation: one row a minute in the file, every frame in the summary
+expect "a run with --telemetry-every 1m" 0 "" -- "$bin" run --duration 2h --telemetry-every 1m --quiet --out "$work/dec"
+expect "a full-rate run of the same" 0 "" -- "$bin" run --duration 2h --quiet --out "$work/full"
+[ "$(($(wc -l <"$work/dec/telemetry.csv") - 1))" -eq 121 ] && ok "--telemetry-every 1m: 121 rows for 2 h" \
+  || bad "--telemetry-every 1m rows" "$(wc -l <"$work/dec/telemetry.csv")"
+awk -F, 'NR == FNR { if (FNR > 1) full[$1] = $0; next } FNR > 1 && full[$1] != $0 { bad = 1 } END { exit bad }' \
+  "$work/full/telemetry.csv" "$work/dec/telemetry.csv" && ok "the decimated rows are the full run's rows" || bad "decimated rows differ"
+python3 - "$work/full/summary.json" "$work/dec/summary.json" <<'PY' && ok "the summary does not depend on the decimation" || bad "summary differs with --telemetry-every"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+for d in (a, b): d.pop("performance", None); d.pop("run", None)
+sys.exit(a != b)
+PY
+expect "--telemetry-every takes the time grammar" 2 "--telemetry-every: duration \"5x\": unknown unit" -- "$bin" run --duration 1h --telemetry-every 5x --out "$work/x"
+
 # reference
 expect "reference writes Fig. 2 data" 0 "" -- "$bin" reference --days 1 --out "$work/ref.csv"
 head -1 "$work/ref.csv" | grep -q "t_s,t_node_s,roll_ref_deg,pitch_ref_deg,yaw_ref_deg" && ok "reference columns" || bad "reference columns"
