@@ -37,6 +37,12 @@ std::string AlarmText(LimitId id, AlarmLevel level, double value, double limit) 
     case kLimEarthSensorJump:
       return fmt::format("Earth sensor {:.3f} deg off what the dynamics predict over 30 s ({} beyond {:.3f} deg)", value,
                          lvl, limit);
+    case kLimEarthSensorAge:
+      return fmt::format("Earth sensor: no roll or pitch for {:.0f} s, the filter has the wheel speed only ({} beyond "
+                         "{:.0f} s)", value, lvl, limit);
+    case kLimTorquerDisagree:
+      return fmt::format("torquer current flag off the commanded polarity for {:.0f} s ({} beyond {:.0f} s)", value,
+                         lvl, limit);
     case kLimitCount: break;
   }
   return fmt::format("{} {} ({} {})", d.what, value, lvl, limit);

@@ -30,6 +30,8 @@ const std::array<LimitDef, kLimitCount> kDefinitions = {{
     {"pol_err", "pol_err", "deg", false, "polarization error (estimate) at the target"},
     {"pivot_disagree", "pivot_disagree", "deg", false, "telemetered − expected pivot", "pivot_anomaly"},
     {"es_jump", "earth_sensor_jump", "deg", false, "Earth-sensor mean innovation over 30 s", "sensor_intrusion"},
+    {"es_age", "earth_sensor_data", "s", false, "time without Earth-sensor roll and pitch", "telemetry_gap"},
+    {"torquer_disagree", "torquer_disagree", "s", false, "time the torquer flag differs from the commanded", ""},
 }};
 
 std::string Value(double v, std::string_view unit) {
@@ -94,6 +96,8 @@ Limits::Limits(const sim::Scenario& s) {
   values_[kLimPivotDisagree] = {0.01, 0.05};
   const double jump_deg = DefaultEarthSensorJumpDeg(s);
   values_[kLimEarthSensorJump] = {jump_deg, 2.0 * jump_deg};
+  values_[kLimEarthSensorAge] = {3.0 * period, 10.0 * period};
+  values_[kLimTorquerDisagree] = {3.0 * period, 10.0 * period};
   for (const sim::LimitSetting& setting : s.limits) {
     const std::optional<LimitId> id = FindLimit(setting.name);
     if (!id) throw std::invalid_argument("limits." + setting.name + ": unknown limit (known: " + LimitNames() + ")");

@@ -15,6 +15,10 @@
 //   pol_err    pol_err         |polarization error| at the target, est.  deg     above
 //   pivot_disagree pivot_disagree |telemetered − expected pivot|         deg     above
 //   es_jump    earth_sensor_jump |mean Earth-sensor innovation| over 30 s deg     above
+//   es_age     earth_sensor_data time since the last frame with roll and     s       above
+//                              pitch (a dropout: the filter has h only)
+//   torquer_disagree torquer_disagree time the telemetered torquer flag has  s       above
+//                              differed from what the ground commanded
 //   (the detectors of control/detection.hpp; each alarm names the procedure that answers it)
 //
 // Defaults (a scenario's `limits = { yaw_err = { yellow = 0.3, red = 0.5 }, ... }` and the
@@ -31,6 +35,7 @@
 //   yellow = tolerances.pol_error_max_deg; beam_err: yellow = the ground distance at which
 //   the beam centre's miss alone costs eirp_loss_max_dB at the sub-satellite point,
 //   (a − Re)·tan(θ3dB·√(L/12)) (S.672 main lobe: 541 km for 3°, 1 dB, GEO); red = twice.
+//   es_age and torquer_disagree: 3 / 10 telemetry periods, as tlm_age;
 //   pivot_disagree: 0.01 / 0.05 deg; es_jump: 6·σ_es/√15 (0.025 deg for KOREASAT) / twice that,
 //   watched from settle_s on (the innovations are not white while the filter converges).
 // A raised level clears only once the value is back by 10 % of its limit (hysteresis:
@@ -51,7 +56,8 @@ enum class AlarmLevel { kNone = 0, kYellow = 1, kRed = 2 };
 std::string_view ToString(AlarmLevel level);
 
 enum LimitId : int { kLimRollErr, kLimPitchErr, kLimYawErr, kLimPivot, kLimWheel, kLimNis, kLimTlmAge, kLimSchedule,
-                     kLimBeamErr, kLimEirpLoss, kLimPolErr, kLimPivotDisagree, kLimEarthSensorJump, kLimitCount };
+                     kLimBeamErr, kLimEirpLoss, kLimPolErr, kLimPivotDisagree, kLimEarthSensorJump,
+                     kLimEarthSensorAge, kLimTorquerDisagree, kLimitCount };
 
 struct LimitDef {
   std::string_view name;       // scenario limits.NAME, `limit NAME yellow|red VALUE`

@@ -309,7 +309,6 @@ void Session::ProcessFrame() {
   orbit_log_.OnFrame(t_, reference_, f.pivot_rad);  // issue 13
   pivot_tlm_rad_ = f.pivot_rad;
   last_frame_t_ = t_;
-  if (scenario_.estimator.enabled) nis_window_.Add(ekf_.nis());
   RunDetection(r);
   CheckLimits(&r);
   if (host_ != nullptr) {

@@ -291,6 +291,7 @@ class Session {
   std::string halt_why_;
   double pivot_tlm_rad_ = 0.0;       // the latest frame's pivot potentiometer
   double last_frame_t_ = sim::kNever;  // when the latest frame arrived
+  double last_es_t_ = kNaN, torquer_agreed_t_ = kNaN;  // the latest frame with Earth-sensor data; with the torquer flag as commanded
   double last_pivot_pair_t_ = -sim::kNever;  // the latest pivot pair executed (or schedule taken over)
   SessionTiming timing_;
   std::function<bool()> stop_check_;

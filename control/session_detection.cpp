@@ -71,6 +71,17 @@ void Session::RunDetection(const FrameRecord& r) {
                      std::isfinite(r[kChPitchMeas]);
   const DetectionValues v = earth ? detection_.OnFrame(r, ekf_.innovation()(1), ekf_.innovation()(0))
                                   : detection_.OnFrame(r, kNaN, kNaN);
+  // The window NIS over frames with Earth-sensor data only: a frame without (a dropout, the
+  // mask) has nothing to test; a filter that lost its numbers (NaN with data) is infinite.
+  if (earth) nis_window_.Add(std::isfinite(ekf_.nis()) ? ekf_.nis() : std::numeric_limits<double>::infinity());
+  // A dropout: frames come, without roll and pitch.
+  if (std::isfinite(r[kChRollMeas]) && std::isfinite(r[kChPitchMeas])) last_es_t_ = t_;
+  EvaluateLimit(kLimEarthSensorAge, std::isfinite(last_es_t_) ? t_ - last_es_t_ : kNaN);
+  // The coil-current flag against the polarity the ground commanded (a stuck or failed
+  // driver; an uplink that lost or delayed the command).
+  const double commanded = link_.commanded().At(t_).torquer_polarity;
+  if (r[kChTorquer] == commanded || !scenario_.control.torquer.enabled) torquer_agreed_t_ = t_;
+  EvaluateLimit(kLimTorquerDisagree, std::isfinite(torquer_agreed_t_) ? t_ - torquer_agreed_t_ : kNaN);
   EvaluateLimit(kLimPivotDisagree, v.pivot_disagree_deg);
   // Watched once the run has settled, as the pointing limits are: the filter's innovations
   // are not white while it converges from its initial state.

@@ -1,9 +1,10 @@
--- Recovery from a telemetry gap (issue 11): the tlm_age alarm names this procedure.
--- No frames reach the ground: the filter propagates blind and the ground loop would compute
--- its pivot pairs and torquer switches from a stale estimate. So:
+-- Recovery from a telemetry gap (issue 11): the tlm_age alarm names this procedure, and so
+-- does earth_sensor_data (an Earth-sensor dropout: frames come, without roll and pitch).
+-- No frames (or no roll and pitch) reach the ground: the filter propagates blind and the
+-- ground loop would compute its pivot pairs and torquer switches from a stale estimate. So:
 --   1. hold automatic pivot and torquer commanding (the pitch-reference updates are open
 --      loop from the reference model: they go on);
---   2. wait for frames to come back;
+--   2. wait for frames with roll and pitch to come back;
 --   3. let the filter re-converge: the mean NIS over the last minute back under nis_ok and
 --      the roll and pitch σ back under sigma_ok_deg;
 --   4. release, and check that the pointing is back within the scenario's tolerances.
@@ -23,11 +24,11 @@ local period = scenario.telemetry_period_s
 
 -- Raised, active or not: a procedure's waits are evaluated as frames reach the ground, so
 -- the first chance to see the alarm may be the frame that ends the gap (and clears it).
-precondition("telemetry gap alarm (tlm_age) raised", function()
-  return detection.alarm("tlm_age") ~= nil
+precondition("telemetry gap alarm (tlm_age or earth_sensor_data) raised", function()
+  return detection.alarm("tlm_age") ~= nil or detection.alarm("earth_sensor_data") ~= nil
 end, alarm_wait_s)
 
-local alarm = detection.alarm("tlm_age")
+local alarm = detection.alarm("tlm_age") or detection.alarm("earth_sensor_data")
 log("telemetry gap: %s (raised %s)", alarm.text, fmt_time(alarm.t_s))
 local fault_at = param("fault_at_s", -1)
 if fault_at >= 0 then
@@ -43,7 +44,10 @@ end)
 
 local gap_end
 step("Wait for frames", function()
-  local back = wait_for(function() return now() - tlm.time() <= period end, gap_timeout_s, "telemetry back")
+  local back = wait_for(function()
+    local roll = tlm("roll_meas_deg")
+    return now() - tlm.time() <= period and roll == roll  -- a frame, with roll (not NaN)
+  end, gap_timeout_s, "telemetry back")
   require_that(back, "telemetry back within %s", fmt_time(gap_timeout_s))
   gap_end = now()
   log("telemetry back at %s after a gap of %.0f s", fmt_time(gap_end), gap_end - alarm.t_s + 3 * period)

@@ -49,7 +49,10 @@ SecularOrbit::SecularOrbit(const OrbitParams& orbit, double cycle_origin_unix_s,
   epoch_of_date_ = StateToElements({P * s.r_m, P * s.v_m_s});
   epoch_of_date_.a_m = el.a_m;  // the same orbit: keep the given a and e to the last bit
   epoch_of_date_.e = el.e;
-  n_ = MeanMotion(a_m_);
+  // The east–west station keeping holds the mean longitude on the slot: l advances at the
+  // Earth's rate of date, whatever the given a says (KOREASAT's a = 42166.9 km is 2.7 km
+  // above synchronous: left to itself it drifts 0.035 deg/day west, 12.8 deg in a year).
+  n_ = kEarthRate_rad_s;
   varpi_ = epoch_of_date_.raan_rad + epoch_of_date_.argp_rad;
   l0_ = varpi_ + TrueToMeanAnomaly(epoch_of_date_.nu_rad, epoch_of_date_.e);
   slot_lon_ = std::isfinite(orbit.slot_lon_rad) ? orbit.slot_lon_rad

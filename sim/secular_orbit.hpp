@@ -10,7 +10,7 @@
 //   * i(t), Ω(t) from P(t)·w(t): to the mean equator of date (IAU 1976 precession; nutation
 //     and polar motion neglected), the equator the reference attitudes are taken about.
 //   * in the plane, the mean longitude l = Ω + ω + M and the longitude of perigee ϖ = Ω + ω
-//     (both of date) are what the plane's turning leaves alone: l(t) = l0 + n (t − t0) +
+//     (both of date) are what the plane's turning leaves alone: l(t) = l0 + ω⊕ (t − t0) +
 //     Δλ(t) − Δλ(t0), ϖ = ϖ0, so ω = ϖ − Ω and M = l − ϖ. As the node moves, the time of the
 //     node crossing (Eq. 8) moves with it — a day's geometry is that day's.
 //   * Δλ(t): the triaxiality acceleration λ̈ at the slot (sim::CalcTriaxialityLongitudeAccel)
@@ -18,7 +18,9 @@
 //     parabola from the downstream edge to the upstream edge and back, period
 //     T = 4 √(b/|λ̈|) (≈ 22 days for b = 0.05° at 116° E), the manoeuvre at the edge
 //     reversing the drift. Its phase is tied to t0 = the scenario epoch (the flight-dynamics
-//     manoeuvre plan, known to the ground), with the satellite on its slot at t0.
+//     manoeuvre plan, known to the ground), with the satellite on its slot at t0. The same
+//     station keeping removes the drift of an a off synchronous (l advances at ω⊕, the
+//     sidereal rate of date, not at the two-body n of the given a).
 // a and e stay the epoch's (their secular change at GEO is periodic over days and < 1 km).
 #pragma once
 

@@ -77,7 +77,10 @@ TEST(SecularRun, ReferencesFollowTheSecularDriftFor60Days) {
               deg(d_raan), d_node);
   EXPECT_GT(std::abs(deg(d_raan)), 1.0);
   const double n = sim::MeanMotion(sc.orbit.elements.a_m);
-  EXPECT_NEAR(d_node / (d_raan / n), 1.0, 0.2);  // u = l − Ω grows as Ω falls: the node comes ΔΩ/n earlier
+  // u = l − Ω grows as Ω falls: the node comes ΔΩ/n earlier; and the station-kept l keeps
+  // the Earth's pace ω⊕ where the two-body l of an a 2.7 km high keeps n: (ω⊕ − n)·t more.
+  const double node_expected = (d_raan - (kEarthRate_rad_s - n) * 60 * kDay) / n;
+  EXPECT_NEAR(d_node / node_expected, 1.0, 0.2) << node_expected;
   // Two-body: no drift at all.
   EXPECT_EQ(two_body.reference().secular(), nullptr);
   const sim::OrbitElements e60 = two_body.reference().ElementsAt(60 * kDay);

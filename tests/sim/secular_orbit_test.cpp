@@ -74,7 +74,7 @@ TEST(SecularOrbit, ElementsAreOfDateAndKeepTheMeanLongitude) {
   EXPECT_EIGEN_NEAR(s0d.r_m, P0 * s0.r_m, 1e-4);
   EXPECT_EIGEN_NEAR(s0d.v_m_s, P0 * s0.v_m_s, 1e-8);
   const OrbitElements e0 = orbit.ElementsAt(t0);
-  const double n = MeanMotion(o.elements.a_m);
+  const double n = kEarthRate_rad_s;  // east–west station keeping: l keeps the Earth's pace
   for (double days : {1.0, 7.25, 30.0, 59.5}) {
     const double t = t0 + days * kDay;
     const OrbitElements e = orbit.ElementsAt(t);
