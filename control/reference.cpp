@@ -187,7 +187,7 @@ Attitude321 ReferenceModel::PaperAt(double t_s, double* t_node_s) const {
   const sim::OrbitElements el = ElementsAt(t_s);
   const double t_node = sim::NodeTimeEq8(el, omega0_);
   if (t_node_s != nullptr) *t_node_s = t_node;
-  if (target_) return target_->At(t_s);  // issue 14: a target elsewhere (not cached: it has its own)
+  if (target_) return target_->At(t_s, StateAt(t_s));  // issue 14: a target elsewhere (not cached: it has its own)
   const Attitude321 paper = PaperAttitude(el.i_rad, el.a_m, omega0_ * t_node);
   cache_[cache_next_] = {t_s, t_node, paper};
   cache_next_ = (cache_next_ + 1) % cache_.size();

@@ -62,6 +62,7 @@ class ReferenceModel {
   // exact geometric reference toward it (control/target_reference.hpp) instead of Eqs. 5–7.
   void FollowTarget(std::shared_ptr<const TargetReference> target) { target_ = std::move(target); }
   bool follows_target() const { return target_ != nullptr; }
+  const std::shared_ptr<const TargetReference>& target() const { return target_; }
   // Issue 13: the elements drift by the secular model (sim/secular_orbit.hpp) instead of the
   // two-body propagation of the elements; t_s = 0 is orbit.epoch_unix_s.
   void PropagateSecular(std::shared_ptr<const sim::SecularOrbit> secular);

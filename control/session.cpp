@@ -73,7 +73,7 @@ Session::Session(sim::Scenario scenario)
       detection_(scenario_) {
   next_pivot_slot_ = scenario_.control.pivot.first_s;
   if (const sim::ServiceParams& sv = scenario_.service; sv.target_given) {  // issue 14
-    reference_.FollowTarget(std::make_shared<TargetReference>(scenario_.orbit, sv.target_lat_rad, sv.target_lon_rad));
+    reference_.FollowTarget(std::make_shared<TargetReference>(scenario_.orbit.epoch_unix_s, sv.target_lat_rad, sv.target_lon_rad));
   }
   ApplyOrbitModel(reference_, scenario_.orbit, scenario_.orbit);  // issue 13: orbit.model
   orbit_knowledge_id_ = "K0 scenario " + scenario_.orbit.epoch_utc;
@@ -94,7 +94,9 @@ void Session::AttachJournal(std::unique_ptr<Journal> journal) {
 
 void Session::UpdateOrbitKnowledge(const sim::OrbitParams& message, const std::string& source) {
   const sim::OrbitParams k = KnowledgeAtScenarioEpoch(message, scenario_.orbit);
+  std::shared_ptr<const TargetReference> target = reference_.target();  // issue 14: the target stays
   reference_ = ReferenceModel(k, kEarthRate_rad_s);
+  reference_.FollowTarget(std::move(target));
   ApplyOrbitModel(reference_, message, scenario_.orbit);  // from the message's own epoch
   knowledge_is_truth_ = false;
   ++orbit_updates_;

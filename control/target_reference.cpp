@@ -7,12 +7,11 @@
 
 namespace tiltops::control {
 
-TargetReference::TargetReference(const sim::OrbitParams& orbit, double lat_rad, double lon_rad)
-    : ephemeris_(orbit), target_ecef_(sim::GeodeticToEcef(lat_rad, lon_rad, 0.0)) {}
+TargetReference::TargetReference(double epoch_unix_s, double lat_rad, double lon_rad)
+    : epoch_unix_s_(epoch_unix_s), target_ecef_(sim::GeodeticToEcef(lat_rad, lon_rad, 0.0)) {}
 
-Attitude321 TargetReference::At(double t_s) const {
-  const sim::CartesianState s = ephemeris_.EciAt(t_s);
-  const Eigen::Vector3d target = sim::EciToEcef(ephemeris_.unix_at(t_s)).transpose() * target_ecef_;
+Attitude321 TargetReference::At(double t_s, const sim::CartesianState& s) const {
+  const Eigen::Vector3d target = sim::EciToEcef(epoch_unix_s_ + t_s).transpose() * target_ecef_;
   const Eigen::Vector3d x = -(target - s.r_m).normalized();
   const Eigen::Vector3d pole = Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d z = (pole - pole.dot(x) * x).normalized();

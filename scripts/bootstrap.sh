@@ -40,14 +40,19 @@ case "$mode" in
   test)
     ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900
     # Then the sim, control and scripting tests again under AddressSanitizer + UBSan
-    # (-O1 -g1: quick to build, line numbers in a report). The long-run memory test is left
-    # out: it measures the peak RSS of the Release binary, which ASan's shadow memory changes.
+    # (-O1 -g1: quick to build, line numbers in a report). Left out: the long-run memory
+    # test (it measures the Release binary's peak RSS, which ASan's shadow memory changes)
+    # and the multi-day physics replays (paper figures, service figures, plan service, the
+    # orbit-knowledge days, the disturbed filter, fault detection: the code they run is run
+    # by the shorter tests, and under ASan they would take half the pass), so that the whole
+    # suite stays well inside CI's 30 minutes on 2 cores.
     cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_WERROR=ON -DTILTOPS_SANITIZE=ON \
           -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" >/dev/null
     cmake --build build-sanitize -j"$jobs" --target tiltops_sim_tests tiltops_control_tests tiltops_scripting_tests
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir build-sanitize --output-on-failure -j"$jobs" --timeout 1200 \
-            -L '^(sim|control|scripting)$' -E 'LongRunMemory'
+            -L '^(sim|control|scripting)$' \
+            -E 'LongRunMemory|PaperFigures|ServiceFigures|PlanService|OrbitKnowledge.InclinationError|DisturbedFilter|FaultDetection'
     ;;
   build)
     echo "bootstrap: built build/tiltops"

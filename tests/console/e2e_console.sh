@@ -192,7 +192,15 @@ check_size() {
   local w=$1 h=$2 a b
   tmx resize-window -t "$PANE" -x "$w" -y "$h"
   keys Escape  # clears the status message: the key hints reach the bottom-right corner
-  sleep 0.6
+  # The redraw at the new size, however loaded the machine (up to 10 s): all rows there,
+  # none wider than the pane, the schedule panel drawn.
+  local i
+  for ((i = 0; i < 50; ++i)); do
+    sleep 0.2
+    a=$(capture)
+    [[ $(echo "$a" | wc -l) -eq $h ]] && (($(wc -L <<<"$a") <= w)) && echo "$a" | grep -qE '^─ Schedule' && break
+  done
+  sleep 0.4
   a=$(capture)
   keys C-l  # a full repaint: what the incremental redraw shows must equal it
   sleep 0.4

@@ -12,6 +12,7 @@
 #include "control/orbit_knowledge.hpp"
 #include "control/orbit_log.hpp"
 #include "control/session.hpp"
+#include "control/target_reference.hpp"
 #include "sim/koreasat_model.hpp"
 #include "sim/orbit.hpp"
 #include "sim/secular_drift.hpp"
@@ -107,6 +108,33 @@ TEST(SecularRun, OrbitLogRecordsEachDaysInclinationAndPivotNeed) {
   EXPECT_EQ(j["model"], "secular");
   EXPECT_EQ(j["days"].size(), 3u);
   EXPECT_EQ(j["days"][1][0], 2);
+}
+
+// A beam aimed off the sub-satellite point (issue 14's service.target) is followed on the
+// secular orbit, from the ground's knowledge, and keeps being followed after an update.
+TEST(SecularRun, ATargetIsFollowedOnTheSecularOrbitAndThroughAnUpdate) {
+  sim::Scenario sc = Secular();
+  sc.service.target_given = true;
+  sc.service.target_lat_rad = rad(37.5);
+  sc.service.target_lon_rad = rad(127.0);
+  Session s(sc);
+  ASSERT_TRUE(s.reference().follows_target());
+  const TargetReference seoul(sc.orbit.epoch_unix_s, sc.service.target_lat_rad, sc.service.target_lon_rad);
+  const double t = 60 * kDay + 5000.0;
+  const Attitude321 followed = s.reference().PaperAt(t);
+  const Attitude321 secular = seoul.At(t, s.reference().StateAt(t));
+  const Attitude321 two_body = seoul.At(t, sim::ElementsToState(sim::PropagateElements(sc.orbit.elements, t)));
+  EXPECT_NEAR(followed.roll_rad, secular.roll_rad, 1e-12);
+  EXPECT_NEAR(followed.yaw_rad, secular.yaw_rad, 1e-12);
+  // 60 days of drift move the geometry by more than the noise of the pointing.
+  EXPECT_GT(deg(std::abs(two_body.roll_rad - secular.roll_rad) + std::abs(two_body.yaw_rad - secular.yaw_rad)), 0.005);
+  sim::OrbitParams od = sc.orbit;
+  od.epoch_unix_s += 10 * kDay;
+  od.epoch_utc = "2026-03-30T00:00:00Z";
+  s.UpdateOrbitKnowledge(od, "test");
+  EXPECT_TRUE(s.reference().follows_target()) << "an orbit update keeps the target";
+  const Attitude321 after = s.reference().PaperAt(t);
+  EXPECT_NEAR(after.roll_rad, seoul.At(t, s.reference().StateAt(t)).roll_rad, 1e-12);
 }
 
 TEST(SecularRun, AnUpdateIsPropagatedFromItsOwnEpochAndCommandsSayWhichKnowledge) {

@@ -94,9 +94,9 @@ TEST(Service, AnIdealSatelliteDeliversBeamAndPolarizationExactlyAllDay) {
       sc.service.target_lon_rad = rad(127.0);
     }
     const ServiceModel model(sc);
-    const TargetReference ideal(sc.orbit, model.target_lat_rad(), model.target_lon_rad());
+    const TargetReference ideal(sc.orbit.epoch_unix_s, model.target_lat_rad(), model.target_lon_rad());
     for (double t = 0.0; t <= 86400.0; t += 3600.0) {
-      const BeamSample b = model.Beam(t, model.ephemeris().EciAt(t), ideal.At(t));
+      const BeamSample b = model.Beam(t, model.ephemeris().EciAt(t), ideal.At(t, model.ephemeris().EciAt(t)));
       EXPECT_NEAR(b.beam_error_km, 0.0, 1e-3) << t;
       EXPECT_NEAR(b.eirp_loss_dB, 0.0, 1e-9);
       EXPECT_NEAR(b.pol_error_deg, 0.0, 1e-6) << t;
@@ -108,12 +108,12 @@ TEST(Service, AnIdealSatelliteDeliversBeamAndPolarizationExactlyAllDay) {
 TEST(Service, RollOrPitchErrorMovesTheBeamByAltitudeTimesTanYawDoesNot) {
   const sim::Scenario sc = IdealGeo();
   const ServiceModel model(sc);
-  const TargetReference ideal(sc.orbit, model.target_lat_rad(), model.target_lon_rad());
+  const TargetReference ideal(sc.orbit.epoch_unix_s, model.target_lat_rad(), model.target_lon_rad());
   const double t = 7200.0;
   const sim::CartesianState s = model.ephemeris().EciAt(t);
   const double altitude = kSyncRadius_m - sim::kWgs84A_m;
   for (double err_deg : {0.02, 0.1, 0.3}) {
-    Attitude321 roll = ideal.At(t), pitch = ideal.At(t);
+    Attitude321 roll = ideal.At(t, model.ephemeris().EciAt(t)), pitch = ideal.At(t, model.ephemeris().EciAt(t));
     roll.roll_rad += rad(err_deg);
     pitch.pitch_rad += rad(err_deg);
     const double expected_km = altitude * std::tan(rad(err_deg)) / 1e3;
@@ -121,7 +121,7 @@ TEST(Service, RollOrPitchErrorMovesTheBeamByAltitudeTimesTanYawDoesNot) {
     EXPECT_NEAR(model.Beam(t, s, pitch).beam_error_km / expected_km, 1.0, 0.01) << err_deg;
     EXPECT_NEAR(model.Beam(t, s, roll).off_axis_deg, err_deg, 1e-9);
   }
-  Attitude321 yawed = ideal.At(t);
+  Attitude321 yawed = ideal.At(t, model.ephemeris().EciAt(t));
   yawed.yaw_rad += rad(1.0);
   const BeamSample b = model.Beam(t, s, yawed);
   EXPECT_NEAR(b.beam_error_km, 0.0, 1e-3);  // yaw turns the beam about its own axis

@@ -35,7 +35,7 @@ TEST(ServiceFigures, Fig9BeamErrorIsTheBoresightErrorTimesAltitudeAndYawDoesNotM
   const ServiceRun run("paper_fig9");
   const control::ServiceModel& model = run.session.service().model();
   const sim::OrbitParams& orbit = run.session.scenario().orbit;
-  const control::TargetReference exact(orbit, model.target_lat_rad(), model.target_lon_rad());
+  const control::TargetReference exact(orbit.epoch_unix_s, model.target_lat_rad(), model.target_lon_rad());
   const control::TelemetryHistory& h = run.session.history();
   double sum_ratio = 0.0, worst_ratio = 0.0, max_km = 0.0;
   long n = 0;
@@ -43,7 +43,7 @@ TEST(ServiceFigures, Fig9BeamErrorIsTheBoresightErrorTimesAltitudeAndYawDoesNotM
     const control::FrameRecord& r = h[i];
     const double t = r[control::kChT];
     const control::Attitude321 truth{rad(r[control::kChRoll]), rad(r[control::kChPitch]), rad(r[control::kChYaw])};
-    const control::Attitude321 ref = exact.At(t);
+    const control::Attitude321 ref = exact.At(t, model.ephemeris().EciAt(t));
     // 3-2-1 with yaw last about x: the boresight −x depends on pitch and roll only.
     const double d_roll = truth.roll_rad - ref.roll_rad;
     const double d_pitch = (truth.pitch_rad - ref.pitch_rad) * std::cos(truth.roll_rad);
