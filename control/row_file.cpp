@@ -111,14 +111,13 @@ bool RowFile::WriteTail(std::string_view rows) {
   if (!Flush() || !CutTail()) return false;
   if (rows.empty()) return true;
   int err = 0;
-  const size_t k = WriteAll(fd_, rows.data(), rows.size(), &err);
+  WriteAll(fd_, rows.data(), rows.size(), &err);
   has_tail_ = true;  // whatever reached the disk is cut off before the next rows
   if (err != 0) {
     CutTail();
     if (error_.empty()) error_ = "cannot write " + path_ + ": " + Reason(err);
     return false;
   }
-  (void)k;
   return true;
 }
 

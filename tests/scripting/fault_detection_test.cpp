@@ -11,6 +11,7 @@
 
 #include "control/session.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "sim/units.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -30,20 +31,20 @@ struct Detection {
 
 // The first alarm raised after the onset, watching every frame for `horizon_s`.
 Detection FirstAlarm(const std::string& fault, double horizon_s, double* max_pitch_err_deg = nullptr,
-                     double kOnset = kSettled) {
+                     double onset_s = kSettled) {
   const std::string faults =
-      fault.empty() ? "" : "faults = { { at = " + std::to_string(kOnset) + ", " + fault + " } }";
+      fault.empty() ? "" : "faults = { { at = " + std::to_string(onset_s) + ", " + fault + " } }";
   const sim::Scenario s = LoadScenarioString("return { extends = 'koreasat_i2', " + faults + " }", "detect.lua");
   control::Session session(s);
-  EXPECT_TRUE(session.AdvanceTo(kOnset).ok());
-  for (double t = kOnset + 2.0; t <= kOnset + horizon_s; t += 2.0) {
+  EXPECT_TRUE(session.AdvanceTo(onset_s).ok());
+  for (double t = onset_s + 2.0; t <= onset_s + horizon_s; t += 2.0) {
     const control::AdvanceResult r = session.AdvanceTo(t);
     EXPECT_TRUE(r.ok()) << r.message;
     if (max_pitch_err_deg != nullptr && session.latest() != nullptr) {
       *max_pitch_err_deg = std::max(*max_pitch_err_deg, std::abs((*session.latest())[control::kChPitchErr]));
     }
     for (const control::Alarm& a : session.alarms()) {
-      if (a.t_raised >= kOnset) return {a.key, a.procedure, a.text, a.t_raised - kOnset, a.t_raised};
+      if (a.t_raised >= onset_s) return {a.key, a.procedure, a.text, a.t_raised - onset_s, a.t_raised};
     }
   }
   return {};
@@ -118,7 +119,7 @@ TEST(FaultDetection, AWheelAtOnePercentStaysUnderThePitchLimitForADay) {
   FirstAlarm("", kDay, &clean);
   const Detection d = FirstAlarm("kind = 'wheel_torque_degradation', factor = 0.01", kDay, &weak);
   const sim::Scenario s = LoadScenarioString("return { extends = 'koreasat_i2' }", "s.lua");
-  const double yellow_deg = 5.0 * s.tolerances.pitch_rms_rad * 180.0 / M_PI;
+  const double yellow_deg = deg(5.0 * s.tolerances.pitch_rms_rad);
   std::printf("wheel at 1 %%: %s; max |pitch error| %.4f deg (clean day %.4f, yellow %.3f)\n",
               d.key.empty() ? "no alarm" : d.key.c_str(), weak, clean, yellow_deg);
   EXPECT_TRUE(d.key.empty()) << d.text;

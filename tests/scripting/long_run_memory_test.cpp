@@ -28,8 +28,9 @@ double PeakRss(const std::string& duration) {
   std::getline(commands, line);
   long expected_id = 1;
   for (; std::getline(commands, line); ++expected_id) {
-    EXPECT_EQ(std::stol(line.substr(0, line.find(','))), expected_id) << duration;
-    if (std::stol(line.substr(0, line.find(','))) != expected_id) break;
+    const long id = std::stol(line.substr(0, line.find(',')));
+    EXPECT_EQ(id, expected_id) << duration;
+    if (id != expected_id) break;
   }
   EXPECT_EQ(expected_id - 1, j.at("commands").at("total").get<long>()) << duration;
   fs::remove_all(out);
