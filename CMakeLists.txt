@@ -11,6 +11,15 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(TILTOPS_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(TILTOPS_WERROR "Treat warnings as errors" OFF)
+# The test executables parse GoogleTest, Eigen and nlohmann-json once each instead of once
+# per file (docs/design.md, "Build").
+option(TILTOPS_PCH "Precompile the heavy third-party headers" ON)
+# RelWithDebInfo keeps line tables only (-g1): enough for perf, gdb backtraces and sanitizer
+# reports, and full -g made the build 40 % slower. Set CMAKE_CXX_FLAGS_RELWITHDEBINFO to
+# anything else (e.g. "-O2 -g -DNDEBUG ") and that is used instead.
+if(CMAKE_CXX_FLAGS_RELWITHDEBINFO STREQUAL "-O2 -g -DNDEBUG")
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG")
+endif()
 
 include(CTest)
 
@@ -42,6 +51,21 @@ if(TILTOPS_SANITIZE)
   target_compile_options(tiltops_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(tiltops_warnings INTERFACE -fsanitize=address,undefined)
 endif()
+
+# tiltops_precompile(target header...): the target's precompiled header, when TILTOPS_PCH.
+# Only the tests use it: with a PCH, g++ 12 no longer treats the libstdc++ code inlined from
+# it as a system header, and its known false positives on std::string concatenation
+# (-Warray-bounds, -Wstringop-overflow/-overread: GCC PR 105651 and duplicates) surface in
+# char_traits.h. The tests, where the PCH saves the most (GoogleTest), go without those three;
+# the libraries keep every warning and parse their headers per file.
+set(TILTOPS_PCH_COMMON <algorithm> <cmath> <functional> <map> <memory> <optional> <string>
+    <string_view> <vector> <fmt/format.h>)
+function(tiltops_precompile target)
+  if(TILTOPS_PCH)
+    target_precompile_headers(${target} PRIVATE ${TILTOPS_PCH_COMMON} ${ARGN})
+    target_compile_options(${target} PRIVATE -Wno-array-bounds -Wno-stringop-overflow -Wno-stringop-overread)
+  endif()
+endfunction()
 
 # procedures/ in the source tree: used only by executables that run from this build tree;
 # an installed tiltops finds <prefix>/${CMAKE_INSTALL_DATADIR}/tiltops/procedures relative to

@@ -40,7 +40,7 @@ case "$mode" in
   test)
     ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900
     # Then the sim, control and scripting tests again under AddressSanitizer + UBSan
-    # (-O1 -g1: quick to build, line numbers in a report). Left out: the long-run memory
+    # (-O1 -g1: quick to build, line numbers in a report; docs/design.md "Build"). Left out: the long-run memory
     # test (it measures the Release binary's peak RSS, which ASan's shadow memory changes)
     # and the multi-day physics replays (paper figures, service figures, plan service, the
     # orbit-knowledge days, the disturbed filter, fault detection: the code they run is run

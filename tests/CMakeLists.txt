@@ -10,6 +10,12 @@ foreach(module util sim control scripting plot console)
     target_link_libraries(tiltops_${module}_tests PRIVATE tiltops::${module} GTest::gmock GTest::gtest_main tiltops_warnings)
     target_compile_definitions(tiltops_${module}_tests PRIVATE
       TILTOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TILTOPS_BINARY="$<TARGET_FILE:tiltops>")
+    set(eigen <Eigen/Dense>)
+    if(module MATCHES "^(util|plot)$")
+      set(eigen "")  # below sim/: no Eigen on their include path
+    endif()
+    tiltops_precompile(tiltops_${module}_tests ${eigen} <nlohmann/json.hpp> <gtest/gtest.h>
+                       <gmock/gmock.h>)
     gtest_discover_tests(tiltops_${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
   endif()
 endforeach()
