@@ -351,6 +351,23 @@ Campaign Parse(const Json& root, const std::string& file, const fs::path& dir) {
     }
     if (!(c.timeout_s > 0.0)) throw top.Error("timeout", "must be > 0");
   }
+  if (const Json* t = top.Get("telemetry_every")) {
+    if (!t->is_string()) throw top.Error("telemetry_every", "must be a duration such as \"1m\", or \"frame\" for every frame");
+    c.telemetry_every = t->get<std::string>();
+    if (c.telemetry_every == "frame") {
+      c.telemetry_every.clear();
+    } else {
+      try {
+        if (!(ParseDuration(c.telemetry_every) > 0.0)) throw std::invalid_argument("it must be > 0");
+      } catch (const std::invalid_argument& e) {
+        throw top.Error("telemetry_every", std::string("must be a duration such as \"1m\", or \"frame\": ") + e.what());
+      }
+    }
+  }
+  if (const Json* j = top.Get("journal")) {
+    if (!j->is_boolean()) throw top.Error("journal", "must be true or false");
+    c.journal = j->get<bool>();
+  }
   if (const Json* a = top.Get("answers")) {
     if (!a->is_object()) throw top.Error("answers", "must be a table of NAME = value");
     for (auto it = a->begin(); it != a->end(); ++it) {

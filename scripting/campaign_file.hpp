@@ -60,6 +60,11 @@ struct Campaign {
   std::string procedure;    // resolved path (absolute), empty: the ground loop alone
   std::string duration;     // as written (passed to the derived scenario), empty: the scenario's
   double timeout_s = 0.0;   // per run, 0: none
+  // Each run's telemetry.csv keeps one row per this period (`tiltops run --telemetry-every`):
+  // a Monte Carlo of 100 runs x 3 days at full rate is 4 GB. The summary, hence every metric,
+  // still sees every frame. "" or a period <= the frame period: every frame.
+  std::string telemetry_every = "1m";
+  bool journal = false;     // each run keeps session.db (off by default: ~5 % of a run's CPU)
   std::vector<std::pair<std::string, std::string>> answers;  // --answer KEY=VALUE
   std::vector<std::string> metrics;                           // summary.json paths
   std::vector<Consistency> consistency;

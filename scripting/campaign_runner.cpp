@@ -71,15 +71,22 @@ Json ToJson(const ParamValue& v) {
 // What decides the runs' content: a folder may be resumed only by the same campaign.
 Json Identity(const Json& m) {
   Json id;
-  for (const char* k : {"scenario", "procedure", "duration", "answers", "runs"}) id[k] = m.at(k);
+  for (const char* k : {"scenario", "procedure", "duration", "answers", "runs", "telemetry_every", "journal"}) {
+    id[k] = m.contains(k) ? m[k] : Json();
+  }
   return id;
 }
 
 std::vector<std::string> ChildArguments(const Json& manifest) {
   std::vector<std::string> args{"run"};
   if (const std::string p = manifest.at("procedure").get<std::string>(); !p.empty()) args.push_back(p);
-  // No session journal: a campaign reads summary.json; session.db cost ~4 % of a run's CPU.
-  for (const char* a : {"--scenario", "scenario.lua", "--out", ".", "--quiet", "--no-journal"}) args.emplace_back(a);
+  for (const char* a : {"--scenario", "scenario.lua", "--out", ".", "--quiet"}) args.emplace_back(a);
+  // A campaign reads summary.json: session.db (~5 % of a run's CPU) only when it asks.
+  if (!manifest.value("journal", false)) args.emplace_back("--no-journal");
+  if (const std::string every = manifest.value("telemetry_every", ""); !every.empty()) {
+    args.emplace_back("--telemetry-every");
+    args.push_back(every);
+  }
   for (const Json& kv : manifest.at("answers")) {
     args.emplace_back("--answer");
     args.push_back(kv[0].get<std::string>() + "=" + kv[1].get<std::string>());
@@ -205,6 +212,8 @@ Json MakeManifest(const Campaign& c, const std::vector<RunSpec>& runs) {
   m["procedure"] = c.procedure;
   m["duration"] = c.duration;
   m["timeout_s"] = c.timeout_s;
+  m["telemetry_every"] = c.telemetry_every;
+  m["journal"] = c.journal;
   m["answers"] = Json::array();
   for (const auto& [k, v] : c.answers) m["answers"].push_back({k, v});
   m["metrics"] = c.metrics;

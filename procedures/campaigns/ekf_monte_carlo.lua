@@ -21,5 +21,6 @@ return {
     { error = "ekf_error.t_2h.yaw_deg", sigma = "ekf_error.t_2h.yaw_sigma_deg" },
   },
   bands = { "yaw_ekf_err_deg", "roll_ekf_err_deg" },
+  telemetry_every = "10s",  -- the first minutes of convergence are the interesting part of a band
   monte_carlo = { runs = 100, seed0 = 1 },
 }

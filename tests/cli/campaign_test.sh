@@ -39,6 +39,9 @@ refuse both 'needs exactly one of sweep' 'sweep = { ["orbit.i_deg"] = {1} }, mon
 refuse unknown_field 'metric is not a campaign field' 'metric = "x", sweep = { ["orbit.i_deg"] = {1} },'
 refuse undefined_global "undefined global 'gauss'" 'monte_carlo = { runs = 2, vary = { ["orbit.i_deg"] = gauss(2, 1) } },'
 refuse seed_path 'not extends, seed or name' 'sweep = { ["seed"] = { 1, 2 } },'
+refuse bad_every 'telemetry_every must be a duration such as "1m", or "frame"' \
+  'telemetry_every = "often", sweep = { ["orbit.i_deg"] = {1} },'
+refuse bad_journal 'journal must be true or false' 'journal = "yes", sweep = { ["orbit.i_deg"] = {1} },'
 echo "refusals: ok"
 
 # Deterministic draws: the same file gives the same scenarios; another seed0 others.
@@ -72,6 +75,11 @@ for f in results.csv summary.json report.md figures/report.gp figures/band_yaw_e
   [ -s "$T/mc_a/$f" ] || fail "report file $f missing"
 done
 [ "$(wc -l < "$T/mc_a/results.csv")" -eq 7 ] || fail "results.csv must have a header and 6 rows"
+# By default a run keeps a telemetry row a minute (10 min: t = 0 ... 600 s and the header) and
+# no session journal; the summary still saw every 2-s frame.
+[ "$(wc -l < "$T/mc_a/runs/0000/telemetry.csv")" -eq 12 ] || fail "a campaign run's telemetry must be one row a minute"
+[ ! -e "$T/mc_a/runs/0000/session.db" ] || fail "a campaign run keeps no session.db unless asked"
+grep -q -- "--telemetry-every 1m" "$T/mc_a/runs/0000/command.txt" || fail "command.txt: $(cat "$T/mc_a/runs/0000/command.txt")"
 head -1 "$T/mc_a/results.csv" | grep -qx "id,seed,state,exit_code,control.torquer.law,initial.roll_deg,ekf_error.t_30min.yaw_deg,tracking.roll.max_deg,result" ||
   fail "results.csv header: $(head -1 "$T/mc_a/results.csv")"
 python3 - "$T/mc_a" <<'EOF' || fail "summary.json statistics"
@@ -108,6 +116,18 @@ cp "$T/mc_a/runs/0003/telemetry.csv" "$T/tel3.csv"
 grep -q "0003: done" "$T/cr.out" || fail "campaign-run: $(cat "$T/cr.out")"
 cmp -s "$T/tel3.csv" "$T/mc_a/runs/0003/telemetry.csv" || fail "campaign-run must reproduce the run byte for byte"
 echo "run, report, resume: ok"
+
+# journal = true and telemetry_every = "frame": every run keeps session.db and every frame.
+cat > "$T/full.lua" <<'EOF'
+return {
+  name = "full", scenario = "koreasat_i2", duration = "10m", metrics = { "result" },
+  telemetry_every = "frame", journal = true, sweep = { ["initial.roll_deg"] = { 0.1 } },
+}
+EOF
+"$bin" campaign "$T/full.lua" --out "$T/full" --no-report 2> "$T/full.err" || fail "full: $(cat "$T/full.err")"
+[ "$(wc -l < "$T/full/runs/0000/telemetry.csv")" -eq 302 ] || fail "telemetry_every = frame must keep all 301 frames"
+[ "$(sqlite3 "$T/full/runs/0000/session.db" 'PRAGMA integrity_check')" = ok ] || fail "journal = true must keep session.db"
+echo "telemetry and journal options: ok"
 
 # A crash and a timeout are recorded; the campaign goes on to the end and exits 1.
 cat > "$T/long.lua" <<'EOF'
