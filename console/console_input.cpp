@@ -385,7 +385,7 @@ void ConsoleController::StepSearch(int direction, long from) {
     }
   } else {
     // Newest first: older is a larger index.
-    const std::vector<HistoryRow> rows = BuildHistoryRows(*session_, session_->queue().retained().size());
+    const std::vector<HistoryRow> rows = BuildHistoryRows(*session_, session_->queue().retained().size() + static_cast<size_t>(session_->queue().first_retained_id()));
     texts.reserve(rows.size());
     for (size_t k = 0; k < rows.size(); ++k) {
       texts.push_back(SearchText(rows[k]));

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "console/console_controller.hpp"
+#include "control/instructor_language.hpp"
 #include "control/journal.hpp"
 #include "control/operator_language.hpp"
 #include "util/time_grammar.hpp"
@@ -40,12 +41,16 @@ void ConsoleController::AdvanceSessionTo(double t) {
 
 void ConsoleController::ReplayBranch(const scripting::BranchPoint& branch) {
   const Clock::time_point wall0 = Clock::now();
-  int rejected = 0;
+  int rejected = 0, instructor_lines = 0;
   // Started with --from: the parent's lines become the : line's history (Up, Ctrl-R); a
   // rewind inside a session has them already.
   const bool fill_history = line_.history().empty();
   for (const control::TimedOperatorLine& l : branch.replay) {
     AdvanceSessionTo(l.t_s);
+    if (l.instructor) {  // a live fault or its clearing: the instructor's record only
+      if (control::ExecuteInstructorLine(*session_, l.line).ok) ++instructor_lines;
+      continue;
+    }
     const control::OperatorResult r = control::ExecuteOperatorLine(*session_, l.line, engine_.get());
     if (!r.ok) {
       // As RunOperatorLine and a headless run record it: events.csv tells the same story.
@@ -73,9 +78,13 @@ void ConsoleController::ReplayBranch(const scripting::BranchPoint& branch) {
     Message(diverged, true);
     return;
   }
-  Message(fmt::format("rewound to {} of {} ({} input(s) replayed{}, {:.2f} s): new run {}; paused, Space runs",
-                      branch.label, branch.parent.dir, branch.replay.size(),
-                      rejected > 0 ? fmt::format(", {} refused as before", rejected) : std::string(), wall_s,
+  Message(fmt::format("rewound to {} of {} ({} input(s) replayed{}{}, {:.2f} s): new run {}; paused, Space runs",
+                      branch.label, branch.parent.dir, branch.replay.size() - static_cast<size_t>(instructor_lines),
+                      rejected > 0 ? fmt::format(", {} refused as before", rejected) : std::string(),
+                      instructor_lines > 0 && ui_.instructor
+                          ? fmt::format(", {} instructor line(s)", instructor_lines)
+                          : std::string(),
+                      wall_s,
                       options_.out_dir.empty() ? std::string("(no folder)") : options_.out_dir));
 }
 

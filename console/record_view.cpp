@@ -1,8 +1,11 @@
 #include "console/record_view.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 #include "control/command.hpp"
+#include "control/journal.hpp"
 #include "sim/units.hpp"
 
 namespace tiltops::console {
@@ -14,14 +17,28 @@ std::string At(double t) { return std::isfinite(t) ? FormatClock(t) : std::strin
 
 std::string CommandRecordText(const control::Session& session, int id) {
   const control::Command* c = session.queue().Find(id);
+  std::string args;
+  std::vector<control::Journal::RetiredCommand> retired;
+  if (c == nullptr && id < session.queue().first_retained_id() && session.journal() != nullptr) {
+    // Left memory two days after it closed: its record is in the journal.
+    try {
+      retired = session.journal()->RetiredCommands(id + 1, 1);
+    } catch (const std::runtime_error&) {
+    }
+    if (!retired.empty() && retired[0].command.id == id) {
+      c = &retired[0].command;
+      args = retired[0].args;
+    }
+  }
   if (c == nullptr) return "no command #" + std::to_string(id);
+  if (args.empty()) args = control::DescribeArgs(*c);
   std::string s = "#" + std::to_string(c->id) + " " + std::string(control::ToString(c->kind)) + ", " +
                   std::string(control::ToString(c->state)) + "\n";
   s += "source: " + std::string(control::ToString(c->source)) + " (" + c->origin + ")\n";
   s += "time tag " + At(c->t_tag) + "   created " + At(c->t_created) + "\n";
   s += "armed " + At(c->t_armed) + "   sent " + At(c->t_sent) + "   executed " + At(c->t_executed) + "   closed " +
        At(c->t_closed) + "\n";
-  s += "arguments: " + control::DescribeArgs(*c) + (c->closed_loop ? " (closed loop, Eq. 37)" : "") + "\n";
+  s += "arguments: " + args + (c->closed_loop ? " (closed loop, Eq. 37)" : "") + "\n";
   if (c->verification != control::VerificationState::kNone || !c->verification_reason.empty()) {  // issue 11
     s += "verification: " + std::string(control::ToString(c->verification)) + " at " + At(c->t_verified) +
          (c->verification_reason.empty() ? "" : " — " + c->verification_reason) + "\n";

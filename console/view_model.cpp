@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <ctime>
 #include <regex>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "control/command.hpp"
+#include "control/journal.hpp"
 #include "sim/units.hpp"
 
 namespace tiltops::console {
@@ -270,6 +272,23 @@ void BuildSchedule(const control::Session& s, std::vector<ScheduleRow>& out) {
   }
 }
 
+HistoryRow HistoryRowOf(const Command& c) {
+  HistoryRow r;
+  r.t_s = std::isnan(c.t_closed) ? c.t_created : c.t_closed;
+  r.time = FormatClock(r.t_s);
+  r.id = c.id;
+  r.command = std::string(control::ToString(c.kind));
+  r.planned = CommandValue(c, c.planned);
+  r.final_value = std::isnan(c.final_value) ? std::string() : CommandValue(c, c.final_value);
+  r.source = std::string(control::ToString(c.source));
+  r.origin = c.origin;
+  r.state = std::string(control::ToString(c.state));
+  r.verification = std::string(control::ToString(c.verification));
+  r.reason = c.reason.empty() ? c.why : c.reason;
+  if (c.verification == control::VerificationState::kFailed) r.reason = c.verification_reason;
+  return r;
+}
+
 void BuildHistory(const control::Session& s, size_t limit, std::vector<HistoryRow>& out) {
   const auto& all = s.queue().retained();
   for (auto it = all.rbegin(); it != all.rend() && out.size() < limit; ++it) {
@@ -277,20 +296,18 @@ void BuildHistory(const control::Session& s, size_t limit, std::vector<HistoryRo
     if (c.is_open()) continue;
     // Routine pitch-reference updates only when something went wrong with them.
     if (c.kind == CommandKind::kPitchReference && c.state == CommandState::kExecuted) continue;
-    HistoryRow r;
-    r.t_s = std::isnan(c.t_closed) ? c.t_created : c.t_closed;
-    r.time = FormatClock(r.t_s);
-    r.id = c.id;
-    r.command = std::string(control::ToString(c.kind));
-    r.planned = CommandValue(c, c.planned);
-    r.final_value = std::isnan(c.final_value) ? std::string() : CommandValue(c, c.final_value);
-    r.source = std::string(control::ToString(c.source));
-    r.origin = c.origin;
-    r.state = std::string(control::ToString(c.state));
-    r.verification = std::string(control::ToString(c.verification));
-    r.reason = c.reason.empty() ? c.why : c.reason;
-    if (c.verification == control::VerificationState::kFailed) r.reason = c.verification_reason;
-    out.push_back(std::move(r));
+    out.push_back(HistoryRowOf(c));
+  }
+  // Older than the session keeps in memory (two days): from the journal, when it has one.
+  if (out.size() < limit && s.queue().first_retained_id() > 1 && s.journal() != nullptr) {
+    try {
+      for (const auto& r : s.journal()->RetiredCommands(s.queue().first_retained_id(), limit - out.size())) {
+        out.push_back(HistoryRowOf(r.command));
+      }
+    } catch (const std::runtime_error&) {
+      // An unreadable journal: the history shows what memory holds (the journal's own
+      // error is reported by its flush).
+    }
   }
   // Commands close in time order except when ids and closing times interleave (a
   // planned pair closes after an operator step made later): newest closing first.

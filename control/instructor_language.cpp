@@ -133,9 +133,11 @@ OperatorResult ExecuteInstructorLine(Session& session, const std::string& line) 
       if (!session.ClearFault(static_cast<int>(id))) {
         return {false, fmt::format("fault #{} is not active or scheduled (fault list shows them)", static_cast<int>(id))};
       }
+      session.RecordInstructorInput(line);  // journalled with the next flush (<= 1 s)
       return {true, fmt::format("fault #{} cleared", static_cast<int>(id))};
     }
     const sim::FaultSpec f = ParseFaultLine(line, session.time());
+    session.RecordInstructorInput(line);  // first: InjectFault flushes the journal
     const int id = session.InjectFault(f, "instructor");
     const sim::FaultStatus& st = session.faults()[static_cast<std::size_t>(id - 1)];
     return {true, fmt::format("fault #{} {} from {} {}", id, st.text, util::FormatClock(st.start),

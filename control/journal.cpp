@@ -47,6 +47,8 @@ CREATE TABLE faults(id INTEGER PRIMARY KEY, kind TEXT NOT NULL, text TEXT NOT NU
                     origin TEXT NOT NULL, start_t_s REAL, end_t_s REAL, cleared INTEGER);
 CREATE TABLE fault_events(seq INTEGER PRIMARY KEY, t_s REAL NOT NULL, fault_id INTEGER,
                           text TEXT NOT NULL);
+CREATE TABLE instructor_inputs(seq INTEGER PRIMARY KEY, t_s REAL NOT NULL, line TEXT NOT NULL,
+                               after_input INTEGER NOT NULL);
 CREATE INDEX events_by_command ON events(command_id) WHERE command_id > 0;
 CREATE VIEW transitions AS
   SELECT seq, t_s, command_id, text FROM events WHERE kind = 'command' AND command_id > 0;

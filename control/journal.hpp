@@ -32,7 +32,8 @@ namespace tiltops::control {
 class Session;
 
 // 2: commands.verification, t_verified, verification_reason (issue 11).
-inline constexpr int kJournalSchemaVersion = 2;
+// 3: instructor_inputs, the instructor's lines, so that a rewind replays live faults.
+inline constexpr int kJournalSchemaVersion = 3;
 
 struct JournalRunInfo {
   std::string scenario_name;
@@ -68,6 +69,14 @@ class Journal {
   void OnRetire(const Command& c) { retiring_.push_back(c); }
   // Writes everything new in the session in one transaction.
   void Flush(const Session& session);
+  // Commands that have left the session's memory (ids below `before_id`), newest first, at
+  // most `limit`, leaving out the routine pitch updates that executed (what the console's
+  // history pages back to; journal_read.cpp). Those retired since the last flush included.
+  struct RetiredCommand {
+    Command command;   // its arguments (value, rate, tau, ...) are in `args` only
+    std::string args;  // DescribeArgs as written
+  };
+  std::vector<RetiredCommand> RetiredCommands(int before_id, size_t limit) const;
   // The last flush that failed (empty when all went well).
   const std::string& error() const { return error_; }
   const std::string& path() const { return path_; }
@@ -94,6 +103,8 @@ class Journal {
   size_t fault_events_done_ = 0;
   sqlite3_stmt* insert_fault_event_ = nullptr;  // prepared at the first fault
   sqlite3_stmt* upsert_fault_ = nullptr;
+  size_t instructor_inputs_done_ = 0;
+  sqlite3_stmt* insert_instructor_input_ = nullptr;  // prepared at the first instructor line
   std::vector<int> touched_commands_;  // ids named by events since the last flush
   std::vector<int> open_commands_;     // ids still open at the last flush
   int last_command_seen_ = 0;  // the newest command id written

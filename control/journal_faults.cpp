@@ -1,5 +1,6 @@
-// The journal's instructor record (issue 11): the faults (one row each, rewritten when one
-// is added, begins, ends or is cleared) and their events. Operators' views of the journal
+// The journal's instructor record (issue 11): the instructor's lines (what a rewind replays),
+// the faults (one row each, rewritten when one is added, begins, ends or is cleared) and
+// their events. Operators' views of the journal
 // (`tiltops journal`) read the events table, which never holds a fault.
 #include <sqlite3.h>
 
@@ -12,6 +13,20 @@
 namespace tiltops::control {
 
 void Journal::WriteFaults(const Session& session) {
+  const auto& lines = session.instructor_inputs();
+  if (instructor_inputs_done_ < lines.size() && insert_instructor_input_ == nullptr) {
+    insert_instructor_input_ = Prepare("INSERT INTO instructor_inputs(seq, t_s, line, after_input) VALUES(?, ?, ?, ?)");
+  }
+  for (; instructor_inputs_done_ < lines.size(); ++instructor_inputs_done_) {
+    const Session::InstructorInput& in = lines[instructor_inputs_done_];
+    sqlite3_stmt* s = insert_instructor_input_;
+    sqlite3_bind_int64(s, 1, static_cast<sqlite3_int64>(instructor_inputs_done_ + 1));
+    sqlite3_bind_double(s, 2, in.t_s);
+    sqlite3_bind_text(s, 3, in.line.data(), static_cast<int>(in.line.size()), SQLITE_TRANSIENT);
+    sqlite3_bind_int64(s, 4, static_cast<sqlite3_int64>(in.after_inputs));
+    if (sqlite3_step(s) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db_));
+    sqlite3_reset(s);
+  }
   const auto& events = session.fault_events();
   if (fault_events_done_ == events.size()) return;
   if (insert_fault_event_ == nullptr) {

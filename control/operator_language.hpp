@@ -74,6 +74,7 @@ struct TimedOperatorLine {
   double t_s = 0.0;
   std::string line;
   int line_no = 0;
+  bool instructor = false;  // an instructor's line (a rewind's replay of live faults)
 };
 // "TIME COMMAND..." per line, '#' comments, blank lines ignored. Throws
 // std::invalid_argument "operator FILE:LINE: ..." on a bad time or command.

@@ -180,6 +180,17 @@ class Session {
   // An operator's input line, as typed, at the current time (replayable).
   void RecordOperatorInput(const std::string& line);
   const std::vector<std::pair<double, std::string>>& operator_inputs() const { return operator_inputs_; }
+  // An instructor's line that changed the truth (`fault ...`, `fault clear N`), at the current
+  // time and after the operator inputs recorded so far: replayed by a rewind in that order.
+  struct InstructorInput {
+    double t_s = 0.0;
+    std::string line;
+    std::size_t after_inputs = 0;  // operator_inputs().size() when it was entered
+  };
+  void RecordInstructorInput(const std::string& line) {
+    instructor_inputs_.push_back({t_, line, operator_inputs_.size()});
+  }
+  const std::vector<InstructorInput>& instructor_inputs() const { return instructor_inputs_; }
   void RecordCheck(const std::string& procedure, bool passed, const std::string& text, bool fatal);
   const std::vector<CheckRecord>& checks() const { return checks_; }
   int failed_checks() const;
@@ -209,6 +220,7 @@ class Session {
   // The session journal (session.db): fed at every frame, flushed at Finish.
   void AttachJournal(std::unique_ptr<Journal> journal);
   Journal* journal() { return journal_.get(); }
+  const Journal* journal() const { return journal_.get(); }
   // Write commands.csv, operator.txt and summary.json. Safe to call more than once. Without
   // a verdict the checks decide the result (the console); a headless run passes its own.
   // `extra`: an object whose members are added to the summary (the procedure's, the console's).
@@ -275,6 +287,7 @@ class Session {
   bool pitch_verification_failing_ = false;  // one alarm per run of failed pitch updates
   std::vector<CheckRecord> checks_;
   std::vector<std::pair<double, std::string>> operator_inputs_;
+  std::vector<InstructorInput> instructor_inputs_;
   std::unique_ptr<Recorder> recorder_;
   std::unique_ptr<Journal> journal_;
   ProcedureHost* host_ = nullptr;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -149,6 +150,11 @@ ParentRun ReadParentRun(const std::string& dir, const std::string& what) {
     p.inputs.push_back({static_cast<long>(sqlite3_column_int64(in.get(), 0)), sqlite3_column_double(in.get(), 1),
                         Text(in.get(), 2)});
   }
+  Stmt ins = r.Prepare("SELECT after_input, t_s, line FROM instructor_inputs ORDER BY seq");
+  while (r.Step(ins.get())) {
+    p.instructor_inputs.push_back({static_cast<long>(sqlite3_column_int64(ins.get(), 0)),
+                                   sqlite3_column_double(ins.get(), 1), Text(ins.get(), 2)});
+  }
   return p;
 }
 
@@ -225,13 +231,30 @@ BranchPoint PlanBranch(const ParentRun& parent, const std::string& at, const std
   if (!parent.procedure.empty() && !fs::is_regular_file(parent.procedure, ec)) {
     throw std::invalid_argument(fmt::format("{}: the run's procedure {} is gone", where, parent.procedure));
   }
+  // The operator's inputs and the instructor's lines in the order they were entered: an
+  // instructor line goes after the operator inputs that came before it. Before a mark: what
+  // was entered before the mark; before a time: what was entered before that time.
+  size_t next_instructor = 0;
+  int instructor_no = 0;
+  const auto instructor_lines_up_to = [&](long after_input) {
+    for (; next_instructor < parent.instructor_inputs.size() &&
+           parent.instructor_inputs[next_instructor].seq <= after_input;
+         ++next_instructor) {
+      const JournalInput& i = parent.instructor_inputs[next_instructor];
+      ++instructor_no;
+      const bool replayed = last_seq > 0 ? i.seq < last_seq : i.t_s < b.t_s;
+      if (replayed) b.replay.push_back({i.t_s, i.line, instructor_no, true});
+    }
+  };
   int line_no = 0;
   for (const JournalInput& i : parent.inputs) {
+    instructor_lines_up_to(i.seq - 1);
     ++line_no;
     if (auto a = control::ParseAnswerLine(i.line)) b.parent_answers.emplace_back(i.t_s, a->first);
     const bool replayed = last_seq > 0 ? i.seq <= last_seq : i.t_s < b.t_s;
     if (replayed) b.replay.push_back({i.t_s, i.line, line_no});
   }
+  instructor_lines_up_to(std::numeric_limits<long>::max());
   return b;
 }
 
@@ -303,7 +326,7 @@ std::string CheckReplay(const BranchPoint& branch, const std::string& branch_db)
     if (!same(parent[i], own[i])) {
       return fmt::format(
           "the replay diverged from {} at {}: that run had inputs its journal does not hold (--answer, --opm, "
-          "--instructor?); this branch is not its history",
+          "--instructor for a procedure reading truth?); this branch is not its history",
           branch.parent.dir, util::FormatClock(own[i].empty() ? 0.0 : own[i][0]));
     }
   }
@@ -315,8 +338,11 @@ std::string CheckReplay(const BranchPoint& branch, const std::string& branch_db)
 }
 
 std::string BranchEventText(const BranchPoint& branch) {
+  // The operator's log: their inputs only (the instructor's lines are the instructor's record).
+  const auto operator_inputs = std::count_if(branch.replay.begin(), branch.replay.end(),
+                                             [](const control::TimedOperatorLine& l) { return !l.instructor; });
   return fmt::format("branch of {} at {} ({}): {} parent input(s) replayed; from here on this run's own",
-                     branch.parent.dir, util::FormatClock(branch.t_s), branch.label, branch.replay.size());
+                     branch.parent.dir, util::FormatClock(branch.t_s), branch.label, operator_inputs);
 }
 
 nlohmann::ordered_json BranchSummary(const BranchPoint& branch) {
@@ -325,7 +351,10 @@ nlohmann::ordered_json BranchSummary(const BranchPoint& branch) {
   j["parent_scenario_hash"] = branch.parent.scenario_hash;
   j["t_s"] = branch.t_s;
   j["at"] = branch.label;
-  j["inputs_replayed"] = branch.replay.size();
+  const auto instructor = std::count_if(branch.replay.begin(), branch.replay.end(),
+                                        [](const control::TimedOperatorLine& l) { return l.instructor; });
+  j["inputs_replayed"] = static_cast<std::ptrdiff_t>(branch.replay.size()) - instructor;
+  j["instructor_lines_replayed"] = instructor;
   return j;
 }
 

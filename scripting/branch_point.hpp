@@ -44,6 +44,9 @@ struct ParentRun {
   std::string mode;             // "console", "headless"
   double end_t_s = 0.0;         // the simulated time of its journal's last flush
   std::vector<JournalInput> inputs;
+  // The instructor's lines (live faults and their clearing); `seq` here is the number of
+  // operator inputs entered before the line (journal instructor_inputs.after_input).
+  std::vector<JournalInput> instructor_inputs;
 };
 
 // A mark: an instructor's named point (`mark NAME`, an operator-language line).

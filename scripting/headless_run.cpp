@@ -11,6 +11,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "control/instructor_language.hpp"
 #include "control/journal.hpp"
 #include "control/operator_language.hpp"
 #include "control/recorder.hpp"
@@ -133,7 +134,8 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
     // due at t (an answered prompt, a command for now) runs at the start of the next AdvanceTo.
     while (next_line < operator_lines.size() && operator_lines[next_line].t_s <= session->time()) {
       const control::TimedOperatorLine& line = operator_lines[next_line++];
-      const control::OperatorResult r = control::ExecuteOperatorLine(*session, line.line, engine.get());
+      const control::OperatorResult r = line.instructor ? control::ExecuteInstructorLine(*session, line.line)
+                                                        : control::ExecuteOperatorLine(*session, line.line, engine.get());
       if (r.ok) continue;
       session->Log(control::EventKind::kError, "operator", line.line + ": " + r.message);
       const bool replayed = o.branch && next_line <= o.branch->replay.size();  // issue 11: the parent's input

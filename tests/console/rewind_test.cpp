@@ -3,7 +3,8 @@
 // different inputs is a new run whose telemetry up to the branch time is the parent's, byte
 // for byte; a mark is a point to come back to; a procedure's prompt answered before the branch
 // is answered again by the replay, and one open at the branch point is the operator's again;
-// a bad rewind leaves the session as it was. Ctrl-R on the : line searches its history,
+// a bad rewind leaves the session as it was; the instructor's live faults are replayed in
+// their place among the operator's inputs. Ctrl-R on the : line searches its history,
 // which after a rewind holds the parent's lines.
 #include <unistd.h>
 
@@ -20,6 +21,7 @@
 #include "console/console_controller.hpp"
 #include "console/keys.hpp"
 #include "scripting/branch_point.hpp"
+#include "sim/faults.hpp"
 
 namespace tiltops::console {
 namespace {
@@ -118,6 +120,50 @@ TEST(ConsoleRewind, ARewoundSessionHasTheParentsTelemetryUpToTheBranchThenItsOwn
   EXPECT_DOUBLE_EQ(c.session().time(), 2400.0);
   c.Finish(1.0);
   EXPECT_EQ(Rows(b1 + "-b1/telemetry.csv", 2400.0, false), Rows(dir / "telemetry.csv", 2400.0, false));
+}
+
+TEST(ConsoleRewind, TheInstructorsLiveFaultsAreReplayedInTheirPlace) {
+  const fs::path dir = TempDir("live");
+  ConsoleOptions o = Options(dir);
+  o.instructor = true;
+  ConsoleController c(o);
+  c.AdvanceTo(1200.0);
+  Type(c, ":fault earth_sensor bias roll 0.1\n");
+  ASSERT_EQ(c.session().faults().size(), 1u) << c.message();
+  Type(c, ":pitch bias 0.02\n");
+  c.AdvanceTo(1800.0);
+  Type(c, ":mark biased\n:fault pivot stuck for 2h\n");
+  c.AdvanceTo(2400.0);
+  Type(c, ":fault clear 1\n");
+  c.AdvanceTo(3600.0);
+  ASSERT_EQ(c.session().instructor_inputs().size(), 3u);
+
+  // To a time: both faults and the clear, in their place; the telemetry is the parent's.
+  Type(c, ":rewind 00:50:00\n");
+  const std::string b1 = dir.string() + "-b1";
+  ASSERT_EQ(c.options().out_dir, b1) << c.message();
+  EXPECT_TRUE(Contains(c.message(), "2 input(s) replayed, 3 instructor line(s)")) << c.message();
+  ASSERT_EQ(c.session().faults().size(), 2u);
+  EXPECT_TRUE(c.session().faults()[0].cleared);
+  EXPECT_EQ(c.session().faults()[1].kind, sim::FaultKind::kPivotStuck);
+  for (const control::Event& e : c.session().events().events()) {
+    EXPECT_FALSE(Contains(e.text, "diverged")) << e.text;
+    EXPECT_FALSE(Contains(e.text, "fault")) << "the operator's log shows: " << e.text;
+  }
+  c.AdvanceTo(3600.0);
+  c.Finish(1.0);
+  EXPECT_EQ(Rows(b1 + "/telemetry.csv", 3000.0, false), Rows(dir / "telemetry.csv", 3000.0, false));
+  EXPECT_EQ(Rows(b1 + "/telemetry.csv", 3600.0, false), Rows(dir / "telemetry.csv", 3600.0, false))
+      << "no other input after the branch: the same run";
+
+  // To the mark: the bias (entered before it) is on, the stuck pivot (entered after) is not.
+  Type(c, ":rewind biased\n");
+  ASSERT_EQ(c.options().out_dir, b1 + "-b1") << c.message();
+  ASSERT_EQ(c.session().faults().size(), 1u);
+  EXPECT_EQ(c.session().faults()[0].kind, sim::FaultKind::kEarthSensorBias);
+  EXPECT_FALSE(c.session().faults()[0].cleared);
+  c.Finish(1.0);
+  EXPECT_EQ(Rows(b1 + "-b1/telemetry.csv", 1800.0, false), Rows(dir / "telemetry.csv", 1800.0, false));
 }
 
 TEST(ConsoleRewind, ABadRewindLeavesTheSessionAsItWas) {
