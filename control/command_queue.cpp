@@ -16,13 +16,21 @@ void AddTo(CommandQueue::Tally& tally, const Command& c) {
 int CommandQueue::Add(Command c) {
   c.id = last_id() + 1;
   commands_.push_back(std::move(c));
-  if (commands_.back().is_open()) open_.push_back(commands_.back().id);
-  return commands_.back().id;
+  next_event_valid_ = false;
+  const Command& added = commands_.back();
+  if (added.is_open()) {
+    // After every open command with a tag <= its own (their ids are smaller).
+    const auto at = std::upper_bound(open_.begin(), open_.end(), added.t_tag,
+                                     [this](double t, int id) { return t < Find(id)->t_tag; });
+    open_.insert(at, added.id);
+  }
+  return added.id;
 }
 
 void CommandQueue::Transition(int id, CommandState state, double t, std::string reason) {
   Command* c = Find(id);
   if (c == nullptr) return;
+  next_event_valid_ = false;
   c->state = state;
   switch (state) {
     case CommandState::kPlanned: break;
@@ -65,14 +73,13 @@ CommandQueue::Tally CommandQueue::Count() const {
 
 std::vector<const Command*> CommandQueue::Upcoming() const {
   std::vector<const Command*> out;
+  out.reserve(open_.size());
   for (int id : open_) out.push_back(Find(id));
-  std::stable_sort(out.begin(), out.end(), [](const Command* a, const Command* b) {
-    return a->t_tag < b->t_tag || (a->t_tag == b->t_tag && a->id < b->id);
-  });
   return out;
 }
 
 double CommandQueue::NextEventTime(double uplink_delay_s) const {
+  if (next_event_valid_ && next_event_delay_s_ == uplink_delay_s) return next_event_t_;
   double next = sim::kNever;
   for (int id : open_) {
     const Command& c = *Find(id);
@@ -82,6 +89,9 @@ double CommandQueue::NextEventTime(double uplink_delay_s) const {
       next = std::min(next, c.t_sent + uplink_delay_s);
     }
   }
+  next_event_t_ = next;
+  next_event_delay_s_ = uplink_delay_s;
+  next_event_valid_ = true;
   return next;
 }
 

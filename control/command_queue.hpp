@@ -47,6 +47,8 @@ class CommandQueue {
 
   // Open commands, soonest first (by t_tag, then id).
   std::vector<const Command*> Upcoming() const;
+  // The same order without a copy: ids of the open commands.
+  const std::vector<int>& open_ids() const { return open_; }
   // The earliest time an open command needs attention (its tag when planned, its
   // execution time when sent); kNever when none.
   double NextEventTime(double uplink_delay_s) const;
@@ -58,7 +60,12 @@ class CommandQueue {
   std::deque<Command> commands_;  // ids first_id_, first_id_ + 1, ...
   int first_id_ = 1;
   Tally retired_;
-  std::vector<int> open_;  // ids of open commands (the hot path never scans closed ones)
+  // Ids of the open commands, kept in Upcoming's order (t_tag, then id) as they are added:
+  // the hot path never scans closed ones and never sorts (a tag never changes).
+  std::vector<int> open_;
+  // NextEventTime's answer until a command is added or moves on (several calls a frame).
+  mutable double next_event_t_ = 0.0, next_event_delay_s_ = -1.0;
+  mutable bool next_event_valid_ = false;
   std::array<bool, kAxisCount> held_{};
 };
 

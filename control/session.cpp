@@ -156,8 +156,8 @@ void Session::RequestHalt(std::string why) {
 }
 
 double Session::NextCommandTime() const {
-  for (const Command* c : queue_.Upcoming()) {
-    if (c->kind != CommandKind::kPitchReference) return c->t_tag;
+  for (int id : queue_.open_ids()) {
+    if (const Command& c = *queue_.Find(id); c.kind != CommandKind::kPitchReference) return c.t_tag;
   }
   return sim::kNever;
 }
@@ -172,8 +172,8 @@ Eigen::Vector3d Session::FeedbackAttitude() const {
 double Session::ProjectedPivot() const {
   // The pivot now, plus what running or scheduled pulses and sent commands still add.
   double pivot = sim_.state()(sim::kPivot) + link_.commanded().RemainingPivotChange(t_);
-  for (const Command* c : queue_.Upcoming()) {
-    if (c->state == CommandState::kSent) pivot += c->pivot_delta();
+  for (int id : queue_.open_ids()) {
+    if (const Command& c = *queue_.Find(id); c.state == CommandState::kSent) pivot += c.pivot_delta();
   }
   return pivot;
 }
@@ -346,8 +346,8 @@ double Session::ScheduleRemaining() const {
   if (!scenario_.control.pivot.enabled || pivot_autoschedule_) return kNaN;
   // A pair serves the interval after it: the schedule runs dry one interval after its last pair.
   double last = last_pivot_pair_t_;
-  for (const Command* c : queue_.Upcoming()) {
-    if (c->kind == CommandKind::kPivotPair) last = std::max(last, c->t_tag);
+  for (int id : queue_.open_ids()) {
+    if (const Command& c = *queue_.Find(id); c.kind == CommandKind::kPivotPair) last = std::max(last, c.t_tag);
   }
   return last + scenario_.control.pivot.interval_s - t_;
 }
