@@ -1,7 +1,11 @@
 #include "control/telemetry_history.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 
 #include "util/demand.hpp"
 
@@ -62,6 +66,15 @@ std::optional<Channel> ParseChannel(std::string_view name) {
   return std::nullopt;
 }
 
+TelemetryHistory::Block TelemetryHistory::NewBlock() {
+  void* p = std::aligned_alloc(kBlockBytes, kBlockBytes);
+  if (p == nullptr) throw std::bad_alloc();
+  ::madvise(p, kBlockBytes, MADV_HUGEPAGE);  // advice only: 4-KiB pages where refused
+  return Block(static_cast<FrameRecord*>(p));  // FrameRecord is an implicit-lifetime type
+}
+
+void TelemetryHistory::FreeBlock::operator()(FrameRecord* p) const noexcept { std::free(p); }
+
 TelemetryHistory::TelemetryHistory(double head_s, double window_s) : head_s_(head_s), window_s_(window_s) {
   TILTOPS_DEMAND(head_s >= 0.0 && window_s > 0.0);
 }
@@ -75,9 +88,8 @@ const FrameRecord& TelemetryHistory::operator[](size_t i) const {
 void TelemetryHistory::PushRing(const FrameRecord& r) {
   const size_t end = ring_start_ + ring_count_;
   if (end == blocks_.size() * kBlockFrames) {
-    if (spare_.empty()) spare_.resize(kBlockFrames);
+    if (!spare_) spare_ = NewBlock();
     blocks_.push_back(std::move(spare_));
-    spare_ = Block();
   }
   blocks_[end / kBlockFrames][end % kBlockFrames] = r;
   ++ring_count_;

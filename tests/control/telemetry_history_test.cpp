@@ -95,9 +95,9 @@ TEST(TelemetryHistory, MemoryDoesNotGrowWithTheRun) {
   const size_t after_one_day = h.bytes_held();
   for (; t <= 20 * 86400.0; t += 2.0) h.Append(Frame(t));
   // The same, give or take the one block the window straddles.
-  EXPECT_LE(h.bytes_held(), after_one_day + 2048 * sizeof(FrameRecord));
+  EXPECT_LE(h.bytes_held(), after_one_day + TelemetryHistory::kBlockBytes);
   // About the window and head, not the run: 6 h + 1 h of 2-s frames plus two blocks.
-  EXPECT_LT(h.bytes_held(), (7 * 1800 + 3 * 2048) * sizeof(FrameRecord));
+  EXPECT_LT(h.bytes_held(), 7 * 1800 * sizeof(FrameRecord) + 3 * TelemetryHistory::kBlockBytes);
 }
 
 }  // namespace
