@@ -1,9 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Test files to leave out of this build (a regex on the file name): the sanitized pass of
+# `scripts/bootstrap.sh test` leaves out the multi-day physics replays it does not run.
+set(TILTOPS_TEST_EXCLUDE "" CACHE STRING "Regex of test files not to build")
+
 # One test executable per module; tests/<module>/ mirrors <module>/.
 foreach(module util sim control scripting plot console)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  if(TILTOPS_TEST_EXCLUDE)
+    list(FILTER sources EXCLUDE REGEX "${TILTOPS_TEST_EXCLUDE}")
+  endif()
   if(sources)
     add_executable(tiltops_${module}_tests ${sources})
     target_include_directories(tiltops_${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
