@@ -294,8 +294,7 @@ void BuildHistory(const control::Session& s, size_t limit, std::vector<HistoryRo
   for (auto it = all.rbegin(); it != all.rend() && out.size() < limit; ++it) {
     const Command& c = *it;
     if (c.is_open()) continue;
-    // Routine pitch-reference updates only when something went wrong with them.
-    if (c.kind == CommandKind::kPitchReference && c.state == CommandState::kExecuted) continue;
+    if (c.is_routine()) continue;
     out.push_back(HistoryRowOf(c));
   }
   // Older than the session keeps in memory (two days): from the journal, when it has one.

@@ -51,6 +51,9 @@ struct Command {
   double t_verified = kNaN;          // when it was verified or failed
   std::string verification_reason;   // what telemetry showed
 
+  // A routine pitch-reference update that executed: not history (the console's History and
+  // the journal's read-back show a pitch update only when something went wrong with it).
+  bool is_routine() const { return kind == CommandKind::kPitchReference && state == CommandState::kExecuted; }
   bool is_open() const {
     return state == CommandState::kPlanned || state == CommandState::kArmed ||
            state == CommandState::kSent;

@@ -36,15 +36,13 @@ constexpr CommandState kStates[] = {CommandState::kPlanned,  CommandState::kArme
 constexpr VerificationState kVerifications[] = {VerificationState::kNone, VerificationState::kPending,
                                                 VerificationState::kVerified, VerificationState::kFailed};
 
-bool Routine(const Command& c) { return c.kind == CommandKind::kPitchReference && c.state == CommandState::kExecuted; }
-
 }  // namespace
 
 std::vector<Journal::RetiredCommand> Journal::RetiredCommands(int before_id, size_t limit) const {
   std::vector<RetiredCommand> out;
   // Retired since the last flush: not in the database yet.
   for (auto it = retiring_.rbegin(); it != retiring_.rend() && out.size() < limit; ++it) {
-    if (it->id < before_id && !Routine(*it)) out.push_back({*it, DescribeArgs(*it)});
+    if (it->id < before_id && !it->is_routine()) out.push_back({*it, DescribeArgs(*it)});
   }
   if (db_ == nullptr || out.size() >= limit) return out;
   // The database holds what retired before the last flush: ids below the pending ones.
@@ -53,7 +51,7 @@ std::vector<Journal::RetiredCommand> Journal::RetiredCommands(int before_id, siz
   const char* kSql =
       "SELECT id, kind, source, origin, t_tag, state, t_created, t_armed, t_sent, t_executed, t_closed, planned, "
       "final_value, why, reason, verification, t_verified, verification_reason, args FROM commands "
-      "WHERE id < ?1 AND NOT (kind = ?3 AND state = ?4) ORDER BY id DESC LIMIT ?2";
+      "WHERE id < ?1 AND NOT (kind = ?3 AND state = ?4) ORDER BY id DESC LIMIT ?2";  // ?3, ?4: is_routine()
   if (sqlite3_prepare_v2(db_, kSql, -1, &raw, nullptr) != SQLITE_OK) {
     throw std::runtime_error("journal " + path_ + ": " + sqlite3_errmsg(db_));
   }

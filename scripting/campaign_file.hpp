@@ -64,7 +64,7 @@ struct Campaign {
   // a Monte Carlo of 100 runs x 3 days at full rate is 4 GB. The summary, hence every metric,
   // still sees every frame. "" or a period <= the frame period: every frame.
   std::string telemetry_every = "1m";
-  bool journal = false;     // each run keeps session.db (off by default: ~5 % of a run's CPU)
+  bool journal = false;     // each run keeps session.db (off by default: ~10 % of a run's CPU)
   std::vector<std::pair<std::string, std::string>> answers;  // --answer KEY=VALUE
   std::vector<std::string> metrics;                           // summary.json paths
   std::vector<Consistency> consistency;

@@ -81,7 +81,7 @@ std::vector<std::string> ChildArguments(const Json& manifest) {
   std::vector<std::string> args{"run"};
   if (const std::string p = manifest.at("procedure").get<std::string>(); !p.empty()) args.push_back(p);
   for (const char* a : {"--scenario", "scenario.lua", "--out", ".", "--quiet"}) args.emplace_back(a);
-  // A campaign reads summary.json: session.db (~5 % of a run's CPU) only when it asks.
+  // A campaign reads summary.json: session.db (~10 % of a run's CPU) only when it asks.
   if (!manifest.value("journal", false)) args.emplace_back("--no-journal");
   if (const std::string every = manifest.value("telemetry_every", ""); !every.empty()) {
     args.emplace_back("--telemetry-every");
