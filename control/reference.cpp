@@ -108,11 +108,12 @@ ReferenceModel::ReferenceModel(const sim::OrbitParams& orbit, double omega0_rad_
   if (!(el.a_m > kEarthRadius_m)) fail("orbit.a must exceed the Earth radius (m)", el.a_m);
   if (!(el.e >= 0.0 && el.e < 1.0)) fail("orbit.e must be in [0, 1)", el.e);
   if (!(omega0_rad_s > 0.0)) fail("omega0 must be > 0 rad/s", omega0_rad_s);
+  kepler_.emplace(el);
 }
 
 sim::OrbitElements ReferenceModel::ElementsAt(double t_s) const {
   if (secular_) return secular_->ElementsAt(orbit_.epoch_unix_s + t_s);  // issue 13
-  return sim::PropagateElements(orbit_.elements, t_s);
+  return kepler_->ElementsAt(t_s);
 }
 
 void ReferenceModel::PropagateSecular(std::shared_ptr<const sim::SecularOrbit> secular) {
@@ -122,7 +123,8 @@ void ReferenceModel::PropagateSecular(std::shared_ptr<const sim::SecularOrbit> s
 }
 
 sim::CartesianState ReferenceModel::StateAt(double t_s) const {
-  return sim::ElementsToState(ElementsAt(t_s));
+  if (secular_) return sim::ElementsToState(ElementsAt(t_s));
+  return kepler_->StateAt(t_s);
 }
 
 double ReferenceModel::TimeSinceNode(double t_s) const {

@@ -10,10 +10,11 @@
 // boresight and the Earth's axis (polarization fixed), as 3-2-1 angles from the orbit frame.
 #pragma once
 
-#include <memory>
 #include <array>
 #include <cstddef>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <utility>
 
 #include "sim/orbit.hpp"
@@ -92,6 +93,7 @@ class ReferenceModel {
   };
 
   sim::OrbitParams orbit_;
+  std::optional<sim::KeplerOrbit> kepler_;  // set once the orbit is checked
   double omega0_;
   std::shared_ptr<const TargetReference> target_;  // issue 14
   std::shared_ptr<const sim::SecularOrbit> secular_;  // issue 13

@@ -10,9 +10,7 @@
 
 namespace tiltops::sim {
 
-CartesianState Ephemeris::EciAt(double t_s) const {
-  return ElementsToState(PropagateElements(orbit_.elements, t_s));
-}
+CartesianState Ephemeris::EciAt(double t_s) const { return kepler_.StateAt(t_s); }
 
 Eigen::Vector3d Ephemeris::EcefAt(double t_s) const {
   return EciToEcef(unix_at(t_s)) * EciAt(t_s).r_m;

@@ -21,7 +21,7 @@ struct SubSatellitePoint {
 
 class Ephemeris {
  public:
-  explicit Ephemeris(const OrbitParams& orbit) : orbit_(orbit) {}
+  explicit Ephemeris(const OrbitParams& orbit) : orbit_(orbit), kepler_(orbit.elements) {}
 
   // t_s: seconds since the scenario epoch.
   CartesianState EciAt(double t_s) const;
@@ -32,6 +32,7 @@ class Ephemeris {
 
  private:
   OrbitParams orbit_;
+  KeplerOrbit kepler_;
 };
 
 // The slot check of a scenario: |λm(epoch) − slot| (wrapped), rad.

@@ -3,6 +3,9 @@
 //   perifocal: r = p/(1 + e cos ν) (cos ν, sin ν, 0),  v = √(μ/p) (−sin ν, e + cos ν, 0)
 //   ECI = R3(−Ω) R1(−i) R3(−ω) · perifocal  (3-1-3 rotation by Ω, i, ω)
 //   Eq. 8: t = (ω + ν)/ω0, the elapsed time from the ascending node of a near-circular orbit.
+//   ν from E: ν = E + 2 atan(β sin E / (1 − β cos E)), β = e/(1 + √(1 − e²)) (the half-angle
+//   formula without its quadrants). For e < 0.05, E = M + δ with δ by Newton from one sincos
+//   of M and the series of sin δ, cos δ (SolveKepler).
 //
 // StateToElements works in the node frame (node line, in-plane normal to it, orbit normal):
 // the argument of latitude u = ω + ν is measured directly from the node line, and ω from
@@ -83,17 +86,44 @@ double TrueToMeanAnomaly(double nu_rad, double e) {
   return WrapTwoPi(E - e * std::sin(E));
 }
 
-double MeanToTrueAnomaly(double M_rad, double e) {
-  CheckElliptic("MeanToTrueAnomaly", 1.0, e);
-  if (!std::isfinite(M_rad)) {
-    throw std::invalid_argument("MeanToTrueAnomaly: mean anomaly must be finite, got " +
-                                Fmt(M_rad));
+namespace {
+
+// Below this eccentricity (every geostationary orbit: e ≈ 1e-4) Kepler's equation is solved
+// for δ = E − M with one sincos of M: sin δ and cos δ come from their series (|δ| ≤ e/(1−e)
+// < 0.053, so the terms kept reach below 1e-20), and sin E, cos E by the addition theorem.
+// Above it, the bracketed Newton iteration on E. Both stop at the same tolerance.
+constexpr double kSeriesMaxE = 0.05;
+
+void SinCosSmall(double d, double& s, double& c) {
+  const double d2 = d * d;
+  s = d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (1.0 / 362880 + d2 * (-1.0 / 39916800))))));
+  c = 1.0 + d2 * (-0.5 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320 + d2 * (-1.0 / 3628800 + d2 * (1.0 / 479001600))))));
+}
+
+// E on M ∈ (−π, π] (M itself wrapped by the caller).
+EccentricAnomaly SolveKeplerWrapped(double M, double e) {
+  EccentricAnomaly out;
+  const double tol_scale = 4.0 * std::numeric_limits<double>::epsilon();
+  if (e < kSeriesMaxE) {
+    const double sM = std::sin(M), cM = std::cos(M);
+    double d = e * sM / (1.0 - e * cM);  // the first Newton step from δ = 0
+    double sd = 0.0, cd = 1.0;
+    for (int k = 0; k < 20; ++k) {
+      SinCosSmall(d, sd, cd);
+      const double sE = sM * cd + cM * sd, cE = cM * cd - sM * sd;
+      const double step = (d - e * sE) / (1.0 - e * cE);
+      d -= step;
+      if (std::abs(step) <= tol_scale * std::max(1.0, std::abs(M + d))) break;
+    }
+    SinCosSmall(d, sd, cd);
+    out.E = M + d;
+    out.sin_E = sM * cd + cM * sd;
+    out.cos_E = cM * cd - sM * sd;
+    return out;
   }
-  // Solve on M ∈ (−π, π]; the start E0 = M + 0.85 e sign(sin M) (Danby) converges for every
-  // e < 1, and f(E) = E − e sin E − M is monotone, so Newton steps are bounded by a bisection
-  // bracket [−π, π] that keeps it safe near e → 1.
-  double M = WrapTwoPi(M_rad);
-  if (M > kPi) M -= kTwoPi;
+  // The start E0 = M + 0.85 e sign(sin M) (Danby) converges for every e < 1, and
+  // f(E) = E − e sin E − M is monotone, so Newton steps are bounded by a bisection bracket
+  // [−π, π] that keeps it safe near e → 1.
   double lo = -kPi, hi = kPi;
   double E = M + 0.85 * e * (std::sin(M) >= 0.0 ? 1.0 : -1.0);
   if (E <= lo || E >= hi) E = M;
@@ -105,11 +135,44 @@ double MeanToTrueAnomaly(double M_rad, double e) {
     if (!(E_next > lo && E_next < hi)) E_next = 0.5 * (lo + hi);
     const double step = std::abs(E_next - E);
     E = E_next;
-    if (step <= 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(E))) break;
+    if (step <= tol_scale * std::max(1.0, std::abs(E))) break;
   }
-  const double nu = 2.0 * std::atan2(std::sqrt(1.0 + e) * std::sin(0.5 * E),
-                                     std::sqrt(1.0 - e) * std::cos(0.5 * E));
-  return WrapTwoPi(nu);
+  out.E = E;
+  out.sin_E = std::sin(E);
+  out.cos_E = std::cos(E);
+  return out;
+}
+
+// ν from E: ν = E + 2 atan(β sin E / (1 − β cos E)), β = e / (1 + √(1 − e²)): the
+// half-angle formula without its quadrant bookkeeping, and exact at e = 0.
+double TrueFromEccentric(const EccentricAnomaly& a, double e, double beta) {
+  if (e == 0.0) return WrapTwoPi(a.E);
+  return WrapTwoPi(a.E + 2.0 * std::atan(beta * a.sin_E / (1.0 - beta * a.cos_E)));
+}
+
+double Beta(double e) { return e / (1.0 + std::sqrt(1.0 - e * e)); }
+
+}  // namespace
+
+EccentricAnomaly SolveKepler(double M_rad, double e) {
+  CheckElliptic("SolveKepler", 1.0, e);
+  if (!std::isfinite(M_rad)) {
+    throw std::invalid_argument("SolveKepler: mean anomaly must be finite, got " + Fmt(M_rad));
+  }
+  double M = WrapTwoPi(M_rad);
+  if (M > kPi) M -= kTwoPi;
+  return SolveKeplerWrapped(M, e);
+}
+
+double MeanToTrueAnomaly(double M_rad, double e) {
+  CheckElliptic("MeanToTrueAnomaly", 1.0, e);
+  if (!std::isfinite(M_rad)) {
+    throw std::invalid_argument("MeanToTrueAnomaly: mean anomaly must be finite, got " +
+                                Fmt(M_rad));
+  }
+  double M = WrapTwoPi(M_rad);
+  if (M > kPi) M -= kTwoPi;
+  return TrueFromEccentric(SolveKeplerWrapped(M, e), e, Beta(e));
 }
 
 CartesianState ElementsToState(const OrbitElements& el, double mu) {
@@ -190,6 +253,53 @@ OrbitElements PropagateElements(const OrbitElements& el, double dt_s, double mu)
   OrbitElements out = el;
   out.nu_rad = MeanToTrueAnomaly(M, el.e);
   return out;
+}
+
+KeplerOrbit::KeplerOrbit(const OrbitElements& el, double mu) : el_(el), mu_(mu) {
+  CheckElliptic("KeplerOrbit", el.a_m, el.e);
+  CheckMu("KeplerOrbit", mu);
+  n_ = MeanMotion(el.a_m, mu);
+  M0_ = TrueToMeanAnomaly(el.nu_rad, el.e);
+  beta_ = Beta(el.e);
+  root_ = std::sqrt(1.0 - el.e * el.e);
+  const Eigen::Matrix3d Q = RotZ(el.raan_rad) * RotX(el.i_rad) * RotZ(el.argp_rad);
+  P_ = Q.col(0);
+  Qv_ = Q.col(1);
+}
+
+EccentricAnomaly KeplerOrbit::Solve(double dt_s) const {
+  if (!std::isfinite(dt_s)) {
+    throw std::invalid_argument("KeplerOrbit: dt must be finite, got " + Fmt(dt_s));
+  }
+  // As PropagateElements: n·dt reduced modulo 2π before it is added.
+  double M = WrapTwoPi(M0_ + std::fmod(n_ * dt_s, kTwoPi));
+  if (M > kPi) M -= kTwoPi;
+  return SolveKeplerWrapped(M, el_.e);
+}
+
+OrbitElements KeplerOrbit::ElementsAt(double dt_s) const {
+  OrbitElements out = el_;
+  out.nu_rad = TrueFromEccentric(Solve(dt_s), el_.e, beta_);
+  return out;
+}
+
+CartesianState KeplerOrbit::StateFrom(const EccentricAnomaly& E) const {
+  // Perifocal from E: r = a (cos E − e, √(1−e²) sin E),  v = √(μa)/r (−sin E, √(1−e²) cos E).
+  const double a = el_.a_m;
+  const double r = a * (1.0 - el_.e * E.cos_E);
+  const double x = a * (E.cos_E - el_.e), y = a * root_ * E.sin_E;
+  const double k = std::sqrt(mu_ * a) / r;
+  const double vx = -k * E.sin_E, vy = k * root_ * E.cos_E;
+  return CartesianState{x * P_ + y * Qv_, vx * P_ + vy * Qv_};
+}
+
+CartesianState KeplerOrbit::StateAt(double dt_s) const { return StateFrom(Solve(dt_s)); }
+
+KeplerOrbit::Sample KeplerOrbit::At(double dt_s) const {
+  const EccentricAnomaly E = Solve(dt_s);
+  Sample s{el_, StateFrom(E)};
+  s.elements.nu_rad = TrueFromEccentric(E, el_.e, beta_);
+  return s;
 }
 
 Eigen::Matrix3d OrbitFrame(const CartesianState& s) {

@@ -1,10 +1,13 @@
 // Facts about sim/orbit.cpp: element/state conversions invert each other, Kepler's
-// equation is solved, two-body propagation is periodic, conserves energy and angular
+// equation is solved (on both sides of the small-e series branch), KeplerOrbit is the
+// element-by-element propagation, two-body propagation is periodic, conserves energy and angular
 // momentum, agrees with an independent numerical integration of r'' = −μ r/|r|³, and
 // Eq. 8 gives the time since the ascending node.
 #include "sim/orbit.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -132,6 +135,52 @@ TEST(OrbitTest, MeanToTrueAnomalySolvesKeplersEquation) {
   // Circular orbit: all anomalies coincide.
   EXPECT_NEAR(MeanToTrueAnomaly(1.234, 0.0), 1.234, 1e-15);
   EXPECT_THROW(MeanToTrueAnomaly(1.0, 1.0), std::invalid_argument);
+}
+
+TEST(OrbitTest, SolveKeplerIsAccurateOnBothSidesOfTheSeriesBranch) {
+  // Below e = 0.05 E comes from one sincos of M and series in δ = E − M; above, from Newton
+  // on E. Either way: Kepler's equation to rounding, sin E and cos E consistent with E, and
+  // no step in E where the branch changes.
+  for (double e : {0.0, 1e-9, 7e-5, 2e-3, 0.0499999, 0.05, 0.05000001, 0.3, 0.95}) {
+    for (int k = -720; k <= 720; ++k) {
+      const double M = rad(0.25 * k + 0.01);
+      const EccentricAnomaly a = SolveKepler(M, e);
+      ASSERT_GT(a.E, -kPi - 1e-12);
+      ASSERT_LE(a.E, kPi + 1e-12);
+      // Rounding of E − e sin E itself: a few ulp of |M|.
+      const double tol = 16.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(M));
+      EXPECT_NEAR(AngleDiff(a.E - e * std::sin(a.E), M), 0.0, tol) << "e=" << e << " M=" << M;
+      EXPECT_NEAR(a.sin_E, std::sin(a.E), 1e-15);
+      EXPECT_NEAR(a.cos_E, std::cos(a.E), 1e-15);
+    }
+  }
+  for (double M : {-3.0, -1.0, 0.5, 2.0, 3.1}) {
+    EXPECT_NEAR(SolveKepler(M, std::nextafter(0.05, 0.0)).E, SolveKepler(M, 0.05).E, 1e-14);
+  }
+  EXPECT_THROW(SolveKepler(1.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(SolveKepler(std::nan(""), 0.1), std::invalid_argument);
+}
+
+TEST(OrbitTest, KeplerOrbitIsPropagateElementsAndElementsToState) {
+  // The precomputed propagator (the per-frame path) against the element-by-element one.
+  for (const OrbitElements& el : ElementSets()) {
+    const KeplerOrbit orbit(el);
+    for (double dt : {0.0, 1.0, 3600.0, 43082.0, 86164.1, 1e6, 3.1e7, -5000.0}) {
+      const OrbitElements ref = PropagateElements(el, dt);
+      const CartesianState s_ref = ElementsToState(ref);
+      const KeplerOrbit::Sample got = orbit.At(dt);
+      EXPECT_NEAR(AngleDiff(got.elements.nu_rad, ref.nu_rad), 0.0, 1e-13) << "dt=" << dt;
+      EXPECT_NEAR(AngleDiff(orbit.ElementsAt(dt).nu_rad, ref.nu_rad), 0.0, 1e-13);
+      EXPECT_EQ(got.elements.a_m, el.a_m);
+      EXPECT_EQ(got.elements.raan_rad, el.raan_rad);
+      const double r = s_ref.r_m.norm(), v = s_ref.v_m_s.norm();
+      EXPECT_LT((got.state.r_m - s_ref.r_m).norm(), 1e-13 * r) << "dt=" << dt << " e=" << el.e;
+      EXPECT_LT((got.state.v_m_s - s_ref.v_m_s).norm(), 1e-13 * v) << "dt=" << dt << " e=" << el.e;
+      EXPECT_LT((orbit.StateAt(dt).r_m - got.state.r_m).norm(), 1e-9);
+    }
+  }
+  EXPECT_THROW(KeplerOrbit(OrbitElements{42164e3, 1.2, 0, 0, 0, 0}), std::invalid_argument);
+  EXPECT_THROW(KeplerOrbit(PaperElements()).StateAt(std::nan("")), std::invalid_argument);
 }
 
 TEST(OrbitTest, PropagationOverOnePeriodReturnsToTheStart) {
