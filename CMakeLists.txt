@@ -42,6 +42,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 # For the campaign store (issue 12), linked as SQLite::SQLite3 where it is used.
 find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)  # the telemetry writer's thread
 
 add_library(tiltops_warnings INTERFACE)
 target_compile_options(tiltops_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

@@ -1,5 +1,6 @@
 #include "control/recorder.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cstring>
@@ -145,7 +146,7 @@ Recorder::Recorder(const std::string& dir) : dir_(dir) {
   if (ec || !std::filesystem::is_directory(dir)) {
     throw std::invalid_argument("cannot create output folder " + dir + ": " + (ec ? ec.message() : "not a folder"));
   }
-  telemetry_ = RowFile(dir + "/telemetry.csv", kTelemetryFlushBytes);
+  telemetry_file_ = RowFile(dir + "/telemetry.csv", kTelemetryFlushBytes);
   events_ = RowFile(dir + "/events.csv", kEventsFlushBytes);
   operator_ = RowFile(dir + "/operator.txt", 0);
   events_.Append("seq,t_s,kind,source,command_id,text\n");
@@ -164,7 +165,11 @@ Recorder::~Recorder() = default;
 
 void Recorder::CheckFiles() {
   if (!error_.empty()) return;
-  for (const RowFile* f : {&telemetry_, &events_, &operator_, &commands_}) {
+  if (telemetry_ && telemetry_->failed()) {
+    error_ = telemetry_->error();
+    return;
+  }
+  for (const RowFile* f : {&telemetry_file_, &events_, &operator_, &commands_}) {
     if (f->failed()) {
       error_ = f->error();
       return;
@@ -188,8 +193,14 @@ void Recorder::WriteHeaderOnce() {
   }
   for (const std::string& name : extra_columns_) header += ',' + name;
   header += '\n';
-  telemetry_.Append(header);
-  telemetry_.Flush();
+  std::vector<int> decimals;
+  for (int i = 0; i < kChannelCount; ++i) decimals.push_back(InfoOf(static_cast<Channel>(i)).decimals);
+  decimals.insert(decimals.end(), extra_columns_.size(), 4);
+  row_.assign(decimals.size(), 0.0);
+  telemetry_ = std::make_unique<TelemetryWriter>(std::move(telemetry_file_), std::move(decimals), threaded_writer_);
+  telemetry_->AppendText(std::move(header));
+  telemetry_->Flush();
+  CheckFiles();
 }
 
 bool Recorder::WantsFrame(double t) {
@@ -201,26 +212,13 @@ bool Recorder::WantsFrame(double t) {
 
 void Recorder::WriteFrame(const FrameRecord& r, const std::vector<double>& extra) {
   WriteHeaderOnce();
-  // At most 48 characters a value: the row fits what is reserved.
-  char* const row = telemetry_.Reserve((kChannelCount + extra_columns_.size()) * 48 + 2);
-  char* p = row;
-  static const std::array<int, kChannelCount> kDecimals = [] {
-    std::array<int, kChannelCount> d{};
-    for (int i = 0; i < kChannelCount; ++i) d[static_cast<size_t>(i)] = InfoOf(static_cast<Channel>(i)).decimals;
-    return d;
-  }();
-  for (int i = 0; i < kChannelCount; ++i) {
-    if (i > 0) *p++ = ',';
-    p = WriteFixed(p, r[static_cast<size_t>(i)], kDecimals[static_cast<size_t>(i)]);
-  }
+  std::copy(r.begin(), r.end(), row_.begin());
   // Issue 14: the per-station columns; a frame replayed from history has no values (nan).
   for (size_t i = 0; i < extra_columns_.size(); ++i) {
-    *p++ = ',';
-    p = WriteFixed(p, i < extra.size() ? extra[i] : std::numeric_limits<double>::quiet_NaN(), 4);
+    row_[kChannelCount + i] = i < extra.size() ? extra[i] : std::numeric_limits<double>::quiet_NaN();
   }
-  *p++ = '\n';
-  telemetry_.Commit(p);
-  if (telemetry_.failed()) CheckFiles();
+  telemetry_->AppendRow(row_.data());
+  if (telemetry_->failed()) CheckFiles();
 }
 
 void Recorder::WriteEvent(const Event& e) {
@@ -252,7 +250,7 @@ void Recorder::WriteOperatorInput(double t, const std::string& line) {
 
 void Recorder::Flush() {
   WriteHeaderOnce();
-  telemetry_.Flush();
+  telemetry_->Flush();
   events_.Flush();
   operator_.Flush();
   CheckFiles();

@@ -1,5 +1,6 @@
 // The run folder: everything a session did, as files a user can read, plot and replay.
-//   telemetry.csv  one row per telemetry frame (streamed in 1 MiB of whole rows)
+//   telemetry.csv  one row per telemetry frame (streamed in 1 MiB of whole rows, formatted
+//                  beside the session: control/telemetry_writer.hpp)
 //   events.csv     every command transition, operator action, procedure event (streamed;
 //                  written through at every event that is not a routine command transition)
 //   operator.txt   every operator input with its simulated time tag: an --operator file
@@ -13,6 +14,7 @@
 // space left on device"), Session::AdvanceTo stops the run on it and Finish throws it.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,7 @@
 #include "control/event_log.hpp"
 #include "control/row_file.hpp"
 #include "control/telemetry_history.hpp"
+#include "control/telemetry_writer.hpp"
 
 namespace tiltops::control {
 
@@ -38,6 +41,9 @@ class Recorder {
   // telemetry.csv keeps the first frame at or after each multiple of `every_s` (0: every
   // frame). WantsFrame(t) says whether the frame at t is one (and moves on when it is).
   void SetTelemetryEvery(double every_s) { telemetry_every_s_ = every_s; }
+  // telemetry.csv formatted on a thread of its own (control/telemetry_writer.hpp); by
+  // default where there is a second core. Before the first frame.
+  void SetThreadedWriter(bool threaded) { threaded_writer_ = threaded; }
   bool WantsFrame(double t);
   void WriteFrame(const FrameRecord& r, const std::vector<double>& extra = {});
   void WriteEvent(const Event& e);
@@ -58,7 +64,11 @@ class Recorder {
   void CheckFiles();
 
   std::string dir_;
-  RowFile telemetry_, events_, operator_, commands_;
+  RowFile telemetry_file_;  // until the header: then the writer's
+  std::unique_ptr<TelemetryWriter> telemetry_;
+  std::vector<double> row_;
+  bool threaded_writer_ = TelemetryWriter::SecondCoreFree();
+  RowFile events_, operator_, commands_;
   std::string error_;
   void WriteHeaderOnce();
   std::vector<std::string> extra_columns_;

@@ -47,8 +47,11 @@ TEST(LongRunMemory, PeakRssDoesNotGrowWithTheRun) {
   // run holds half of it. After that, commands leave memory two days after they close
   // (control/command_queue.hpp) and only the event log grows (≈ 40 kB a day): from 3 to
   // 10 days the peak may grow by allocator noise, not by 4320 pitch commands a day
-  // (≈ 1.2 MB a day before they were retired).
-  EXPECT_LT(ten_days - one_day, 22.0);
+  // (≈ 1.2 MB a day before they were retired). Between 1 and 10 days: the window's second
+  // half (≈ 15 MB), two days of commands kept after closing (≈ 2.5 MB), the telemetry
+  // writer's rows in flight (≤ 0.3 MB) and allocator slack; measured 21.6 MB before the
+  // writer thread and 21.9 MB with it.
+  EXPECT_LT(ten_days - one_day, 24.0);
   EXPECT_LT(ten_days - three_days, 7 * 0.6);
   EXPECT_LT(ten_days, 80.0);
 }

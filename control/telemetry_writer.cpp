@@ -1,0 +1,113 @@
+#include "control/telemetry_writer.hpp"
+
+#include <utility>
+
+#include "control/recorder.hpp"
+
+namespace tiltops::control {
+
+bool TelemetryWriter::SecondCoreFree() { return std::thread::hardware_concurrency() >= 2; }
+
+TelemetryWriter::TelemetryWriter(RowFile file, std::vector<int> decimals, bool threaded)
+    : file_(std::move(file)), decimals_(std::move(decimals)) {
+  current_.values.reserve(kBatchRows * decimals_.size());
+  if (threaded) worker_ = std::thread([this] { Run(); });
+}
+
+TelemetryWriter::~TelemetryWriter() {
+  Flush();
+  if (worker_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_ = true;
+    }
+    work_.notify_one();
+    worker_.join();
+  }
+}
+
+std::string TelemetryWriter::error() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return error_;
+}
+
+void TelemetryWriter::AppendText(std::string text) {
+  if (current_rows_ > 0) Submit(false);  // a batch writes its text first: keep the order
+  current_.text += text;
+}
+
+void TelemetryWriter::AppendRow(const double* values) {
+  current_.values.insert(current_.values.end(), values, values + decimals_.size());
+  if (++current_rows_ == kBatchRows) Submit(false);
+}
+
+void TelemetryWriter::Flush() {
+  Submit(true);
+  if (!worker_.joinable()) return;
+  std::unique_lock<std::mutex> lock(mu_);
+  done_.wait(lock, [this] { return completed_ == submitted_; });
+}
+
+void TelemetryWriter::Submit(bool flush) {
+  Batch batch = std::move(current_);
+  batch.flush = flush;
+  current_ = Batch{};
+  current_.values.reserve(kBatchRows * decimals_.size());
+  current_rows_ = 0;
+  if (!worker_.joinable()) {
+    Write(batch);
+    return;
+  }
+  {
+    std::unique_lock<std::mutex> lock(mu_);
+    space_.wait(lock, [this] { return queue_.size() < kMaxQueued; });
+    queue_.push_back(std::move(batch));
+    ++submitted_;
+  }
+  work_.notify_one();
+}
+
+void TelemetryWriter::Write(Batch& batch) {
+  if (!batch.text.empty()) file_.Append(batch.text);
+  const size_t n = decimals_.size();
+  const size_t rows = n == 0 ? 0 : batch.values.size() / n;
+  const double* v = batch.values.data();
+  for (size_t r = 0; r < rows; ++r, v += n) {
+    // At most 48 characters a value (WriteFixed): the row fits what is reserved.
+    char* p = file_.Reserve(n * 48 + 2);
+    for (size_t i = 0; i < n; ++i) {
+      if (i > 0) *p++ = ',';
+      p = WriteFixed(p, v[i], decimals_[i]);
+    }
+    *p++ = '\n';
+    file_.Commit(p);
+  }
+  if (batch.flush) file_.Flush();
+  if (file_.failed() && !failed_.load(std::memory_order_relaxed)) {
+    std::lock_guard<std::mutex> lock(mu_);
+    error_ = file_.error();
+    failed_.store(true, std::memory_order_release);
+  }
+}
+
+void TelemetryWriter::Run() {
+  for (;;) {
+    Batch batch;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      work_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stop_, and nothing left
+      batch = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    space_.notify_one();
+    Write(batch);
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      ++completed_;
+    }
+    done_.notify_all();
+  }
+}
+
+}  // namespace tiltops::control
