@@ -1,5 +1,7 @@
 #include "control/telemetry_writer.hpp"
 
+#include <pthread.h>
+
 #include <utility>
 
 #include "control/recorder.hpp"
@@ -91,6 +93,7 @@ void TelemetryWriter::Write(Batch& batch) {
 }
 
 void TelemetryWriter::Run() {
+  pthread_setname_np(pthread_self(), "tiltops-tlm");  // as `top -H` and perf show it
   for (;;) {
     Batch batch;
     {

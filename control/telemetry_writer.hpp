@@ -50,9 +50,11 @@ class TelemetryWriter {
     std::vector<double> values;  // rows × columns
     bool flush = false;          // Flush the file after it
   };
-  static constexpr size_t kBatchRows = 128;
-  // The session waits beyond this: at most ≈ 0.3 MB of rows in flight (51 columns).
-  static constexpr size_t kMaxQueued = 6;
+  // A batch is one wake-up of the writer (a futex call when it sleeps): 512 rows make them
+  // rare (≈ 340 for 4 days of 2-s frames). The session waits beyond kMaxQueued batches: with
+  // the one being written and the one being filled, at most 5 × 242 kB in flight (59 columns).
+  static constexpr size_t kBatchRows = 512;
+  static constexpr size_t kMaxQueued = 3;
 
   void Submit(bool flush);
   void Write(Batch& batch);  // on the worker (or inline)

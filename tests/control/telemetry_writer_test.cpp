@@ -54,7 +54,7 @@ TEST(TelemetryWriter, ThreadedAndInlineWriteTheSameFile) {
   const fs::path dir = fs::temp_directory_path() / "tiltops-telemetry-writer-test";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const int rows = 20 * 128 + 17;  // whole batches and a part of one
+  const int rows = 5 * 512 + 17;  // whole batches and a part of one
   const std::string inline_text = Write(dir / "inline.csv", false, rows, false);
   const std::string threaded_text = Write(dir / "threaded.csv", true, rows, true);
   EXPECT_EQ(threaded_text, inline_text);

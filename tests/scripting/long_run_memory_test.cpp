@@ -49,7 +49,7 @@ TEST(LongRunMemory, PeakRssDoesNotGrowWithTheRun) {
   // 10 days the peak may grow by allocator noise, not by 4320 pitch commands a day
   // (≈ 1.2 MB a day before they were retired). Between 1 and 10 days: the window's second
   // half (≈ 15 MB), two days of commands kept after closing (≈ 2.5 MB), the telemetry
-  // writer's rows in flight (≤ 0.3 MB) and allocator slack; measured 21.6 MB before the
+  // writer's rows in flight (≤ 1.2 MB) and allocator slack; measured 21.6 MB before the
   // writer thread and 21.9 MB with it.
   EXPECT_LT(ten_days - one_day, 24.0);
   EXPECT_LT(ten_days - three_days, 7 * 0.6);
