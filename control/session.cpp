@@ -23,19 +23,6 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-// Accumulates wall time into a counter for the lifetime of the scope.
-class ScopedTimer {
- public:
-  explicit ScopedTimer(double& sink) : sink_(sink), start_(Clock::now()) {}
-  ~ScopedTimer() { sink_ += Seconds(start_, Clock::now()); }
-  ScopedTimer(const ScopedTimer&) = delete;
-  ScopedTimer& operator=(const ScopedTimer&) = delete;
-
- private:
-  double& sink_;
-  Clock::time_point start_;
-};
-
 // What the ground filter knows of the environment: the field the torquer works against
 // (its f(t, x) of Eq. 33 has the torquer torque only), not the truth's disturbances.
 sim::Scenario EstimatorScenario(sim::Scenario s) {
@@ -186,6 +173,7 @@ AdvanceResult Session::AdvanceTo(double t_end) {
   const double pitch_dt = scenario_.control.pitch.update_s;
   const double torquer_dt = scenario_.control.torquer.update_s;
   long instants = 0;
+  lap_ = Clock::now();
   try {
     while (t_ <= t_end) {
       if (stop_check_ && ++instants % 256 == 0 && stop_check_()) return {AdvanceResult::Status::kHalted, "stopped"};
@@ -198,15 +186,13 @@ AdvanceResult Session::AdvanceTo(double t_end) {
       // Where an input may change without a restart: the solver must not step past it.
       const double t_hold = std::min({t_pitch, queue_.NextEventTime(scenario_.control.uplink_delay_s), link_.NextDelivery()});
       if (t_next > t_end) {
-        ScopedTimer timer(timing_.sim_s);
         sim_.AdvanceTo(t_end, t_hold);
+        Charge(timing_.sim_s);
         t_ = t_end;
         break;
       }
-      {
-        ScopedTimer timer(timing_.sim_s);
-        sim_.AdvanceTo(t_next, t_hold);
-      }
+      sim_.AdvanceTo(t_next, t_hold);
+      Charge(timing_.sim_s);
       t_ = t_next;
       link_.DeliverDue();  // issue 11: delayed commands reaching the spacecraft now
       if (t_ == t_frame) {
@@ -216,7 +202,6 @@ AdvanceResult Session::AdvanceTo(double t_end) {
         if (recorder_ && recorder_->failed()) return {AdvanceResult::Status::kFailed, recorder_->error()};
       }
       {
-        ScopedTimer timer(timing_.control_s);
         if (t_ == t_pitch) {
           PitchCycle();
           ++pitch_index_;
@@ -228,12 +213,13 @@ AdvanceResult Session::AdvanceTo(double t_end) {
         }
         TopUpPivotSchedule();
         ProcessDueCommands();
+        Charge(timing_.control_s);
       }
       if (host_ != nullptr && host_->NextWakeTime() <= t_) {
-        ScopedTimer timer(timing_.procedure_s);
         host_->Wake(t_);
-        ScopedTimer control_timer(timing_.control_s);
+        Charge(timing_.procedure_s);
         ProcessDueCommands();  // what the procedure commanded for now
+        Charge(timing_.control_s);
       }
       if (halt_) return {AdvanceResult::Status::kHalted, halt_why_};
       if (t_ == t_end && t_next == t_end) {
@@ -253,16 +239,21 @@ AdvanceResult Session::AdvanceTo(double t_end) {
   return {};
 }
 
+void Session::Charge(double& sink) {
+  const Clock::time_point now = Clock::now();
+  sink += Seconds(lap_, now);
+  lap_ = now;
+}
+
 // --------------------------------------------------------------------------- frame
 
 void Session::ProcessFrame() {
   const sim::TelemetryFrame f = sim_.SampleTelemetry();
   if (!link_.Downlinks()) return OnFrameLost();  // issue 11: a telemetry gap
   if (scenario_.estimator.enabled) {
-    ScopedTimer timer(timing_.ekf_s);
     ekf_.ProcessFrame(f, link_.commanded());
+    Charge(timing_.ekf_s);
   }
-  ScopedTimer timer(timing_.record_s);
   FrameInputs in;
   in.t_s = t_;
   in.ref = reference_.PaperAt(t_, &in.t_node_s);
@@ -313,9 +304,10 @@ void Session::ProcessFrame() {
   last_frame_t_ = t_;
   RunDetection(r);
   CheckLimits(&r);
+  Charge(timing_.record_s);
   if (host_ != nullptr) {
-    ScopedTimer proc_timer(timing_.procedure_s);
     host_->OnFrame(r);
+    Charge(timing_.procedure_s);
   }
 }
 

@@ -93,7 +93,9 @@ class ProcedureHost {
   virtual void OnFrame(const FrameRecord&) {}  // watchdogs, wait_for predicates
 };
 
-// Where the session spent its wall time (summary.json "performance").
+// Where the session spent its wall time (summary.json "performance"): the time in AdvanceTo, by phase: the truth (CVODE), the EKF, the ground loop and the
+// command queue, the frame's record (reference, service, history, files, journal, alarms),
+// procedures. Each instant is in exactly one phase: they add up to the time in AdvanceTo.
 struct SessionTiming {
   double sim_s = 0.0, ekf_s = 0.0, control_s = 0.0, record_s = 0.0, procedure_s = 0.0;
 };
@@ -307,6 +309,10 @@ class Session {
   double last_es_t_ = kNaN, torquer_agreed_t_ = kNaN;  // the latest frame with Earth-sensor data; with the torquer flag as commanded
   double last_pivot_pair_t_ = -sim::kNever;  // the latest pivot pair executed (or schedule taken over)
   SessionTiming timing_;
+  // The wall clock's last reading: each phase is charged the time since the previous one
+  // ended, so that the phases add up to the loop's time and none is counted twice.
+  std::chrono::steady_clock::time_point lap_{};
+  void Charge(double& sink);
   std::function<bool()> stop_check_;
 };
 

@@ -66,6 +66,12 @@ if python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['tracki
 else
   bad "summary.json parses"
 fi
+# Each instant of the loop is in one phase: the phases add up to at most the run's wall time.
+if python3 -c "import json,sys; p=json.load(open(sys.argv[1]))['performance']; parts=sum(p[k] for k in ('sim_s','ekf_s','control_s','record_s','procedure_s')); assert min(p[k] for k in ('sim_s','ekf_s','control_s','record_s','procedure_s')) >= 0; assert parts <= p['wall_s'] + 1e-3, (parts, p['wall_s'])" "$work/run1/summary.json"; then
+  ok "summary.json's phases add up to at most wall_s"
+else
+  bad "summary.json's phases add up to at most wall_s" "$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['performance'])" "$work/run1/summary.json")"
+fi
 grep -q "pivot_pair,ground_loop" "$work/run1/commands.csv" && ok "commands.csv lists ground-loop pivot pairs" || bad "commands.csv lists pivot pairs"
 
 # Determinism and operator replay: same inputs, byte-identical telemetry.
