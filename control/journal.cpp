@@ -54,10 +54,6 @@ CREATE VIEW transitions AS
   SELECT seq, t_s, command_id, text FROM events WHERE kind = 'command' AND command_id > 0;
 )sql";
 
-void BindReal(sqlite3_stmt* s, int i, double v) {
-  if (std::isfinite(v)) sqlite3_bind_double(s, i, v);
-  else sqlite3_bind_null(s, i);
-}
 void BindText(sqlite3_stmt* s, int i, const std::string& v) {
   sqlite3_bind_text(s, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
 }
@@ -132,9 +128,22 @@ Journal::Journal(const std::string& path, const JournalRunInfo& info) : path_(pa
     throw std::runtime_error(fmt::format("journal {}: {}", path, e.what()));
   }
   last_flush_ = std::chrono::steady_clock::now();
+  // Its own thread where there is a second core, and where SQLite lets two threads share
+  // one connection (serialized mode: the session's thread prepares and reads on it too).
+  if (std::thread::hardware_concurrency() >= 2 && sqlite3_threadsafe() == 1) {
+    worker_ = std::thread([this] { Run(); });
+  }
 }
 
 Journal::~Journal() {
+  if (worker_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_ = true;
+    }
+    work_.notify_one();
+    worker_.join();  // after what was handed over is written
+  }
   for (auto* s : statements_) sqlite3_finalize(s);
   if (db_) sqlite3_close(db_);
 }
@@ -165,7 +174,9 @@ void Journal::OnFrame(const Session& session) {
     next_tlm_t_ = (std::floor((*f)[kChT] / kTelemetryEvery_s) + 1.0) * kTelemetryEvery_s;
   }
   const auto now = std::chrono::steady_clock::now();
-  if (std::chrono::duration<double>(now - last_flush_).count() >= kFlushWall_s) Flush(session);
+  if (++frames_since_flush_ >= kFlushFrames || std::chrono::duration<double>(now - last_flush_).count() >= kFlushWall_s) {
+    Submit(session);  // no wait
+  }
 }
 
 void Journal::WriteCommands(const Session& session) {
@@ -192,105 +203,198 @@ void Journal::WriteCommands(const Session& session) {
 }
 
 void Journal::WriteCommand(const Command& c) {
-  sqlite3_stmt* s = upsert_command_;
-  sqlite3_bind_int(s, 1, c.id);
-  BindText(s, 2, std::string(ToString(c.kind)));
-  BindText(s, 3, std::string(ToString(c.source)));
-  BindText(s, 4, c.origin);
-  BindReal(s, 5, c.t_tag);
-  BindText(s, 6, std::string(ToString(c.state)));
-  BindReal(s, 7, c.t_created);
-  BindReal(s, 8, c.t_armed);
-  BindReal(s, 9, c.t_sent);
-  BindReal(s, 10, c.t_executed);
-  BindReal(s, 11, c.t_closed);
-  BindReal(s, 12, c.planned);
-  BindReal(s, 13, c.final_value);
-  BindText(s, 14, DescribeArgs(c));
-  BindText(s, 15, c.why);
-  BindText(s, 16, c.reason);
-  BindText(s, 17, std::string(ToString(c.verification)));
-  BindReal(s, 18, c.t_verified);
-  BindText(s, 19, c.verification_reason);
-  BindText(s, 20, "K" + std::to_string(c.orbit_knowledge));  // issue 13: the knowledge it was planned with
-  if (sqlite3_step(s) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db_));
-  sqlite3_reset(s);
+  Row& s = Add(upsert_command_);
+  s.Int(1, c.id);
+  s.Text(2, std::string(ToString(c.kind)));
+  s.Text(3, std::string(ToString(c.source)));
+  s.Text(4, c.origin);
+  s.Real(5, c.t_tag);
+  s.Text(6, std::string(ToString(c.state)));
+  s.Real(7, c.t_created);
+  s.Real(8, c.t_armed);
+  s.Real(9, c.t_sent);
+  s.Real(10, c.t_executed);
+  s.Real(11, c.t_closed);
+  s.Real(12, c.planned);
+  s.Real(13, c.final_value);
+  s.Text(14, DescribeArgs(c));
+  s.Text(15, c.why);
+  s.Text(16, c.reason);
+  s.Text(17, std::string(ToString(c.verification)));
+  s.Real(18, c.t_verified);
+  s.Text(19, c.verification_reason);
+  s.Text(20, "K" + std::to_string(c.orbit_knowledge));  // issue 13: the knowledge it was planned with
 }
 
 void Journal::Flush(const Session& session) {
+  Submit(session);
+  Wait();
+}
+
+void Journal::Submit(const Session& session) {
   last_flush_ = std::chrono::steady_clock::now();
-  try {
-    Exec("BEGIN");
+  frames_since_flush_ = 0;
+  {
     const auto& events = session.events().events();
     for (; events_done_ < events.size(); ++events_done_) {
       const Event& e = events[events_done_];
-      sqlite3_stmt* s = insert_event_;
-      sqlite3_bind_int64(s, 1, e.seq);
-      sqlite3_bind_double(s, 2, e.t_s);
-      BindText(s, 3, std::string(ToString(e.kind)));
-      BindText(s, 4, e.source);
-      BindText(s, 5, e.text);
-      if (e.command_id > 0) sqlite3_bind_int(s, 6, e.command_id);
-      else sqlite3_bind_null(s, 6);
-      if (sqlite3_step(s) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db_));
-      sqlite3_reset(s);
+      Row& s = Add(insert_event_);
+      s.Int(1, e.seq);
+      s.Double(2, e.t_s);
+      s.Text(3, std::string(ToString(e.kind)));
+      s.Text(4, e.source);
+      s.Text(5, e.text);
+      if (e.command_id > 0) s.Int(6, e.command_id);
+      else s.Null(6);
       if (e.command_id > 0) touched_commands_.push_back(e.command_id);
     }
     WriteCommands(session);
     const auto& inputs = session.operator_inputs();
     for (; inputs_done_ < inputs.size(); ++inputs_done_) {
-      sqlite3_stmt* s = insert_input_;
-      sqlite3_bind_int64(s, 1, static_cast<sqlite3_int64>(inputs_done_ + 1));
-      sqlite3_bind_double(s, 2, inputs[inputs_done_].first);
-      BindText(s, 3, inputs[inputs_done_].second);
-      if (sqlite3_step(s) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db_));
-      sqlite3_reset(s);
+      Row& s = Add(insert_input_);
+      s.Int(1, static_cast<std::int64_t>(inputs_done_ + 1));
+      s.Double(2, inputs[inputs_done_].first);
+      s.Text(3, inputs[inputs_done_].second);
     }
     const auto& checks = session.checks();
     for (; checks_done_ < checks.size(); ++checks_done_) {
       const CheckRecord& c = checks[checks_done_];
-      sqlite3_stmt* s = insert_check_;
-      sqlite3_bind_int64(s, 1, static_cast<sqlite3_int64>(checks_done_ + 1));
-      sqlite3_bind_double(s, 2, c.t_s);
-      BindText(s, 3, c.procedure);
-      BindText(s, 4, c.text);
-      sqlite3_bind_int(s, 5, c.passed ? 1 : 0);
-      sqlite3_bind_int(s, 6, c.fatal ? 1 : 0);
-      if (sqlite3_step(s) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db_));
-      sqlite3_reset(s);
+      Row& s = Add(insert_check_);
+      s.Int(1, static_cast<std::int64_t>(checks_done_ + 1));
+      s.Double(2, c.t_s);
+      s.Text(3, c.procedure);
+      s.Text(4, c.text);
+      s.Int(5, c.passed ? 1 : 0);
+      s.Int(6, c.fatal ? 1 : 0);
     }
     for (const Alarm& a : session.alarms()) {
       auto it = alarm_state_.find(a.id);
       const std::pair<bool, bool> state{a.active, a.acknowledged};
       if (it != alarm_state_.end() && it->second == state) continue;
       alarm_state_[a.id] = state;
-      sqlite3_stmt* s = upsert_alarm_;
-      sqlite3_bind_int(s, 1, a.id);
-      BindText(s, 2, a.key);
-      BindText(s, 3, a.text);
-      sqlite3_bind_double(s, 4, a.t_raised);
-      sqlite3_bind_int(s, 5, a.active ? 1 : 0);
-      sqlite3_bind_int(s, 6, a.acknowledged ? 1 : 0);
-      if (sqlite3_step(s) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db_));
-      sqlite3_reset(s);
+      Row& s = Add(upsert_alarm_);
+      s.Int(1, a.id);
+      s.Text(2, a.key);
+      s.Text(3, a.text);
+      s.Double(4, a.t_raised);
+      s.Int(5, a.active ? 1 : 0);
+      s.Int(6, a.acknowledged ? 1 : 0);
     }
     for (const auto& row : tlm_pending_) {
-      sqlite3_stmt* s = insert_tlm_;
-      for (size_t i = 0; i < row.size(); ++i) BindReal(s, static_cast<int>(i + 1), row[i]);
-      if (sqlite3_step(s) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db_));
-      sqlite3_reset(s);
+      Row& s = Add(insert_tlm_);
+      for (size_t i = 0; i < row.size(); ++i) s.Real(static_cast<int>(i + 1), row[i]);
     }
     tlm_pending_.clear();
     WriteFaults(session);  // issue 11: the instructor's record (journal_faults.cpp)
-    sqlite3_bind_double(update_flushed_, 1, session.time());
-    if (sqlite3_step(update_flushed_) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db_));
-    sqlite3_reset(update_flushed_);
+  }
+  pending_.flushed_t_s = session.time();
+  Batch batch = std::move(pending_);
+  pending_ = Batch{};
+  if (!worker_.joinable()) {
+    Execute(batch);
+    return;
+  }
+  {
+    std::unique_lock<std::mutex> lock(mu_);
+    // Bounded: a flush is a quarter second of the session's work, its rows a tenth of that.
+    done_.wait(lock, [this] { return queue_.size() < 4; });
+    queue_.push_back(std::move(batch));
+    ++submitted_;
+  }
+  work_.notify_one();
+}
+
+void Journal::Execute(Batch& batch) {
+  auto step = [this](sqlite3_stmt* s) {
+    if (sqlite3_step(s) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db_));
+    sqlite3_reset(s);
+  };
+  try {
+    Exec("BEGIN");
+    for (const Row& row : batch.rows) {
+      for (size_t k = 0; k < row.values.size(); ++k) {
+        const Value& v = row.values[k];
+        const int i = static_cast<int>(k + 1);
+        switch (v.kind) {
+          case Value::Kind::kNull: sqlite3_bind_null(row.stmt, i); break;
+          case Value::Kind::kInt: sqlite3_bind_int64(row.stmt, i, v.i); break;
+          case Value::Kind::kReal: sqlite3_bind_double(row.stmt, i, v.d); break;
+          case Value::Kind::kText: BindText(row.stmt, i, v.text); break;
+        }
+      }
+      step(row.stmt);
+    }
+    sqlite3_bind_double(update_flushed_, 1, batch.flushed_t_s);
+    step(update_flushed_);
     Exec("COMMIT");
   } catch (const std::exception& e) {
-    error_ = fmt::format("journal {}: {}", path_, e.what());
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    std::lock_guard<std::mutex> lock(mu_);
+    error_ = fmt::format("journal {}: {}", path_, e.what());
   }
 }
+
+void Journal::Run() {
+  for (;;) {
+    Batch batch;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      work_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stop_, and nothing left
+      batch = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    Execute(batch);
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      ++completed_;
+    }
+    done_.notify_all();
+  }
+}
+
+void Journal::Wait() const {
+  if (!worker_.joinable()) return;
+  std::unique_lock<std::mutex> lock(mu_);
+  done_.wait(lock, [this] { return completed_ == submitted_; });
+}
+
+std::string Journal::error() const {
+  Wait();
+  std::lock_guard<std::mutex> lock(mu_);
+  return error_;
+}
+
+Journal::Value& Journal::Row::At(int index) {
+  if (values.size() < static_cast<size_t>(index)) values.resize(static_cast<size_t>(index));
+  return values[static_cast<size_t>(index - 1)];
+}
+void Journal::Row::Int(int index, std::int64_t v) {
+  Value& x = At(index);
+  x.kind = Value::Kind::kInt;
+  x.i = v;
+}
+void Journal::Row::Double(int index, double v) {
+  Value& x = At(index);
+  x.kind = Value::Kind::kReal;
+  x.d = v;
+}
+void Journal::Row::Real(int index, double v) {
+  if (std::isfinite(v)) Double(index, v);
+  else Null(index);
+}
+void Journal::Row::Text(int index, std::string v) {
+  Value& x = At(index);
+  x.kind = Value::Kind::kText;
+  x.text = std::move(v);
+}
+void Journal::Row::Null(int index) { At(index).kind = Value::Kind::kNull; }
+
+Journal::Row& Journal::Add(sqlite3_stmt* stmt) {
+  pending_.rows.push_back(Row{stmt, {}});
+  return pending_.rows.back();
+}
+
 
 std::unique_ptr<Journal> MakeRunJournal(const Session& session, const std::string& dir,
                                         const std::string& mode, const std::string& procedure,

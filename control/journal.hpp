@@ -5,21 +5,29 @@
 // every command with its final life cycle, alarms and acknowledgements, checks, and the
 // telemetry decimated to one row a simulated minute (the full rate stays in telemetry.csv).
 //
-// Writes are grouped into one transaction per Flush, and the session flushes at most every
-// kFlushWall_s of wall time (checked at frame boundaries), at the end, and when asked. In
+// Writes are grouped into one transaction per flush, and the session flushes every
+// kFlushWall_s of wall time or kFlushFrames frames (checked at frame boundaries), at the
+// end, and when asked. The
+// rows of a flush are collected on the session's thread (copies: the session goes on) and
+// executed on the journal's own thread where there is a second core, inline otherwise;
+// Flush() returns when they are committed, the periodic flush of OnFrame does not wait. In
 // WAL mode a committed transaction is in the -wal file once write() returns, so a kill -9
-// of the process at any moment loses at most the work since the last flush and never
-// leaves the database unreadable (SQLite's atomic commit). A power cut may lose more
+// of the process at any moment loses at most the work since the last committed flush and
+// never leaves the database unreadable (SQLite's atomic commit). A power cut may lose more
 // (synchronous = NORMAL): this journal protects against crashes, not against the disk.
 //
 // The schema is stable and versioned (PRAGMA user_version = kSchemaVersion); see README.
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "control/command.hpp"
@@ -53,6 +61,9 @@ std::string HashText(const std::string& text);
 class Journal {
  public:
   static constexpr double kFlushWall_s = 0.25;
+  // And at least every this many frames (an hour of 2-s frames): a fast headless run's
+  // flushes stay small (their rows are copies in memory until committed).
+  static constexpr long kFlushFrames = 1800;
   static constexpr double kTelemetryEvery_s = 60.0;
 
   // Creates (or replaces) `path`. Throws std::runtime_error naming the file on failure.
@@ -61,13 +72,13 @@ class Journal {
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;
 
-  // At every frame: buffers the minute telemetry and flushes when kFlushWall_s of wall
-  // time has passed since the last flush.
+  // At every frame: buffers the minute telemetry and flushes, without waiting, when
+  // kFlushWall_s of wall time or kFlushFrames frames have passed since the last flush.
   void OnFrame(const Session& session);
   // A command leaving the session's memory (CommandQueue::Retire): kept until the next
   // flush writes its final row.
   void OnRetire(const Command& c) { retiring_.push_back(c); }
-  // Writes everything new in the session in one transaction.
+  // Writes everything new in the session in one transaction; returns once it is committed.
   void Flush(const Session& session);
   // Commands that have left the session's memory (ids below `before_id`), newest first, at
   // most `limit`, leaving out the routine pitch updates that executed (what the console's
@@ -77,11 +88,38 @@ class Journal {
     std::string args;  // DescribeArgs as written
   };
   std::vector<RetiredCommand> RetiredCommands(int before_id, size_t limit) const;
-  // The last flush that failed (empty when all went well).
-  const std::string& error() const { return error_; }
+  // The last flush that failed (empty when all went well); waits for the flushes under way.
+  std::string error() const;
   const std::string& path() const { return path_; }
 
  private:
+  // One statement execution, collected on the session's thread: its parameters by index.
+  struct Value {
+    enum class Kind : unsigned char { kNull, kInt, kReal, kText } kind = Kind::kNull;
+    std::int64_t i = 0;
+    double d = 0.0;
+    std::string text;
+  };
+  struct Row {
+    sqlite3_stmt* stmt = nullptr;
+    std::vector<Value> values;  // values[k] binds parameter k + 1
+    Value& At(int index);
+    void Int(int index, std::int64_t v);
+    void Double(int index, double v);  // as sqlite3_bind_double (NaN is stored as NULL)
+    void Real(int index, double v);    // NULL unless finite
+    void Text(int index, std::string v);
+    void Null(int index);
+  };
+  struct Batch {
+    std::vector<Row> rows;
+    double flushed_t_s = 0.0;
+  };
+  Row& Add(sqlite3_stmt* stmt);
+  void Submit(const Session& session);  // collects a flush and hands it over
+  void Execute(Batch& batch);           // one transaction (the journal's thread, or inline)
+  void Run();
+  void Wait() const;                    // until every batch handed over is done
+
   void Exec(const char* sql);
   sqlite3_stmt* Prepare(const char* sql);
   void WriteCommands(const Session& session);
@@ -113,7 +151,16 @@ class Journal {
   std::vector<std::vector<double>> tlm_pending_;
   double next_tlm_t_ = 0.0;
   std::chrono::steady_clock::time_point last_flush_;
-  std::string error_;
+  Batch pending_;  // the flush being collected
+  long frames_since_flush_ = 0;
+
+  mutable std::mutex mu_;
+  mutable std::condition_variable work_, done_;
+  std::deque<Batch> queue_;
+  long submitted_ = 0, completed_ = 0;
+  bool stop_ = false;
+  std::string error_;  // under mu_
+  std::thread worker_;
 };
 
 // The journal of a run folder: DIR/session.db for `session`'s scenario (its file read back
