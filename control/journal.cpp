@@ -69,7 +69,7 @@ std::string HashText(const std::string& text) {
   return fmt::format("{:016x}", h);
 }
 
-Journal::Journal(const std::string& path, const JournalRunInfo& info) : path_(path) {
+Journal::Journal(const std::string& path, const JournalRunInfo& info, bool threaded) : path_(path) {
   std::error_code ec;
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix, ec);
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
@@ -128,12 +128,10 @@ Journal::Journal(const std::string& path, const JournalRunInfo& info) : path_(pa
     throw std::runtime_error(fmt::format("journal {}: {}", path, e.what()));
   }
   last_flush_ = std::chrono::steady_clock::now();
-  // Its own thread where there is a second core, and where SQLite lets two threads share
-  // one connection (serialized mode: the session's thread prepares and reads on it too).
-  if (std::thread::hardware_concurrency() >= 2 && sqlite3_threadsafe() == 1) {
-    worker_ = std::thread([this] { Run(); });
-  }
+  if (threaded && sqlite3_threadsafe() == 1) worker_ = std::thread([this] { Run(); });
 }
+
+bool Journal::SecondCoreFree() { return std::thread::hardware_concurrency() >= 2 && sqlite3_threadsafe() == 1; }
 
 Journal::~Journal() {
   if (worker_.joinable()) {

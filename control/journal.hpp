@@ -67,7 +67,11 @@ class Journal {
   static constexpr double kTelemetryEvery_s = 60.0;
 
   // Creates (or replaces) `path`. Throws std::runtime_error naming the file on failure.
-  Journal(const std::string& path, const JournalRunInfo& info);
+  // `threaded`: commit on a thread of its own (by default where SecondCoreFree()).
+  Journal(const std::string& path, const JournalRunInfo& info, bool threaded = SecondCoreFree());
+  // A second core, and SQLite in serialized mode (the session's thread prepares and reads
+  // on the connection the journal's thread writes with).
+  static bool SecondCoreFree();
   ~Journal();
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;

@@ -52,15 +52,21 @@ TEST(Journal, HashIsFnv1a64) {
   EXPECT_EQ(HashText("a"), "af63dc4c8601ec8c");
 }
 
-TEST(Journal, HoldsWhatTheSessionDid) {
-  const std::string path = TempDb("holds");
+// The journal commits on a thread of its own where there is a second core, inline
+// otherwise: both ways are tested.
+class JournalBothWays : public ::testing::TestWithParam<bool> {};
+INSTANTIATE_TEST_SUITE_P(Journal, JournalBothWays, ::testing::Values(false, true),
+                         [](const auto& p) { return p.param ? "Threaded" : "Inline"; });
+
+TEST_P(JournalBothWays, HoldsWhatTheSessionDid) {
+  const std::string path = TempDb(GetParam() ? "holds-threaded" : "holds-inline");
   Session session(testing::KoreasatScenario());
   JournalRunInfo info;
   info.scenario_name = "koreasat";
   info.scenario_text = "return {}";
   info.seed = 7;
   info.mode = "test";
-  session.AttachJournal(std::make_unique<Journal>(path, info));
+  session.AttachJournal(std::make_unique<Journal>(path, info, GetParam()));
   ASSERT_TRUE(session.AdvanceTo(1800.0).ok());
   session.RecordOperatorInput("note hello");
   session.RecordCheck("t", true, "a check", false);
@@ -92,6 +98,36 @@ TEST(Journal, HoldsWhatTheSessionDid) {
   EXPECT_EQ(db.Scalar("SELECT value FROM run WHERE key = 'flushed_t_s'"), 7200.0);
   // No truth column in what the journal keeps.
   EXPECT_EQ(db.Scalar("SELECT count(*) FROM pragma_table_info('telemetry') WHERE name IN ('roll_deg', 'yaw_deg')"), 0.0);
+}
+
+// Inline and threaded, the same session leaves the same rows (the threaded journal's
+// periodic flushes do not wait, its Flush does).
+TEST(Journal, ThreadedAndInlineHoldTheSameRows) {
+  auto run = [](bool threaded) {
+    const std::string path = TempDb(threaded ? "same-threaded" : "same-inline");
+    Session session(testing::KoreasatScenario());
+    JournalRunInfo info;
+    info.scenario_name = "koreasat";
+    info.mode = "test";
+    session.AttachJournal(std::make_unique<Journal>(path, info, threaded));
+    EXPECT_TRUE(session.AdvanceTo(3 * 86400.0).ok());  // commands retire after two days
+    session.Finish(0.0);
+    EXPECT_TRUE(session.journal()->error().empty()) << session.journal()->error();
+    Db db(path);
+    std::string all;
+    for (const char* sql : {
+             "SELECT group_concat(id || ',' || state || ',' || ifnull(t_executed, '') || ',' || args, ';') FROM "
+             "(SELECT * FROM commands ORDER BY id)",
+             "SELECT group_concat(seq || ',' || t_s || ',' || text, ';') FROM (SELECT * FROM events ORDER BY seq)",
+             "SELECT group_concat(t_s || ',' || roll_est_deg || ',' || nis, ';') FROM (SELECT * FROM telemetry ORDER BY t_s)",
+             "SELECT group_concat(id || ',' || active || ',' || text, ';') FROM (SELECT * FROM alarms ORDER BY id)",
+             "SELECT value FROM run WHERE key = 'flushed_t_s'"}) {
+      all += db.Text(sql) + "\n";
+    }
+    EXPECT_GT(db.Scalar("SELECT count(*) FROM commands"), 12000.0);  // 4,320 pitch updates a day
+    return all;
+  };
+  EXPECT_EQ(run(true), run(false));
 }
 
 TEST(Journal, RefusesAnUnwritablePathNamingIt) {
