@@ -69,7 +69,8 @@ std::string HashText(const std::string& text) {
   return fmt::format("{:016x}", h);
 }
 
-Journal::Journal(const std::string& path, const JournalRunInfo& info, bool threaded) : path_(path) {
+Journal::Journal(const std::string& path, const JournalRunInfo& info, bool threaded)
+    : path_(path), worker_("tiltops-journal", 4, [this](Batch& batch) { Execute(batch); }) {
   std::error_code ec;
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix, ec);
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
@@ -128,20 +129,13 @@ Journal::Journal(const std::string& path, const JournalRunInfo& info, bool threa
     throw std::runtime_error(fmt::format("journal {}: {}", path, e.what()));
   }
   last_flush_ = std::chrono::steady_clock::now();
-  if (threaded && sqlite3_threadsafe() == 1) worker_ = std::thread([this] { Run(); });
+  if (threaded && sqlite3_threadsafe() == 1) worker_.Start();
 }
 
 bool Journal::SecondCoreFree() { return std::thread::hardware_concurrency() >= 2 && sqlite3_threadsafe() == 1; }
 
 Journal::~Journal() {
-  if (worker_.joinable()) {
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      stop_ = true;
-    }
-    work_.notify_one();
-    worker_.join();  // after what was handed over is written
-  }
+  worker_.Stop();  // after what was handed over is written
   for (auto* s : statements_) sqlite3_finalize(s);
   if (db_) sqlite3_close(db_);
 }
@@ -226,7 +220,7 @@ void Journal::WriteCommand(const Command& c) {
 
 void Journal::Flush(const Session& session) {
   Submit(session);
-  Wait();
+  worker_.Wait();
 }
 
 void Journal::Submit(const Session& session) {
@@ -288,18 +282,7 @@ void Journal::Submit(const Session& session) {
   pending_.flushed_t_s = session.time();
   Batch batch = std::move(pending_);
   pending_ = Batch{};
-  if (!worker_.joinable()) {
-    Execute(batch);
-    return;
-  }
-  {
-    std::unique_lock<std::mutex> lock(mu_);
-    // Bounded: a flush is a quarter second of the session's work, its rows a tenth of that.
-    done_.wait(lock, [this] { return queue_.size() < 4; });
-    queue_.push_back(std::move(batch));
-    ++submitted_;
-  }
-  work_.notify_one();
+  worker_.Submit(std::move(batch));
 }
 
 void Journal::Execute(Batch& batch) {
@@ -332,33 +315,8 @@ void Journal::Execute(Batch& batch) {
   }
 }
 
-void Journal::Run() {
-  for (;;) {
-    Batch batch;
-    {
-      std::unique_lock<std::mutex> lock(mu_);
-      work_.wait(lock, [this] { return stop_ || !queue_.empty(); });
-      if (queue_.empty()) return;  // stop_, and nothing left
-      batch = std::move(queue_.front());
-      queue_.pop_front();
-    }
-    Execute(batch);
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      ++completed_;
-    }
-    done_.notify_all();
-  }
-}
-
-void Journal::Wait() const {
-  if (!worker_.joinable()) return;
-  std::unique_lock<std::mutex> lock(mu_);
-  done_.wait(lock, [this] { return completed_ == submitted_; });
-}
-
 std::string Journal::error() const {
-  Wait();
+  worker_.Wait();
   std::lock_guard<std::mutex> lock(mu_);
   return error_;
 }

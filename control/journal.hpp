@@ -20,16 +20,14 @@
 #pragma once
 
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
-#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "control/batch_worker.hpp"
 #include "control/command.hpp"
 
 struct sqlite3;
@@ -121,8 +119,6 @@ class Journal {
   Row& Add(sqlite3_stmt* stmt);
   void Submit(const Session& session);  // collects a flush and hands it over
   void Execute(Batch& batch);           // one transaction (the journal's thread, or inline)
-  void Run();
-  void Wait() const;                    // until every batch handed over is done
 
   void Exec(const char* sql);
   sqlite3_stmt* Prepare(const char* sql);
@@ -158,13 +154,11 @@ class Journal {
   Batch pending_;  // the flush being collected
   long frames_since_flush_ = 0;
 
-  mutable std::mutex mu_;
-  mutable std::condition_variable work_, done_;
-  std::deque<Batch> queue_;
-  long submitted_ = 0, completed_ = 0;
-  bool stop_ = false;
-  std::string error_;  // under mu_
-  std::thread worker_;
+  mutable std::mutex mu_;  // error_
+  std::string error_;
+  // Last: its thread uses the rest. Bounded: a flush is a quarter second of the session's
+  // work at most, its rows a tenth of that.
+  BatchWorker<Batch> worker_;
 };
 
 // The journal of a run folder: DIR/session.db for `session`'s scenario (its file read back

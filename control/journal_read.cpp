@@ -39,7 +39,7 @@ constexpr VerificationState kVerifications[] = {VerificationState::kNone, Verifi
 }  // namespace
 
 std::vector<Journal::RetiredCommand> Journal::RetiredCommands(int before_id, size_t limit) const {
-  Wait();  // what was handed over is in the database
+  worker_.Wait();  // what was handed over is in the database
   std::vector<RetiredCommand> out;
   // Retired since the last flush: not in the database yet.
   for (auto it = retiring_.rbegin(); it != retiring_.rend() && out.size() < limit; ++it) {

@@ -1,7 +1,6 @@
 #include "control/telemetry_writer.hpp"
 
-#include <pthread.h>
-
+#include <thread>
 #include <utility>
 
 #include "control/recorder.hpp"
@@ -11,21 +10,16 @@ namespace tiltops::control {
 bool TelemetryWriter::SecondCoreFree() { return std::thread::hardware_concurrency() >= 2; }
 
 TelemetryWriter::TelemetryWriter(RowFile file, std::vector<int> decimals, bool threaded)
-    : file_(std::move(file)), decimals_(std::move(decimals)) {
+    : file_(std::move(file)),
+      decimals_(std::move(decimals)),
+      worker_("tiltops-tlm", kMaxQueued, [this](Batch& batch) { Write(batch); }) {
   current_.values.reserve(kBatchRows * decimals_.size());
-  if (threaded) worker_ = std::thread([this] { Run(); });
+  if (threaded) worker_.Start();
 }
 
 TelemetryWriter::~TelemetryWriter() {
   Flush();
-  if (worker_.joinable()) {
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      stop_ = true;
-    }
-    work_.notify_one();
-    worker_.join();
-  }
+  worker_.Stop();
 }
 
 std::string TelemetryWriter::error() const {
@@ -45,9 +39,7 @@ void TelemetryWriter::AppendRow(const double* values) {
 
 void TelemetryWriter::Flush() {
   Submit(true);
-  if (!worker_.joinable()) return;
-  std::unique_lock<std::mutex> lock(mu_);
-  done_.wait(lock, [this] { return completed_ == submitted_; });
+  worker_.Wait();
 }
 
 void TelemetryWriter::Submit(bool flush) {
@@ -56,17 +48,7 @@ void TelemetryWriter::Submit(bool flush) {
   current_ = Batch{};
   current_.values.reserve(kBatchRows * decimals_.size());
   current_rows_ = 0;
-  if (!worker_.joinable()) {
-    Write(batch);
-    return;
-  }
-  {
-    std::unique_lock<std::mutex> lock(mu_);
-    space_.wait(lock, [this] { return queue_.size() < kMaxQueued; });
-    queue_.push_back(std::move(batch));
-    ++submitted_;
-  }
-  work_.notify_one();
+  worker_.Submit(std::move(batch));
 }
 
 void TelemetryWriter::Write(Batch& batch) {
@@ -89,27 +71,6 @@ void TelemetryWriter::Write(Batch& batch) {
     std::lock_guard<std::mutex> lock(mu_);
     error_ = file_.error();
     failed_.store(true, std::memory_order_release);
-  }
-}
-
-void TelemetryWriter::Run() {
-  pthread_setname_np(pthread_self(), "tiltops-tlm");  // as `top -H` and perf show it
-  for (;;) {
-    Batch batch;
-    {
-      std::unique_lock<std::mutex> lock(mu_);
-      work_.wait(lock, [this] { return stop_ || !queue_.empty(); });
-      if (queue_.empty()) return;  // stop_, and nothing left
-      batch = std::move(queue_.front());
-      queue_.pop_front();
-    }
-    space_.notify_one();
-    Write(batch);
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      ++completed_;
-    }
-    done_.notify_all();
   }
 }
 

@@ -10,14 +10,12 @@
 #pragma once
 
 #include <atomic>
-#include <condition_variable>
 #include <cstddef>
-#include <deque>
 #include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "control/batch_worker.hpp"
 #include "control/row_file.hpp"
 
 namespace tiltops::control {
@@ -40,7 +38,7 @@ class TelemetryWriter {
   void Flush();
 
   size_t columns() const { return decimals_.size(); }
-  bool threaded() const { return worker_.joinable(); }
+  bool threaded() const { return worker_.threaded(); }
   bool failed() const { return failed_.load(std::memory_order_acquire); }
   std::string error() const;
 
@@ -58,21 +56,16 @@ class TelemetryWriter {
 
   void Submit(bool flush);
   void Write(Batch& batch);  // on the worker (or inline)
-  void Run();
 
   RowFile file_;  // touched by the worker only, once it runs
   std::vector<int> decimals_;
   Batch current_;
   size_t current_rows_ = 0;
 
-  mutable std::mutex mu_;
-  std::condition_variable work_, space_, done_;
-  std::deque<Batch> queue_;
-  long submitted_ = 0, completed_ = 0;
-  bool stop_ = false;
+  mutable std::mutex mu_;  // error_
   std::string error_;
   std::atomic<bool> failed_{false};
-  std::thread worker_;
+  BatchWorker<Batch> worker_;  // last: its thread uses the rest
 };
 
 }  // namespace tiltops::control
