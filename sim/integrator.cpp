@@ -7,6 +7,7 @@
 
 #include <stdexcept>
 
+#include "sim/serial_vector_ops.hpp"
 #include "util/demand.hpp"
 
 namespace tiltops::sim {
@@ -62,6 +63,9 @@ CvodeIntegrator::CvodeIntegrator(int n, RhsFn rhs, void* user, double rtol,
   ctx_.reset(ctx);
   y_.reset(CheckPtr(N_VNew_Serial(n, ctx), "N_VNew_Serial"));
   atol_.reset(CheckPtr(N_VNew_Serial(n, ctx), "N_VNew_Serial"));
+  // Before CVODE clones them: its working vectors inherit the compiled operations.
+  UseCompiledSerialOps(V(y_.get()));
+  UseCompiledSerialOps(V(atol_.get()));
   for (int k = 0; k < n; ++k) {
     N_VGetArrayPointer(V(y_.get()))[k] = 0.0;
     N_VGetArrayPointer(V(atol_.get()))[k] = atol[static_cast<size_t>(k)];
