@@ -17,10 +17,23 @@ using Index = sunindextype;
 Index Length(N_Vector v) { return NV_LENGTH_S(v); }
 double* Data(N_Vector v) { return NV_DATA_S(v); }
 
+// f(i) for i in [0, n), in order. The truth state's eight elements get a loop of fixed
+// count, unrolled: at that length an operation is otherwise mostly loop control.
+constexpr Index kTruthLength = 8;
+template <typename F>
+inline void ForEach(Index n, F f) {
+  if (n == kTruthLength) {
+#pragma GCC unroll 8
+    for (Index i = 0; i < kTruthLength; ++i) f(i);
+  } else {
+    for (Index i = 0; i < n; ++i) f(i);
+  }
+}
+
 void Copy(N_Vector x, N_Vector z) {
   const double* xd = Data(x);
   double* zd = Data(z);
-  for (Index i = 0, n = Length(x); i < n; ++i) zd[i] = xd[i];
+  ForEach(Length(x), [&](Index i) { zd[i] = xd[i]; });
 }
 
 // y <- a x + y, with the serial version's cases for a = ±1.
@@ -29,11 +42,11 @@ void Axpy(double a, N_Vector x, N_Vector y) {
   double* yd = Data(y);
   const Index n = Length(x);
   if (a == 1.0) {
-    for (Index i = 0; i < n; ++i) yd[i] += xd[i];
+    ForEach(n, [&](Index i) { yd[i] += xd[i]; });
   } else if (a == -1.0) {
-    for (Index i = 0; i < n; ++i) yd[i] -= xd[i];
+    ForEach(n, [&](Index i) { yd[i] -= xd[i]; });
   } else {
-    for (Index i = 0; i < n; ++i) yd[i] += a * xd[i];
+    ForEach(n, [&](Index i) { yd[i] += a * xd[i]; });
   }
 }
 
@@ -43,7 +56,7 @@ void Zip(N_Vector x, N_Vector y, N_Vector z, F f) {
   const double* xd = Data(x);
   const double* yd = Data(y);
   double* zd = Data(z);
-  for (Index i = 0, n = Length(x); i < n; ++i) zd[i] = f(xd[i], yd[i]);
+  ForEach(Length(x), [&](Index i) { zd[i] = f(xd[i], yd[i]); });
 }
 
 void LinearSum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
@@ -74,14 +87,14 @@ void LinearSum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
 
 void Const(double c, N_Vector z) {
   double* zd = Data(z);
-  for (Index i = 0, n = Length(z); i < n; ++i) zd[i] = c;
+  ForEach(Length(z), [&](Index i) { zd[i] = c; });
 }
 
 void Scale(double c, N_Vector x, N_Vector z) {
   const Index n = Length(x);
   if (z == x) {
     double* xd = Data(x);
-    for (Index i = 0; i < n; ++i) xd[i] *= c;
+    ForEach(n, [&](Index i) { xd[i] *= c; });
     return;
   }
   const double* xd = Data(x);
@@ -89,38 +102,38 @@ void Scale(double c, N_Vector x, N_Vector z) {
   if (c == 1.0) {
     Copy(x, z);
   } else if (c == -1.0) {
-    for (Index i = 0; i < n; ++i) zd[i] = -xd[i];
+    ForEach(n, [&](Index i) { zd[i] = -xd[i]; });
   } else {
-    for (Index i = 0; i < n; ++i) zd[i] = c * xd[i];
+    ForEach(n, [&](Index i) { zd[i] = c * xd[i]; });
   }
 }
 
 void Abs(N_Vector x, N_Vector z) {
   const double* xd = Data(x);
   double* zd = Data(z);
-  for (Index i = 0, n = Length(x); i < n; ++i) zd[i] = std::fabs(xd[i]);
+  ForEach(Length(x), [&](Index i) { zd[i] = std::fabs(xd[i]); });
 }
 
 void Inv(N_Vector x, N_Vector z) {
   const double* xd = Data(x);
   double* zd = Data(z);
-  for (Index i = 0, n = Length(x); i < n; ++i) zd[i] = 1.0 / xd[i];
+  ForEach(Length(x), [&](Index i) { zd[i] = 1.0 / xd[i]; });
 }
 
 void AddConst(N_Vector x, double b, N_Vector z) {
   const double* xd = Data(x);
   double* zd = Data(z);
-  for (Index i = 0, n = Length(x); i < n; ++i) zd[i] = xd[i] + b;
+  ForEach(Length(x), [&](Index i) { zd[i] = xd[i] + b; });
 }
 
 double WSqrSumLocal(N_Vector x, N_Vector w) {
   const double* xd = Data(x);
   const double* wd = Data(w);
   double sum = 0.0;
-  for (Index i = 0, n = Length(x); i < n; ++i) {
+  ForEach(Length(x), [&](Index i) {
     const double p = xd[i] * wd[i];
-    sum += p * p;
-  }
+    sum += p * p;  // in order, as the serial version sums
+  });
   return sum;
 }
 
@@ -150,7 +163,7 @@ double Min(N_Vector x) {
 void Compare(double c, N_Vector x, N_Vector z) {
   const double* xd = Data(x);
   double* zd = Data(z);
-  for (Index i = 0, n = Length(x); i < n; ++i) zd[i] = std::fabs(xd[i]) >= c ? 1.0 : 0.0;
+  ForEach(Length(x), [&](Index i) { zd[i] = std::fabs(xd[i]) >= c ? 1.0 : 0.0; });
 }
 
 // The fused operations as sundials_nvector.c runs them for a vector without its own.

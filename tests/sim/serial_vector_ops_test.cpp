@@ -16,7 +16,7 @@
 namespace tiltops::sim {
 namespace {
 
-constexpr int kLength = 8;  // the truth state
+constexpr int kLength = 8;  // the truth state (the compiled ops unroll this length)
 
 class SerialVectorOps : public ::testing::Test {
  protected:
@@ -27,25 +27,29 @@ class SerialVectorOps : public ::testing::Test {
   }
 
   // A plain serial vector and a compiled one with the same random contents.
-  N_Vector Plain() { return Keep(N_VNew_Serial(kLength, ctx_)); }
+  N_Vector Plain() { return Keep(N_VNew_Serial(length_, ctx_)); }
   N_Vector Compiled() {
     N_Vector v = Plain();
     UseCompiledSerialOps(v);
     return v;
   }
   void Fill(N_Vector a, N_Vector b) {
-    for (int i = 0; i < kLength; ++i) {
+    for (int i = 0; i < length_; ++i) {
       // Magnitudes over many decades, both signs: where rounding differs, it shows.
       const double x = std::ldexp(uniform_(rng_) - 0.5, static_cast<int>(exponent_(rng_)));
       NV_Ith_S(a, i) = NV_Ith_S(b, i) = x;
     }
   }
   static bool Same(N_Vector a, N_Vector b) {
-    return std::memcmp(NV_DATA_S(a), NV_DATA_S(b), sizeof(double) * kLength) == 0;
+    return NV_LENGTH_S(a) == NV_LENGTH_S(b) &&
+           std::memcmp(NV_DATA_S(a), NV_DATA_S(b), sizeof(double) * static_cast<size_t>(NV_LENGTH_S(a))) == 0;
   }
+  // Every special case of the coefficients, with the output aliasing neither, x or y.
+  void CheckLinearSum();
   static bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
   SUNContext ctx_ = nullptr;
+  int length_ = kLength;
   std::mt19937_64 rng_{20261216};
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   std::uniform_int_distribution<int> exponent_{-30, 10};
@@ -70,7 +74,17 @@ TEST_F(SerialVectorOps, RejectsAVectorThatIsNotSerial) {
   EXPECT_THROW(UseCompiledSerialOps(nullptr), std::invalid_argument);
 }
 
-TEST_F(SerialVectorOps, LinearSumMatchesEveryCaseAndAlias) {
+TEST_F(SerialVectorOps, LinearSumMatchesEveryCaseAndAlias) { CheckLinearSum(); }
+
+// Lengths other than the truth state's take the loop that is not unrolled.
+TEST_F(SerialVectorOps, LinearSumMatchesAtOtherLengths) {
+  for (int n : {1, 5, 13}) {
+    length_ = n;
+    CheckLinearSum();
+  }
+}
+
+void SerialVectorOps::CheckLinearSum() {
   const double coefficients[] = {1.0, -1.0, 0.0, 0.37, -0.37, 2.5e-3, 1.0 / 3.0};
   for (double a : coefficients) {
     for (double b : coefficients) {
@@ -124,7 +138,8 @@ TEST_F(SerialVectorOps, ElementwiseOpsMatch) {
 }
 
 TEST_F(SerialVectorOps, NormsMatchToTheBit) {
-  for (int trial = 0; trial < 50; ++trial) {
+  for (int trial = 0; trial < 60; ++trial) {
+    length_ = trial % 3 == 0 ? 5 : kLength;
     N_Vector xp = Plain(), wp = Plain(), xc = Compiled(), wc = Compiled();
     Fill(xp, xc);
     Fill(wp, wc);
