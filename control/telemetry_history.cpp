@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <new>
+#include <thread>
 
 #include "util/demand.hpp"
 
@@ -66,17 +68,35 @@ std::optional<Channel> ParseChannel(std::string_view name) {
   return std::nullopt;
 }
 
-TelemetryHistory::Block TelemetryHistory::NewBlock() {
+TelemetryHistory::Block TelemetryHistory::NewBlock(bool touch) {
   void* p = std::aligned_alloc(kBlockBytes, kBlockBytes);
   if (p == nullptr) throw std::bad_alloc();
   ::madvise(p, kBlockBytes, MADV_HUGEPAGE);  // advice only: 4-KiB pages where refused
+  if (touch) std::memset(p, 0, kBlockBytes);
   return Block(static_cast<FrameRecord*>(p));  // FrameRecord is an implicit-lifetime type
+}
+
+TelemetryHistory::Block TelemetryHistory::TakeBlock(double t_now) {
+  Block b = next_block_.valid() ? next_block_.get() : NewBlock();
+  // Another block is needed if, at the rate the window has filled so far, this one fills
+  // before the window spans window_s (a wrong guess costs one block, or one inline fault).
+  bool another = false;
+  if (prepare_blocks_ && ring_count_ > 1) {
+    const double span = t_now - ring_at(0)[kChT];
+    const double per_frame = span / static_cast<double>(ring_count_ - 1);
+    another = span + per_frame * static_cast<double>(kBlockFrames) < window_s_;
+  }
+  if (another) next_block_ = std::async(std::launch::async, [] { return NewBlock(/*touch=*/true); });
+  return b;
 }
 
 void TelemetryHistory::FreeBlock::operator()(FrameRecord* p) const noexcept { std::free(p); }
 
-TelemetryHistory::TelemetryHistory(double head_s, double window_s) : head_s_(head_s), window_s_(window_s) {
+TelemetryHistory::TelemetryHistory(double head_s, double window_s)
+    : head_s_(head_s), window_s_(window_s), prepare_blocks_(std::thread::hardware_concurrency() >= 2) {
   TILTOPS_DEMAND(head_s >= 0.0 && window_s > 0.0);
+  // The first block, made ready while the session starts.
+  if (prepare_blocks_) next_block_ = std::async(std::launch::async, [] { return NewBlock(/*touch=*/true); });
 }
 
 const FrameRecord& TelemetryHistory::operator[](size_t i) const {
@@ -88,7 +108,7 @@ const FrameRecord& TelemetryHistory::operator[](size_t i) const {
 void TelemetryHistory::PushRing(const FrameRecord& r) {
   const size_t end = ring_start_ + ring_count_;
   if (end == blocks_.size() * kBlockFrames) {
-    if (!spare_) spare_ = NewBlock();
+    if (!spare_) spare_ = TakeBlock(r[kChT]);
     blocks_.push_back(std::move(spare_));
   }
   blocks_[end / kBlockFrames][end % kBlockFrames] = r;

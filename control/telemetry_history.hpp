@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstddef>
 #include <deque>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string_view>
@@ -110,7 +111,13 @@ class TelemetryHistory {
     void operator()(FrameRecord* p) const noexcept;
   };
   using Block = std::unique_ptr<FrameRecord[], FreeBlock>;
-  static Block NewBlock();
+  // `touch`: write the block once, so that its pages exist (see TakeBlock).
+  static Block NewBlock(bool touch = false);
+  // The block the window grows by. A fresh block's first touch is ≈ 500 page faults, and a
+  // page fault costs about 16 µs on the project machine (4-KiB pages; 0.12 s for a 50-h
+  // window): where a second core is free the next block is allocated and touched on a
+  // thread of its own while the window fills, if the window will need it.
+  Block TakeBlock(double t_now);
   const FrameRecord& ring_at(size_t k) const {
     const size_t j = ring_start_ + k;
     return blocks_[j / kBlockFrames][j % kBlockFrames];
@@ -121,6 +128,8 @@ class TelemetryHistory {
   std::vector<FrameRecord> head_;
   std::deque<Block> blocks_;
   Block spare_;
+  const bool prepare_blocks_;
+  std::future<Block> next_block_;  // being prepared (TakeBlock)
   size_t ring_start_ = 0, ring_count_ = 0;  // offset of the oldest frame in blocks_.front()
   size_t count_ = 0;
   std::array<Running, kChannelCount> run_{};

@@ -12,7 +12,7 @@ bool TelemetryWriter::SecondCoreFree() { return std::thread::hardware_concurrenc
 TelemetryWriter::TelemetryWriter(RowFile file, std::vector<int> decimals, bool threaded)
     : file_(std::move(file)),
       decimals_(std::move(decimals)),
-      worker_("tiltops-tlm", kMaxQueued, [this](Batch& batch) { Write(batch); }) {
+      worker_("tiltops-tlm", kMaxQueued, [this](Batch& batch) { Write(batch); }, /*keep_written=*/true) {
   current_.values.reserve(kBatchRows * decimals_.size());
   if (threaded) worker_.Start();
 }
@@ -45,7 +45,14 @@ void TelemetryWriter::Flush() {
 void TelemetryWriter::Submit(bool flush) {
   Batch batch = std::move(current_);
   batch.flush = flush;
-  current_ = Batch{};
+  // The next batch in the buffers of one already written where there is one (batch_worker.hpp).
+  if (worker_.TakeWritten(current_)) {
+    current_.text.clear();
+    current_.values.clear();
+    current_.flush = false;
+  } else {
+    current_ = Batch{};
+  }
   current_.values.reserve(kBatchRows * decimals_.size());
   current_rows_ = 0;
   worker_.Submit(std::move(batch));
