@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "control/service_lookahead.hpp"
 #include "sim/earth.hpp"
 #include "sim/units.hpp"
 
@@ -201,17 +202,26 @@ ServiceMonitor::ServiceMonitor(const sim::Scenario& sc) : model_(sc), settle_s_(
   }
 }
 
+ServiceMonitor::~ServiceMonitor() = default;
+
+void ServiceMonitor::StartLookahead(double frame_dt_s) {
+  if (frame_dt_s > 0.0) lookahead_dt_s_ = frame_dt_s;  // the thread starts at the first Update
+}
+
+long ServiceMonitor::lookahead_served() const { return lookahead_ ? lookahead_->served() : 0; }
+
 double ServiceMonitor::StationGeometry::LossDb(double error_rad) const {
   const double q = error_rad / beamwidth_rad;  // as DishPointingLossDb, with its constants kept
   return std::min(12.0 * q * q, first_sidelobe_dB);
 }
 
-Eigen::Vector3d ServiceMonitor::ProgramPointing(size_t i, const sim::StationParams& st, double t_s) {
+Eigen::Vector3d ServiceMonitor::ProgramPointing(size_t i, const sim::StationParams& st, double t_s,
+                                                std::vector<ProgramNodes>& program_nodes) const {
   const double step = st.program_step_s;
   const double t0 = std::floor(t_s / step) * step;
   const sim::TopocentricFrame& enu = station_geometry_[i].frame;
   const auto look = [&](double t) { return sim::LookAngles(enu, model_.ephemeris().EcefAt(t)); };
-  ProgramNodes& nodes = program_nodes_[i];
+  ProgramNodes& nodes = program_nodes[i];
   if (nodes.t0 != t0) {
     nodes.a = nodes.t0 >= 0.0 && nodes.t0 + step == t0 ? nodes.b : look(t0);
     nodes.b = look(t0 + step);
@@ -227,38 +237,68 @@ Eigen::Vector3d ServiceMonitor::ProgramPointing(size_t i, const sim::StationPara
 }
 
 void ServiceMonitor::Update(double t_s, const Attitude321& truth, const Attitude321& estimate) {
+  if (!lookahead_ && lookahead_dt_s_ > 0.0) {
+    // The worker has its own program-track cache: what it computes is a function of t alone.
+    lookahead_ = std::make_unique<ServiceLookahead>(
+        lookahead_dt_s_, t_s,
+        [this, nodes = std::vector<ProgramNodes>(station_geometry_.size())](double t, TimeGeometry& out) mutable {
+          TimeGeometryAt(t, model_.ephemeris().EciAt(t), out, nodes);
+        });
+  }
+  if (lookahead_) {
+    if (const TimeGeometry* g = lookahead_->Get(t_s)) return UpdateWith(t_s, *g, truth, estimate);
+  }
   Update(t_s, model_.ephemeris().EciAt(t_s), truth, estimate);
 }
 
 void ServiceMonitor::Update(double t_s, const sim::CartesianState& s_eci, const Attitude321& truth,
                             const Attitude321& estimate) {
-  const BeamGeometry g = model_.Geometry(t_s, s_eci);
-  truth_ = model_.Beam(g, truth);
-  estimate_ = model_.Beam(g, estimate, false);
-  const Eigen::Vector3d& sat = g.sat_ecef;
+  TimeGeometryAt(t_s, s_eci, inline_geometry_, program_nodes_);
+  UpdateWith(t_s, inline_geometry_, truth, estimate);
+}
+
+void ServiceMonitor::TimeGeometryAt(double t_s, const sim::CartesianState& s_eci, TimeGeometry& out,
+                                    std::vector<ProgramNodes>& nodes) const {
+  out.beam = model_.Geometry(t_s, s_eci);
+  const Eigen::Vector3d& sat = out.beam.sat_ecef;
+  const auto& list = model_.params().stations;
+  out.stations.resize(list.size());
+  for (size_t i = 0; i < list.size(); ++i) {
+    const StationGeometry& geo = station_geometry_[i];
+    StationLook& s = out.stations[i];
+    s.look = sim::LookAngles(geo.frame, sat);
+    s.u = (sat - geo.frame.origin_ecef).normalized();
+    switch (list[i].tracking) {
+      case sim::TrackingMode::kFixed: s.pointing = geo.fixed_pointing; break;
+      case sim::TrackingMode::kProgram: s.pointing = ProgramPointing(i, list[i], t_s, nodes); break;
+      case sim::TrackingMode::kStep: break;  // follows the signal: UpdateWith
+    }
+  }
+}
+
+void ServiceMonitor::UpdateWith(double t_s, const TimeGeometry& tg, const Attitude321& truth,
+                                const Attitude321& estimate) {
+  truth_ = model_.Beam(tg.beam, truth);
+  estimate_ = model_.Beam(tg.beam, estimate, false);
   const auto& list = model_.params().stations;
   for (size_t i = 0; i < list.size(); ++i) {
     const sim::StationParams& st = list[i];
     const StationGeometry& geo = station_geometry_[i];
+    const StationLook& sl = tg.stations[i];
     StationSample& out = stations_[i];
-    const sim::AzElRange look = sim::LookAngles(geo.frame, sat);
+    const sim::AzElRange& look = sl.look;
     out.az_deg = deg(look.az_rad);
     out.el_deg = deg(look.el_rad);
     out.range_km = look.range_m / 1e3;
-    const Eigen::Vector3d u = (sat - geo.frame.origin_ecef).normalized();
-    Eigen::Vector3d pointing;
-    switch (st.tracking) {
-      case sim::TrackingMode::kFixed: pointing = geo.fixed_pointing; break;
-      case sim::TrackingMode::kProgram: pointing = ProgramPointing(i, st, t_s); break;
-      case sim::TrackingMode::kStep: {
-        Eigen::Vector3d& p = step_pointing_[i];
-        if (p.isZero() || geo.LossDb(AngleBetween(p, u)) > st.step_threshold_dB) {
-          if (!p.isZero()) ++repeaks_[i];
-          p = u;  // the ACU steps onto the signal peak
-        }
-        pointing = p;
-        break;
+    const Eigen::Vector3d& u = sl.u;
+    Eigen::Vector3d pointing = sl.pointing;
+    if (st.tracking == sim::TrackingMode::kStep) {
+      Eigen::Vector3d& p = step_pointing_[i];
+      if (p.isZero() || geo.LossDb(AngleBetween(p, u)) > st.step_threshold_dB) {
+        if (!p.isZero()) ++repeaks_[i];
+        p = u;  // the ACU steps onto the signal peak
       }
+      pointing = p;
     }
     const double err = AngleBetween(pointing, u);
     out.pointing_error_deg = deg(err);

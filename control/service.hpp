@@ -20,6 +20,7 @@
 //   az/el table at program_step_s, linearly interpolated (what an ACU does with it).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +34,8 @@
 #include "sim/scenario.hpp"
 
 namespace tiltops::control {
+
+class ServiceLookahead;
 
 inline constexpr double kMeanEarthRadius_m = 6371008.8;
 
@@ -73,6 +76,20 @@ struct BeamGeometry {
   Eigen::Vector3d v = Eigen::Vector3d::UnitY(), h = Eigen::Vector3d::UnitZ();  // wave front at the target
 };
 
+// One station's view of the satellite at an instant (what depends on t alone).
+struct StationLook {
+  sim::AzElRange look{};
+  Eigen::Vector3d u = Eigen::Vector3d::UnitZ();         // unit ECEF, station -> satellite
+  Eigen::Vector3d pointing = Eigen::Vector3d::UnitZ();  // a fixed or program-track antenna's (unit ECEF)
+};
+
+// What a frame's service needs that depends on the time alone, the orbit being given: the
+// beam geometry and every station's look (control/service_lookahead.hpp computes it ahead).
+struct TimeGeometry {
+  BeamGeometry beam;
+  std::vector<StationLook> stations;
+};
+
 // The immutable geometry of a scenario's service.
 class ServiceModel {
  public:
@@ -109,11 +126,19 @@ class ServiceModel {
 class ServiceMonitor {
  public:
   explicit ServiceMonitor(const sim::Scenario& scenario);
+  ~ServiceMonitor();
+  ServiceMonitor(const ServiceMonitor&) = delete;
+  ServiceMonitor& operator=(const ServiceMonitor&) = delete;
 
   void Update(double t_s, const Attitude321& truth, const Attitude321& estimate);
   // The same with the satellite's ECI state given (a secular truth orbit, issue 13): the
   // scenario's two-body ephemeris no longer says where the satellite is.
   void Update(double t_s, const sim::CartesianState& s_eci, const Attitude321& truth, const Attitude321& estimate);
+  // Compute the time-only part of Update(t, truth, estimate) ahead on a thread of its own,
+  // for frames at multiples of frame_dt_s (service_lookahead.hpp; the numbers do not change).
+  void StartLookahead(double frame_dt_s);
+  // Frames whose time-only part came from the lookahead, and frames computed inline.
+  long lookahead_served() const;
 
   const BeamSample& truth() const { return truth_; }
   const BeamSample& estimate() const { return estimate_; }
@@ -149,7 +174,16 @@ class ServiceMonitor {
   nlohmann::json WindowJson(const Window& w) const;
   // The program-track table between its two nodes around t (interpolated in az/el); the
   // nodes of the current table step are remembered per station (a pure function of t).
-  Eigen::Vector3d ProgramPointing(size_t i, const sim::StationParams& st, double t_s);
+  struct ProgramNodes {
+    double t0 = -1.0;  // the node before t; < 0: none yet
+    sim::AzElRange a{}, b{};
+  };
+  Eigen::Vector3d ProgramPointing(size_t i, const sim::StationParams& st, double t_s,
+                                  std::vector<ProgramNodes>& nodes) const;
+  // The time-only part of a frame (`nodes`: the program-track cache of whoever computes it).
+  void TimeGeometryAt(double t_s, const sim::CartesianState& s_eci, TimeGeometry& out,
+                      std::vector<ProgramNodes>& nodes) const;
+  void UpdateWith(double t_s, const TimeGeometry& g, const Attitude321& truth, const Attitude321& estimate);
   // A station's fixed geometry, computed once: its ENU frame, where a fixed antenna points,
   // and its dish's beamwidth and side-lobe cap (DishPointingLossDb without the logarithms).
   struct StationGeometry {
@@ -166,13 +200,12 @@ class ServiceMonitor {
   std::vector<StationSample> stations_;
   std::vector<Eigen::Vector3d> step_pointing_;  // unit ECEF; zero until the first frame
   std::vector<long> repeaks_;
-  struct ProgramNodes {
-    double t0 = -1.0;  // the node before t; < 0: none yet
-    sim::AzElRange a{}, b{};
-  };
   std::vector<ProgramNodes> program_nodes_;
   Window all_, settled_;
   double window_start_s_ = -1.0;
+  TimeGeometry inline_geometry_;  // the frame's, where computed here
+  double lookahead_dt_s_ = 0.0;  // > 0: StartLookahead was asked for
+  std::unique_ptr<ServiceLookahead> lookahead_;
 };
 
 }  // namespace tiltops::control

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <stdexcept>
+#include <thread>
 
 #include "control/journal.hpp"
 #include "control/pivot_feed_forward.hpp"
@@ -66,6 +67,11 @@ Session::Session(sim::Scenario scenario)
   orbit_knowledge_id_ = "K0 scenario " + scenario_.orbit.epoch_utc;
   ApplyOrbitModel(truth_reference_, ApplyTruthOffset(scenario_.orbit, scenario_.truth_orbit), scenario_.orbit);
   if (!scenario_.estimator.enabled) scenario_.control.feedback = sim::FeedbackSource::kTruth;
+  // The service's time-only geometry on a second core (control/service_lookahead.hpp), with
+  // the two-body truth orbit (a secular one is computed with each frame).
+  if (truth_reference_.secular() == nullptr && std::thread::hardware_concurrency() >= 2) {
+    service_.StartLookahead(scenario_.sensors.telemetry_period_s);
+  }
   Log(EventKind::kInfo, "session",
       fmt::format("scenario {}: half nutation period {:.1f} s, torquer delay {:.1f} s, feedback on {}",
              scenario_.name.c_str(), half_nutation_s_, torquer_.delay_s(),
