@@ -25,8 +25,8 @@ class BatchWorker {
  public:
   // `name`: the thread's, as `top -H` and perf show it (at most 15 characters).
   // Inline until Start().
-  // `keep_written`: keep written batches for TakeWritten (at most `max_queued` of them).
-  BatchWorker(const char* name, size_t max_queued, std::function<void(Batch&)> write, bool keep_written = false)
+  // `keep_written`: how many written batches to keep for TakeWritten.
+  BatchWorker(const char* name, size_t max_queued, std::function<void(Batch&)> write, size_t keep_written = 0)
       : name_(name), max_queued_(max_queued), keep_written_(keep_written), write_(std::move(write)) {}
   ~BatchWorker() { Stop(); }
   BatchWorker(const BatchWorker&) = delete;
@@ -96,7 +96,7 @@ class BatchWorker {
       {
         std::lock_guard<std::mutex> lock(mu_);
         ++completed_;
-        if (keep_written_ && written_.size() < max_queued_) written_.push_back(std::move(batch));
+        if (written_.size() < keep_written_) written_.push_back(std::move(batch));
       }
       done_.notify_all();
     }
@@ -104,12 +104,12 @@ class BatchWorker {
 
   const char* const name_;
   const size_t max_queued_;
-  const bool keep_written_;
+  const size_t keep_written_;
   std::function<void(Batch&)> write_;
   mutable std::mutex mu_;
   mutable std::condition_variable work_, done_;
   std::deque<Batch> queue_;
-  std::vector<Batch> written_;  // at most max_queued_, for TakeWritten
+  std::vector<Batch> written_;  // at most keep_written_, for TakeWritten
   long submitted_ = 0, completed_ = 0;
   bool stop_ = false;
   std::thread thread_;

@@ -70,7 +70,7 @@ std::string HashText(const std::string& text) {
 }
 
 Journal::Journal(const std::string& path, const JournalRunInfo& info, bool threaded)
-    : path_(path), worker_("tiltops-journal", 4, [this](Batch& batch) { Execute(batch); }) {
+    : path_(path), worker_("tiltops-journal", 4, [this](Batch& batch) { Execute(batch); }, /*keep_written=*/1) {
   std::error_code ec;
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix, ec);
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
@@ -281,7 +281,11 @@ void Journal::Submit(const Session& session) {
   }
   pending_.flushed_t_s = session.time();
   Batch batch = std::move(pending_);
-  pending_ = Batch{};
+  if (worker_.TakeWritten(pending_)) {
+    pending_.used = 0;
+  } else {
+    pending_ = Batch{};
+  }
   worker_.Submit(std::move(batch));
 }
 
@@ -292,8 +296,9 @@ void Journal::Execute(Batch& batch) {
   };
   try {
     Exec("BEGIN");
-    for (const Row& row : batch.rows) {
-      for (size_t k = 0; k < row.values.size(); ++k) {
+    for (size_t r = 0; r < batch.used; ++r) {
+      const Row& row = batch.rows[r];
+      for (size_t k = 0; k < static_cast<size_t>(row.count); ++k) {
         const Value& v = row.values[k];
         const int i = static_cast<int>(k + 1);
         switch (v.kind) {
@@ -323,6 +328,9 @@ std::string Journal::error() const {
 
 Journal::Value& Journal::Row::At(int index) {
   if (values.size() < static_cast<size_t>(index)) values.resize(static_cast<size_t>(index));
+  // Parameters skipped over are NULL (a reused row's buffers hold its last statement's).
+  for (int k = count; k < index - 1; ++k) values[static_cast<size_t>(k)].kind = Value::Kind::kNull;
+  count = std::max(count, index);
   return values[static_cast<size_t>(index - 1)];
 }
 void Journal::Row::Int(int index, std::int64_t v) {
@@ -347,8 +355,11 @@ void Journal::Row::Text(int index, std::string v) {
 void Journal::Row::Null(int index) { At(index).kind = Value::Kind::kNull; }
 
 Journal::Row& Journal::Add(sqlite3_stmt* stmt) {
-  pending_.rows.push_back(Row{stmt, {}});
-  return pending_.rows.back();
+  if (pending_.used == pending_.rows.size()) pending_.rows.emplace_back();
+  Row& row = pending_.rows[pending_.used++];
+  row.stmt = stmt;
+  row.count = 0;
+  return row;
 }
 
 

@@ -104,7 +104,8 @@ class Journal {
   };
   struct Row {
     sqlite3_stmt* stmt = nullptr;
-    std::vector<Value> values;  // values[k] binds parameter k + 1
+    std::vector<Value> values;  // values[k] binds parameter k + 1, for k < count
+    int count = 0;              // (a reused row keeps its buffers beyond count)
     Value& At(int index);
     void Int(int index, std::int64_t v);
     void Double(int index, double v);  // as sqlite3_bind_double (NaN is stored as NULL)
@@ -112,8 +113,11 @@ class Journal {
     void Text(int index, std::string v);
     void Null(int index);
   };
+  // A flush's rows. A batch the journal's thread has committed comes back to be filled
+  // again (BatchWorker::TakeWritten): its rows' buffers are reused, not allocated anew.
   struct Batch {
-    std::vector<Row> rows;
+    std::vector<Row> rows;  // rows[0 .. used) are this flush's
+    size_t used = 0;
     double flushed_t_s = 0.0;
   };
   Row& Add(sqlite3_stmt* stmt);

@@ -264,6 +264,7 @@ void Recorder::WriteCommand(const Command& c) {
 void Recorder::Finish(const Session& session, const std::string& summary_json) {
   Flush();
   std::string tail;
+  tail.reserve(session.queue().retained().size() * 96);  // a row is ≈ 80 characters
   for (const Command& c : session.queue().retained()) tail += CommandRow(c);
   commands_.WriteTail(tail);
   CheckFiles();

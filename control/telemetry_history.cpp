@@ -139,7 +139,15 @@ void TelemetryHistory::Append(const FrameRecord& r) {
     if (v != 0.0) ++s.nonzero;
     if (previous != nullptr && v != (*previous)[c]) ++s.changes;
   }
-  if (count_ == 0 || r[kChT] - head_.front()[kChT] <= head_s_) head_.push_back(r);
+  if (count_ == 0 || r[kChT] - head_.front()[kChT] <= head_s_) {
+    // The head's size from the first frame interval, asked for once: growing by doubling
+    // copied it a dozen times and touched every copy's pages (≈ 16 µs a page here).
+    if (count_ == 1 && r[kChT] > head_.front()[kChT]) {
+      const double frames = head_s_ / (r[kChT] - head_.front()[kChT]) + 2.0;
+      head_.reserve(static_cast<size_t>(std::min(frames, 1e6)));
+    }
+    head_.push_back(r);
+  }
   PushRing(r);
   ++count_;
 }

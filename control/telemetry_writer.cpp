@@ -12,7 +12,7 @@ bool TelemetryWriter::SecondCoreFree() { return std::thread::hardware_concurrenc
 TelemetryWriter::TelemetryWriter(RowFile file, std::vector<int> decimals, bool threaded)
     : file_(std::move(file)),
       decimals_(std::move(decimals)),
-      worker_("tiltops-tlm", kMaxQueued, [this](Batch& batch) { Write(batch); }, /*keep_written=*/true) {
+      worker_("tiltops-tlm", kMaxQueued, [this](Batch& batch) { Write(batch); }, /*keep_written=*/kMaxQueued) {
   current_.values.reserve(kBatchRows * decimals_.size());
   if (threaded) worker_.Start();
 }
