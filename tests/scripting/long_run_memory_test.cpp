@@ -50,7 +50,8 @@ TEST(LongRunMemory, PeakRssDoesNotGrowWithTheRun) {
   // (≈ 1.2 MB a day before they were retired). Between 1 and 10 days: the window's second
   // half (≈ 15 MB), two days of commands kept after closing (≈ 2.5 MB), the telemetry
   // writer's rows in flight (≤ 1.2 MB) and allocator slack; measured 21.6 MB before the
-  // writer threads and 22.0 MB with them (telemetry.csv and the journal).
+  // writer threads, 22.0 MB with them (telemetry.csv and the journal), and 20.4 MB with the
+  // window's next block prepared ahead (which the 1-day run already holds).
   EXPECT_LT(ten_days - one_day, 24.0);
   EXPECT_LT(ten_days - three_days, 7 * 0.6);
   EXPECT_LT(ten_days, 80.0);
