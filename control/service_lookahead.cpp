@@ -48,10 +48,21 @@ void ServiceLookahead::Run() {
       under_way_k0_ = b.k0;
       under_way_generation_ = b.generation;
     }
-    b.frames.resize(static_cast<size_t>(kBatchFrames));
-    for (long i = 0; i < kBatchFrames; ++i) {
-      // The session's frame times are computed the same way: frame index × period.
-      compute_(static_cast<double>(b.k0 + i) * dt_, b.frames[static_cast<size_t>(i)]);
+    try {
+      b.frames.resize(static_cast<size_t>(kBatchFrames));
+      for (long i = 0; i < kBatchFrames; ++i) {
+        // The session's frame times are computed the same way: frame index × period.
+        compute_(static_cast<double>(b.k0 + i) * dt_, b.frames[static_cast<size_t>(i)]);
+      }
+    } catch (...) {
+      // The session computes inline from now on, where a failure is reported as any other.
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        failed_ = true;
+        under_way_k0_ = -1;
+      }
+      ready_.notify_one();
+      return;
     }
     {
       std::lock_guard<std::mutex> lock(mu_);
@@ -74,6 +85,10 @@ const TimeGeometry* ServiceLookahead::Get(double t_s) {
   if (!have_held_ || !in(held_)) {
     std::unique_lock<std::mutex> lock(mu_);
     for (;;) {
+      if (failed_) {
+        ++missed_;
+        return nullptr;
+      }
       while (!queue_.empty() && queue_.front().k0 + kBatchFrames <= k) {  // done with
         if (spare_.size() < kBatchesAhead) spare_.push_back(std::move(queue_.front()));
         queue_.pop_front();
@@ -90,7 +105,7 @@ const TimeGeometry* ServiceLookahead::Get(double t_s) {
         if (!under_way && !coming) Restart(k);
       }
       work_.notify_one();  // the worker may be waiting for room that the loop above made
-      ready_.wait(lock, [this] { return !queue_.empty(); });
+      ready_.wait(lock, [this] { return failed_ || !queue_.empty(); });
     }
     if (have_held_ && spare_.size() < kBatchesAhead) spare_.push_back(std::move(held_));
     held_ = std::move(queue_.front());

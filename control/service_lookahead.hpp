@@ -68,6 +68,7 @@ class ServiceLookahead {
   long under_way_k0_ = -1, under_way_generation_ = -1;  // the batch being computed, if any
   long generation_ = 0;
   bool stop_ = false;
+  bool failed_ = false;  // the worker stopped on an exception: everything inline
   std::thread thread_;
 };
 

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <vector>
 
 #include "sim/earth.hpp"
@@ -64,6 +65,16 @@ TEST(ServiceLookahead, TimesOffTheGridAreLeftToTheCaller) {
   EXPECT_EQ(la.Get(0.1 + 0.2), nullptr);
   EXPECT_EQ(la.missed(), 3);
   ExpectServed(la, 4.0);
+}
+
+TEST(ServiceLookahead, AFailureOnTheWorkerLeavesEveryFrameToTheCaller) {
+  ServiceLookahead la(2.0, 0.0, [](double t, TimeGeometry& out) {
+    if (t >= 2.0 * ServiceLookahead::kBatchFrames) throw std::runtime_error("no ephemeris there");
+    Fake(t, out);
+  });
+  ExpectServed(la, 2.0);  // the first batch was computed
+  EXPECT_EQ(la.Get(2.0 * (ServiceLookahead::kBatchFrames + 1)), nullptr);  // inline from here on
+  EXPECT_EQ(la.Get(2.0 * (ServiceLookahead::kBatchFrames + 2)), nullptr);
 }
 
 // The paper's orbit at the epoch that puts it at 116° E, and three stations, one of each
