@@ -39,18 +39,19 @@ fi
 case "$mode" in
   test)
     # Then the sim, control and scripting tests again under AddressSanitizer + UBSan
-    # (-O1 -g1: quick to build, line numbers in a report; docs/design.md "Build"). Left out:
+    # (-O0 -g1: the quickest to build, line numbers in a report; docs/design.md "Build"). Left out:
     # the long-run memory test (it measures the Release binary's peak RSS, which ASan's
     # shadow memory changes) and the multi-day physics replays (paper figures, service
     # figures, plan service, the orbit-knowledge days, the disturbed filter, fault detection:
     # the code they run is run by the shorter tests, and under ASan they would take half the
-    # pass), neither built nor run, so that the whole suite stays inside CI's 30 minutes on
-    # 2 cores. The sanitized build runs beside the main suite, at a lower priority: the
+    # pass), neither built nor run; and the journal's 3-day inline-against-threaded replay
+    # (built, not run: 134 s under ASan at -O0; the journal's short tests run both ways), so
+    # that the whole suite stays inside CI's 30 minutes on 2 cores. The sanitized build runs beside the main suite, at a lower priority: the
     # suite's longest tests (the console in tmux, the Slurm cluster) mostly wait.
     sanitize_log=build-sanitize.log
     (
       cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_WERROR=ON -DTILTOPS_SANITIZE=ON \
-            -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+            -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O0 -g1 -DNDEBUG" \
             -DTILTOPS_TEST_EXCLUDE="(long_run_memory|paper_figures|service_figures|plan_service|disturbed_filter|fault_detection)_test" &&
       nice -n 10 cmake --build build-sanitize -j"$jobs" --target tiltops_sim_tests tiltops_control_tests tiltops_scripting_tests
     ) > "$sanitize_log" 2>&1 &
@@ -66,7 +67,7 @@ case "$mode" in
     echo "bootstrap: sanitized build done (log: $sanitize_log); its tests:"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir build-sanitize --output-on-failure -j"$jobs" --timeout 1200 \
-            -L '^(sim|control|scripting)$' -E 'OrbitKnowledge.InclinationError'
+            -L '^(sim|control|scripting)$' -E 'OrbitKnowledge.InclinationError|Journal.ThreadedAndInlineHoldTheSameRows'
     ;;
   build)
     echo "bootstrap: built build/tiltops"
