@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "control/session.hpp"
+#include "util/cores.hpp"
 
 namespace tiltops::control {
 namespace {
@@ -132,7 +133,7 @@ Journal::Journal(const std::string& path, const JournalRunInfo& info, bool threa
   if (threaded && sqlite3_threadsafe() == 1) worker_.Start();
 }
 
-bool Journal::SecondCoreFree() { return std::thread::hardware_concurrency() >= 2 && sqlite3_threadsafe() == 1; }
+bool Journal::SecondCoreFree() { return util::SecondCoreFree() && sqlite3_threadsafe() == 1; }
 
 Journal::~Journal() {
   worker_.Stop();  // after what was handed over is written

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <stdexcept>
-#include <thread>
 
 #include "control/journal.hpp"
 #include "control/pivot_feed_forward.hpp"
@@ -14,6 +13,7 @@
 #include "control/recorder.hpp"
 #include "control/target_reference.hpp"
 #include "sim/units.hpp"
+#include "util/cores.hpp"
 
 namespace tiltops::control {
 namespace {
@@ -69,7 +69,7 @@ Session::Session(sim::Scenario scenario)
   if (!scenario_.estimator.enabled) scenario_.control.feedback = sim::FeedbackSource::kTruth;
   // The service's time-only geometry on a second core (control/service_lookahead.hpp), with
   // the two-body truth orbit (a secular one is computed with each frame).
-  if (truth_reference_.secular() == nullptr && std::thread::hardware_concurrency() >= 2) {
+  if (truth_reference_.secular() == nullptr && util::SecondCoreFree()) {
     service_.StartLookahead(scenario_.sensors.telemetry_period_s);
   }
   Log(EventKind::kInfo, "session",

@@ -7,8 +7,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <new>
-#include <thread>
 
+#include "util/cores.hpp"
 #include "util/demand.hpp"
 
 namespace tiltops::control {
@@ -93,7 +93,7 @@ TelemetryHistory::Block TelemetryHistory::TakeBlock(double t_now) {
 void TelemetryHistory::FreeBlock::operator()(FrameRecord* p) const noexcept { std::free(p); }
 
 TelemetryHistory::TelemetryHistory(double head_s, double window_s)
-    : head_s_(head_s), window_s_(window_s), prepare_blocks_(std::thread::hardware_concurrency() >= 2) {
+    : head_s_(head_s), window_s_(window_s), prepare_blocks_(util::SecondCoreFree()) {
   TILTOPS_DEMAND(head_s >= 0.0 && window_s > 0.0);
   // The first block, made ready while the session starts.
   if (prepare_blocks_) next_block_ = std::async(std::launch::async, [] { return NewBlock(/*touch=*/true); });

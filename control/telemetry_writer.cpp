@@ -1,13 +1,13 @@
 #include "control/telemetry_writer.hpp"
 
-#include <thread>
 #include <utility>
 
 #include "control/recorder.hpp"
+#include "util/cores.hpp"
 
 namespace tiltops::control {
 
-bool TelemetryWriter::SecondCoreFree() { return std::thread::hardware_concurrency() >= 2; }
+bool TelemetryWriter::SecondCoreFree() { return util::SecondCoreFree(); }
 
 TelemetryWriter::TelemetryWriter(RowFile file, std::vector<int> decimals, bool threaded)
     : file_(std::move(file)),

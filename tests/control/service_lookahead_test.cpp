@@ -1,6 +1,7 @@
 // The service's time-only geometry computed ahead on a thread (control/service_lookahead.hpp):
 // every frame gets what the inline computation gives, to the bit, whatever order the frames
-// come in (in sequence, with gaps, jumping back, off the grid).
+// come in (in sequence, with gaps, jumping back, off the grid). A monitor with and without
+// it: tests/control/service_test.cpp.
 #include "control/service_lookahead.hpp"
 
 #include <gtest/gtest.h>
@@ -10,8 +11,6 @@
 #include <stdexcept>
 #include <vector>
 
-#include "sim/earth.hpp"
-#include "sim/units.hpp"
 
 namespace tiltops::control {
 namespace {
@@ -75,58 +74,6 @@ TEST(ServiceLookahead, AFailureOnTheWorkerLeavesEveryFrameToTheCaller) {
   ExpectServed(la, 2.0);  // the first batch was computed
   EXPECT_EQ(la.Get(2.0 * (ServiceLookahead::kBatchFrames + 1)), nullptr);  // inline from here on
   EXPECT_EQ(la.Get(2.0 * (ServiceLookahead::kBatchFrames + 2)), nullptr);
-}
-
-// The paper's orbit at the epoch that puts it at 116° E, and three stations, one of each
-// tracking mode (as tests/control/service_test.cpp).
-sim::Scenario PaperOrbitWithStations() {
-  sim::Scenario s;
-  s.orbit.epoch_utc = "2026-03-19T22:59:41Z";
-  s.orbit.epoch_unix_s = sim::ParseIsoUtc(s.orbit.epoch_utc);
-  s.orbit.elements = {42166.9e3, 0.00007, rad(2.0), rad(235.28), rad(23.05), rad(20.094)};
-  s.orbit.slot_lon_rad = rad(116.0);
-  s.service.beamwidth_3dB_rad = rad(3.0);
-  const sim::TrackingMode modes[] = {sim::TrackingMode::kFixed, sim::TrackingMode::kProgram, sim::TrackingMode::kStep};
-  for (int i = 0; i < 3; ++i) {
-    sim::StationParams st;
-    st.name = "seoul" + std::to_string(i);
-    st.lat_rad = rad(37.5);
-    st.lon_rad = rad(127.0);
-    st.alt_m = 50.0;
-    st.antenna_diameter_m = 4.5;
-    st.frequency_GHz = 12.0;
-    st.tracking = modes[i];
-    st.loss_limit_dB = 1.0;
-    s.service.stations.push_back(st);
-  }
-  return s;
-}
-
-TEST(ServiceLookahead, AMonitorGivesTheSameNumbersWithAndWithoutIt) {
-  const sim::Scenario sc = PaperOrbitWithStations();
-  ServiceMonitor inline_monitor(sc), ahead(sc);
-  ahead.StartLookahead(2.0);
-  auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
-  long k = 0;
-  for (int frame = 0; frame < 4000; ++frame) {
-    k += frame % 500 == 499 ? 40 : 1;  // a telemetry gap now and then
-    const double t = static_cast<double>(k) * 2.0;
-    const Attitude321 truth{rad(0.01) * std::sin(t / 300.0), rad(0.02), rad(-0.03) * std::cos(t / 700.0)};
-    const Attitude321 estimate{truth.roll_rad + 1e-5, truth.pitch_rad, truth.yaw_rad - 2e-5};
-    inline_monitor.Update(t, truth, estimate);
-    ahead.Update(t, truth, estimate);
-    ASSERT_TRUE(same(inline_monitor.truth().beam_error_km, ahead.truth().beam_error_km)) << t;
-    ASSERT_TRUE(same(inline_monitor.estimate().pol_error_deg, ahead.estimate().pol_error_deg)) << t;
-    for (size_t i = 0; i < 3; ++i) {
-      const StationSample &a = inline_monitor.stations()[i], &b = ahead.stations()[i];
-      ASSERT_TRUE(same(a.az_deg, b.az_deg) && same(a.el_deg, b.el_deg) && same(a.range_km, b.range_km) &&
-                  same(a.pointing_error_deg, b.pointing_error_deg) && a.link == b.link)
-          << "station " << i << " at t = " << t;
-    }
-  }
-  EXPECT_EQ(inline_monitor.Summary().dump(), ahead.Summary().dump());
-  EXPECT_EQ(inline_monitor.lookahead_served(), 0);
-  EXPECT_EQ(ahead.lookahead_served(), 4000);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include "control/service.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include <gtest/gtest.h>
 
@@ -203,6 +204,38 @@ TEST(Service, FixedSmallDishLosesDecibelsProgramTrackedBigDishDoesNot) {
   EXPECT_EQ(j["stations"]["seoul1"]["tracking"], "program");
   EXPECT_GT(j["stations"]["seoul3"]["repeaks"].get<long>(), 10);
 }
+
+TEST(Service, AMonitorGivesTheSameNumbersWithAndWithoutTheLookahead) {
+  // control/service_lookahead.hpp: one station of each tracking mode, telemetry gaps.
+  sim::Scenario sc = PaperOrbit();
+  sc.service.stations = {Seoul(4.5, sim::TrackingMode::kFixed), Seoul(4.5, sim::TrackingMode::kProgram),
+                         Seoul(4.5, sim::TrackingMode::kStep)};
+  for (size_t i = 0; i < sc.service.stations.size(); ++i) sc.service.stations[i].name += std::to_string(i);
+  ServiceMonitor inline_monitor(sc), ahead(sc);
+  ahead.StartLookahead(2.0);
+  auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  long k = 0;
+  for (int frame = 0; frame < 4000; ++frame) {
+    k += frame % 500 == 499 ? 40 : 1;  // a telemetry gap now and then
+    const double t = static_cast<double>(k) * 2.0;
+    const Attitude321 truth{rad(0.01) * std::sin(t / 300.0), rad(0.02), rad(-0.03) * std::cos(t / 700.0)};
+    const Attitude321 estimate{truth.roll_rad + 1e-5, truth.pitch_rad, truth.yaw_rad - 2e-5};
+    inline_monitor.Update(t, truth, estimate);
+    ahead.Update(t, truth, estimate);
+    ASSERT_TRUE(same(inline_monitor.truth().beam_error_km, ahead.truth().beam_error_km)) << t;
+    ASSERT_TRUE(same(inline_monitor.estimate().pol_error_deg, ahead.estimate().pol_error_deg)) << t;
+    for (size_t i = 0; i < 3; ++i) {
+      const StationSample &a = inline_monitor.stations()[i], &b = ahead.stations()[i];
+      ASSERT_TRUE(same(a.az_deg, b.az_deg) && same(a.el_deg, b.el_deg) && same(a.range_km, b.range_km) &&
+                  same(a.pointing_error_deg, b.pointing_error_deg) && a.link == b.link)
+          << "station " << i << " at t = " << t;
+    }
+  }
+  EXPECT_EQ(inline_monitor.Summary().dump(), ahead.Summary().dump());
+  EXPECT_EQ(inline_monitor.lookahead_served(), 0);
+  EXPECT_EQ(ahead.lookahead_served(), 4000);
+}
+
 
 }  // namespace
 }  // namespace tiltops::control
