@@ -85,16 +85,16 @@ const TimeGeometry* ServiceLookahead::Get(double t_s) {
   if (!have_held_ || !in(held_)) {
     std::unique_lock<std::mutex> lock(mu_);
     for (;;) {
-      if (failed_) {
-        ++missed_;
-        return nullptr;
-      }
       while (!queue_.empty() && queue_.front().k0 + kBatchFrames <= k) {  // done with
         if (spare_.size() < kBatchesAhead) spare_.push_back(std::move(queue_.front()));
         queue_.pop_front();
       }
+      if (!queue_.empty() && in(queue_.front())) break;
+      if (failed_) {  // what the worker computed before it failed is served; nothing more
+        ++missed_;
+        return nullptr;
+      }
       if (!queue_.empty()) {
-        if (in(queue_.front())) break;
         Restart(k);  // the first ready batch is past k: the frames jumped back
       } else {
         // The batches to come: the one under way (if of this generation) and those from
