@@ -1,15 +1,19 @@
 #include "control/ekf.hpp"
 
+#include "control/ekf_products.hpp"
+
 #include <unsupported/Eigen/AutoDiff>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace tiltops::control {
 namespace {
 
 using Ad = Eigen::AutoDiffScalar<EkfVector>;
+static_assert(std::is_same_v<EkfMatrix, Matrix7>, "the covariance products are written for 7 states");
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The seven estimated states as the truth's eight (γ appended: a known input).
@@ -19,6 +23,15 @@ sim::Vector8<T> Augment(const Eigen::Matrix<T, kEkfStateSize, 1>& x, double pivo
   y.template head<kEkfStateSize>() = x;
   y(sim::kPivot) = T(pivot);
   return y;
+}
+
+// P ← (P + Pᵀ)/2, entry by entry. (Written as P = 0.5 (P + Pᵀ), Eigen reads Pᵀ while it
+// writes P: the lower triangle is averaged and the upper then blends the new lower with
+// the old upper, 3/4 to 1/4, which is not symmetric.)
+void Symmetrize(EkfMatrix& P) {
+  for (int j = 1; j < kEkfStateSize; ++j) {
+    for (int i = 0; i < j; ++i) P(i, j) = P(j, i) = 0.5 * (P(i, j) + P(j, i));
+  }
 }
 
 }  // namespace
@@ -33,10 +46,14 @@ Ekf::Ekf(const sim::Scenario& s, const sim::RigidBodyModel& model, const sim::En
 }
 
 EkfVector Ekf::CalcDerivative(const EkfVector& x, const sim::PiecewiseInputs& u, double pivot) const {
+  return CalcDerivative(x, u, pivot, sim::MakeAttitudeTrig(x(sim::kYaw), x(sim::kRoll), pivot));
+}
+
+EkfVector Ekf::CalcDerivative(const EkfVector& x, const sim::PiecewiseInputs& u, double pivot,
+                              const sim::AttitudeTrig<double>& trig) const {
   const sim::Vector8<double> y = Augment<double>(x, pivot);
   const Eigen::Vector3d torque = environment_->Torque(t_, y, u.torquer_polarity);
-  return sim::CalcStateDerivative<double>(model_, y, u, torque, pivot, u.pivot_rate)
-      .head<kEkfStateSize>();
+  return sim::CalcStateDerivative<double>(model_, y, u, torque, trig, u.pivot_rate).head<kEkfStateSize>();
 }
 
 EkfMatrix Ekf::CalcJacobianAd(const EkfVector& x, const sim::PiecewiseInputs& u, double pivot) const {
@@ -53,6 +70,11 @@ EkfMatrix Ekf::CalcJacobianAd(const EkfVector& x, const sim::PiecewiseInputs& u,
 }
 
 EkfMatrix Ekf::CalcJacobian(const EkfVector& x, const sim::PiecewiseInputs& u, double pivot) const {
+  return CalcJacobian(x, u, sim::MakeAttitudeTrig(x(sim::kYaw), x(sim::kRoll), pivot));
+}
+
+EkfMatrix Ekf::CalcJacobian(const EkfVector& x, const sim::PiecewiseInputs& u,
+                            const sim::AttitudeTrig<double>& trig) const {
   // ∂f/∂x of sim::CalcStateDerivative written out (the torque held constant, as in the AD
   // oracle CalcJacobianAd, which the tests compare it with to 1e-10).
   using sim::kH;
@@ -64,8 +86,8 @@ EkfMatrix Ekf::CalcJacobian(const EkfVector& x, const sim::PiecewiseInputs& u, d
   using sim::kYaw;
   const sim::RigidBodyModel& m = model_;
   const double wx = x(kWx), wy = x(kWy), wz = x(kWz), h = x(kH);
-  const double s = std::sin(x(kYaw)), c = std::cos(x(kYaw));
-  const double sp = std::sin(x(kRoll)), cp = std::cos(x(kRoll));
+  const double s = trig.sin_yaw, c = trig.cos_yaw;
+  const double sp = trig.sin_roll, cp = trig.cos_roll;
   const double sec = 1.0 / cp, tan = sp / cp;
   const double q = wy * s + wz * c;   // Ω cos φ
   const double roll_rate = wy * c - wz * s;
@@ -96,7 +118,7 @@ EkfMatrix Ekf::CalcJacobian(const EkfVector& x, const sim::PiecewiseInputs& u, d
   }
   F.row(kH) = dhdot;
   // Corrected Eq. 11.
-  const double sg = std::sin(pivot), cg = std::cos(pivot), gr = u.pivot_rate;
+  const double sg = trig.sin_pivot, cg = trig.cos_pivot, gr = u.pivot_rate;
   F(kWx, kWy) = (-(m.Iz - m.Iy) * wz - h * cg) / m.Ix;
   F(kWx, kWz) = -(m.Iz - m.Iy) * wy / m.Ix;
   F(kWx, kH) = -(wy + gr) * cg / m.Ix;
@@ -119,12 +141,16 @@ void Ekf::PropagatePiece(double dt, const sim::PiecewiseInputs& commanded) {
   // Covariance first, with F at the start of the piece.
   // Φ = exp(F Δt) to second order: ‖F Δt‖ ≈ σΔt = 0.06 for the 220-s nutation, so the
   // dropped cubic term is 4e-5 of Φ per 2-s step, and every step's update corrects P.
-  const EkfMatrix F = CalcJacobian(x_, sim::OnboardInputs(model_, u, t_), pivot_) * dt;
-  EkfMatrix Phi = F * (0.5 * F);
+  // F and the first RK4 stage are at the same attitude and γ: their sines and cosines once.
+  const sim::AttitudeTrig<double> trig0 = sim::MakeAttitudeTrig(x_(sim::kYaw), x_(sim::kRoll), pivot_);
+  const EkfMatrix F = CalcJacobian(x_, sim::OnboardInputs(model_, u, t_), trig0) * dt;
+  const EkfMatrix half_F = 0.5 * F;
+  EkfMatrix Phi, PhiP;
+  MultiplyInto(F, half_F, Phi);
   Phi += F;
   Phi.diagonal().array() += 1.0;
-  const EkfMatrix PhiP = Phi * P_;
-  P_.noalias() = PhiP * Phi.transpose();
+  MultiplyInto(Phi, P_, PhiP);
+  MultiplyTransposedInto(PhiP, Phi, P_);
   P_ += Q_ * (dt / telemetry_period_);
   // State by classical RK4. With the ramp profile the onboard pitch reference moves within
   // the piece: each stage sees it at its own time (the step profile's is constant).
@@ -133,9 +159,18 @@ void Ekf::PropagatePiece(double dt, const sim::PiecewiseInputs& commanded) {
   const sim::PiecewiseInputs u_mid = ramp ? sim::OnboardInputs(model_, u, t_ + 0.5 * dt) : u;
   const sim::PiecewiseInputs u_end = ramp ? sim::OnboardInputs(model_, u, t_ + dt) : u;
   const sim::PiecewiseInputs u_start = ramp ? sim::OnboardInputs(model_, u, t_) : u;
-  const EkfVector k1 = CalcDerivative(x_, u_start, g0);
-  const EkfVector k2 = CalcDerivative(x_ + 0.5 * dt * k1, u_mid, g0 + 0.5 * dt * gr);
-  const EkfVector k3 = CalcDerivative(x_ + 0.5 * dt * k2, u_mid, g0 + 0.5 * dt * gr);
+  // The two midpoint stages share γ.
+  const double g_mid = g0 + 0.5 * dt * gr;
+  const double sin_g_mid = std::sin(g_mid), cos_g_mid = std::cos(g_mid);
+  auto mid_trig = [&](const EkfVector& x) {
+    return sim::AttitudeTrig<double>{std::sin(x(sim::kYaw)), std::cos(x(sim::kYaw)), std::sin(x(sim::kRoll)),
+                                     std::cos(x(sim::kRoll)), sin_g_mid, cos_g_mid};
+  };
+  const EkfVector k1 = CalcDerivative(x_, u_start, g0, trig0);
+  const EkfVector x2 = x_ + 0.5 * dt * k1;
+  const EkfVector k2 = CalcDerivative(x2, u_mid, g_mid, mid_trig(x2));
+  const EkfVector x3 = x_ + 0.5 * dt * k2;
+  const EkfVector k3 = CalcDerivative(x3, u_mid, g_mid, mid_trig(x3));
   const EkfVector k4 = CalcDerivative(x_ + dt * k3, u_end, g0 + dt * gr);
   x_ += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   pivot_ = std::clamp(g0 + dt * gr, -model_.pivot_max, model_.pivot_max);
@@ -182,17 +217,18 @@ void Ekf::Update(const Eigen::Vector3d& z) {
   const Eigen::Matrix<double, kEkfStateSize, 3> L = HP.transpose() * S_inv;  // Kalman gain
   nis_ = innovation_.dot(S_inv * innovation_);
   x_ += L * innovation_;
-  // Joseph form (I − LH) P (I − LH)ᵀ + L R Lᵀ, as a product: it keeps P symmetric positive
-  // definite with the paper's tiny Q where the algebraically equal P − L S Lᵀ need not.
-  // With H a selection, each factor is a rank-3 update: M = P − L (HP), then M − (M Hᵀ) Lᵀ.
+  // Joseph form (I − LH) P (I − LH)ᵀ + L R Lᵀ: it keeps P symmetric positive definite with
+  // the paper's tiny Q where the algebraically equal P − L S Lᵀ need not. With H a
+  // selection it is two rank-3 updates: M = (I − LH) P = P − L (HP), then
+  // M (I − LH)ᵀ + L R Lᵀ = M − N Lᵀ with N = M Hᵀ − L R (N is what the optimal gain leaves
+  // of rounding: the correction the short form drops).
   EkfMatrix M = P_;
   M.noalias() -= L * HP;
-  Eigen::Matrix<double, kEkfStateSize, 3> MHt;
-  for (int r = 0; r < 3; ++r) MHt.col(r) = M.col(kSel[r]);
+  Eigen::Matrix<double, kEkfStateSize, 3> N;
+  for (int r = 0; r < 3; ++r) N.col(r) = M.col(kSel[r]) - R_(r, r) * L.col(r);
   P_ = M;
-  P_.noalias() -= MHt * L.transpose();
-  P_.noalias() += L * R_.diagonal().asDiagonal() * L.transpose();
-  P_ = 0.5 * (P_ + P_.transpose());
+  P_.noalias() -= N * L.transpose();
+  Symmetrize(P_);
 }
 
 void Ekf::MaskEarthSensor(double from, double to) {
@@ -224,7 +260,7 @@ void Ekf::UpdateWheelOnly(double h_meas) {
   EkfMatrix IKH = EkfMatrix::Identity();
   IKH.col(sim::kH) -= L;
   P_ = IKH * P_ * IKH.transpose() + (R_(2, 2) * L) * L.transpose();
-  P_ = 0.5 * (P_ + P_.transpose());
+  Symmetrize(P_);
   nis_ = kNaN;  // no Earth sensor: the 3-measurement consistency test has nothing to test
 }
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "sim/actuators.hpp"
+#include "sim/dynamics.hpp"
 #include "sim/environment.hpp"
 #include "sim/scenario.hpp"
 #include "sim/telemetry.hpp"
@@ -65,6 +66,10 @@ class Ekf {
 
  private:
   void PropagatePiece(double dt, const sim::PiecewiseInputs& u);
+  EkfVector CalcDerivative(const EkfVector& x, const sim::PiecewiseInputs& u, double pivot,
+                           const sim::AttitudeTrig<double>& trig) const;
+  EkfMatrix CalcJacobian(const EkfVector& x, const sim::PiecewiseInputs& u,
+                         const sim::AttitudeTrig<double>& trig) const;
 
   sim::RigidBodyModel model_;
   const sim::Environment* environment_;

@@ -67,18 +67,39 @@ inline PiecewiseInputs OnboardInputs(const RigidBodyModel& m, PiecewiseInputs u,
   return u;
 }
 
-// Euler-angle rates from body rates (Eq. 12 inverted exactly).
+// The sines and cosines the equations of motion take of yaw, roll and the pivot angle γ.
+// A caller that evaluates several derivatives or a Jacobian at one attitude computes them
+// once (the EKF: its Jacobian and first RK4 stage, and the two midpoint stages' γ); the
+// arithmetic is the same as with the angles.
+template <typename T>
+struct AttitudeTrig {
+  T sin_yaw, cos_yaw, sin_roll, cos_roll, sin_pivot, cos_pivot;
+};
+
+template <typename T>
+AttitudeTrig<T> MakeAttitudeTrig(const T& yaw, const T& roll, const T& pivot) {
+  using std::cos;
+  using std::sin;
+  return {sin(yaw), cos(yaw), sin(roll), cos(roll), sin(pivot), cos(pivot)};
+}
+
+// Euler-angle rates from body rates (Eq. 12 inverted exactly), given sin and cos of ψ, φ.
+template <typename T>
+Vector3<T> CalcEulerRates(const T& sin_yaw, const T& cos_yaw, const T& sin_roll, const T& cos_roll,
+                          const Vector3<T>& w, double omega0) {
+  const T q = w(1) * sin_yaw + w(2) * cos_yaw;  // Ω cos φ, Ω = θ̇ + ω0
+  Vector3<T> rates;
+  rates(0) = w(0) + q * sin_roll / cos_roll;    // ψ̇
+  rates(1) = w(1) * cos_yaw - w(2) * sin_yaw;   // φ̇
+  rates(2) = q / cos_roll - omega0;             // θ̇
+  return rates;
+}
+
 template <typename T>
 Vector3<T> CalcEulerRates(const T& yaw, const T& roll, const Vector3<T>& w, double omega0) {
   using std::cos;
   using std::sin;
-  const T s = sin(yaw), c = cos(yaw);
-  const T q = w(1) * s + w(2) * c;  // Ω cos φ, Ω = θ̇ + ω0
-  Vector3<T> rates;
-  rates(0) = w(0) + q * sin(roll) / cos(roll);   // ψ̇
-  rates(1) = w(1) * c - w(2) * s;                // φ̇
-  rates(2) = q / cos(roll) - omega0;             // θ̇
-  return rates;
+  return CalcEulerRates<T>(sin(yaw), cos(yaw), sin(roll), cos(roll), w, omega0);
 }
 
 // Body rates from Euler angles and rates (Eq. 12).
@@ -116,14 +137,11 @@ inline double CalcPivotRate(const RigidBodyModel& m, double pivot, double comman
   return commanded_rate;
 }
 
-// Body-axis angular acceleration, corrected Eq. 11.
+// Body-axis angular acceleration, corrected Eq. 11, given sin γ and cos γ.
 template <typename T>
 Vector3<T> CalcBodyAcceleration(const RigidBodyModel& m, const Vector3<T>& w, const T& h,
-                                const T& hdot, const T& pivot, const T& pivot_rate,
+                                const T& hdot, const T& sg, const T& cg, const T& pivot_rate,
                                 const Vector3<T>& torque) {
-  using std::cos;
-  using std::sin;
-  const T sg = sin(pivot), cg = cos(pivot);
   Vector3<T> wdot;
   wdot(0) = (torque(0) - (m.Iz - m.Iy) * w(1) * w(2) - h * w(1) * cg - hdot * sg -
              h * pivot_rate * cg) / m.Ix;
@@ -133,6 +151,15 @@ Vector3<T> CalcBodyAcceleration(const RigidBodyModel& m, const Vector3<T>& w, co
   return wdot;
 }
 
+template <typename T>
+Vector3<T> CalcBodyAcceleration(const RigidBodyModel& m, const Vector3<T>& w, const T& h,
+                                const T& hdot, const T& pivot, const T& pivot_rate,
+                                const Vector3<T>& torque) {
+  using std::cos;
+  using std::sin;
+  return CalcBodyAcceleration<T>(m, w, h, hdot, sin(pivot), cos(pivot), pivot_rate, torque);
+}
+
 // Torquer torque in body axes for the paper's field model B = Bz b3 (Eqs. 15–18):
 // T = p M × B = p (M cos β Bz, M sin β Bz, 0).
 inline Eigen::Vector3d CalcTorquerTorque(const RigidBodyModel& m, int polarity,
@@ -140,23 +167,35 @@ inline Eigen::Vector3d CalcTorquerTorque(const RigidBodyModel& m, int polarity,
   return (static_cast<double>(polarity) * m.dipole_Am2).cross(field_body_T);
 }
 
-// Full state derivative [ψ̇, φ̇, θ̇, ω̇, ḣ, γ̇] for a given external torque (body axes).
-// γ and γ̇ are passed as plain doubles: they are known inputs, never differentiated.
+// Full state derivative [ψ̇, φ̇, θ̇, ω̇, ḣ, γ̇] for a given external torque (body axes),
+// with the sines and cosines of ψ, φ and γ given (trig must be of x's ψ, φ and of the γ
+// the caller means).
 template <typename T>
 Vector8<T> CalcStateDerivative(const RigidBodyModel& m, const Vector8<T>& x,
                                const PiecewiseInputs& u, const Vector3<T>& torque,
-                               double pivot, double pivot_rate) {
+                               const AttitudeTrig<T>& trig, double pivot_rate) {
   const Vector3<T> w = x.template segment<3>(kWx);
-  const Vector3<T> euler_rates = CalcEulerRates<T>(x(kYaw), x(kRoll), w, m.omega0);
+  const Vector3<T> euler_rates =
+      CalcEulerRates<T>(trig.sin_yaw, trig.cos_yaw, trig.sin_roll, trig.cos_roll, w, m.omega0);
   const T hdot = CalcWheelTorque<T>(m, x(kPitch), euler_rates(2), x(kH), u);
-  const Vector3<T> wdot =
-      CalcBodyAcceleration<T>(m, w, x(kH), hdot, T(pivot), T(pivot_rate), torque);
+  const Vector3<T> wdot = CalcBodyAcceleration<T>(m, w, x(kH), hdot, trig.sin_pivot,
+                                                  trig.cos_pivot, T(pivot_rate), torque);
   Vector8<T> xdot;
   xdot.template segment<3>(kYaw) = euler_rates;
   xdot.template segment<3>(kWx) = wdot;
   xdot(kH) = hdot;
   xdot(kPivot) = T(pivot_rate);
   return xdot;
+}
+
+// The same from the angles. γ and γ̇ are passed as plain doubles: they are known inputs,
+// never differentiated.
+template <typename T>
+Vector8<T> CalcStateDerivative(const RigidBodyModel& m, const Vector8<T>& x,
+                               const PiecewiseInputs& u, const Vector3<T>& torque,
+                               double pivot, double pivot_rate) {
+  return CalcStateDerivative<T>(m, x, u, torque, MakeAttitudeTrig<T>(x(kYaw), x(kRoll), T(pivot)),
+                                pivot_rate);
 }
 
 // Angular momentum of the whole spacecraft in body axes (Eq. 9).

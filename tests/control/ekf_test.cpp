@@ -142,5 +142,40 @@ TEST(Ekf, AnalyticJacobianEqualsAutomaticDifferentiation) {
   EXPECT_GT(free, 20);
 }
 
+TEST(Ekf, UpdateIsTheJosephFormAndLeavesPExactlySymmetric) {
+  // Over frames of a real run (Earth sensor and wheel-only updates), each update against
+  // the Joseph form written with the full H, K and matrix inverse, and P symmetric to the
+  // bit and positive definite after every frame.
+  const sim::Scenario s = testing::KoreasatScenario();
+  sim::Simulator sim(s);
+  const sim::Environment env(s, sim.model());
+  Ekf ekf(s, sim.model(), env);
+  Eigen::Matrix<double, 3, kEkfStateSize> H = Eigen::Matrix<double, 3, kEkfStateSize>::Zero();
+  H(0, sim::kPitch) = H(1, sim::kRoll) = H(2, sim::kH) = 1.0;
+  const Eigen::Matrix3d R = Eigen::Vector3d(s.estimator.R_diag.data()).asDiagonal();
+  for (int k = 1; k <= 300; ++k) {
+    sim.AdvanceTo(2.0 * k);
+    const sim::TelemetryFrame f = sim.SampleTelemetry();
+    ekf.Predict(f.t_s, sim.timeline());
+    const EkfMatrix P = ekf.P();
+    if (k % 7 == 0) {
+      ekf.UpdateWheelOnly(f.h_meas_Nms);
+    } else {
+      ekf.Update(Eigen::Vector3d(f.pitch_meas_rad, f.roll_meas_rad, f.h_meas_Nms));
+      const Eigen::Matrix<double, kEkfStateSize, 3> K = P * H.transpose() * (H * P * H.transpose() + R).inverse();
+      const EkfMatrix IKH = EkfMatrix::Identity() - K * H;
+      const EkfMatrix expected = IKH * P * IKH.transpose() + K * R * K.transpose();
+      for (int i = 0; i < kEkfStateSize; ++i) {
+        for (int j = 0; j < kEkfStateSize; ++j) {
+          const double scale = std::sqrt(expected(i, i) * expected(j, j));
+          ASSERT_NEAR(ekf.P()(i, j), expected(i, j), 1e-9 * scale) << "P(" << i << "," << j << ") frame " << k;
+        }
+      }
+    }
+    ASSERT_TRUE(ekf.P() == ekf.P().transpose()) << "frame " << k;
+    ASSERT_EQ(ekf.P().llt().info(), Eigen::Success) << "frame " << k;
+  }
+}
+
 }  // namespace
 }  // namespace tiltops::control
