@@ -127,17 +127,22 @@ void TelemetryHistory::PushRing(const FrameRecord& r) {
 
 void TelemetryHistory::Append(const FrameRecord& r) {
   // The same operations, in the same order, as a loop over every frame would do.
-  const FrameRecord* previous = count_ == 0 ? nullptr : &latest();
-  for (size_t c = 0; c < static_cast<size_t>(kChannelCount); ++c) {
-    const double v = r[c];
-    Running& s = run_[c];
-    s.min = std::min(s.min, v);
-    s.max = std::max(s.max, v);
-    s.max_abs = std::max(s.max_abs, std::abs(v));
-    s.sum += v;
-    s.sum2 += v * v;
-    if (v != 0.0) ++s.nonzero;
-    if (previous != nullptr && v != (*previous)[c]) ++s.changes;
+  constexpr size_t kN = static_cast<size_t>(kChannelCount);
+  Running& s = run_;
+  const FrameRecord v = r;  // local copies: the loop need not allow for them aliasing run_
+  const FrameRecord previous = count_ > 0 ? latest() : r;
+  const double after_first = count_ > 0 ? 1.0 : 0.0;  // the first frame changes nothing
+  // One pass, two channels a step (the compiler vectorizes it); std::min/std::max spelled
+  // out, so that a NaN leaves the statistic as it was, as they do.
+  for (size_t c = 0; c < kN; ++c) {
+    const double x = v[c], a = std::abs(x);
+    s.min[c] = x < s.min[c] ? x : s.min[c];
+    s.max[c] = s.max[c] < x ? x : s.max[c];
+    s.max_abs[c] = s.max_abs[c] < a ? a : s.max_abs[c];
+    s.sum[c] += x;
+    s.sum2[c] += x * x;
+    s.nonzero[c] += x != 0.0 ? 1.0 : 0.0;
+    s.changes[c] += x != previous[c] ? after_first : 0.0;
   }
   if (count_ == 0 || r[kChT] - head_.front()[kChT] <= head_s_) {
     // The head's size from the first frame interval, asked for once: growing by doubling
@@ -181,13 +186,13 @@ const FrameRecord* TelemetryHistory::AtOrBefore(double t) const {
 TelemetryHistory::WindowStats TelemetryHistory::RunStats(Channel c) const {
   WindowStats s;
   if (count_ == 0) return s;
-  const Running& r = run_[static_cast<size_t>(c)];
-  s.min = r.min;
-  s.max = r.max;
-  s.max_abs = r.max_abs;
+  const size_t k = static_cast<size_t>(c);
+  s.min = run_.min[k];
+  s.max = run_.max[k];
+  s.max_abs = run_.max_abs[k];
   s.count = static_cast<long>(count_);
-  s.mean = r.sum / static_cast<double>(count_);
-  s.rms = std::sqrt(r.sum2 / static_cast<double>(count_));
+  s.mean = run_.sum[k] / static_cast<double>(count_);
+  s.rms = std::sqrt(run_.sum2[k] / static_cast<double>(count_));
   return s;
 }
 

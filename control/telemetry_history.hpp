@@ -90,8 +90,8 @@ class TelemetryHistory {
   WindowStats Stats(Channel c, double window_s) const;
   // The whole run.
   WindowStats RunStats(Channel c) const;
-  long nonzero_frames(Channel c) const { return run_[static_cast<size_t>(c)].nonzero; }
-  long changes(Channel c) const { return run_[static_cast<size_t>(c)].changes; }
+  long nonzero_frames(Channel c) const { return static_cast<long>(run_.nonzero[static_cast<size_t>(c)]); }
+  long changes(Channel c) const { return static_cast<long>(run_.changes[static_cast<size_t>(c)]); }
   // The window's blocks: one 2-MiB (huge) page each (see Block below).
   static constexpr size_t kBlockBytes = size_t{2} << 20;
   static constexpr size_t kBlockFrames = kBlockBytes / sizeof(FrameRecord);  // 6553
@@ -99,9 +99,17 @@ class TelemetryHistory {
   size_t bytes_held() const { return head_.capacity() * sizeof(FrameRecord) + (blocks_.size() + 1) * kBlockBytes; }
 
  private:
+  // The whole run's statistics, a column per statistic (the compiler vectorizes each
+  // statistic's loop over the channels; as a struct per channel it did not).
+  template <typename T>
+  using PerChannel = std::array<T, kChannelCount>;
   struct Running {
-    double min = INFINITY, max = -INFINITY, max_abs = 0.0, sum = 0.0, sum2 = 0.0;
-    long nonzero = 0, changes = 0;
+    Running() {
+      min.fill(INFINITY);
+      max.fill(-INFINITY);
+    }
+    PerChannel<double> min, max, max_abs{}, sum{}, sum2{};
+    PerChannel<double> nonzero{}, changes{};  // counts (doubles: one vector type for all)
   };
   // The window is a queue of fixed-size blocks: it grows by one block, never by copying,
   // and a block that falls out of the window is reused. A block is one 2-MiB page, asked
@@ -132,7 +140,7 @@ class TelemetryHistory {
   std::future<Block> next_block_;  // being prepared (TakeBlock)
   size_t ring_start_ = 0, ring_count_ = 0;  // offset of the oldest frame in blocks_.front()
   size_t count_ = 0;
-  std::array<Running, kChannelCount> run_{};
+  Running run_;
 };
 
 }  // namespace tiltops::control

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace tiltops::control {
@@ -63,6 +64,37 @@ TEST(TelemetryHistory, StatisticsEqualALoopOverEveryFrame) {
   EXPECT_EQ(h.nonzero_frames(kChTorquer), on);
   EXPECT_EQ(h.changes(kChTorquer), changes);
   EXPECT_EQ(h.size(), all.size());
+}
+
+TEST(TelemetryHistory, NanFramesCountAsALoopWithStdMinAndMaxWould) {
+  // A channel with no value (NaN: no estimator, no beam intercept) in the first frame and
+  // now and then: min/max/max_abs as std::min/std::max leave them, and every frame whose
+  // value is NaN is a change, except the first (it has nothing before it).
+  TelemetryHistory h(3600.0, 86400.0);
+  std::vector<FrameRecord> all;
+  for (int k = 0; k < 500; ++k) {
+    FrameRecord f = Frame(2.0 * k);
+    if (k == 0 || k % 7 == 3) f[kChRollErr] = std::numeric_limits<double>::quiet_NaN();
+    all.push_back(f);
+    h.Append(f);
+  }
+  double mn = INFINITY, mx = -INFINITY, ma = 0.0;
+  long changes = 0, nonzero = 0;
+  for (size_t i = 0; i < all.size(); ++i) {
+    const double v = all[i][kChRollErr];
+    mn = std::min(mn, v);
+    mx = std::max(mx, v);
+    ma = std::max(ma, std::abs(v));
+    nonzero += v != 0.0;
+    changes += i > 0 && v != all[i - 1][kChRollErr];
+  }
+  const auto run = h.RunStats(kChRollErr);
+  EXPECT_EQ(run.min, mn);
+  EXPECT_EQ(run.max, mx);
+  EXPECT_EQ(run.max_abs, ma);
+  EXPECT_TRUE(std::isnan(run.mean));  // a NaN in the sum
+  EXPECT_EQ(h.changes(kChRollErr), changes);
+  EXPECT_EQ(h.nonzero_frames(kChRollErr), nonzero);
 }
 
 TEST(TelemetryHistory, KeepsTheHeadAndTheWindowAndFindsFramesInBoth) {
