@@ -86,14 +86,18 @@ Attitude321 EulerFromDcm(const Eigen::Matrix3d& C) {
 }
 
 Eigen::Matrix3d DcmFromEuler(const Attitude321& a) {
+  // R1(ψ) R2(φ) R3(θ) of the passive (frame) rotations, multiplied out: every entry is one
+  // or two products, the same numbers the three-matrix product gives (the tests compare
+  // them), at a third of its cost (twice a frame in the service monitor).
   const double ct = std::cos(a.pitch_rad), st = std::sin(a.pitch_rad);
   const double cp = std::cos(a.roll_rad), sp = std::sin(a.roll_rad);
   const double cy = std::cos(a.yaw_rad), sy = std::sin(a.yaw_rad);
-  Eigen::Matrix3d R3, R2, R1;  // passive (frame) rotations
-  R3 << ct, st, 0.0, -st, ct, 0.0, 0.0, 0.0, 1.0;
-  R2 << cp, 0.0, -sp, 0.0, 1.0, 0.0, sp, 0.0, cp;
-  R1 << 1.0, 0.0, 0.0, 0.0, cy, sy, 0.0, -sy, cy;
-  return R1 * R2 * R3;
+  const double sy_sp = sy * sp, cy_sp = cy * sp;  // R1 R2's (1,0) and (2,0)
+  Eigen::Matrix3d C;
+  C << cp * ct, cp * st, -sp,
+       sy_sp * ct - cy * st, sy_sp * st + cy * ct, sy * cp,
+       cy_sp * ct + sy * st, cy_sp * st - sy * ct, cy * cp;
+  return C;
 }
 
 ReferenceModel::ReferenceModel(const sim::OrbitParams& orbit, double omega0_rad_s)

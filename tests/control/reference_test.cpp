@@ -7,6 +7,7 @@
 #include "control/reference.hpp"
 
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -56,6 +57,40 @@ TEST(ReferenceTest, EulerDcmRoundTripAndSmallAngleAxes) {
   EXPECT_EIGEN_NEAR(C.row(2).transpose(), Eigen::Vector3d(phi, -psi, 1.0), 1e-7);    // z
   // A pure pitch θ about z (orbit normal) tips x toward +o2 (along-track).
   EXPECT_GT(DcmFromEuler({0.0, 0.1, 0.0})(0, 1), 0.0);
+}
+
+TEST(ReferenceTest, DcmFromEulerIsTheProductOfTheThreeFrameRotations) {
+  // The multiplied-out DCM against R1(ψ) R2(φ) R3(θ) as three matrices: equal to the bit,
+  // over the whole circle and at the exact angles (0, ±π/2) where terms vanish.
+  auto product = [](const Attitude321& a) {
+    const double ct = std::cos(a.pitch_rad), st = std::sin(a.pitch_rad);
+    const double cp = std::cos(a.roll_rad), sp = std::sin(a.roll_rad);
+    const double cy = std::cos(a.yaw_rad), sy = std::sin(a.yaw_rad);
+    Eigen::Matrix3d R3, R2, R1;
+    R3 << ct, st, 0.0, -st, ct, 0.0, 0.0, 0.0, 1.0;
+    R2 << cp, 0.0, -sp, 0.0, 1.0, 0.0, sp, 0.0, cp;
+    R1 << 1.0, 0.0, 0.0, 0.0, cy, sy, 0.0, -sy, cy;
+    return Eigen::Matrix3d(R1 * R2 * R3);
+  };
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> angle(-kPi, kPi), small(-0.05, 0.05);
+  std::vector<Attitude321> cases;
+  for (int k = 0; k < 2000; ++k) cases.push_back({angle(rng), angle(rng), angle(rng)});
+  for (int k = 0; k < 2000; ++k) cases.push_back({small(rng), small(rng), small(rng)});
+  for (double r : {0.0, -0.0, kPi / 2, -kPi / 2, 1e-3}) {
+    for (double p : {0.0, -0.0, kPi / 2, 2e-3}) {
+      for (double y : {0.0, -0.0, -kPi / 2, 3e-3}) cases.push_back({r, p, y});
+    }
+  }
+  for (const Attitude321& a : cases) {
+    const Eigen::Matrix3d C = DcmFromEuler(a), P = product(a);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        ASSERT_EQ(C(i, j), P(i, j)) << "(" << i << "," << j << ") at roll " << a.roll_rad << " pitch "
+                                    << a.pitch_rad << " yaw " << a.yaw_rad;
+      }
+    }
+  }
 }
 
 TEST(ReferenceTest, SmallAngleLatitudeErrorIsTheCubicTerm) {
