@@ -5,6 +5,7 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -150,7 +151,7 @@ void Ekf::PropagatePiece(double dt, const sim::PiecewiseInputs& commanded) {
   Phi += F;
   Phi.diagonal().array() += 1.0;
   MultiplyInto(Phi, P_, PhiP);
-  MultiplyTransposedInto(PhiP, Phi, P_);
+  MultiplyTransposedSymmetricInto(PhiP, Phi, P_);  // symmetric to the bit
   P_ += Q_ * (dt / telemetry_period_);
   // State by classical RK4. With the ramp profile the onboard pitch reference moves within
   // the piece: each stage sees it at its own time (the step profile's is constant).
@@ -191,13 +192,15 @@ void Ekf::Predict(double t, const sim::ActuatorTimeline& timeline) {
 }
 
 void Ekf::Update(const Eigen::Vector3d& z) {
-  // h(x) = [θ, φ, h]: H selects three states, so H P and H P Hᵀ are rows and entries of P.
+  // h(x) = [θ, φ, h]: H selects three states, so P Hᵀ and H P Hᵀ are columns and entries
+  // of P (P is symmetric to the bit: H P is P Hᵀ transposed).
   static constexpr int kSel[3] = {sim::kPitch, sim::kRoll, sim::kH};
-  Eigen::Matrix<double, 3, kEkfStateSize> HP;
-  for (int r = 0; r < 3; ++r) HP.row(r) = P_.row(kSel[r]);
+  assert(P_ == P_.transpose());
+  Matrix7x3 PHt;
+  for (int r = 0; r < 3; ++r) PHt.col(r) = P_.col(kSel[r]);
   Eigen::Matrix3d S;
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) S(r, c) = HP(r, kSel[c]);
+    for (int c = 0; c < 3; ++c) S(r, c) = PHt(kSel[r], c);
   }
   S += R_;
   for (int r = 0; r < 3; ++r) innovation_(r) = z(r) - x_(kSel[r]);
@@ -214,7 +217,7 @@ void Ekf::Update(const Eigen::Vector3d& z) {
   S_inv(2, 0) = S_inv(0, 2);
   S_inv(2, 1) = S_inv(1, 2);
   S_inv /= det;
-  const Eigen::Matrix<double, kEkfStateSize, 3> L = HP.transpose() * S_inv;  // Kalman gain
+  const Matrix7x3 L = PHt * S_inv;  // Kalman gain
   nis_ = innovation_.dot(S_inv * innovation_);
   x_ += L * innovation_;
   // Joseph form (I − LH) P (I − LH)ᵀ + L R Lᵀ: it keeps P symmetric positive definite with
@@ -223,11 +226,11 @@ void Ekf::Update(const Eigen::Vector3d& z) {
   // M (I − LH)ᵀ + L R Lᵀ = M − N Lᵀ with N = M Hᵀ − L R (N is what the optimal gain leaves
   // of rounding: the correction the short form drops).
   EkfMatrix M = P_;
-  M.noalias() -= L * HP;
-  Eigen::Matrix<double, kEkfStateSize, 3> N;
+  SubtractRank3(L, PHt, M);  // M = P − L (HP)
+  Matrix7x3 N;
   for (int r = 0; r < 3; ++r) N.col(r) = M.col(kSel[r]) - R_(r, r) * L.col(r);
   P_ = M;
-  P_.noalias() -= N * L.transpose();
+  SubtractRank3(N, L, P_);  // P = M − N Lᵀ
   Symmetrize(P_);
 }
 
