@@ -67,18 +67,25 @@ void EcefToGeodetic(const Eigen::Vector3d& r, double& lat_rad, double& lon_rad, 
   const double p = std::hypot(r.x(), r.y());
   lon_rad = std::atan2(r.y(), r.x());
   double lat = std::atan2(r.z(), p * (1.0 - kWgs84E2));
+  double sl = 0.0, cl = 0.0;
+  bool have_trig = false;  // sl, cl are of lat (the last step did not move it: ~99 % of calls)
   for (int it = 0; it < 20; ++it) {
-    const double sl = std::sin(lat), cl = std::cos(lat);
+    sl = std::sin(lat);
+    cl = std::cos(lat);
     const double N = kWgs84A_m / std::sqrt(1.0 - kWgs84E2 * sl * sl);
     const double h = p * cl + r.z() * sl - kWgs84A_m * std::sqrt(1.0 - kWgs84E2 * sl * sl);
     const double next = std::atan2(r.z(), p * (1.0 - kWgs84E2 * N / (N + h)));
     const bool done = std::abs(next - lat) < 1e-14;
+    have_trig = next == lat;
     lat = next;
     if (done) break;
   }
-  const double sl = std::sin(lat);
+  if (!have_trig) {
+    sl = std::sin(lat);
+    cl = std::cos(lat);
+  }
   lat_rad = lat;
-  alt_m = p * std::cos(lat) + r.z() * sl - kWgs84A_m * std::sqrt(1.0 - kWgs84E2 * sl * sl);
+  alt_m = p * cl + r.z() * sl - kWgs84A_m * std::sqrt(1.0 - kWgs84E2 * sl * sl);
 }
 
 TopocentricFrame MakeTopocentricFrame(double lat_rad, double lon_rad, double alt_m) {
