@@ -164,8 +164,7 @@ void Ekf::PropagatePiece(double dt, const sim::PiecewiseInputs& commanded) {
   const double g_mid = g0 + 0.5 * dt * gr;
   const double sin_g_mid = std::sin(g_mid), cos_g_mid = std::cos(g_mid);
   auto mid_trig = [&](const EkfVector& x) {
-    return sim::AttitudeTrig<double>{std::sin(x(sim::kYaw)), std::cos(x(sim::kYaw)), std::sin(x(sim::kRoll)),
-                                     std::cos(x(sim::kRoll)), sin_g_mid, cos_g_mid};
+    return sim::MakeAttitudeTrig(x(sim::kYaw), x(sim::kRoll), sin_g_mid, cos_g_mid);
   };
   const EkfVector k1 = CalcDerivative(x_, u_start, g0, trig0);
   const EkfVector x2 = x_ + 0.5 * dt * k1;

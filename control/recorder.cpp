@@ -18,7 +18,7 @@
 namespace tiltops::control {
 namespace {
 
-// CSV-quoted s appended to out (CsvQuote without its copies).
+// CSV-quoted s appended to out (CsvQuote is this into a new string).
 void AppendCsv(std::string& out, std::string_view s) {
   if (s.find_first_of(",\"\n") == std::string_view::npos) {
     out.append(s);
@@ -139,13 +139,9 @@ void AppendFixed(std::string& out, double v, int decimals) {
 }
 
 std::string CsvQuote(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"') q += '"';
-    q += c == '\n' ? ' ' : c;
-  }
-  return q + "\"";
+  std::string q;
+  AppendCsv(q, s);
+  return q;
 }
 
 std::string JsonQuote(const std::string& s) {

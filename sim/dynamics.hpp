@@ -76,11 +76,19 @@ struct AttitudeTrig {
   T sin_yaw, cos_yaw, sin_roll, cos_roll, sin_pivot, cos_pivot;
 };
 
+// With γ's sine and cosine already known (stages that share γ).
+template <typename T>
+AttitudeTrig<T> MakeAttitudeTrig(const T& yaw, const T& roll, const T& sin_pivot, const T& cos_pivot) {
+  using std::cos;
+  using std::sin;
+  return {sin(yaw), cos(yaw), sin(roll), cos(roll), sin_pivot, cos_pivot};
+}
+
 template <typename T>
 AttitudeTrig<T> MakeAttitudeTrig(const T& yaw, const T& roll, const T& pivot) {
   using std::cos;
   using std::sin;
-  return {sin(yaw), cos(yaw), sin(roll), cos(roll), sin(pivot), cos(pivot)};
+  return MakeAttitudeTrig<T>(yaw, roll, sin(pivot), cos(pivot));
 }
 
 // Euler-angle rates from body rates (Eq. 12 inverted exactly), given sin and cos of ψ, φ.
