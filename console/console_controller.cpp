@@ -162,11 +162,12 @@ void ConsoleController::AdvanceTo(double t) {
 void ConsoleController::WatchEvents() {
   // What happens later to an operator's command (rejected when armed) and every new alarm
   // reaches the status line, not only the log.
-  const std::vector<control::Event>& ev = session_->events().events();
-  for (size_t i = events_seen_; i < ev.size(); ++i) {
-    if (ev[i].kind == control::EventKind::kAlarm) Message("ALARM " + FormatClock(ev[i].t_s) + ": " + ev[i].text + " (a: ack)", true);
+  const control::EventLog& log = session_->events();
+  for (long seq = std::max(static_cast<long>(events_seen_) + 1, log.first_seq()); seq <= static_cast<long>(log.size()); ++seq) {
+    const control::Event& e = *log.Find(seq);
+    if (e.kind == control::EventKind::kAlarm) Message("ALARM " + FormatClock(e.t_s) + ": " + e.text + " (a: ack)", true);
   }
-  events_seen_ = ev.size();
+  events_seen_ = log.size();
 }
 
 // --------------------------------------------------------------------------- keys
@@ -361,15 +362,16 @@ void ConsoleController::Scroll(int k) {
     case key::kDown: s += dir; break;
     case key::kPageUp: s -= dir * page; break;
     case key::kPageDown: s += dir * page; break;
-    case key::kHome: s = p == Panel::kLog ? static_cast<int>(session_->events().size()) : 0; break;
+    case key::kHome: s = p == Panel::kLog ? static_cast<int>(LogReach(*session_)) : 0; break;
     case key::kEnd: s = p == Panel::kLog ? 0 : rows; break;
     default: break;
   }
   if (p == Panel::kProcedure) {
     s = std::clamp(s, -rows, rows);
   } else if (p == Panel::kLog) {
-    // The log reaches back over the whole session (the view model grows with the scroll).
-    s = std::clamp(s, 0, std::max(0, static_cast<int>(session_->events().size()) - visible));
+    // The log reaches back over the whole session with a journal (the view model grows with
+    // the scroll), else over what memory keeps.
+    s = std::clamp(s, 0, std::max(0, static_cast<int>(LogReach(*session_)) - visible));
   } else {
     s = ClampScroll(s, rows, visible);
   }

@@ -350,7 +350,7 @@ void ConsoleController::StartSearch(const std::string& pattern) {
   const int visible = std::max(1, metrics_.visible[i]);
   long from = 0;
   if (search_.panel == Panel::kLog) {
-    from = static_cast<long>(session_->events().size()) - 1 - ui_.scroll[i];
+    from = static_cast<long>(LogReach(*session_)) - 1 - ui_.scroll[i];
   } else {
     from = ui_.scroll[i];
   }
@@ -370,7 +370,7 @@ void ConsoleController::StepSearch(int direction, long from) {
   long found = -1, current = -1;
   if (search_.panel == Panel::kLog) {
     // Oldest first: older is a smaller index.
-    const std::vector<LogRow> rows = BuildLogRows(*session_, session_->events().size());
+    const std::vector<LogRow> rows = BuildLogRows(*session_, LogReach(*session_));
     texts.reserve(rows.size());
     for (size_t k = 0; k < rows.size(); ++k) {
       texts.push_back(SearchText(rows[k]));

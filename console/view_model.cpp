@@ -313,21 +313,33 @@ void BuildHistory(const control::Session& s, size_t limit, std::vector<HistoryRo
   std::stable_sort(out.begin(), out.end(), [](const HistoryRow& a, const HistoryRow& b) { return a.t_s > b.t_s; });
 }
 
+LogRow LogRowOf(const control::Event& e) {
+  LogRow r;
+  r.seq = e.seq;
+  r.t_s = e.t_s;
+  r.time = FormatClock(e.t_s);
+  r.kind = std::string(control::ToString(e.kind));
+  r.source = e.source;
+  r.text = e.text;
+  r.style = EventStyle(e.kind);
+  return r;
+}
+
 void BuildLog(const control::Session& s, size_t limit, std::vector<LogRow>& log, std::vector<AlarmRow>& alarms) {
-  const std::vector<control::Event>& ev = s.events().events();
-  const size_t first = ev.size() > limit ? ev.size() - limit : 0;
-  for (size_t i = first; i < ev.size(); ++i) {
-    const control::Event& e = ev[i];
-    LogRow r;
-    r.seq = e.seq;
-    r.t_s = e.t_s;
-    r.time = FormatClock(e.t_s);
-    r.kind = std::string(control::ToString(e.kind));
-    r.source = e.source;
-    r.text = e.text;
-    r.style = EventStyle(e.kind);
-    log.push_back(std::move(r));
+  const std::deque<control::Event>& ev = s.events().retained();
+  // Older than memory keeps (EventLog::kRetained): from the journal, when it has one.
+  if (limit > ev.size() && s.events().first_seq() > 1 && s.journal() != nullptr) {
+    try {
+      for (const control::Event& e : s.journal()->EventsBefore(s.events().first_seq(), limit - ev.size())) {
+        log.push_back(LogRowOf(e));
+      }
+    } catch (const std::runtime_error&) {
+      // An unreadable journal: the log shows what memory holds (the journal's own error is
+      // reported by its flush).
+    }
   }
+  const size_t first = ev.size() > limit ? ev.size() - limit : 0;
+  for (size_t i = first; i < ev.size(); ++i) log.push_back(LogRowOf(ev[i]));
   for (const control::Alarm& a : s.alarms()) {
     if (a.acknowledged && !a.active) continue;
     alarms.push_back({a.t_raised, FormatClock(a.t_raised), a.key, a.text, a.active, a.acknowledged});
@@ -340,6 +352,10 @@ std::vector<HistoryRow> BuildHistoryRows(const control::Session& session, size_t
   std::vector<HistoryRow> rows;
   BuildHistory(session, limit, rows);
   return rows;
+}
+
+size_t LogReach(const control::Session& session) {
+  return session.journal() != nullptr ? session.events().size() : session.events().retained().size();
 }
 
 std::vector<LogRow> BuildLogRows(const control::Session& session, size_t limit) {

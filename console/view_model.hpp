@@ -191,7 +191,11 @@ struct BuildOptions {
 // The newest `limit` closed commands (newest first) and events (oldest first), as the
 // history and log panels show them (the search looks through all of them).
 std::vector<HistoryRow> BuildHistoryRows(const control::Session& session, size_t limit);
+// The newest `limit` events, oldest first: from memory, and past what memory keeps from the
+// session's journal when it has one.
 std::vector<LogRow> BuildLogRows(const control::Session& session, size_t limit);
+// How many events the log can show: all of them with a journal, else those memory keeps.
+size_t LogReach(const control::Session& session);
 
 ViewModel BuildViewModel(const control::Session& session, const scripting::ProcedureView* procedure,
                          const UiState& ui, const BuildOptions& options = {});

@@ -228,9 +228,10 @@ void Journal::Submit(const Session& session) {
   last_flush_ = std::chrono::steady_clock::now();
   frames_since_flush_ = 0;
   {
-    const auto& events = session.events().events();
+    const EventLog& events = session.events();
     for (; events_done_ < events.size(); ++events_done_) {
-      const Event& e = events[events_done_];
+      // Memory keeps what the journal has not taken (Session::Log retires only below it).
+      const Event& e = *events.Find(static_cast<long>(events_done_) + 1);
       Row& s = Add(insert_event_);
       s.Int(1, e.seq);
       s.Double(2, e.t_s);

@@ -29,6 +29,7 @@
 
 #include "control/batch_worker.hpp"
 #include "control/command.hpp"
+#include "control/event_log.hpp"
 
 struct sqlite3;
 struct sqlite3_stmt;
@@ -90,6 +91,11 @@ class Journal {
     std::string args;  // DescribeArgs as written
   };
   std::vector<RetiredCommand> RetiredCommands(int before_id, size_t limit) const;
+  // The events before `before_seq`, oldest first, at most `limit` (the newest of them): what
+  // the console's log pages back to past those memory keeps (journal_read.cpp).
+  std::vector<Event> EventsBefore(long before_seq, size_t limit) const;
+  // The last event seq handed to the database (memory may drop the events up to it).
+  long events_submitted() const { return static_cast<long>(events_done_); }
   // The last flush that failed (empty when all went well); waits for the flushes under way.
   std::string error() const;
   const std::string& path() const { return path_; }

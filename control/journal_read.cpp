@@ -1,5 +1,6 @@
-// Reading the journal back (issue 11): the commands that left the session's memory, for the
-// console's history and its search, which page past the two days a session keeps.
+// Reading the journal back (issue 11): the commands and events that left the session's
+// memory, for the console's history, log and their searches, which page past what a session
+// keeps (two days of commands, EventLog::kRetained events).
 #include <sqlite3.h>
 
 #include <algorithm>
@@ -33,6 +34,9 @@ constexpr CommandSource kSources[] = {CommandSource::kPlan, CommandSource::kProc
                                       CommandSource::kGroundLoop};
 constexpr CommandState kStates[] = {CommandState::kPlanned,  CommandState::kArmed,     CommandState::kSent,
                                     CommandState::kExecuted, CommandState::kCancelled, CommandState::kRejected};
+constexpr EventKind kEventKinds[] = {EventKind::kInfo,      EventKind::kCommand, EventKind::kOperator,
+                                     EventKind::kProcedure, EventKind::kCheck,   EventKind::kAlarm,
+                                     EventKind::kError};
 constexpr VerificationState kVerifications[] = {VerificationState::kNone, VerificationState::kPending,
                                                 VerificationState::kVerified, VerificationState::kFailed};
 
@@ -89,6 +93,35 @@ std::vector<Journal::RetiredCommand> Journal::RetiredCommands(int before_id, siz
     c.t_verified = Real(raw, 16);
     c.verification_reason = Text(raw, 17);
     out.push_back({std::move(c), Text(raw, 18)});
+  }
+  return out;
+}
+
+std::vector<Event> Journal::EventsBefore(long before_seq, size_t limit) const {
+  worker_.Wait();  // what was handed over is in the database
+  std::vector<Event> out;
+  if (db_ == nullptr || limit == 0 || before_seq <= 1) return out;
+  sqlite3_stmt* raw = nullptr;
+  const char* kSql =
+      "SELECT seq, t_s, kind, source, text, command_id FROM "
+      "(SELECT * FROM events WHERE seq < ?1 ORDER BY seq DESC LIMIT ?2) ORDER BY seq";
+  if (sqlite3_prepare_v2(db_, kSql, -1, &raw, nullptr) != SQLITE_OK) {
+    throw std::runtime_error("journal " + path_ + ": " + sqlite3_errmsg(db_));
+  }
+  const std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt*)> s(raw, sqlite3_finalize);
+  sqlite3_bind_int64(raw, 1, before_seq);
+  sqlite3_bind_int64(raw, 2, limit > static_cast<size_t>(std::numeric_limits<sqlite3_int64>::max())
+                                 ? -1
+                                 : static_cast<sqlite3_int64>(limit));
+  while (sqlite3_step(raw) == SQLITE_ROW) {
+    Event e;
+    e.seq = static_cast<long>(sqlite3_column_int64(raw, 0));
+    e.t_s = Real(raw, 1);
+    e.kind = Named(Text(raw, 2), kEventKinds, EventKind::kInfo);
+    e.source = Text(raw, 3);
+    e.text = Text(raw, 4);
+    e.command_id = sqlite3_column_type(raw, 5) == SQLITE_NULL ? 0 : sqlite3_column_int(raw, 5);
+    out.push_back(std::move(e));
   }
   return out;
 }

@@ -106,7 +106,9 @@ void Session::AttachRecorder(std::unique_ptr<Recorder> recorder) {
     columns.push_back("raan_deg");
   }
   recorder_->SetExtraColumns(std::move(columns));
-  for (const Event& e : events_.events()) recorder_->WriteEvent(e);
+  // Attached at the start (headless_run.cpp, console_controller.cpp): memory still holds
+  // every event so far.
+  for (const Event& e : events_.retained()) recorder_->WriteEvent(e);
   for (size_t i = 0; i < history_.size(); ++i) {
     if (history_.retained(i)) recorder_->WriteFrame(history_[i]);
   }
@@ -115,6 +117,15 @@ void Session::AttachRecorder(std::unique_ptr<Recorder> recorder) {
 void Session::Log(EventKind kind, const std::string& source, const std::string& text, int command_id) {
   const Event& e = events_.Add(t_, kind, source, text, command_id);
   if (recorder_) recorder_->WriteEvent(e);
+  for (const auto& observe : event_observers_) observe(e);
+  // Memory keeps the newest events; the older ones leave it once the journal has taken them
+  // (the console pages back to them there).
+  events_.Retire(journal_ ? journal_->events_submitted() : static_cast<long>(events_.size()));
+}
+
+void Session::ObserveEvents(std::function<void(const Event&)> observer) {
+  for (const Event& e : events_.retained()) observer(e);
+  event_observers_.push_back(std::move(observer));
 }
 
 void Session::RecordOperatorInput(const std::string& line) {

@@ -178,6 +178,9 @@ class Session {
 
   // --- the record ---
   const EventLog& events() const { return events_; }
+  // `observer` sees every event from now on, as it is logged, after those memory holds now
+  // (a test watching a long run for an event that has left memory by its end).
+  void ObserveEvents(std::function<void(const Event&)> observer);
   void Log(EventKind kind, const std::string& source, const std::string& text, int command_id = 0);
   // An operator's input line, as typed, at the current time (replayable).
   void RecordOperatorInput(const std::string& line);
@@ -280,6 +283,7 @@ class Session {
   TorquerController torquer_;
   CommandQueue queue_;
   EventLog events_;
+  std::vector<std::function<void(const Event&)>> event_observers_;
   TelemetryHistory history_;
   Limits limits_;
   AlarmBoard alarms_;

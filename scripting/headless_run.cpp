@@ -41,6 +41,7 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
     if (!o.operator_path.empty()) operator_lines = control::LoadOperatorFile(o.operator_path);
     if (o.branch) operator_lines = BranchOperatorLines(*o.branch, o.operator_path, std::move(operator_lines));  // issue 11
     session = std::make_unique<control::Session>(std::move(scenario));
+    if (o.on_event) session->ObserveEvents(o.on_event);
     if (!o.out_dir.empty()) {
       auto recorder = std::make_unique<control::Recorder>(o.out_dir);
       recorder->SetTelemetryEvery(o.telemetry_every_s);

@@ -53,6 +53,8 @@ struct RunOptions {
   std::optional<BranchPoint> branch;
   // Called before the session is destroyed (tests inspect events, commands, checks).
   std::function<void(const control::Session&, const ProcedureEngine*)> inspect;
+  // Sees every event of the run as it is logged (memory keeps only the newest: EventLog).
+  std::function<void(const control::Event&)> on_event;
 };
 
 struct RunOutcome {

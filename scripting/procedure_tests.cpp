@@ -365,11 +365,10 @@ TestResult RunOneTest(const std::string& file, const fs::path& work) {
     o.stop_when_done = true;
     o.instruction_limit = spec.instruction_limit;
     std::vector<std::string> missing_events = spec.expect_events;
-    o.inspect = [&](const control::Session& session, const ProcedureEngine*) {
-      std::erase_if(missing_events, [&](const std::string& want) {
-        return std::any_of(session.events().events().begin(), session.events().events().end(),
-                           [&](const control::Event& e) { return (e.source + ": " + e.text).find(want) != std::string::npos; });
-      });
+    o.on_event = [&](const control::Event& e) {
+      if (missing_events.empty()) return;
+      const std::string line = e.source + ": " + e.text;
+      std::erase_if(missing_events, [&](const std::string& want) { return line.find(want) != std::string::npos; });
     };
     std::ostringstream log;
     const RunOutcome r = RunHeadless(o, log);

@@ -41,7 +41,7 @@ std::string Screen(ConsoleController& c, int w = 100, int h = 30) {
 
 size_t Errors(const control::Session& s, const std::string& text) {
   size_t n = 0;
-  for (const control::Event& e : s.events().events()) {
+  for (const control::Event& e : s.events().retained()) {
     n += e.kind == control::EventKind::kError && e.source == "operator" && Contains(e.text, text) ? 1 : 0;
   }
   return n;

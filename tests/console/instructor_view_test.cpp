@@ -130,7 +130,7 @@ TEST(InstructorLine, InjectsListsAndClearsOutOfTheOperatorsLog) {
   Type(c, ":fault clear 7\n");
   Type(c, ":fault pivot wobble\n");
   EXPECT_EQ(c.session().faults().size(), 2u);
-  for (const control::Event& e : c.session().events().events()) {
+  for (const control::Event& e : c.session().events().retained()) {
     EXPECT_FALSE(Contains(e.text, "fault")) << "the operator's log shows: " << e.text;
   }
   EXPECT_TRUE(c.session().operator_inputs().empty()) << "fault lines are not operator inputs";

@@ -146,7 +146,7 @@ TEST(ConsoleRewind, TheInstructorsLiveFaultsAreReplayedInTheirPlace) {
   ASSERT_EQ(c.session().faults().size(), 2u);
   EXPECT_TRUE(c.session().faults()[0].cleared);
   EXPECT_EQ(c.session().faults()[1].kind, sim::FaultKind::kPivotStuck);
-  for (const control::Event& e : c.session().events().events()) {
+  for (const control::Event& e : c.session().events().retained()) {
     EXPECT_FALSE(Contains(e.text, "diverged")) << e.text;
     EXPECT_FALSE(Contains(e.text, "fault")) << "the operator's log shows: " << e.text;
   }

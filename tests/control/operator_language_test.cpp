@@ -104,7 +104,7 @@ TEST(OperatorLanguage, AnswerGivesTheValueToTheOpenPromptAndIsRecorded) {
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.message, "no prompt 'target' is open");
   EXPECT_EQ(session.operator_inputs().size(), 2u);
-  EXPECT_EQ(session.events().events().back().kind, EventKind::kError);
+  EXPECT_EQ(session.events().retained().back().kind, EventKind::kError);
   EXPECT_GT(session.events().size(), events);
 
   // A quoted key with blanks (a step's on_fail = "ask": "step:NAME"); no value: the default.

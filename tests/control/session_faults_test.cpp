@@ -60,7 +60,7 @@ int ForFrames(const Session& a, const Session& b, F f) {
 }
 
 void ExpectFaultHiddenFromOperator(const Session& s) {
-  for (const Event& e : s.events().events()) {
+  for (const Event& e : s.events().retained()) {
     EXPECT_EQ(e.text.find("fault"), std::string::npos) << "the operator's log shows: " << e.text;
   }
   ASSERT_FALSE(s.faults().empty());

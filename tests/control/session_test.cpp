@@ -95,7 +95,7 @@ TEST(Session, OutOfLimitCommandsAreRejectedNotClamped) {
   EXPECT_FALSE(session.Submit(tq).ok);
   // Every rejection is in the log with its reason.
   int logged = 0;
-  for (const Event& e : session.events().events()) {
+  for (const Event& e : session.events().retained()) {
     if (e.kind == EventKind::kCommand && e.text.find("rejected") != std::string::npos) ++logged;
   }
   EXPECT_EQ(logged, 4);

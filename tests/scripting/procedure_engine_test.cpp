@@ -42,7 +42,7 @@ std::unique_ptr<control::Session> NewSession() {
 }
 
 bool Logged(const control::Session& s, const std::string& text) {
-  for (const control::Event& e : s.events().events()) {
+  for (const control::Event& e : s.events().retained()) {
     if (e.text.find(text) != std::string::npos) return true;
   }
   return false;

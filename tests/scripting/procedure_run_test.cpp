@@ -133,7 +133,7 @@ TEST(HeadlessRun, TheOperatorFileAnswersAPromptAtItsTime) {
       trim_tag = c.t_tag;
       trim_value = c.value;
     }
-    for (const control::Event& e : s.events().events()) {
+    for (const control::Event& e : s.events().retained()) {
       if (e.t_s == 0.0 && e.text == "ask trim: Trim the pivot by (deg)? (default 0.05)") asked_at_0 = true;
       if (e.t_s == 1234.5 && e.text == "ask trim: answered -0.05 by the operator") answered_at_t1 = true;
     }
