@@ -66,9 +66,13 @@ const Alarm& AlarmBoard::RaiseEvent(double t, std::string key, std::string text,
   return alarms_.back();
 }
 
+std::vector<Alarm>::iterator AlarmBoard::FindLimit(LimitId id) {
+  if (!on_board_[id]) return alarms_.end();
+  return std::find_if(alarms_.begin(), alarms_.end(), [id](const Alarm& a) { return a.limit_id == id; });
+}
+
 AlarmChange AlarmBoard::Evaluate(double t, LimitId id, double value, const Limits& limits) {
-  const std::string_view key = LimitDefinitions()[id].alarm_key;
-  auto it = std::find_if(alarms_.begin(), alarms_.end(), [&](const Alarm& a) { return a.key == key; });
+  auto it = FindLimit(id);
   if (it == alarms_.end() && std::isnan(value)) return {};
   const AlarmLevel now = (it != alarms_.end() && it->active) ? it->level : AlarmLevel::kNone;
   const AlarmLevel level = limits.Classify(id, value, now);
@@ -77,7 +81,10 @@ AlarmChange AlarmBoard::Evaluate(double t, LimitId id, double value, const Limit
   if (level == AlarmLevel::kNone) {  // cleared
     it->active = false;
     AlarmChange change{AlarmChange::Kind::kCleared, "cleared: " + it->text};
-    if (it->acknowledged) alarms_.erase(it);
+    if (it->acknowledged) {
+      alarms_.erase(it);
+      on_board_[id] = false;
+    }
     return change;
   }
   if (level < now) {  // red back to yellow: still active, nothing new to tell
@@ -89,7 +96,9 @@ AlarmChange AlarmBoard::Evaluate(double t, LimitId id, double value, const Limit
     alarms_.push_back(Alarm{});
     it = std::prev(alarms_.end());
     it->id = next_id_++;
-    it->key = std::string(key);
+    it->key = std::string(LimitDefinitions()[id].alarm_key);
+    it->limit_id = id;
+    on_board_[id] = true;
   }
   const double limit = limits.ThresholdOf(id, level);
   it->t_raised = t;
@@ -118,6 +127,10 @@ int AlarmBoard::Acknowledge() {
     }
   }
   std::erase_if(alarms_, [](const Alarm& a) { return a.acknowledged && !a.active; });
+  on_board_.fill(false);
+  for (const Alarm& a : alarms_) {
+    if (a.limit_id >= 0) on_board_[static_cast<size_t>(a.limit_id)] = true;
+  }
   return n;
 }
 

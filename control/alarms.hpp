@@ -5,6 +5,7 @@
 // stays on the board until it is acknowledged and has cleared.
 #pragma once
 
+#include <array>
 #include <map>
 #include <string>
 #include <vector>
@@ -26,6 +27,7 @@ struct Alarm {
   double limit = 0.0;        // the level it went beyond
   int raised = 0;            // how often it has been raised
   std::string procedure;     // the suggested recovery procedure (procedures/NAME.lua), or empty
+  int limit_id = -1;         // the LimitId it is about; -1 for an alarm about an event
 };
 
 // What an update did, for the session's event log.
@@ -55,7 +57,11 @@ class AlarmBoard {
   const std::map<std::string, AlarmCount>& counts() const { return counts_; }
 
  private:
+  // The alarm of limit `id` on the board, or end(). Evaluate runs for every limit at every
+  // frame: most limits have no alarm, which on_board_ tells without a search.
+  std::vector<Alarm>::iterator FindLimit(LimitId id);
   std::vector<Alarm> alarms_;
+  std::array<bool, kLimitCount> on_board_{};
   std::map<std::string, AlarmCount> counts_;
   int next_id_ = 1;
 };

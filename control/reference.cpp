@@ -201,6 +201,12 @@ Attitude321 ReferenceModel::PaperAt(double t_s, double* t_node_s) const {
   return paper;
 }
 
+void ReferenceModel::Remember(double t_s, double t_node_s, const Attitude321& paper) const {
+  if (target_) return;  // PaperAt does not cache a target's reference either
+  cache_[cache_next_] = {t_s, t_node_s, paper};
+  cache_next_ = (cache_next_ + 1) % cache_.size();
+}
+
 std::pair<Attitude321, Attitude321> ReferenceModel::PaperAndRateAt(double t_s) const {
   const Attitude321 now = PaperAt(t_s);
   const Attitude321 plus = PaperAt(t_s + kRateHalfStep_s);

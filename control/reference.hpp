@@ -82,6 +82,9 @@ class ReferenceModel {
   sim::CartesianState StateAt(double t_s) const;
   sim::OrbitElements ElementsAt(double t_s) const;
   double omega0() const { return omega0_; }
+  // A PaperAt(t_s) computed elsewhere (the session's lookahead, on an equal copy of this
+  // model): remembered as if solved here, for the controllers' later asks at t_s.
+  void Remember(double t_s, double t_node_s, const Attitude321& paper) const;
   // Kepler solves done by PaperAt (the rest were remembered): for tests and benchmarks.
   long paper_solves() const { return solves_; }
 

@@ -72,6 +72,7 @@ Session::Session(sim::Scenario scenario)
   if (truth_reference_.secular() == nullptr && util::SecondCoreFree()) {
     service_.StartLookahead(scenario_.sensors.telemetry_period_s);
   }
+  reference_lookahead_wanted_ = util::SecondCoreFree();
   Log(EventKind::kInfo, "session",
       fmt::format("scenario {}: half nutation period {:.1f} s, torquer delay {:.1f} s, feedback on {}",
              scenario_.name.c_str(), half_nutation_s_, torquer_.delay_s(),
@@ -88,6 +89,7 @@ void Session::AttachJournal(std::unique_ptr<Journal> journal) {
 void Session::UpdateOrbitKnowledge(const sim::OrbitParams& message, const std::string& source) {
   const sim::OrbitParams k = KnowledgeAtScenarioEpoch(message, scenario_.orbit);
   std::shared_ptr<const TargetReference> target = reference_.target();  // issue 14: the target stays
+  reference_lookahead_.reset();  // computed from the old knowledge: started again at the next frame
   reference_ = ReferenceModel(k, kEarthRate_rad_s);
   reference_.FollowTarget(std::move(target));
   ApplyOrbitModel(reference_, message, scenario_.orbit);  // from the message's own epoch
@@ -264,6 +266,23 @@ void Session::Charge(double& sink) {
 
 // --------------------------------------------------------------------------- frame
 
+Attitude321 Session::ReferenceAtFrame(double* t_node_s) {
+  if (!reference_lookahead_ && reference_lookahead_wanted_ && reference_.secular() == nullptr) {
+    reference_lookahead_ = std::make_unique<FrameLookahead<FrameReference>>(
+        scenario_.sensors.telemetry_period_s, t_,
+        [model = reference_](double t, FrameReference& out) { out.paper = model.PaperAt(t, &out.t_node_s); },
+        "tiltops-ref");
+  }
+  if (reference_lookahead_) {
+    if (const FrameReference* r = reference_lookahead_->Get(t_)) {
+      reference_.Remember(t_, r->t_node_s, r->paper);
+      *t_node_s = r->t_node_s;
+      return r->paper;
+    }
+  }
+  return reference_.PaperAt(t_, t_node_s);
+}
+
 void Session::ProcessFrame() {
   const sim::TelemetryFrame f = sim_.SampleTelemetry();
   if (!link_.Downlinks()) return OnFrameLost();  // issue 11: a telemetry gap
@@ -273,7 +292,7 @@ void Session::ProcessFrame() {
   }
   FrameInputs in;
   in.t_s = t_;
-  in.ref = reference_.PaperAt(t_, &in.t_node_s);
+  in.ref = ReferenceAtFrame(&in.t_node_s);
   in.pivot_rate_rad_s = link_.commanded().At(t_).pivot_rate;
   FrameRecord r = MakeFrameRecord(in, f, ekf_);
   if (!knowledge_is_truth_) {

@@ -23,6 +23,7 @@
 #include "control/detection.hpp"
 #include "control/ekf.hpp"
 #include "control/event_log.hpp"
+#include "control/frame_lookahead.hpp"
 #include "control/innovation_window.hpp"
 #include "control/limits.hpp"
 #include "control/orbit_log.hpp"
@@ -131,6 +132,13 @@ class Session {
   // Replace the ground's orbit knowledge with an orbit-determination product (elements at
   // its own epoch); the truth orbit never changes. Throws std::invalid_argument.
   void UpdateOrbitKnowledge(const sim::OrbitParams& message, const std::string& source);
+  // Whether the frame's reference is computed ahead on a second core (on where one is free;
+  // the numbers are the same bits either way: tests compare the two).
+  void set_reference_ahead(bool on) {
+    reference_lookahead_wanted_ = on;
+    if (!on) reference_lookahead_.reset();
+  }
+  long reference_ahead_served() const { return reference_lookahead_ ? reference_lookahead_->served() : 0; }
   int orbit_updates() const { return orbit_updates_; }
   // The knowledge in force: "K0 scenario EPOCH", then "K<n> <message epoch>" per update;
   // every command carries the id it was made with (Command::orbit).
@@ -269,6 +277,16 @@ class Session {
   sim::Simulator sim_;
   SpaceLink link_{sim_};            // issue 11: the ground's record of its commands; uplink/downlink faults
   ReferenceModel reference_;        // ground knowledge
+  // The reference at each frame computed ahead on a second core, from a copy of reference_
+  // (control/frame_lookahead.hpp); started at the first frame, stopped when the knowledge
+  // changes. Not with a secular orbit (its node cache is not shared between threads).
+  struct FrameReference {
+    Attitude321 paper;
+    double t_node_s = 0.0;
+  };
+  std::unique_ptr<FrameLookahead<FrameReference>> reference_lookahead_;
+  bool reference_lookahead_wanted_ = false;
+  Attitude321 ReferenceAtFrame(double* t_node_s);
   ReferenceModel truth_reference_;  // truth orbit (issue 13)
   bool knowledge_is_truth_ = true;
   int orbit_updates_ = 0;
