@@ -13,6 +13,7 @@
 #include "control/recorder.hpp"
 #include "scripting/branch_point.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "sim/opm.hpp"
 
 namespace tiltops::console {
 namespace {
@@ -33,20 +34,31 @@ void ConsoleController::StartSession() {
   const scripting::BranchPoint* branch = options.branch.get();  // issue 11
   session_wall0_ = Clock::now();
   sim::Scenario scenario = scripting::LoadScenarioFile(options.scenario_path);
-  if (branch != nullptr) scenario.seed = branch->parent.seed;
+  // A branch runs with what else decided its parent (issue 11): its seed, and a headless
+  // parent's --opm orbit, --answer values and --instructor (for its procedure).
+  control::RunInputs inputs;
+  inputs.instructor = options.instructor;
+  if (branch != nullptr) {
+    scenario.seed = branch->parent.seed;
+    inputs.answers = branch->parent.answers;
+    inputs.opm_path = branch->parent.opm_path;
+    inputs.instructor = inputs.instructor || branch->parent.instructor;
+    if (!inputs.opm_path.empty()) scenario.orbit = sim::OpmToOrbitParams(sim::LoadOpmFile(inputs.opm_path));
+  }
   session_ = std::make_unique<control::Session>(std::move(scenario));
   if (!options.out_dir.empty()) {
     session_->AttachRecorder(std::make_unique<control::Recorder>(options.out_dir));
     session_->AttachJournal(control::MakeRunJournal(*session_, options.out_dir, "console",
                                                     options.no_procedure ? std::string() : options.procedure_path,
                                                     branch != nullptr ? branch->parent.dir : std::string(),
-                                                    branch != nullptr ? branch->t_s : -1.0));
+                                                    branch != nullptr ? branch->t_s : -1.0, inputs));
   }
   ui_.effective_warp = ui_.warp;
   pacer_.Reset(ui_.warp);
   if (!options.no_procedure && !options.procedure_path.empty()) {
     scripting::EngineOptions eo;
-    eo.instructor = options.instructor;
+    eo.instructor = inputs.instructor;
+    eo.answers = inputs.answers;
     eo.out_dir = options.out_dir;
     eo.interactive = true;
     if (branch != nullptr) ReplayEngineOptions(*branch, eo);  // prompts as the parent had them, up to the branch

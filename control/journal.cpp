@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "control/session.hpp"
 #include "util/cores.hpp"
@@ -107,6 +108,18 @@ Journal::Journal(const std::string& path, const JournalRunInfo& info, bool threa
       put("parent", info.parent_dir);
       put("branch_t_s", fmt::format("{:.3f}", info.branch_t_s));
     }
+    // What a branch must give again (scripting/branch_point.cpp reads these back).
+    if (!info.inputs.answers.empty()) {
+      nlohmann::json answers = nlohmann::json::array();
+      for (const auto& [key, value] : info.inputs.answers) answers.push_back({key, value});
+      put("answers", answers.dump());
+    }
+    if (!info.inputs.opm_path.empty()) {
+      put("opm_path", info.inputs.opm_path);
+      put("opm_hash", HashText(info.opm_text));
+      put("opm_text", info.opm_text);
+    }
+    if (info.inputs.instructor) put("instructor", "1");
     Exec("COMMIT");
     insert_event_ = Prepare(
         "INSERT INTO events(seq, t_s, kind, source, text, command_id) VALUES(?, ?, ?, ?, ?, ?)");
@@ -183,8 +196,12 @@ void Journal::WriteCommands(const Session& session) {
   std::sort(touched_commands_.begin(), touched_commands_.end());
   touched_commands_.erase(std::unique(touched_commands_.begin(), touched_commands_.end()),
                           touched_commands_.end());
-  for (const Command& c : retiring_) WriteCommand(c);
-  retiring_.clear();
+  // Commands leave memory in bursts (a day's routine updates queue behind an open plan
+  // command, then retire together): a batch takes kRetiringPerBatch of them, so that the
+  // batches, which are kept for reuse, stay small (Flush writes them all).
+  const size_t n = std::min(retiring_.size(), kRetiringPerBatch);
+  for (size_t i = 0; i < n; ++i) WriteCommand(retiring_[i]);
+  retiring_.erase(retiring_.begin(), retiring_.begin() + static_cast<std::ptrdiff_t>(n));
   for (int id : touched_commands_) {
     const Command* c = session.queue().Find(id);
     if (!c) continue;  // retired: written from retiring_
@@ -220,7 +237,9 @@ void Journal::WriteCommand(const Command& c) {
 }
 
 void Journal::Flush(const Session& session) {
-  Submit(session);
+  do {
+    Submit(session);
+  } while (!retiring_.empty());
   worker_.Wait();
 }
 
@@ -367,7 +386,8 @@ Journal::Row& Journal::Add(sqlite3_stmt* stmt) {
 
 std::unique_ptr<Journal> MakeRunJournal(const Session& session, const std::string& dir,
                                         const std::string& mode, const std::string& procedure,
-                                        const std::string& parent_dir, double branch_t_s) {
+                                        const std::string& parent_dir, double branch_t_s,
+                                        const RunInputs& inputs) {
   JournalRunInfo info;
   const sim::Scenario& sc = session.scenario();
   info.scenario_name = sc.name;
@@ -382,6 +402,14 @@ std::unique_ptr<Journal> MakeRunJournal(const Session& session, const std::strin
   info.mode = mode;
   info.parent_dir = parent_dir;
   info.branch_t_s = branch_t_s;
+  info.inputs = inputs;
+  if (!inputs.opm_path.empty()) {
+    if (std::ifstream in{inputs.opm_path}; in) {
+      std::ostringstream text;
+      text << in.rdbuf();
+      info.opm_text = text.str();
+    }
+  }
   return std::make_unique<Journal>((std::filesystem::path(dir) / "session.db").string(), info);
 }
 

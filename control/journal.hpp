@@ -21,10 +21,12 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "control/batch_worker.hpp"
@@ -42,6 +44,12 @@ class Session;
 // 3: instructor_inputs, the instructor's lines, so that a rewind replays live faults.
 inline constexpr int kJournalSchemaVersion = 3;
 
+struct RunInputs {
+  std::vector<std::pair<std::string, std::string>> answers;
+  std::string opm_path;
+  bool instructor = false;
+};
+
 struct JournalRunInfo {
   std::string scenario_name;
   std::string scenario_path;
@@ -52,6 +60,10 @@ struct JournalRunInfo {
   std::string parent_dir;      // a branch: the run it was rewound from
   double branch_t_s = -1.0;    // a branch: the simulated time it branched at
   std::string version;
+  // The rest of what decides the run, so that a branch replays it (issue 11): --answer
+  // KEY=VALUE in the order given, --opm FILE with its text, --instructor.
+  RunInputs inputs;
+  std::string opm_text;        // the --opm file as read (its hash is what a branch checks)
 };
 
 // FNV-1a 64-bit of a text, as 16 hex digits (the scenario's identity in the journal).
@@ -78,10 +90,11 @@ class Journal {
   // At every frame: buffers the minute telemetry and flushes, without waiting, when
   // kFlushWall_s of wall time or kFlushFrames frames have passed since the last flush.
   void OnFrame(const Session& session);
-  // A command leaving the session's memory (CommandQueue::Retire): kept until the next
-  // flush writes its final row.
+  // A command leaving the session's memory (CommandQueue::Retire): kept until a flush writes
+  // its final row (kRetiringPerBatch of them a flush).
   void OnRetire(const Command& c) { retiring_.push_back(c); }
-  // Writes everything new in the session in one transaction; returns once it is committed.
+  // Writes everything new in the session (one transaction, more when a burst of retired
+  // commands needs several batches); returns once it is committed.
   void Flush(const Session& session);
   // Commands that have left the session's memory (ids below `before_id`), newest first, at
   // most `limit`, leaving out the routine pitch updates that executed (what the console's
@@ -156,7 +169,8 @@ class Journal {
   std::vector<int> touched_commands_;  // ids named by events since the last flush
   std::vector<int> open_commands_;     // ids still open at the last flush
   int last_command_seen_ = 0;  // the newest command id written
-  std::vector<Command> retiring_;  // retired since the last flush
+  std::deque<Command> retiring_;  // retired, not yet in a batch (oldest first)
+  static constexpr size_t kRetiringPerBatch = 512;
   std::map<int, std::pair<bool, bool>> alarm_state_;  // id → (active, acknowledged) written
   std::vector<std::vector<double>> tlm_pending_;
   double next_tlm_t_ = 0.0;
@@ -174,8 +188,10 @@ class Journal {
 // The journal of a run folder: DIR/session.db for `session`'s scenario (its file read back
 // for the hash), in `mode` ("headless", "console"), running `procedure` (may be empty); a
 // branch (issue 11) names its parent run folder and the simulated time it left it at.
+// `inputs`: the run's --answer, --opm (its file read for the journal) and --instructor.
 std::unique_ptr<Journal> MakeRunJournal(const Session& session, const std::string& dir,
                                         const std::string& mode, const std::string& procedure,
-                                        const std::string& parent_dir = {}, double branch_t_s = -1.0);
+                                        const std::string& parent_dir = {}, double branch_t_s = -1.0,
+                                        const RunInputs& inputs = {});
 
 }  // namespace tiltops::control

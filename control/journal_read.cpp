@@ -45,7 +45,7 @@ constexpr VerificationState kVerifications[] = {VerificationState::kNone, Verifi
 std::vector<Journal::RetiredCommand> Journal::RetiredCommands(int before_id, size_t limit) const {
   worker_.Wait();  // what was handed over is in the database
   std::vector<RetiredCommand> out;
-  // Retired since the last flush: not in the database yet.
+  // Retired and not yet handed to the database (journal.cpp writes them a batch at a time).
   for (auto it = retiring_.rbegin(); it != retiring_.rend() && out.size() < limit; ++it) {
     if (it->id < before_id && !it->is_routine()) out.push_back({*it, DescribeArgs(*it)});
   }

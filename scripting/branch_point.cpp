@@ -138,6 +138,19 @@ ParentRun ReadParentRun(const std::string& dir, const std::string& what) {
       else if (k == "procedure") p.procedure = v;
       else if (k == "mode") p.mode = v;
       else if (k == "flushed_t_s") p.end_t_s = ParseStoredNumber(v, what, dir, k), have_end = true;
+      else if (k == "opm_path") p.opm_path = v;
+      else if (k == "opm_hash") p.opm_hash = v;
+      else if (k == "instructor") p.instructor = v == "1";
+      else if (k == "answers") {
+        const nlohmann::json a = nlohmann::json::parse(v, nullptr, false);
+        if (!a.is_array()) r.Fail("the run table's answers are not a JSON array");
+        for (const nlohmann::json& kv : a) {
+          if (!kv.is_array() || kv.size() != 2 || !kv[0].is_string() || !kv[1].is_string()) {
+            r.Fail("the run table's answers are not [KEY, VALUE] pairs");
+          }
+          p.answers.emplace_back(kv[0].get<std::string>(), kv[1].get<std::string>());
+        }
+      }
     }
   }
   if (!have_hash || !have_end) r.Fail("the run table has no scenario_hash or flushed_t_s");
@@ -227,6 +240,22 @@ BranchPoint PlanBranch(const ParentRun& parent, const std::string& at, const std
         "{}: scenario {} has changed since that run (journal scenario_hash {}, the file now {}): a replay would not "
         "be the same session",
         where, b.scenario_file, parent.scenario_hash, hash));
+  }
+  // The parent's orbit from an OPM (--opm): the same file, with the same text.
+  if (!parent.opm_path.empty()) {
+    if (!fs::is_regular_file(parent.opm_path, ec)) {
+      throw std::invalid_argument(fmt::format(
+          "{}: the run's orbit file {} (--opm) is gone (the journal keeps its text: tiltops journal {} --sql "
+          "\"SELECT value FROM run WHERE key = 'opm_text'\")",
+          where, parent.opm_path, parent.dir));
+    }
+    const std::string opm_hash = control::HashText(ReadFile(parent.opm_path));
+    if (opm_hash != parent.opm_hash) {
+      throw std::invalid_argument(fmt::format(
+          "{}: the run's orbit file {} (--opm) has changed since that run (journal opm_hash {}, the file now {}): a "
+          "replay would not be the same session",
+          where, parent.opm_path, parent.opm_hash, opm_hash));
+    }
   }
   if (!parent.procedure.empty() && !fs::is_regular_file(parent.procedure, ec)) {
     throw std::invalid_argument(fmt::format("{}: the run's procedure {} is gone", where, parent.procedure));
@@ -325,8 +354,9 @@ std::string CheckReplay(const BranchPoint& branch, const std::string& branch_db)
   for (size_t i = 0; i < n; ++i) {
     if (!same(parent[i], own[i])) {
       return fmt::format(
-          "the replay diverged from {} at {}: that run had inputs its journal does not hold (--answer, --opm, "
-          "--instructor for a procedure reading truth?); this branch is not its history",
+          "the replay diverged from {} at {}: that run had inputs its journal does not hold (a journal from "
+          "before --answer, --opm and --instructor were journaled, or another tiltops?); this branch is not its "
+          "history",
           branch.parent.dir, util::FormatClock(own[i].empty() ? 0.0 : own[i][0]));
     }
   }

@@ -43,6 +43,11 @@ struct ParentRun {
   std::string procedure;        // empty: the ground loop alone
   std::string mode;             // "console", "headless"
   double end_t_s = 0.0;         // the simulated time of its journal's last flush
+  // Its --answer KEY=VALUE (in the order given), --opm FILE (with the hash of the text it
+  // ran) and --instructor: a branch runs with them again.
+  std::vector<std::pair<std::string, std::string>> answers;
+  std::string opm_path, opm_hash;
+  bool instructor = false;
   std::vector<JournalInput> inputs;
   // The instructor's lines (live faults and their clearing); `seq` here is the number of
   // operator inputs entered before the line (journal instructor_inputs.after_input).
@@ -76,9 +81,10 @@ ParentRun ReadParentRun(const std::string& dir, const std::string& what = "--fro
 std::vector<JournalMark> MarksOf(const ParentRun& parent);
 
 // Resolves `at` against the parent (a time tag, or a mark name: the latest mark of that name)
-// and checks the scenario file. Throws std::invalid_argument naming the option, the text and
-// what was expected: a malformed time, a time beyond the parent's end, an unknown mark, a
-// scenario file that is gone or whose hash differs from the journal's (both hashes named).
+// and checks the scenario file and the parent's --opm file. Throws std::invalid_argument
+// naming the option, the text and what was expected: a malformed time, a time beyond the
+// parent's end, an unknown mark, a scenario or OPM file that is gone or whose hash differs
+// from the journal's (both hashes named).
 BranchPoint PlanBranch(const ParentRun& parent, const std::string& at, const std::string& what = "--from");
 BranchPoint PlanBranch(const std::string& dir, const std::string& at, const std::string& what = "--from");
 
@@ -97,9 +103,9 @@ nlohmann::ordered_json BranchSummary(const BranchPoint& branch);
 
 // After the replay: the branch's journal (`branch_db`, flushed up to the branch point) against
 // the parent's, row by row over the minute telemetry before the branch time. Empty when they
-// agree exactly; else what diverged and where (a parent run with inputs its journal does not
-// hold: --answer, --opm, --instructor for a procedure reading truth). Never throws for a
-// journal it cannot read: that is said in the text.
+// agree exactly; else what diverged and where (a parent whose journal does not hold all its
+// inputs: one journaled before --answer, --opm and --instructor were, or another tiltops).
+// Never throws for a journal it cannot read: that is said in the text.
 std::string CheckReplay(const BranchPoint& branch, const std::string& branch_db);
 
 // The event a branch logs where it leaves its parent: "branch of DIR at T (LABEL): N parent

@@ -21,7 +21,27 @@
 #include "scripting/signal_guard.hpp"
 
 namespace tiltops::scripting {
-RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
+namespace {
+
+// A branch runs with its parent's --answer, --opm and --instructor (issue 11), as its journal
+// recorded them; the branch's own --answer values come after the parent's, so they win for
+// the same key (a prompt before the branch point answered otherwise is a divergence, which
+// CheckReplay reports).
+RunOptions WithParentInputs(const RunOptions& given) {
+  RunOptions o = given;
+  if (!o.branch) return o;
+  const ParentRun& p = o.branch->parent;
+  if (o.opm_path.empty()) o.opm_path = p.opm_path;
+  o.answers = p.answers;
+  o.answers.insert(o.answers.end(), given.answers.begin(), given.answers.end());
+  o.instructor = given.instructor || p.instructor;
+  return o;
+}
+
+}  // namespace
+
+RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
+  const RunOptions o = WithParentInputs(given);
   RunOutcome out;
   const auto wall0 = std::chrono::steady_clock::now();
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
@@ -49,7 +69,8 @@ RunOutcome RunHeadless(const RunOptions& o, std::ostream& log) {
       if (o.journal) {
         session->AttachJournal(control::MakeRunJournal(*session, o.out_dir, "headless", o.procedure_path,
                                                        o.branch ? o.branch->parent.dir : std::string(),
-                                                       o.branch ? o.branch->t_s : -1.0));  // issue 11
+                                                       o.branch ? o.branch->t_s : -1.0,  // issue 11
+                                                       control::RunInputs{o.answers, o.opm_path, o.instructor}));
       }
     }
     if (!o.procedure_path.empty()) {

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 
+#include "control/operator_language.hpp"
 #include "control/session.hpp"
 #include "sim/koreasat_model.hpp"
 
@@ -138,6 +139,42 @@ TEST(Journal, RefusesAnUnwritablePathNamingIt) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/proc/no-such-dir/session.db"), std::string::npos) << e.what();
   }
+}
+
+TEST(Journal, ABurstOfRetiredCommandsReachesTheDatabaseWhole) {
+  // A pivot step tagged for 12 h holds every command behind it in memory (the queue retires
+  // from its front); kRetention_s after it executed, it and the 12 h of commands behind it
+  // retire at once. The journal writes them a batch at a time
+  // (kRetiringPerBatch), and every command of the run is in the database at the end.
+  const std::string path = TempDb("burst");
+  Session session(testing::KoreasatScenario());
+  JournalRunInfo info;
+  info.scenario_name = "koreasat";
+  info.mode = "test";
+  session.AttachJournal(std::make_unique<Journal>(path, info));
+  ASSERT_TRUE(ExecuteOperatorLine(session, "pivot step 0.01 at 12:00:00", nullptr).ok);
+  const double released = 12 * 3600.0 + CommandQueue::kRetention_s;
+  ASSERT_TRUE(session.AdvanceTo(released - 60.0).ok());
+  const int held = session.queue().first_retained_id();
+  ASSERT_TRUE(session.AdvanceTo(released + 600.0).ok());
+  const int burst = session.queue().first_retained_id() - held;
+  EXPECT_GT(burst, 2 * 512) << "a burst of several batches";
+  // While the batches drain, the history reads what memory no longer holds from the
+  // journal and from the retired commands not yet written: each once, newest first.
+  const std::vector<Journal::RetiredCommand> mid =
+      session.journal()->RetiredCommands(session.queue().first_retained_id(), SIZE_MAX);
+  for (size_t i = 1; i < mid.size(); ++i) ASSERT_LT(mid[i].command.id, mid[i - 1].command.id) << i;
+  session.Finish(0.0);
+  ASSERT_TRUE(session.journal()->error().empty()) << session.journal()->error();
+  Db db(path);
+  EXPECT_EQ(db.Scalar("SELECT count(*) FROM commands"), static_cast<double>(session.queue().last_id()));
+  EXPECT_EQ(db.Scalar("SELECT max(id) FROM commands"), static_cast<double>(session.queue().last_id()));
+  EXPECT_EQ(db.Scalar("SELECT count(*) FROM commands WHERE id < " + std::to_string(held + burst) +
+                      " AND NOT (kind = 'pitch_ref' AND state = 'executed')"),
+            static_cast<double>(mid.size()));
+  // Each with its final state: none of the retired ones is left as it was when created.
+  EXPECT_EQ(db.Scalar("SELECT count(*) FROM commands WHERE id < " + std::to_string(held + burst) +
+                      " AND state IN ('planned', 'armed', 'sent')"), 0.0);
 }
 
 }  // namespace

@@ -218,36 +218,118 @@ TEST(BranchPoint, AHeadlessBranchHasTheParentsTelemetryUpToTheBranchAndItsOwnAft
       << own;
 }
 
-TEST(BranchPoint, AReplayThatDivergesFromItsParentSaysSo) {
-  // A parent with an input its journal does not hold (its orbit from an OPM): the replay of
-  // its journal is another history, and the branch must not pass for its continuation.
+// A branch of `parent` at `at` for `duration_s`, into `name`: its log.
+std::string Branch(const fs::path& parent, const std::string& at, double duration_s, const std::string& name,
+                   int* exit_code = nullptr, std::vector<std::pair<std::string, std::string>> answers = {}) {
+  RunOptions o;
+  o.answers = std::move(answers);
+  o.branch = PlanBranch(parent.string(), at);
+  o.scenario_path = o.branch->scenario_file;
+  o.seed = o.branch->parent.seed;
+  o.procedure_path = o.branch->parent.procedure;
+  o.duration_s = duration_s;
+  o.out_dir = TempDir(name).string();
+  std::ostringstream log;
+  const int rc = RunHeadless(o, log).exit_code;
+  if (exit_code != nullptr) *exit_code = rc;
+  return log.str();
+}
+
+const std::string kOpm = std::string(TILTOPS_SOURCE_DIR) + "/procedures/orbits/koreasat_116e.opm";
+
+TEST(BranchPoint, AParentsOpmOrbitIsTheBranchsAndAJournalWithoutItDivergesAndSaysSo) {
+  // The parent's orbit from an OPM (--opm): the journal keeps the file's path and hash, and
+  // the branch runs on it again, so the replay is the parent's history, to the bit.
   const fs::path dir = TempDir("opm");
   RunOptions po;
   po.scenario_path = kScenario;
   po.duration_s = 3600.0;
-  po.opm_path = std::string(TILTOPS_SOURCE_DIR) + "/procedures/orbits/koreasat_116e.opm";
+  po.opm_path = kOpm;
   po.out_dir = dir.string();
   std::ostringstream plog;
   ASSERT_EQ(RunHeadless(po, plog).exit_code, 0) << plog.str();
-  RunOptions o;
-  o.branch = PlanBranch(dir.string(), "00:30:00");
-  o.scenario_path = o.branch->scenario_file;
-  o.seed = o.branch->parent.seed;
-  o.duration_s = 2400.0;
-  o.out_dir = TempDir("opm-b1").string();
-  std::ostringstream log;
-  (void)RunHeadless(o, log);
-  EXPECT_TRUE(Contains(log.str(), "the replay diverged from " + dir.string() + " at 00:0")) << log.str();
-  // And a faithful one is silent (the other tests' branches print nothing of the kind).
-  const Parent p = MakeParent("faithful");
-  RunOptions f;
-  f.branch = PlanBranch(p.dir.string(), "01:00:00");
-  f.scenario_path = f.branch->scenario_file;
-  f.duration_s = 3700.0;
-  f.out_dir = TempDir("faithful-b1").string();
-  std::ostringstream flog;
-  EXPECT_EQ(RunHeadless(f, flog).exit_code, 0) << flog.str();
-  EXPECT_FALSE(Contains(flog.str(), "diverged")) << flog.str();
+  const ParentRun parent = ReadParentRun(dir.string());
+  EXPECT_EQ(parent.opm_path, kOpm);
+  EXPECT_EQ(parent.opm_hash, control::HashText(Slurp(kOpm)));
+  int rc = -1;
+  const std::string faithful = Branch(dir, "00:30:00", 2400.0, "opm-b1", &rc);
+  EXPECT_EQ(rc, 0) << faithful;
+  EXPECT_FALSE(Contains(faithful, "diverged")) << faithful;
+  EXPECT_EQ(Rows(dir.parent_path() / "opm-b1" / "telemetry.csv", 1800.0, false),
+            Rows(dir / "telemetry.csv", 1800.0, false));
+
+  // A journal that does not say it (one written before tiltops journaled --opm): the replay
+  // runs on the scenario's own orbit, another history, and the branch must not pass for the
+  // parent's continuation.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "session.db").string().c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "DELETE FROM run WHERE key LIKE 'opm_%'", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  const std::string diverged = Branch(dir, "00:30:00", 2400.0, "opm-b2");
+  EXPECT_TRUE(Contains(diverged, "the replay diverged from " + dir.string() + " at 00:0")) << diverged;
+}
+
+TEST(BranchPoint, AChangedOrGoneOpmFileIsRefused) {
+  const fs::path dir = TempDir("opm-changed");
+  const fs::path opm = dir.string() + "-orbit.opm";
+  fs::create_directories(dir.parent_path());
+  Write(opm, Slurp(kOpm));
+  RunOptions po;
+  po.scenario_path = kScenario;
+  po.duration_s = 600.0;
+  po.opm_path = opm.string();
+  po.out_dir = dir.string();
+  std::ostringstream plog;
+  ASSERT_EQ(RunHeadless(po, plog).exit_code, 0) << plog.str();
+  Write(opm, Slurp(kOpm) + "COMMENT edited after the run\n");
+  std::string why = Message([&] { PlanBranch(dir.string(), "00:05:00"); });
+  EXPECT_TRUE(Contains(why, opm.string() + " (--opm) has changed since that run (journal opm_hash")) << why;
+  fs::remove(opm);
+  why = Message([&] { PlanBranch(dir.string(), "00:05:00"); });
+  EXPECT_TRUE(Contains(why, opm.string() + " (--opm) is gone") && Contains(why, "opm_text")) << why;
+}
+
+TEST(BranchPoint, AParentsAnswersAreTheBranchsAndItsOwnAnswerComesAfterThem) {
+  // A procedure whose prompt decides a command: the parent answered it with --answer.
+  const fs::path dir = TempDir("answers");
+  const fs::path proc = dir.string() + "-bias.lua";
+  fs::create_directories(dir.parent_path());
+  Write(proc,
+        "local v = tonumber(ask('bias', 'Pitch bias (deg)?', '0'))\n"
+        "wait(600)\n"
+        "cmd.pitch_bias{ deg = v }\n"
+        "log('bias %.3f', v)\n"
+        "wait(3600)\n");
+  RunOptions po;
+  po.scenario_path = kScenario;
+  po.procedure_path = proc.string();
+  po.answers = {{"bias", "0.04"}};
+  po.instructor = true;
+  po.duration_s = 3600.0;
+  po.out_dir = dir.string();
+  std::ostringstream plog;
+  ASSERT_EQ(RunHeadless(po, plog).exit_code, 0) << plog.str();
+  const ParentRun parent = ReadParentRun(dir.string());
+  ASSERT_EQ(parent.answers.size(), 1u);
+  EXPECT_EQ(parent.answers[0], (std::pair<std::string, std::string>{"bias", "0.04"}));
+  EXPECT_TRUE(parent.instructor);
+  // The branch at 30 min asks again at t = 0 in its replay: the parent's answer, not the
+  // default, so the bias at 10 min is the parent's and the replay is its history.
+  int rc = -1;
+  const std::string log = Branch(dir, "00:30:00", 3600.0, "answers-b1", &rc);
+  EXPECT_EQ(rc, 0) << log;
+  EXPECT_FALSE(Contains(log, "diverged")) << log;
+  const std::string events = Slurp(dir.parent_path() / "answers-b1" / "events.csv");
+  EXPECT_TRUE(Contains(events, "bias 0.040")) << events;
+  // The branch journals what it ran with: a branch of the branch replays the same.
+  const ParentRun b1 = ReadParentRun((dir.parent_path() / "answers-b1").string());
+  EXPECT_EQ(b1.answers, parent.answers);
+  EXPECT_TRUE(b1.instructor);
+  // The branch's own --answer for the same key comes after the parent's and wins: that
+  // prompt was before the branch point, so this replay is another history, and it says so.
+  const std::string own = Branch(dir, "00:30:00", 3600.0, "answers-b2", nullptr, {{"bias", "0.01"}});
+  EXPECT_TRUE(Contains(own, "the replay diverged from " + dir.string())) << own;
+  EXPECT_TRUE(Contains(Slurp(dir.parent_path() / "answers-b2" / "events.csv"), "bias 0.010"));
 }
 
 TEST(BranchPoint, AHeadlessBranchRefusesItsOwnLinesBeforeTheBranchPoint) {
