@@ -179,6 +179,30 @@ std::vector<JournalMark> MarksOf(const ParentRun& parent) {
   return marks;
 }
 
+namespace {
+
+// A file the parent ran from must still be there with the text it ran: its hash is the
+// journal's `KEY_hash`, and the journal keeps the text as `KEY_text`.
+void CheckSameFile(const std::string& where, const char* gone_noun, const char* changed_noun, const std::string& file,
+                   const char* suffix, const ParentRun& parent, const char* key, const std::string& journal_hash) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    throw std::invalid_argument(fmt::format(
+        "{}: the {} {}{} is gone (the journal keeps its text: tiltops journal {} --sql \"SELECT value FROM run WHERE "
+        "key = '{}_text'\")",
+        where, gone_noun, file, suffix, parent.dir, key));
+  }
+  const std::string hash = control::HashText(ReadFile(file));
+  if (hash != journal_hash) {
+    throw std::invalid_argument(fmt::format(
+        "{}: {} {}{} has changed since that run (journal {}_hash {}, the file now {}): a replay would not be the "
+        "same session",
+        where, changed_noun, file, suffix, key, journal_hash, hash));
+  }
+}
+
+}  // namespace
+
 BranchPoint PlanBranch(const ParentRun& parent, const std::string& at, const std::string& what) {
   BranchPoint b;
   b.parent = parent;
@@ -228,34 +252,11 @@ BranchPoint PlanBranch(const ParentRun& parent, const std::string& at, const std
       break;
     }
   }
-  if (b.scenario_file.empty()) {
-    throw std::invalid_argument(fmt::format(
-        "{}: the scenario file {} is gone (the journal keeps its text: tiltops journal {} --sql \"SELECT value FROM "
-        "run WHERE key = 'scenario_text'\")",
-        where, parent.scenario_path, parent.dir));
-  }
-  const std::string hash = control::HashText(ReadFile(b.scenario_file));
-  if (hash != parent.scenario_hash) {
-    throw std::invalid_argument(fmt::format(
-        "{}: scenario {} has changed since that run (journal scenario_hash {}, the file now {}): a replay would not "
-        "be the same session",
-        where, b.scenario_file, parent.scenario_hash, hash));
-  }
+  CheckSameFile(where, "scenario file", "scenario", b.scenario_file.empty() ? parent.scenario_path : b.scenario_file,
+                "", parent, "scenario", parent.scenario_hash);
   // The parent's orbit from an OPM (--opm): the same file, with the same text.
   if (!parent.opm_path.empty()) {
-    if (!fs::is_regular_file(parent.opm_path, ec)) {
-      throw std::invalid_argument(fmt::format(
-          "{}: the run's orbit file {} (--opm) is gone (the journal keeps its text: tiltops journal {} --sql "
-          "\"SELECT value FROM run WHERE key = 'opm_text'\")",
-          where, parent.opm_path, parent.dir));
-    }
-    const std::string opm_hash = control::HashText(ReadFile(parent.opm_path));
-    if (opm_hash != parent.opm_hash) {
-      throw std::invalid_argument(fmt::format(
-          "{}: the run's orbit file {} (--opm) has changed since that run (journal opm_hash {}, the file now {}): a "
-          "replay would not be the same session",
-          where, parent.opm_path, parent.opm_hash, opm_hash));
-    }
+    CheckSameFile(where, "orbit file", "orbit file", parent.opm_path, " (--opm)", parent, "opm", parent.opm_hash);
   }
   if (!parent.procedure.empty() && !fs::is_regular_file(parent.procedure, ec)) {
     throw std::invalid_argument(fmt::format("{}: the run's procedure {} is gone", where, parent.procedure));
