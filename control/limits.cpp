@@ -31,7 +31,8 @@ const std::array<LimitDef, kLimitCount> kDefinitions = {{
     {"pivot_disagree", "pivot_disagree", "deg", false, "telemetered − expected pivot", "pivot_anomaly"},
     {"es_jump", "earth_sensor_jump", "deg", false, "Earth-sensor mean innovation over 30 s", "sensor_intrusion"},
     {"es_age", "earth_sensor_data", "s", false, "time without Earth-sensor roll and pitch", "telemetry_gap"},
-    {"torquer_disagree", "torquer_disagree", "s", false, "time the torquer flag differs from the commanded", ""},
+    {"torquer_disagree", "torquer_disagree", "s", false, "time the torquer flag differs from the commanded",
+     "torquer_anomaly"},
 }};
 
 std::string Value(double v, std::string_view unit) {

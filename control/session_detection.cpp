@@ -51,7 +51,8 @@ void Session::ApplyVerification(const VerificationOutcome& o) {
     if (!first) return;
   }
   if (!failed) return;
-  const std::string procedure = AxisOf(c->kind) == Axis::kPivot ? "pivot_anomaly" : "";
+  const Axis axis = AxisOf(c->kind);
+  const std::string procedure = axis == Axis::kPivot ? "pivot_anomaly" : axis == Axis::kTorquer ? "torquer_anomaly" : "";
   const Alarm& a = alarms_.RaiseEvent(
       t_, fmt::format("command_unverified#{}", c->id),
       fmt::format("#{} {} failed verification: {}", c->id, ToString(c->kind), o.reason), procedure);

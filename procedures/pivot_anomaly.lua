@@ -16,7 +16,7 @@
 -- drift_window_s = 300, drift_ok_deg_s = 2e-5, retest_s = 900, recover_timeout_s = 43200,
 -- settle_s = 7200 (pointing judged this long after the release).
 -- Rehearsal grading: fault_at_s and max_latency_s = 600 check how long the detection took.
-local alarm_wait_s = param("alarm_wait_s", 86400)
+local recovery = require("recovery")
 local test_deg = param("test_deg", 0.02)
 local drift_window_s = param("drift_window_s", 300)
 local drift_ok = param("drift_ok_deg_s", 2e-5)
@@ -24,26 +24,10 @@ local retest_s = param("retest_s", 900)
 local recover_timeout_s = param("recover_timeout_s", 12 * 3600)
 local settle_s = param("settle_s", 7200)
 
-local function pivot_alarm()
-  local a = detection.alarm("pivot_disagree")
-  if a ~= nil and a.active then return a end
-  local c = detection.alarm("command_unverified")
-  if c ~= nil and not c.acknowledged and c.procedure == "pivot_anomaly" then return c end
-  return nil
-end
-
-precondition("pivot anomaly alarm (pivot_disagree or a failed pivot verification) raised",
-             function() return pivot_alarm() ~= nil end, alarm_wait_s)
-precondition("pivot commanding not held by the operator", not held("pivot"))
-
-local alarm = pivot_alarm()
+local alarm = recovery.wait_for_alarm("pivot_disagree", "pivot_anomaly", "pivot", "pivot", 86400)
 log("pivot anomaly: %s (raised %s); expected pivot %+.4f deg, telemetered %+.4f deg", alarm.text, fmt_time(alarm.t_s),
     detection.expected_pivot_deg() or 0, tlm("pivot_deg"))
-local fault_at = param("fault_at_s", -1)
-if fault_at >= 0 then
-  local latency = alarm.t_s - fault_at
-  check(latency <= param("max_latency_s", 600), "pivot anomaly detected %.0f s after it began", latency)
-end
+recovery.grade_latency(alarm, "pivot", 600)
 
 local previous_schedule = status.pivot_schedule()
 step("Suspend the automatic pivot pairs", function() cmd.pivot_schedule("off") end)
@@ -86,11 +70,6 @@ step("Realign and restore the pivot schedule", function()
 end)
 
 step("Roll back within tolerance", function()
-  local tol = scenario.tolerances
-  local back = wait_for(function()
-    local a = detection.alarm("pivot_disagree")
-    return (a == nil or not a.active) and tlm.max_abs("roll_est_err_deg", 1800) <= tol.roll_max_deg
-  end, settle_s, "roll within tolerance")
-  check(back, "roll error %.3f deg within %.2f deg and the pivot agreeing with its commands within %s of the release",
-        tlm.max_abs("roll_est_err_deg", 1800), tol.roll_max_deg, fmt_time(settle_s))
+  recovery.check_back("pivot_disagree", "roll_est_err_deg", scenario.tolerances.roll_max_deg, settle_s, "roll", "pivot",
+                      "release")
 end)

@@ -48,7 +48,8 @@ set_tests_properties(procedure_run_exit_1_on_failed_check procedure_run_exit_2_o
 # without running.
 add_test(NAME procedure_check_shipped
   COMMAND ${_tiltops} check ${_procedures}/daily_plan.lua ${_procedures}/yaw_acquisition.lua ${_procedures}/pivot_trim.lua
-          ${_procedures}/telemetry_gap.lua ${_procedures}/pivot_anomaly.lua ${_procedures}/sensor_intrusion.lua)
+          ${_procedures}/telemetry_gap.lua ${_procedures}/pivot_anomaly.lua ${_procedures}/sensor_intrusion.lua
+          ${_procedures}/torquer_anomaly.lua)
 add_test(NAME procedure_check_finds_out_of_limit
   COMMAND ${_tiltops} check ${_procedures}/tests/out_of_limit_command.lua)
 set_tests_properties(procedure_check_finds_out_of_limit PROPERTIES WILL_FAIL TRUE)

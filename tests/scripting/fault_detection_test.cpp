@@ -69,7 +69,7 @@ constexpr Case kCases[] = {
     {kSettled, "kind = 'pivot_drift', rate_deg_s = 0.0001", "pivot_disagree", 0.01 / 0.0001 + 20, "pivot_anomaly"},
     {kSettled, "kind = 'wheel_torque_degradation', factor = 0", "earth_sensor_jump", 7200, "sensor_intrusion"},
     {kAcquiring, "kind = 'wheel_torque_degradation', factor = 0", "ekf_divergence", 3600, "sensor_intrusion"},
-    {kAcquiring, "kind = 'torquer_failed_off'", "torquer_disagree", 10, ""},
+    {kAcquiring, "kind = 'torquer_failed_off'", "torquer_disagree", 10, "torquer_anomaly"},
     {kAcquiring, "kind = 'torquer_reversed'", "ekf_divergence", 3600, "sensor_intrusion"},
     {kAcquiring, "kind = 'geomagnetic_disturbance', factor = -2", "ekf_divergence", 3600, "sensor_intrusion"},
 };
@@ -93,6 +93,7 @@ TEST(FaultDetection, AStuckTorquerFailsTheNextTorquerCommandsVerification) {
   std::printf("torquer_stuck_on: %s after %.0f s: %s\n", d.key.c_str(), d.latency_s, d.text.c_str());
   EXPECT_EQ(d.key.rfind("command_unverified#", 0), 0u) << d.text;
   EXPECT_NE(d.text.find("torquer failed verification"), std::string::npos) << d.text;
+  EXPECT_EQ(d.procedure, "torquer_anomaly") << d.text;
 }
 
 // A Sun intrusion spikes near local midnight (the Sun behind the Earth's limb as the sensor
