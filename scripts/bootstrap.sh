@@ -45,7 +45,8 @@ case "$mode" in
     # figures, plan service, the orbit-knowledge days, the disturbed filter, fault detection:
     # the code they run is run by the shorter tests, and under ASan they would take half the
     # pass), neither built nor run; and the journal's 3-day inline-against-threaded replay
-    # (built, not run: 134 s under ASan at -O0; the journal's short tests run both ways), so
+    # and its 2.6-day burst of retired commands (built, not run: 134 s and 38 s under ASan at
+    # -O0; the journal's short tests run both ways and retire commands too), so
     # that the whole suite stays inside CI's 30 minutes on 2 cores. The sanitized build runs beside the main suite, at a lower priority: the
     # suite's longest tests (the console in tmux, the Slurm cluster) mostly wait.
     sanitize_log=build-sanitize.log
@@ -67,7 +68,7 @@ case "$mode" in
     echo "bootstrap: sanitized build done (log: $sanitize_log); its tests:"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir build-sanitize --output-on-failure -j"$jobs" --timeout 1200 \
-            -L '^(sim|control|scripting)$' -E 'OrbitKnowledge.InclinationError|Journal.ThreadedAndInlineHoldTheSameRows'
+            -L '^(sim|control|scripting)$' -E 'OrbitKnowledge.InclinationError|Journal.ThreadedAndInlineHoldTheSameRows|Journal.ABurstOfRetiredCommands'
     ;;
   build)
     echo "bootstrap: built build/tiltops"
