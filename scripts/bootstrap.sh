@@ -46,7 +46,7 @@ case "$mode" in
     # the code they run is run by the shorter tests, and under ASan they would take half the
     # pass), neither built nor run; and the journal's 3-day inline-against-threaded replay
     # and its 2.6-day burst of retired commands (built, not run: 134 s and 38 s under ASan at
-    # -O0; the journal's short tests run both ways and retire commands too), so
+    # -O0; the journal's short tests run both ways), so
     # that the whole suite stays inside CI's 30 minutes on 2 cores. The sanitized build runs beside the main suite, at a lower priority: the
     # suite's longest tests (the console in tmux, the Slurm cluster) mostly wait.
     sanitize_log=build-sanitize.log
