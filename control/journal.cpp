@@ -384,6 +384,20 @@ Journal::Row& Journal::Add(sqlite3_stmt* stmt) {
 }
 
 
+namespace {
+
+// The text of the file at `path` as read, empty when it cannot be read (the journal then
+// records the hash of nothing, which no file matches).
+std::string FileText(const std::string& path) {
+  std::ifstream in{path};
+  if (!in) return {};
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
 std::unique_ptr<Journal> MakeRunJournal(const Session& session, const std::string& dir,
                                         const std::string& mode, const std::string& procedure,
                                         const std::string& parent_dir, double branch_t_s,
@@ -392,24 +406,14 @@ std::unique_ptr<Journal> MakeRunJournal(const Session& session, const std::strin
   const sim::Scenario& sc = session.scenario();
   info.scenario_name = sc.name;
   info.scenario_path = sc.source_path;
-  if (std::ifstream in{sc.source_path}; in) {
-    std::ostringstream text;
-    text << in.rdbuf();
-    info.scenario_text = text.str();
-  }
+  info.scenario_text = FileText(sc.source_path);
   info.seed = sc.seed;
   info.procedure = procedure;
   info.mode = mode;
   info.parent_dir = parent_dir;
   info.branch_t_s = branch_t_s;
   info.inputs = inputs;
-  if (!inputs.opm_path.empty()) {
-    if (std::ifstream in{inputs.opm_path}; in) {
-      std::ostringstream text;
-      text << in.rdbuf();
-      info.opm_text = text.str();
-    }
-  }
+  if (!inputs.opm_path.empty()) info.opm_text = FileText(inputs.opm_path);
   return std::make_unique<Journal>((std::filesystem::path(dir) / "session.db").string(), info);
 }
 
