@@ -27,13 +27,29 @@ include(GNUInstallDirs)
 
 # Dependencies: Debian packages only, imported targets only, never downloaded.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# SUNDIALS: Debian's libsundials-dev, or the same version compiled from Debian's source
+# package with the project's optimization (scripts/sundials.sh passes its SUNDIALS_DIR;
+# docs/design.md, "Build").
 find_package(SUNDIALS 6 REQUIRED)
-# SUNDIALS 7 exports SUNDIALS::cvode; Debian 12's SUNDIALS 6 only the _shared/_static names.
+# SUNDIALS 7 exports SUNDIALS::cvode; Debian 12's SUNDIALS 6 only the _shared/_static names
+# (Debian's package the shared libraries, scripts/sundials.sh the static ones).
 foreach(sundials_lib cvode nvecserial)
   if(NOT TARGET SUNDIALS::${sundials_lib})
-    add_library(SUNDIALS::${sundials_lib} ALIAS SUNDIALS::${sundials_lib}_shared)
+    if(TARGET SUNDIALS::${sundials_lib}_shared)
+      add_library(SUNDIALS::${sundials_lib} ALIAS SUNDIALS::${sundials_lib}_shared)
+    else()
+      add_library(SUNDIALS::${sundials_lib} ALIAS SUNDIALS::${sundials_lib}_static)
+    endif()
   endif()
 endforeach()
+if(TARGET SUNDIALS::cvode_shared)
+  set(TILTOPS_CVODE_BUILD "Debian's shared library")
+  set(TILTOPS_CVODE_BUILD_SHORT "Debian's shared library")
+else()
+  set(TILTOPS_CVODE_BUILD "compiled with the project (${SUNDIALS_DIR})")
+  set(TILTOPS_CVODE_BUILD_SHORT "compiled with the project from Debian's source package")
+endif()
+message(STATUS "tiltops: SUNDIALS ${SUNDIALS_VERSION}, CVODE ${TILTOPS_CVODE_BUILD}")
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
 pkg_check_modules(NCURSESW REQUIRED IMPORTED_TARGET ncursesw)

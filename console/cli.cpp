@@ -68,6 +68,7 @@ int RunCli(int argc, char** argv) {
     }
     if (first == "--version") {
       std::puts("tiltops " TILTOPS_VERSION);
+      std::puts("SUNDIALS " TILTOPS_SUNDIALS_VERSION ", CVODE " TILTOPS_CVODE_BUILD);
       return 0;
     }
     for (const Subcommand& c : kSubcommands) {

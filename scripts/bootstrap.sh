@@ -29,7 +29,11 @@ fi
 jobs=$(nproc 2>/dev/null || echo 2)
 # Warnings are errors in every mode (Debian 12's g++ 12 builds it clean), and the same
 # flags in every mode, so `test` after `console` only builds what is missing.
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_WERROR=ON >/dev/null
+# CVODE from Debian's source package, compiled at the project's -O2 (scripts/sundials.sh;
+# Debian's binary package is built at -O0). Without a deb-src entry: Debian's library.
+sundials_dir=$(bash scripts/sundials.sh build/sundials)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_WERROR=ON \
+      ${sundials_dir:+-DSUNDIALS_DIR="$sundials_dir"} >/dev/null
 if [ "$mode" = console ]; then
   cmake --build build -j"$jobs" --target tiltops   # the console first; tests when asked
 else

@@ -42,7 +42,8 @@ TEST(Cli, HelpAndVersion) {
     EXPECT_THAT(sub_help.out, HasSubstr(std::string("Usage: tiltops ") + sub)) << sub;
   }
   const Result version = Cli({"--version"});
-  EXPECT_EQ(version.out, std::string("tiltops ") + TILTOPS_VERSION + "\n");
+  EXPECT_EQ(version.out, std::string("tiltops ") + TILTOPS_VERSION + "\nSUNDIALS " + TILTOPS_SUNDIALS_VERSION +
+                             ", CVODE " + TILTOPS_CVODE_BUILD + "\n");
 }
 
 TEST(Cli, DurationsUseTheOneGrammar) {
