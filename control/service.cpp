@@ -139,8 +139,8 @@ BeamSample ServiceModel::Beam(const BeamGeometry& g, const Attitude321& attitude
   const Eigen::Vector3d bore = -B.col(0);
   BeamSample out;
   if (const auto hit = EllipsoidIntercept(g.sat_ecef, bore)) {
-    double lat = 0, lon = 0, alt = 0;
-    sim::EcefToGeodetic(*hit, lat, lon, alt);
+    double lat = 0, lon = 0;
+    sim::SurfaceLatLon(*hit, lat, lon);
     out.lat_deg = deg(lat);
     out.lon_deg = deg(lon);
     out.beam_error_km = GreatCircle(lat, lon, target_lat_, target_lon_, cos_target_lat_) / 1e3;

@@ -88,6 +88,11 @@ void EcefToGeodetic(const Eigen::Vector3d& r, double& lat_rad, double& lon_rad, 
   alt_m = p * cl + r.z() * sl - kWgs84A_m * std::sqrt(1.0 - kWgs84E2 * sl * sl);
 }
 
+void SurfaceLatLon(const Eigen::Vector3d& r, double& lat_rad, double& lon_rad) {
+  lon_rad = std::atan2(r.y(), r.x());
+  lat_rad = std::atan2(r.z(), std::hypot(r.x(), r.y()) * (1.0 - kWgs84E2));
+}
+
 TopocentricFrame MakeTopocentricFrame(double lat_rad, double lon_rad, double alt_m) {
   const double sl = std::sin(lat_rad), cl = std::cos(lat_rad);
   const double so = std::sin(lon_rad), co = std::cos(lon_rad);

@@ -83,6 +83,24 @@ TEST(Earth, Wgs84AxesAtTheEquatorAndPole) {
   EXPECT_EIGEN_NEAR(GeodeticToEcef(0.0, kPi / 2, 100.0), Eigen::Vector3d(0.0, 6378237.0, 0.0), 1e-8);
 }
 
+TEST(Earth, SurfaceLatLonIsTheGeodeticLatitudeOfASurfacePoint) {
+  for (double lat : {-90.0, -89.999, -60.0, -37.5, 0.0, 0.001, 36.1, 37.5, 45.0, 89.9999, 90.0}) {
+    for (double lon : {-179.0, -105.64, 0.0, 116.0, 127.5, 180.0}) {
+      const Eigen::Vector3d r = GeodeticToEcef(rad(lat), rad(lon), 0.0);
+      double la = 0, lo = 0, iter_la = 0, iter_lo = 0, h = 0;
+      SurfaceLatLon(r, la, lo);
+      EcefToGeodetic(r, iter_la, iter_lo, h);
+      EXPECT_NEAR(deg(la), lat, 1e-12) << lat << " " << lon;
+      EXPECT_NEAR(la, iter_la, 1e-14) << lat << " " << lon;  // the iteration's answer
+      EXPECT_EQ(lo, iter_lo);
+    }
+  }
+  // Off the surface it is not the geodetic latitude: the closed form holds for h = 0 only.
+  double la = 0, lo = 0;
+  SurfaceLatLon(GeodeticToEcef(rad(45.0), 0.0, 35786e3), la, lo);
+  EXPECT_GT(std::abs(deg(la) - 45.0), 0.1);
+}
+
 TEST(Earth, GeodeticRoundTripsEverywhereIncludingPolesAndGeo) {
   for (double lat : {-90.0, -89.999, -60.0, -37.5, 0.0, 0.001, 37.5, 45.0, 89.9999, 90.0}) {
     for (double lon : {-179.0, -105.64, 0.0, 116.0, 127.0, 180.0}) {
