@@ -200,20 +200,40 @@ void Journal::WriteCommands(const Session& session) {
   // command, then retire together): a batch takes kRetiringPerBatch of them, so that the
   // batches, which are kept for reuse, stay small (Flush writes them all).
   const size_t n = std::min(retiring_.size(), kRetiringPerBatch);
-  for (size_t i = 0; i < n; ++i) WriteCommand(retiring_[i]);
+  for (size_t i = 0; i < n; ++i) AddCommand(std::move(retiring_[i]));
   retiring_.erase(retiring_.begin(), retiring_.begin() + static_cast<std::ptrdiff_t>(n));
   for (int id : touched_commands_) {
     const Command* c = session.queue().Find(id);
     if (!c) continue;  // retired: written from retiring_
     // A verification still pending keeps the row open: it changes without an event.
     if (c->is_open() || c->verification == VerificationState::kPending) open_commands_.push_back(id);
-    WriteCommand(*c);
+    AddCommand(*c);
   }
   touched_commands_.clear();
 }
 
-void Journal::WriteCommand(const Command& c) {
-  Row& s = Add(upsert_command_);
+void Journal::AddCommand(const Command& c) {
+  Batch& b = pending_;
+  if (b.commands_used == b.commands.size()) {
+    b.commands.push_back(c);
+  } else {
+    b.commands[b.commands_used] = c;  // a reused batch's strings keep their buffers
+  }
+  ++b.commands_used;
+}
+
+void Journal::AddCommand(Command&& c) {
+  Batch& b = pending_;
+  if (b.commands_used == b.commands.size()) {
+    b.commands.push_back(std::move(c));
+  } else {
+    b.commands[b.commands_used] = std::move(c);
+  }
+  ++b.commands_used;
+}
+
+void Journal::CommandRow(const Command& c, Row& s) {
+  s.count = 0;
   s.Int(1, c.id);
   s.Text(2, std::string(ToString(c.kind)));
   s.Text(3, std::string(ToString(c.source)));
@@ -304,10 +324,24 @@ void Journal::Submit(const Session& session) {
   Batch batch = std::move(pending_);
   if (worker_.TakeWritten(pending_)) {
     pending_.used = 0;
+    pending_.commands_used = 0;
   } else {
     pending_ = Batch{};
   }
   worker_.Submit(std::move(batch));
+}
+
+void Journal::BindRow(const Row& row, sqlite3_stmt* stmt) {
+  for (size_t k = 0; k < static_cast<size_t>(row.count); ++k) {
+    const Value& v = row.values[k];
+    const int i = static_cast<int>(k + 1);
+    switch (v.kind) {
+      case Value::Kind::kNull: sqlite3_bind_null(stmt, i); break;
+      case Value::Kind::kInt: sqlite3_bind_int64(stmt, i, v.i); break;
+      case Value::Kind::kReal: sqlite3_bind_double(stmt, i, v.d); break;
+      case Value::Kind::kText: BindText(stmt, i, v.text); break;
+    }
+  }
 }
 
 void Journal::Execute(Batch& batch) {
@@ -319,17 +353,13 @@ void Journal::Execute(Batch& batch) {
     Exec("BEGIN");
     for (size_t r = 0; r < batch.used; ++r) {
       const Row& row = batch.rows[r];
-      for (size_t k = 0; k < static_cast<size_t>(row.count); ++k) {
-        const Value& v = row.values[k];
-        const int i = static_cast<int>(k + 1);
-        switch (v.kind) {
-          case Value::Kind::kNull: sqlite3_bind_null(row.stmt, i); break;
-          case Value::Kind::kInt: sqlite3_bind_int64(row.stmt, i, v.i); break;
-          case Value::Kind::kReal: sqlite3_bind_double(row.stmt, i, v.d); break;
-          case Value::Kind::kText: BindText(row.stmt, i, v.text); break;
-        }
-      }
+      BindRow(row, row.stmt);
       step(row.stmt);
+    }
+    for (size_t k = 0; k < batch.commands_used; ++k) {
+      CommandRow(batch.commands[k], command_row_);
+      BindRow(command_row_, upsert_command_);
+      step(upsert_command_);
     }
     sqlite3_bind_double(update_flushed_, 1, batch.flushed_t_s);
     step(update_flushed_);

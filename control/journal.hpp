@@ -134,9 +134,13 @@ class Journal {
   };
   // A flush's rows. A batch the journal's thread has committed comes back to be filled
   // again (BatchWorker::TakeWritten): its rows' buffers are reused, not allocated anew.
+  // Commands go as copies and become rows on the journal's thread (their arguments' text
+  // is formatted there): a day of 20-s pitch updates was most of a flush's work.
   struct Batch {
     std::vector<Row> rows;  // rows[0 .. used) are this flush's
     size_t used = 0;
+    std::vector<Command> commands;  // commands[0 .. commands_used): upserted after the rows
+    size_t commands_used = 0;
     double flushed_t_s = 0.0;
   };
   Row& Add(sqlite3_stmt* stmt);
@@ -146,7 +150,10 @@ class Journal {
   void Exec(const char* sql);
   sqlite3_stmt* Prepare(const char* sql);
   void WriteCommands(const Session& session);
-  void WriteCommand(const Command& c);
+  void AddCommand(const Command& c);   // into the batch being collected
+  void AddCommand(Command&& c);
+  static void CommandRow(const Command& c, Row& row);  // the upsert's parameters
+  static void BindRow(const Row& row, sqlite3_stmt* stmt);
   void WriteFaults(const Session& session);  // journal_faults.cpp (issue 11)
 
   std::string path_;
@@ -158,7 +165,8 @@ class Journal {
   sqlite3_stmt* upsert_alarm_ = nullptr;
   sqlite3_stmt* insert_check_ = nullptr;
   sqlite3_stmt* insert_tlm_ = nullptr;
-  sqlite3_stmt* update_flushed_ = nullptr;  // run.flushed_t_s: the simulated time of the last flush
+  sqlite3_stmt* update_flushed_ = nullptr;
+  Row command_row_;  // Execute's (the journal's thread, or inline)  // run.flushed_t_s: the simulated time of the last flush
 
   size_t events_done_ = 0, inputs_done_ = 0, checks_done_ = 0;
   size_t fault_events_done_ = 0;
