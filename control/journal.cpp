@@ -179,7 +179,7 @@ void Journal::OnFrame(const Session& session) {
     tlm_pending_.push_back(std::move(row));
     next_tlm_t_ = (std::floor((*f)[kChT] / kTelemetryEvery_s) + 1.0) * kTelemetryEvery_s;
   }
-  const auto now = std::chrono::steady_clock::now();
+  const auto now = session.wall_lap();
   if (++frames_since_flush_ >= kFlushFrames || std::chrono::duration<double>(now - last_flush_).count() >= kFlushWall_s) {
     Submit(session);  // no wait
   }

@@ -246,6 +246,9 @@ class Session {
   nlohmann::ordered_json SummaryObject(double wall_s,
                                        const nlohmann::ordered_json& extra = nlohmann::ordered_json::object()) const;
   const SessionTiming& timing() const { return timing_; }
+  // The wall clock as read at the last phase boundary (within a frame's work of now, and
+  // read anyway for the timers): for what checks the wall at frame rate (the journal).
+  std::chrono::steady_clock::time_point wall_lap() const { return lap_; }
   // The instant at which the (estimated or true) attitude the controllers use is taken.
   Eigen::Vector3d FeedbackAttitude() const;  // (yaw, roll, pitch) rad
 
