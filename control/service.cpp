@@ -338,13 +338,12 @@ std::vector<std::string> ServiceMonitor::Columns() const {
   return c;
 }
 
-std::vector<double> ServiceMonitor::Values() const {
-  std::vector<double> v = {truth_.lat_deg, truth_.lon_deg, truth_.pol_loss_dB, truth_.xpd_dB};
-  v.reserve(4 + stations_.size() * 5);
+void ServiceMonitor::ValuesInto(std::vector<double>& v) const {
+  v.clear();
+  v.insert(v.end(), {truth_.lat_deg, truth_.lon_deg, truth_.pol_loss_dB, truth_.xpd_dB});
   for (const StationSample& s : stations_) {
     v.insert(v.end(), {s.az_deg, s.el_deg, s.range_km, s.loss_dB, s.link ? 1.0 : 0.0});
   }
-  return v;
 }
 
 nlohmann::json ServiceMonitor::WindowJson(const Window& w) const {

@@ -149,7 +149,8 @@ class ServiceMonitor {
   // beam_lon_deg), pol_loss_dB, xpd_dB, then per station <name>_az_deg, _el_deg, _range_km,
   // _loss_dB, _link; and their values for the latest frame, in the same order.
   std::vector<std::string> Columns() const;
-  std::vector<double> Values() const;
+  // Into `v` (cleared first; the session reuses one buffer a frame).
+  void ValuesInto(std::vector<double>& v) const;
   nlohmann::json Summary() const;
 
  private:

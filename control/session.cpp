@@ -318,7 +318,8 @@ void Session::ProcessFrame() {
   }
   history_.Append(r);
   if (recorder_ && recorder_->WantsFrame(t_)) {
-    std::vector<double> extra = service_.Values();
+    std::vector<double>& extra = frame_extra_;
+    service_.ValuesInto(extra);
     if (reference_.secular() != nullptr) {  // issue 13
       const sim::OrbitElements el = reference_.ElementsAt(t_);
       extra.push_back(deg(el.i_rad));

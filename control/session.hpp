@@ -74,7 +74,7 @@ struct CommandRequest {
 struct SubmitResult {
   bool ok = false;
   int id = 0;              // also set for a rejected command (it is logged in the queue)
-  std::string message;
+  std::string message;     // the reply to an operator or a procedure (empty for the ground loop's)
 };
 
 struct CheckRecord {
@@ -337,6 +337,7 @@ class Session {
   // The wall clock's last reading: each phase is charged the time since the previous one
   // ended, so that the phases add up to the loop's time and none is counted twice.
   std::chrono::steady_clock::time_point lap_{};
+  std::vector<double> frame_extra_;  // a frame's service columns for the recorder (reused)
   void Charge(double& sink);
   std::function<bool()> stop_check_;
 };
