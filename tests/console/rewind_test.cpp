@@ -22,6 +22,7 @@
 #include "console/keys.hpp"
 #include "scripting/branch_point.hpp"
 #include "sim/faults.hpp"
+#include "scratch_dir.hpp"
 
 namespace tiltops::console {
 namespace {
@@ -31,7 +32,7 @@ namespace fs = std::filesystem;
 bool Contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
 
 fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tiltops-rewind-test-" + std::to_string(::getpid())) / name;
+  const fs::path d = tiltops::testing::ProcessScratch("tiltops-rewind-test") / name;
   fs::remove_all(d);
   for (int n = 1; n < 4; ++n) fs::remove_all(d.string() + "-b" + std::to_string(n));
   fs::create_directories(d.parent_path());

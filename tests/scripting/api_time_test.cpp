@@ -16,6 +16,7 @@
 #include "scripting/procedure_engine.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "sim/units.hpp"
+#include "scratch_dir.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -23,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string Write(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / ("tiltops-api-time-test-" + std::to_string(::getpid()));
+  const fs::path dir = tiltops::testing::ProcessScratch("tiltops-api-time-test");
   fs::create_directories(dir);
   std::ofstream(dir / name) << text;
   return (dir / name).string();

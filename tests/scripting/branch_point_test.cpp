@@ -22,6 +22,7 @@
 
 #include "control/journal.hpp"
 #include "scripting/headless_run.hpp"
+#include "scratch_dir.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -31,7 +32,7 @@ namespace fs = std::filesystem;
 const std::string kScenario = std::string(TILTOPS_SOURCE_DIR) + "/procedures/scenarios/koreasat_i2.lua";
 
 fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tiltops-branch-test-" + std::to_string(::getpid())) / name;
+  const fs::path d = tiltops::testing::ProcessScratch("tiltops-branch-test") / name;
   fs::remove_all(d);
   fs::create_directories(d.parent_path());
   return d;

@@ -19,6 +19,7 @@
 #include "scripting/headless_run.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "sim/units.hpp"
+#include "scratch_dir.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -26,7 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tiltops-plan-service-" + std::to_string(::getpid())) / name;
+  const fs::path d = tiltops::testing::ProcessScratch("tiltops-plan-service") / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -16,6 +16,7 @@
 #include "control/session.hpp"
 #include "scripting/procedure_engine.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "scratch_dir.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -44,7 +45,7 @@ TEST(ApiNames, EveryListedNameExistsAtRunTime) {
     }
   }
   src += "log('api names present: %d', n)\n";
-  const auto dir = std::filesystem::temp_directory_path() / ("tiltops-api-test-" + std::to_string(::getpid()));
+  const auto dir = tiltops::testing::ProcessScratch("tiltops-api-test");
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "names.lua").string();
   std::ofstream(path) << src;
@@ -59,7 +60,7 @@ TEST(ApiNames, EveryListedNameExistsAtRunTime) {
 }
 
 TEST(ApiNames, CheckFindsAMemberBecauseTheTableHasIt) {
-  const auto dir = std::filesystem::temp_directory_path() / ("tiltops-api-test-" + std::to_string(::getpid()));
+  const auto dir = tiltops::testing::ProcessScratch("tiltops-api-test");
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "check.lua").string();
   std::ofstream(path) << "local p = pivot.predict{ t = 0 }\nlocal q = pivot.bogus()\n";

@@ -20,6 +20,7 @@
 #include "control/session.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "sim/units.hpp"
+#include "scratch_dir.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -30,7 +31,7 @@ using ::testing::StartsWith;
 namespace fs = std::filesystem;
 
 std::string WriteProcedure(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / ("tiltops-engine-test-" + std::to_string(::getpid()));
+  const fs::path dir = tiltops::testing::ProcessScratch("tiltops-engine-test");
   fs::create_directories(dir);
   const fs::path p = dir / name;
   std::ofstream(p) << text;

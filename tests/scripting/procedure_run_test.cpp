@@ -18,6 +18,7 @@
 #include "scripting/headless_run.hpp"
 #include "scripting/procedure_engine.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "scratch_dir.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -30,7 +31,7 @@ namespace fs = std::filesystem;
 const std::string kProcedures = std::string(TILTOPS_SOURCE_DIR) + "/procedures/";
 
 fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tiltops-run-test-" + std::to_string(::getpid())) / name;
+  const fs::path d = tiltops::testing::ProcessScratch("tiltops-run-test") / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
