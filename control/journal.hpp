@@ -8,7 +8,8 @@
 // Writes are grouped into one transaction per flush, and the session flushes every
 // kFlushWall_s of wall time or kFlushFrames frames (checked at frame boundaries), at the
 // end, and when asked. The
-// rows of a flush are collected on the session's thread (copies: the session goes on) and
+// rows of a flush are collected on the session's thread (copies: the session goes on; the
+// commands as copies of themselves, made into rows on the journal's thread) and
 // executed on the journal's own thread where there is a second core, inline otherwise;
 // Flush() returns when they are committed, the periodic flush of OnFrame does not wait. In
 // WAL mode a committed transaction is in the -wal file once write() returns, so a kill -9
@@ -114,7 +115,8 @@ class Journal {
   const std::string& path() const { return path_; }
 
  private:
-  // One statement execution, collected on the session's thread: its parameters by index.
+  // One statement execution, its parameters by index: collected on the session's thread
+  // (a command's, on the journal's: Batch::commands).
   struct Value {
     enum class Kind : unsigned char { kNull, kInt, kReal, kText } kind = Kind::kNull;
     std::int64_t i = 0;
@@ -165,8 +167,8 @@ class Journal {
   sqlite3_stmt* upsert_alarm_ = nullptr;
   sqlite3_stmt* insert_check_ = nullptr;
   sqlite3_stmt* insert_tlm_ = nullptr;
-  sqlite3_stmt* update_flushed_ = nullptr;
-  Row command_row_;  // Execute's (the journal's thread, or inline)  // run.flushed_t_s: the simulated time of the last flush
+  sqlite3_stmt* update_flushed_ = nullptr;  // run.flushed_t_s: the simulated time of the last flush
+  Row command_row_;  // Execute's (the journal's thread, or inline)
 
   size_t events_done_ = 0, inputs_done_ = 0, checks_done_ = 0;
   size_t fault_events_done_ = 0;

@@ -74,7 +74,8 @@ struct CommandRequest {
 struct SubmitResult {
   bool ok = false;
   int id = 0;              // also set for a rejected command (it is logged in the queue)
-  std::string message;     // the reply to an operator or a procedure (empty for the ground loop's)
+  std::string message;     // the reply to an operator or a procedure; the error of a rejection;
+                           // empty for the ground loop's own accepted commands
 };
 
 struct CheckRecord {

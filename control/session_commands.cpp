@@ -163,8 +163,9 @@ SubmitResult Session::Submit(const CommandRequest& r) {
                DescribeArgs(stored).c_str(), ToString(stored.source)),
         id);
   }
-  // The ground loop's own commands (a pitch update every 20 s) go without the reply text:
-  // nothing reads it, and formatting it was a tenth of a pitch cycle.
+  // The ground loop's own accepted commands (pitch updates every 20 s, torquer switches,
+  // the pivot schedule's pairs) go without the reply text: nothing reads it, and
+  // formatting it was a tenth of a pitch cycle.
   if (r.source == CommandSource::kGroundLoop) return {true, id, {}};
   return {true, id, fmt::format("#{} {} planned for t={:.1f} s", id, ToString(stored.kind), stored.t_tag)};
 }

@@ -92,7 +92,7 @@ TEST(Earth, SurfaceLatLonIsTheGeodeticLatitudeOfASurfacePoint) {
       EcefToGeodetic(r, iter_la, iter_lo, h);
       EXPECT_NEAR(deg(la), lat, 1e-12) << lat << " " << lon;
       EXPECT_NEAR(la, iter_la, 1e-14) << lat << " " << lon;  // the iteration's answer
-      EXPECT_EQ(lo, iter_lo);
+      EXPECT_EQ(lo, iter_lo);  // the same atan2(y, x)
     }
   }
   // Off the surface it is not the geodetic latitude: the closed form holds for h = 0 only.
