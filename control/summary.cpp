@@ -18,6 +18,7 @@
 #include "control/run_verdict.hpp"
 #include "control/session.hpp"
 #include "sim/units.hpp"
+#include "tiltops_version.hpp"
 #include "util/demand.hpp"
 
 namespace tiltops::control {
@@ -179,7 +180,9 @@ nlohmann::ordered_json Session::SummaryObject(double wall_s, const Json& extra) 
                           {"cvode_reinits", st.reinits},
                           {"cvode_error_test_failures", st.error_test_failures},
                           {"cvode_nonlinear_failures", st.nonlinear_failures},
-                          {"peak_rss_MB", Fixed(PeakRssMegabytes(), 1)}};
+                          {"peak_rss_MB", Fixed(PeakRssMegabytes(), 1)},
+                          // Which CVODE the times were measured with (scripts/sundials.sh).
+                          {"cvode_build", TILTOPS_CVODE_BUILD}};
   return j;
 }
 
