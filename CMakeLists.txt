@@ -25,7 +25,8 @@ include(CTest)
 
 include(GNUInstallDirs)
 
-# Dependencies: Debian packages only, imported targets only, never downloaded.
+# Dependencies: Debian packages only, imported targets only; CMake downloads nothing (the
+# set-up may compile SUNDIALS from Debian's source package first: scripts/sundials.sh).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # SUNDIALS: Debian's libsundials-dev, or the same version compiled from Debian's source
 # package with the project's optimization (scripts/sundials.sh passes its SUNDIALS_DIR;
@@ -47,15 +48,12 @@ set(TILTOPS_SUNDIALS_STAMP "${SUNDIALS_DIR}/../../../tiltops-sundials.stamp")
 if(EXISTS "${TILTOPS_SUNDIALS_STAMP}")
   file(STRINGS "${TILTOPS_SUNDIALS_STAMP}" TILTOPS_SUNDIALS_SOURCE LIMIT_COUNT 1)
   set(TILTOPS_CVODE_BUILD "compiled with the project from Debian's source package ${TILTOPS_SUNDIALS_SOURCE}")
-  set(TILTOPS_CVODE_BUILD_SHORT "${TILTOPS_CVODE_BUILD}")
 elseif(TARGET SUNDIALS::cvode_shared AND SUNDIALS_DIR MATCHES "^/usr/lib/")
-  set(TILTOPS_CVODE_BUILD "Debian's shared library (${SUNDIALS_DIR})")
-  set(TILTOPS_CVODE_BUILD_SHORT "Debian's shared library")
+  set(TILTOPS_CVODE_BUILD "Debian's shared library")
 else()
   set(TILTOPS_CVODE_BUILD "the SUNDIALS at ${SUNDIALS_DIR}")
-  set(TILTOPS_CVODE_BUILD_SHORT "${TILTOPS_CVODE_BUILD}")
 endif()
-message(STATUS "tiltops: SUNDIALS ${SUNDIALS_VERSION}, CVODE ${TILTOPS_CVODE_BUILD}")
+message(STATUS "tiltops: SUNDIALS ${SUNDIALS_VERSION}, CVODE ${TILTOPS_CVODE_BUILD} (${SUNDIALS_DIR})")
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
 pkg_check_modules(NCURSESW REQUIRED IMPORTED_TARGET ncursesw)

@@ -185,6 +185,17 @@ void Journal::OnFrame(const Session& session) {
   }
 }
 
+template <typename C>
+void Journal::AddCommand(C&& c) {
+  Batch& b = pending_;
+  if (b.commands_used == b.commands.size()) {
+    b.commands.push_back(std::forward<C>(c));
+  } else {
+    b.commands[b.commands_used] = std::forward<C>(c);  // a reused batch's strings keep their buffers
+  }
+  ++b.commands_used;
+}
+
 void Journal::WriteCommands(const Session& session) {
   // Every command new since the last flush, every one that was still open then, and every
   // one an event named: the routine pitch updates change state without an event.
@@ -210,26 +221,6 @@ void Journal::WriteCommands(const Session& session) {
     AddCommand(*c);
   }
   touched_commands_.clear();
-}
-
-void Journal::AddCommand(const Command& c) {
-  Batch& b = pending_;
-  if (b.commands_used == b.commands.size()) {
-    b.commands.push_back(c);
-  } else {
-    b.commands[b.commands_used] = c;  // a reused batch's strings keep their buffers
-  }
-  ++b.commands_used;
-}
-
-void Journal::AddCommand(Command&& c) {
-  Batch& b = pending_;
-  if (b.commands_used == b.commands.size()) {
-    b.commands.push_back(std::move(c));
-  } else {
-    b.commands[b.commands_used] = std::move(c);
-  }
-  ++b.commands_used;
 }
 
 void Journal::CommandRow(const Command& c, Row& s) {

@@ -152,8 +152,8 @@ class Journal {
   void Exec(const char* sql);
   sqlite3_stmt* Prepare(const char* sql);
   void WriteCommands(const Session& session);
-  void AddCommand(const Command& c);   // into the batch being collected
-  void AddCommand(Command&& c);
+  template <typename C>
+  void AddCommand(C&& c);  // a Command, copied or moved into the batch being collected
   static void CommandRow(const Command& c, Row& row);  // the upsert's parameters
   static void BindRow(const Row& row, sqlite3_stmt* stmt);
   void WriteFaults(const Session& session);  // journal_faults.cpp (issue 11)

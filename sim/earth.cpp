@@ -63,10 +63,15 @@ Eigen::Vector3d GeodeticToEcef(double lat_rad, double lon_rad, double alt_m) {
           (N * (1.0 - kWgs84E2) + alt_m) * sl};
 }
 
+void SurfaceLatLon(const Eigen::Vector3d& r, double& lat_rad, double& lon_rad) {
+  lon_rad = std::atan2(r.y(), r.x());
+  lat_rad = std::atan2(r.z(), std::hypot(r.x(), r.y()) * (1.0 - kWgs84E2));
+}
+
 void EcefToGeodetic(const Eigen::Vector3d& r, double& lat_rad, double& lon_rad, double& alt_m) {
   const double p = std::hypot(r.x(), r.y());
-  lon_rad = std::atan2(r.y(), r.x());
-  double lat = std::atan2(r.z(), p * (1.0 - kWgs84E2));
+  double lat = 0.0;
+  SurfaceLatLon(r, lat, lon_rad);  // the surface point's latitude: the iteration's start
   double sl = 0.0, cl = 0.0;
   bool have_trig = false;  // sl, cl are of lat (the last step did not move it: ~99 % of calls)
   for (int it = 0; it < 20; ++it) {
@@ -86,11 +91,6 @@ void EcefToGeodetic(const Eigen::Vector3d& r, double& lat_rad, double& lon_rad, 
   }
   lat_rad = lat;
   alt_m = p * cl + r.z() * sl - kWgs84A_m * std::sqrt(1.0 - kWgs84E2 * sl * sl);
-}
-
-void SurfaceLatLon(const Eigen::Vector3d& r, double& lat_rad, double& lon_rad) {
-  lon_rad = std::atan2(r.y(), r.x());
-  lat_rad = std::atan2(r.z(), std::hypot(r.x(), r.y()) * (1.0 - kWgs84E2));
 }
 
 TopocentricFrame MakeTopocentricFrame(double lat_rad, double lon_rad, double alt_m) {
