@@ -143,7 +143,10 @@ void Ekf::PropagatePiece(double dt, const sim::PiecewiseInputs& commanded) {
   // Φ = exp(F Δt) to second order: ‖F Δt‖ ≈ σΔt = 0.06 for the 220-s nutation, so the
   // dropped cubic term is 4e-5 of Φ per 2-s step, and every step's update corrects P.
   // F and the first RK4 stage are at the same attitude and γ: their sines and cosines once.
-  const sim::AttitudeTrig<double> trig0 = sim::MakeAttitudeTrig(x_(sim::kYaw), x_(sim::kRoll), pivot_);
+  const double g0 = pivot_, gr = u.pivot_rate;
+  double sin_g0 = 0.0, cos_g0 = 1.0;
+  pivot_trig_.Of(g0, sin_g0, cos_g0);
+  const sim::AttitudeTrig<double> trig0 = sim::MakeAttitudeTrig(x_(sim::kYaw), x_(sim::kRoll), sin_g0, cos_g0);
   const EkfMatrix F = CalcJacobian(x_, sim::OnboardInputs(model_, u, t_), trig0) * dt;
   const EkfMatrix half_F = 0.5 * F;
   EkfMatrix Phi, PhiP;
@@ -152,17 +155,18 @@ void Ekf::PropagatePiece(double dt, const sim::PiecewiseInputs& commanded) {
   Phi.diagonal().array() += 1.0;
   MultiplyInto(Phi, P_, PhiP);
   MultiplyTransposedSymmetricInto(PhiP, Phi, P_);  // symmetric to the bit
-  P_ += Q_ * (dt / telemetry_period_);
+  P_.diagonal() += Q_.diagonal() * (dt / telemetry_period_);  // Q is diagonal
   // State by classical RK4. With the ramp profile the onboard pitch reference moves within
   // the piece: each stage sees it at its own time (the step profile's is constant).
-  const double g0 = pivot_, gr = u.pivot_rate;
   const bool ramp = model_.pitch_ramp;
   const sim::PiecewiseInputs u_mid = ramp ? sim::OnboardInputs(model_, u, t_ + 0.5 * dt) : u;
   const sim::PiecewiseInputs u_end = ramp ? sim::OnboardInputs(model_, u, t_ + dt) : u;
   const sim::PiecewiseInputs u_start = ramp ? sim::OnboardInputs(model_, u, t_) : u;
   // The two midpoint stages share γ.
-  const double g_mid = g0 + 0.5 * dt * gr;
-  const double sin_g_mid = std::sin(g_mid), cos_g_mid = std::cos(g_mid);
+  // (With γ at rest they are all γ0's: the memo answers.)
+  const double g_mid = g0 + 0.5 * dt * gr, g_end = g0 + dt * gr;
+  double sin_g_mid = 0.0, cos_g_mid = 1.0, sin_g_end = 0.0, cos_g_end = 1.0;
+  pivot_trig_.Of(g_mid, sin_g_mid, cos_g_mid);
   auto mid_trig = [&](const EkfVector& x) {
     return sim::MakeAttitudeTrig(x(sim::kYaw), x(sim::kRoll), sin_g_mid, cos_g_mid);
   };
@@ -171,7 +175,10 @@ void Ekf::PropagatePiece(double dt, const sim::PiecewiseInputs& commanded) {
   const EkfVector k2 = CalcDerivative(x2, u_mid, g_mid, mid_trig(x2));
   const EkfVector x3 = x_ + 0.5 * dt * k2;
   const EkfVector k3 = CalcDerivative(x3, u_mid, g_mid, mid_trig(x3));
-  const EkfVector k4 = CalcDerivative(x_ + dt * k3, u_end, g0 + dt * gr);
+  pivot_trig_.Of(g_end, sin_g_end, cos_g_end);
+  const EkfVector x4 = x_ + dt * k3;
+  const EkfVector k4 = CalcDerivative(x4, u_end, g_end,
+                                      sim::MakeAttitudeTrig(x4(sim::kYaw), x4(sim::kRoll), sin_g_end, cos_g_end));
   x_ += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   pivot_ = std::clamp(g0 + dt * gr, -model_.pivot_max, model_.pivot_max);
   t_ += dt;

@@ -80,6 +80,7 @@ class Ekf {
   Eigen::Matrix3d R_;
   double t_ = 0.0;
   double pivot_ = 0.0;
+  sim::PivotSinCos pivot_trig_;  // γ's sine and cosine for the propagation's stages
   Eigen::Vector3d innovation_ = Eigen::Vector3d::Zero();
   double nis_ = 0.0;
   std::vector<std::pair<double, double>> masks_;

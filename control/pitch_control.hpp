@@ -20,6 +20,8 @@ class PitchController {
  public:
   explicit PitchController(double update_s) : update_s_(update_s) {}
   PitchReferenceCommand Compute(double t, const ReferenceModel& reference, double bias_rad) const;
+  // The instant whose reference (and rate) Compute(t) tracks: the middle of the hold.
+  double ReferenceTime(double t) const { return t + 0.5 * update_s_; }
   double update_s() const { return update_s_; }
 
  private:

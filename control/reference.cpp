@@ -207,10 +207,15 @@ void ReferenceModel::Remember(double t_s, double t_node_s, const Attitude321& pa
   cache_next_ = (cache_next_ + 1) % cache_.size();
 }
 
+std::array<double, 3> ReferenceModel::RateInstants(double t_s) {
+  return {t_s, t_s + kRateHalfStep_s, t_s - kRateHalfStep_s};
+}
+
 std::pair<Attitude321, Attitude321> ReferenceModel::PaperAndRateAt(double t_s) const {
-  const Attitude321 now = PaperAt(t_s);
-  const Attitude321 plus = PaperAt(t_s + kRateHalfStep_s);
-  const Attitude321 minus = PaperAt(t_s - kRateHalfStep_s);
+  const std::array<double, 3> at = RateInstants(t_s);
+  const Attitude321 now = PaperAt(at[0]);
+  const Attitude321 plus = PaperAt(at[1]);
+  const Attitude321 minus = PaperAt(at[2]);
   const double inv = 1.0 / (2.0 * kRateHalfStep_s);
   Attitude321 rate;
   rate.roll_rad = (plus.roll_rad - minus.roll_rad) * inv;

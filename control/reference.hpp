@@ -76,6 +76,8 @@ class ReferenceModel {
   // The paper's reference and its rate (central difference as in At), without the
   // geometric and small-angle variants: what the controllers need.
   std::pair<Attitude321, Attitude321> PaperAndRateAt(double t_s) const;
+  // The instants PaperAndRateAt(t_s) asks PaperAt for: t_s and t_s ± the half step.
+  static std::array<double, 3> RateInstants(double t_s);
   double TimeSinceNode(double t_s) const;       // seconds since the last ascending node
   double NextAscendingNode(double t_s) const;   // scenario time of the next node after t_s
   double NextDescendingNode(double t_s) const;

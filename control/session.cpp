@@ -265,13 +265,41 @@ void Session::Charge(double& sink) {
 
 Attitude321 Session::ReferenceAtFrame(double* t_node_s) {
   if (!reference_lookahead_ && reference_lookahead_wanted_ && reference_.secular() == nullptr) {
+    // The cycles due at a frame are those whose grid it is on (the clock's own test: the
+    // cycle's time is its index times its period).
+    auto on_grid = [](double t, double period) {
+      return period > 0.0 && std::nearbyint(t / period) * period == t;
+    };
+    const sim::ControlParams& cp = scenario_.control;
+    const bool pitch = cp.pitch.enabled, torquer = cp.torquer.enabled && !reference_.follows_target();
     reference_lookahead_ = std::make_unique<FrameLookahead<FrameReference>>(
         scenario_.sensors.telemetry_period_s, t_,
-        [model = reference_](double t, FrameReference& out) { out.paper = model.PaperAt(t, &out.t_node_s); },
+        [model = reference_, pitch_law = pitch_, pitch = pitch && !reference_.follows_target(), torquer,
+         pitch_dt = cp.pitch.update_s, torquer_dt = cp.torquer.update_s,
+         on_grid](double t, FrameReference& out) {
+          out.paper = model.PaperAt(t, &out.t_node_s);
+          out.extras = 0;
+          auto add = [&](double t_rate) {
+            for (double ti : ReferenceModel::RateInstants(t_rate)) {
+              bool known = ti == t;
+              for (int i = 0; i < out.extras; ++i) known = known || out.extra_t[static_cast<size_t>(i)] == ti;
+              if (known || out.extras == static_cast<int>(out.extra_t.size())) continue;
+              const size_t i = static_cast<size_t>(out.extras++);
+              out.extra_t[i] = ti;
+              out.extra[i] = model.PaperAt(ti, &out.extra_node_s[i]);
+            }
+          };
+          if (torquer && on_grid(t, torquer_dt)) add(t);                        // TorquerCycle
+          if (pitch && on_grid(t, pitch_dt)) add(pitch_law.ReferenceTime(t));  // PitchCycle
+        },
         "tiltops-ref");
   }
   if (reference_lookahead_) {
     if (const FrameReference* r = reference_lookahead_->Get(t_)) {
+      for (int i = 0; i < r->extras; ++i) {
+        const size_t k = static_cast<size_t>(i);
+        reference_.Remember(r->extra_t[k], r->extra_node_s[k], r->extra[k]);
+      }
       reference_.Remember(t_, r->t_node_s, r->paper);
       *t_node_s = r->t_node_s;
       return r->paper;

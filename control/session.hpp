@@ -284,9 +284,14 @@ class Session {
   // The reference at each frame computed ahead on a second core, from a copy of reference_
   // (control/frame_lookahead.hpp); started at the first frame, stopped when the knowledge
   // changes. Not with a secular orbit (its node cache is not shared between threads).
+  // At a pitch or torquer cycle's frame it also carries the other instants that cycle's
+  // PaperAndRateAt asks for (their Kepler solves off the session's thread too).
   struct FrameReference {
     Attitude321 paper;
     double t_node_s = 0.0;
+    int extras = 0;
+    std::array<double, 6> extra_t{}, extra_node_s{};
+    std::array<Attitude321, 6> extra{};
   };
   std::unique_ptr<FrameLookahead<FrameReference>> reference_lookahead_;
   bool reference_lookahead_wanted_ = false;

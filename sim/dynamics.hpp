@@ -17,7 +17,9 @@
 // (Eigen::AutoDiffScalar, for its Jacobian): the physics is written once.
 #pragma once
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include <Eigen/Dense>
 
@@ -74,6 +76,29 @@ inline PiecewiseInputs OnboardInputs(const RigidBodyModel& m, PiecewiseInputs u,
 template <typename T>
 struct AttitudeTrig {
   T sin_yaw, cos_yaw, sin_roll, cos_roll, sin_pivot, cos_pivot;
+};
+
+// sin and cos of the pivot angle γ, kept for the argument's exact bits: γ stands still
+// between pivot commands (most of a day), so the truth's right-hand sides and the EKF's
+// stages ask for the same angle again and again. The same bits in, the same bits out.
+class PivotSinCos {
+ public:
+  void Of(double gamma, double& sin_gamma, double& cos_gamma) {
+    const uint64_t bits = std::bit_cast<uint64_t>(gamma);
+    if (!valid_ || bits != bits_) {
+      sin_ = std::sin(gamma);
+      cos_ = std::cos(gamma);
+      bits_ = bits;
+      valid_ = true;
+    }
+    sin_gamma = sin_;
+    cos_gamma = cos_;
+  }
+
+ private:
+  uint64_t bits_ = 0;
+  bool valid_ = false;
+  double sin_ = 0.0, cos_ = 1.0;
 };
 
 // With γ's sine and cosine already known (stages that share γ).

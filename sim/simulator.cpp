@@ -72,7 +72,10 @@ void Simulator::Rhs(double t, const double* y, double* ydot, void* self) {
   const double pivot_rate = CalcPivotRate(me->model_, x(kPivot), u.pivot_rate);
   const Vector3<double> torque = me->environment_.Torque(t, x, u.torquer_polarity, u.field_factor);
   Eigen::Map<Vector8<double>> xdot(ydot);
-  xdot = CalcStateDerivative<double>(me->model_, x, u, torque, x(kPivot), pivot_rate);
+  double sin_pivot = 0.0, cos_pivot = 1.0;
+  me->pivot_trig_.Of(x(kPivot), sin_pivot, cos_pivot);
+  xdot = CalcStateDerivative<double>(me->model_, x, u, torque,
+                                     MakeAttitudeTrig<double>(x(kYaw), x(kRoll), sin_pivot, cos_pivot), pivot_rate);
 }
 
 void Simulator::AdvanceTo(double t_end, double t_hold) {

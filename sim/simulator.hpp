@@ -77,6 +77,7 @@ class Simulator {
   FaultModel faults_;
   std::unique_ptr<CvodeIntegrator> integrator_;
   PiecewiseInputs segment_inputs_;  // inputs of the segment being integrated
+  mutable PivotSinCos pivot_trig_;   // Rhs's γ (it is const: the solver's callback)
   double t_ = 0.0;
   Vector8<double> x_;
   bool needs_reinit_ = true;
