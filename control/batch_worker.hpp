@@ -7,8 +7,6 @@
 // about 16 µs per 4-KiB page on the project machine.
 #pragma once
 
-#include <pthread.h>
-
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
@@ -17,6 +15,8 @@
 #include <thread>
 #include <utility>
 #include <vector>
+
+#include "util/cores.hpp"
 
 namespace tiltops::control {
 
@@ -81,7 +81,7 @@ class BatchWorker {
 
  private:
   void Run() {
-    pthread_setname_np(pthread_self(), name_);
+    util::BecomeHelperThread(name_);
     for (;;) {
       Batch batch;
       {

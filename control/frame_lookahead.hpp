@@ -11,8 +11,6 @@
 // reported as any other).
 #pragma once
 
-#include <pthread.h>
-
 #include <algorithm>
 #include <cmath>
 #include <condition_variable>
@@ -24,6 +22,8 @@
 #include <thread>
 #include <utility>
 #include <vector>
+
+#include "util/cores.hpp"
 
 namespace tiltops::control {
 
@@ -39,7 +39,7 @@ class FrameLookahead {
       : dt_(dt_s), compute_(std::move(compute)) {
     next_k_ = std::max(0L, static_cast<long>(std::ceil(t_first_s / dt_s)));
     thread_ = std::thread([this, thread_name = std::string(name)] {
-      pthread_setname_np(pthread_self(), thread_name.substr(0, 15).c_str());
+      util::BecomeHelperThread(thread_name);
       Run();
     });
   }

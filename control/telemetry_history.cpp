@@ -68,7 +68,8 @@ std::optional<Channel> ParseChannel(std::string_view name) {
   return std::nullopt;
 }
 
-TelemetryHistory::Block TelemetryHistory::NewBlock(bool touch) {
+TelemetryHistory::Block TelemetryHistory::NewBlock(bool touch, const char* helper_thread) {
+  if (helper_thread != nullptr) util::BecomeHelperThread(helper_thread);
   void* p = std::aligned_alloc(kBlockBytes, kBlockBytes);
   if (p == nullptr) throw std::bad_alloc();
   ::madvise(p, kBlockBytes, MADV_HUGEPAGE);  // advice only: 4-KiB pages where refused
@@ -86,7 +87,7 @@ TelemetryHistory::Block TelemetryHistory::TakeBlock(double t_now) {
     const double per_frame = span / static_cast<double>(ring_count_ - 1);
     another = span + per_frame * static_cast<double>(kBlockFrames) < window_s_;
   }
-  if (another) next_block_ = std::async(std::launch::async, [] { return NewBlock(/*touch=*/true); });
+  if (another) next_block_ = std::async(std::launch::async, [] { return NewBlock(/*touch=*/true, "tiltops-block"); });
   return b;
 }
 
@@ -96,7 +97,7 @@ TelemetryHistory::TelemetryHistory(double head_s, double window_s)
     : head_s_(head_s), window_s_(window_s), prepare_blocks_(util::SecondCoreFree()) {
   TILTOPS_DEMAND(head_s >= 0.0 && window_s > 0.0);
   // The first block, made ready while the session starts.
-  if (prepare_blocks_) next_block_ = std::async(std::launch::async, [] { return NewBlock(/*touch=*/true); });
+  if (prepare_blocks_) next_block_ = std::async(std::launch::async, [] { return NewBlock(/*touch=*/true, "tiltops-block"); });
 }
 
 const FrameRecord& TelemetryHistory::operator[](size_t i) const {

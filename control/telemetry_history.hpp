@@ -120,7 +120,8 @@ class TelemetryHistory {
   };
   using Block = std::unique_ptr<FrameRecord[], FreeBlock>;
   // `touch`: write the block once, so that its pages exist (see TakeBlock).
-  static Block NewBlock(bool touch = false);
+  // `helper_thread`: called on a helper thread of that name (util::BecomeHelperThread).
+  static Block NewBlock(bool touch = false, const char* helper_thread = nullptr);
   // The block the window grows by. A fresh block's first touch is ≈ 500 page faults, and a
   // page fault costs about 16 µs on the project machine (4-KiB pages; 0.12 s for a 50-h
   // window): where a second core is free the next block is allocated and touched on a
