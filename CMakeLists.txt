@@ -20,6 +20,16 @@ option(TILTOPS_PCH "Precompile the heavy third-party headers" ON)
 if(CMAKE_CXX_FLAGS_RELWITHDEBINFO STREQUAL "-O2 -g -DNDEBUG")
   set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG")
 endif()
+# The per-frame hot path's files (named in control/ and sim/CMakeLists.txt) at -O3 where the
+# build optimizes (-O2 or -O3 in its flags), not in the sanitized build (-O0) or a debug one.
+# -O3 changes no floating-point result: without FMA in the baseline x86-64 target there is
+# no contraction, and GCC reassociates nothing without -ffast-math (the output is compared
+# byte for byte in docs/design.md's numbers).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" TILTOPS_BUILD_TYPE_UPPER)
+set(TILTOPS_HOT_PATH_OPTIONS "")
+if(NOT TILTOPS_SANITIZE AND "${CMAKE_CXX_FLAGS_${TILTOPS_BUILD_TYPE_UPPER}}" MATCHES "-O[23]")
+  set(TILTOPS_HOT_PATH_OPTIONS -O3)
+endif()
 
 include(CTest)
 

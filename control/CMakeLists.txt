@@ -3,10 +3,10 @@ file(GLOB TILTOPS_CONTROL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_library(tiltops_control STATIC ${TILTOPS_CONTROL_SOURCES})
 add_library(tiltops::control ALIAS tiltops_control)
 target_link_libraries(tiltops_control PUBLIC tiltops::sim SQLite::SQLite3 Threads::Threads PRIVATE tiltops_warnings)
-# The per-frame hot path at -O3 in optimized builds: 5 % fewer instructions on the session's
-# thread for 6 h of Fig. 9 (callgrind) and the same output to the bit (no FP contraction
-# without FMA in the baseline x86-64 target; GCC's -O3 changes no floating-point semantics).
+# The per-frame hot path at -O3 in optimized builds (TILTOPS_HOT_PATH_OPTIONS, top level):
+# 5 % fewer instructions on the session's thread for 6 h of Fig. 9 (callgrind), and the
+# EKF step 0.60 → 0.49 µs (ekf_products.cpp at -O3 runs more instructions, but faster).
 # The rest stays at -O2: the whole suite's build is most of CI's 30 minutes.
 set_source_files_properties(ekf.cpp ekf_products.cpp service.cpp session.cpp session_detection.cpp
   alarms.cpp limits.cpp telemetry_history.cpp
-  PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release,RelWithDebInfo>:-O3>")
+  PROPERTIES COMPILE_OPTIONS "${TILTOPS_HOT_PATH_OPTIONS}")

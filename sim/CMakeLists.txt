@@ -8,4 +8,4 @@ target_link_libraries(tiltops_sim PUBLIC tiltops::util Eigen3::Eigen SUNDIALS::c
 # The truth's right-hand side and the solver's vector operations at -O3 in optimized builds
 # (control/CMakeLists.txt says why and what was measured).
 set_source_files_properties(simulator.cpp environment.cpp serial_vector_ops.cpp actuators.cpp earth.cpp
-  PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release,RelWithDebInfo>:-O3>")
+  PROPERTIES COMPILE_OPTIONS "${TILTOPS_HOT_PATH_OPTIONS}")
