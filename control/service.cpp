@@ -273,7 +273,22 @@ void ServiceMonitor::TimeGeometryAt(double t_s, const sim::CartesianState& s_eci
       case sim::TrackingMode::kProgram: s.pointing = ProgramPointing(i, list[i], t_s, nodes); break;
       case sim::TrackingMode::kStep: break;  // follows the signal: UpdateWith
     }
+    if (list[i].tracking != sim::TrackingMode::kStep) s.sample = SampleOf(list[i], geo, s.look, s.u, s.pointing);
   }
+}
+
+StationSample ServiceMonitor::SampleOf(const sim::StationParams& st, const StationGeometry& geo,
+                                       const sim::AzElRange& look, const Eigen::Vector3d& u,
+                                       const Eigen::Vector3d& pointing) {
+  StationSample out;
+  out.az_deg = deg(look.az_rad);
+  out.el_deg = deg(look.el_rad);
+  out.range_km = look.range_m / 1e3;
+  const double err = AngleBetween(pointing, u);
+  out.pointing_error_deg = deg(err);
+  out.loss_dB = geo.LossDb(err);
+  out.link = out.loss_dB <= st.loss_limit_dB && look.el_rad > 0.0;
+  return out;
 }
 
 void ServiceMonitor::UpdateWith(double t_s, const TimeGeometry& tg, const Attitude321& truth,
@@ -283,27 +298,19 @@ void ServiceMonitor::UpdateWith(double t_s, const TimeGeometry& tg, const Attitu
   const auto& list = model_.params().stations;
   for (size_t i = 0; i < list.size(); ++i) {
     const sim::StationParams& st = list[i];
-    const StationGeometry& geo = station_geometry_[i];
     const StationLook& sl = tg.stations[i];
-    StationSample& out = stations_[i];
-    const sim::AzElRange& look = sl.look;
-    out.az_deg = deg(look.az_rad);
-    out.el_deg = deg(look.el_rad);
-    out.range_km = look.range_m / 1e3;
-    const Eigen::Vector3d& u = sl.u;
-    Eigen::Vector3d pointing = sl.pointing;
-    if (st.tracking == sim::TrackingMode::kStep) {
-      Eigen::Vector3d& p = step_pointing_[i];
-      if (p.isZero() || geo.LossDb(AngleBetween(p, u)) > st.step_threshold_dB) {
-        if (!p.isZero()) ++repeaks_[i];
-        p = u;  // the ACU steps onto the signal peak
-      }
-      pointing = p;
+    if (st.tracking != sim::TrackingMode::kStep) {
+      stations_[i] = sl.sample;  // TimeGeometryAt's
+      continue;
     }
-    const double err = AngleBetween(pointing, u);
-    out.pointing_error_deg = deg(err);
-    out.loss_dB = geo.LossDb(err);
-    out.link = out.loss_dB <= st.loss_limit_dB && look.el_rad > 0.0;
+    const StationGeometry& geo = station_geometry_[i];
+    const Eigen::Vector3d& u = sl.u;
+    Eigen::Vector3d& p = step_pointing_[i];
+    if (p.isZero() || geo.LossDb(AngleBetween(p, u)) > st.step_threshold_dB) {
+      if (!p.isZero()) ++repeaks_[i];
+      p = u;  // the ACU steps onto the signal peak
+    }
+    stations_[i] = SampleOf(st, geo, sl.look, u, p);
   }
   AddTo(all_, truth_, estimate_, stations_);
   if (t_s >= settle_s_) {

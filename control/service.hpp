@@ -81,6 +81,9 @@ struct StationLook {
   sim::AzElRange look{};
   Eigen::Vector3d u = Eigen::Vector3d::UnitZ();         // unit ECEF, station -> satellite
   Eigen::Vector3d pointing = Eigen::Vector3d::UnitZ();  // a fixed or program-track antenna's (unit ECEF)
+  // A fixed or program-track antenna's whole sample depends on t alone (not a step-track
+  // one's: it follows the signal's history, frame by frame).
+  StationSample sample;
 };
 
 // What a frame's service needs that depends on the time alone, the orbit being given: the
@@ -194,6 +197,9 @@ class ServiceMonitor {
     double LossDb(double error_rad) const;
   };
   std::vector<StationGeometry> station_geometry_;
+  // A station's sample from its look and where its antenna points.
+  static StationSample SampleOf(const sim::StationParams& st, const StationGeometry& geo, const sim::AzElRange& look,
+                                const Eigen::Vector3d& u, const Eigen::Vector3d& pointing);
 
   ServiceModel model_;
   double settle_s_ = 0.0;
