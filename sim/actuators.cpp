@@ -83,9 +83,15 @@ double ActuatorTimeline::RemainingPivotChange(double t) const {
 }
 
 void ActuatorTimeline::Prune(double t) {
+  // What comes before the last change at or before t is never read again (every lookup
+  // finds the last change at or before its time, and asks for times after t). It leaves
+  // in batches: erasing one change at every 20-s pitch update moved the hour behind it
+  // each time (1,600 instructions a call, twice an update).
+  constexpr long kBatch = 64;
   auto prune = [t](auto& v) {
-    const long k = LastAtOrBefore(v, t);
-    if (k > 0) v.erase(v.begin(), v.begin() + k);
+    const auto after = std::upper_bound(v.begin(), v.end(), t, [](double tt, const auto& x) { return tt < x.t; });
+    const long k = static_cast<long>(after - v.begin()) - 1;  // the last change at or before t
+    if (k >= kBatch) v.erase(v.begin(), v.begin() + k);
   };
   prune(torquer_);
   prune(pitch_);

@@ -33,7 +33,8 @@ class ActuatorTimeline {
   double PivotBusyUntil() const;
   // The pivot change still to come from pulses running or scheduled after t.
   double RemainingPivotChange(double t) const;
-  // Forget what ended before t (keeps what is needed to answer At(t') for t' >= t).
+  // Forget what ended before t, the torquer and pitch changes in batches of 64 (keeps what
+  // is needed to answer At(t') for t' >= t; older changes may stay until the next batch).
   void Prune(double t);
 
  private:
