@@ -83,8 +83,12 @@ Journal::Journal(const std::string& path, const JournalRunInfo& info, bool threa
     throw std::runtime_error(fmt::format("journal {}: cannot create: {}", path, why));
   }
   try {
+    // A new file: its creation (the switch to WAL, the schema, the run's facts) is not
+    // synced (6 fsyncs on the session's thread, 3–30 ms here), and needs not be: a killed
+    // process loses nothing the kernel has, and a machine that fails in the run's first
+    // milliseconds has no run to keep. From the first flush on, commits are as NORMAL syncs them.
+    Exec("PRAGMA synchronous = OFF");
     Exec("PRAGMA journal_mode = WAL");
-    Exec("PRAGMA synchronous = NORMAL");
     Exec(fmt::format("PRAGMA user_version = {}", kJournalSchemaVersion).c_str());
     Exec("BEGIN");
     Exec(kSchema);
@@ -121,6 +125,7 @@ Journal::Journal(const std::string& path, const JournalRunInfo& info, bool threa
     }
     if (info.inputs.instructor) put("instructor", "1");
     Exec("COMMIT");
+    Exec("PRAGMA synchronous = NORMAL");
     insert_event_ = Prepare(
         "INSERT INTO events(seq, t_s, kind, source, text, command_id) VALUES(?, ?, ?, ?, ?, ?)");
     insert_input_ = Prepare("INSERT INTO inputs(seq, t_s, line) VALUES(?, ?, ?)");
@@ -254,7 +259,13 @@ void Journal::Flush(const Session& session) {
   worker_.Wait();
 }
 
-void Journal::Submit(const Session& session) {
+void Journal::FinalFlush(const Session& session) {
+  do {
+    Submit(session, /*last=*/retiring_.size() <= kRetiringPerBatch);
+  } while (!retiring_.empty());
+}
+
+void Journal::Submit(const Session& session, bool last) {
   last_flush_ = std::chrono::steady_clock::now();
   frames_since_flush_ = 0;
   {
@@ -312,10 +323,12 @@ void Journal::Submit(const Session& session) {
     WriteFaults(session);  // issue 11: the instructor's record (journal_faults.cpp)
   }
   pending_.flushed_t_s = session.time();
+  pending_.checkpoint = last;
   Batch batch = std::move(pending_);
   if (worker_.TakeWritten(pending_)) {
     pending_.used = 0;
     pending_.commands_used = 0;
+    pending_.checkpoint = false;
   } else {
     pending_ = Batch{};
   }
@@ -355,6 +368,12 @@ void Journal::Execute(Batch& batch) {
     sqlite3_bind_double(update_flushed_, 1, batch.flushed_t_s);
     step(update_flushed_);
     Exec("COMMIT");
+    if (batch.checkpoint) {
+      // The database file whole, the log empty (best effort: a reader holding it open may
+      // keep the checkpoint from finishing; closing finishes it then).
+      sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr);
+      batch.checkpoint = false;
+    }
   } catch (const std::exception& e) {
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     std::lock_guard<std::mutex> lock(mu_);

@@ -97,6 +97,11 @@ class Journal {
   // Writes everything new in the session (one transaction, more when a burst of retired
   // commands needs several batches); returns once it is committed.
   void Flush(const Session& session);
+  // The session's end: hands over everything new, the last batch followed by a checkpoint
+  // that empties the write-ahead log (which closing the database would otherwise do on the
+  // session's thread: two fsyncs, 11 ms here), and returns at once; Wait() for it.
+  void FinalFlush(const Session& session);
+  void Wait() const { worker_.Wait(); }
   // Commands that have left the session's memory (ids below `before_id`), newest first, at
   // most `limit`, leaving out the routine pitch updates that executed (what the console's
   // history pages back to; journal_read.cpp). Those retired since the last flush included.
@@ -144,9 +149,10 @@ class Journal {
     std::vector<Command> commands;  // commands[0 .. commands_used): upserted after the rows
     size_t commands_used = 0;
     double flushed_t_s = 0.0;
+    bool checkpoint = false;  // after the commit: the session's last batch (FinalFlush)
   };
   Row& Add(sqlite3_stmt* stmt);
-  void Submit(const Session& session);  // collects a flush and hands it over
+  void Submit(const Session& session, bool last = false);  // collects a flush and hands it over
   void Execute(Batch& batch);           // one transaction (the journal's thread, or inline)
 
   void Exec(const char* sql);

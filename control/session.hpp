@@ -240,6 +240,7 @@ class Session {
   // `extra`: an object whose members are added to the summary (the procedure's, the console's).
   void Finish(double wall_s, const nlohmann::ordered_json& extra = nlohmann::ordered_json::object());
   void Finish(double wall_s, const nlohmann::ordered_json& extra, const RunVerdict& verdict, const RunFacts& facts);
+  void FinishWith(const std::function<std::string()>& summary);  // both Finishes
   std::string SummaryJson(double wall_s, const nlohmann::ordered_json& extra = nlohmann::ordered_json::object()) const;
   std::string SummaryJson(double wall_s, const nlohmann::ordered_json& extra, const RunVerdict& verdict,
                           const RunFacts& facts) const;

@@ -202,15 +202,26 @@ std::string Session::SummaryJson(double wall_s, const Json& extra, const RunVerd
   return SummaryText(j);
 }
 
-// Writes the journal's last transaction and the run folder's summary and closing files.
+// Writes the journal's last transaction and the run folder's summary and closing files. The
+// journal's last batches (and its checkpoint) are written on its thread while the summary and
+// the recorder's last rows are made here; Finish returns when both are done.
+void Session::FinishWith(const std::function<std::string()>& summary) {
+  if (journal_) journal_->FinalFlush(*this);
+  try {
+    if (recorder_) recorder_->Finish(*this, summary());
+  } catch (...) {
+    if (journal_) journal_->Wait();
+    throw;
+  }
+  if (journal_) journal_->Wait();
+}
+
 void Session::Finish(double wall_s, const Json& extra) {
-  if (journal_) journal_->Flush(*this);
-  if (recorder_) recorder_->Finish(*this, SummaryJson(wall_s, extra));
+  FinishWith([&] { return SummaryJson(wall_s, extra); });
 }
 
 void Session::Finish(double wall_s, const Json& extra, const RunVerdict& verdict, const RunFacts& facts) {
-  if (journal_) journal_->Flush(*this);
-  if (recorder_) recorder_->Finish(*this, SummaryJson(wall_s, extra, verdict, facts));
+  FinishWith([&] { return SummaryJson(wall_s, extra, verdict, facts); });
 }
 
 }  // namespace tiltops::control
