@@ -1,4 +1,9 @@
 // tiltops: the one executable. A thin main over the libraries (console/cli.cpp).
 #include "console/cli.hpp"
+#include "util/main_heap.hpp"
 
-int main(int argc, char** argv) { return tiltops::console::RunCli(argc, argv); }
+int main(int argc, char** argv) {
+  // Before any thread: the session's heap on huge pages (util/main_heap.hpp says why).
+  tiltops::util::PrepareMainHeap(size_t{32} << 20);
+  return tiltops::console::RunCli(argc, argv);
+}
