@@ -4,6 +4,6 @@
 
 int main(int argc, char** argv) {
   // Before any thread: the session's heap on huge pages (util/main_heap.hpp says why).
-  tiltops::util::PrepareMainHeap(size_t{32} << 20);
+  tiltops::util::PrepareMainHeap();
   return tiltops::console::RunCli(argc, argv);
 }

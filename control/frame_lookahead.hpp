@@ -185,7 +185,13 @@ const T* FrameLookahead<T>::Get(double t_s) {
     work_.notify_one();  // room for another batch
   }
   ++served_;
-  return &held_.frames[static_cast<size_t>(k - held_.k0)];
+  const size_t i = static_cast<size_t>(k - held_.k0);
+  if (i + 1 < held_.frames.size()) {
+    // The next frame's value was written on the worker's core: ask for its lines now.
+    const char* next = reinterpret_cast<const char*>(&held_.frames[i + 1]);
+    for (size_t b = 0; b < sizeof(T); b += 64) __builtin_prefetch(next + b);
+  }
+  return &held_.frames[i];
 }
 
 }  // namespace tiltops::control

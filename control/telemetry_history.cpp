@@ -113,6 +113,11 @@ void TelemetryHistory::PushRing(const FrameRecord& r) {
     blocks_.push_back(std::move(spare_));
   }
   blocks_[end / kBlockFrames][end % kBlockFrames] = r;
+  if ((end + 1) % kBlockFrames != 0) {
+    // The next slot's lines (a block made ready on another core, or reused): for writing.
+    const char* next = reinterpret_cast<const char*>(&blocks_[end / kBlockFrames][end % kBlockFrames + 1]);
+    for (size_t b = 0; b < sizeof(FrameRecord); b += 64) __builtin_prefetch(next + b, 1);
+  }
   ++ring_count_;
   const double t_oldest = r[kChT] - window_s_;
   while (ring_count_ > 1 && ring_at(0)[kChT] < t_oldest) {

@@ -19,6 +19,8 @@ namespace tiltops::util {
 // what is touched is resident in 2-MiB pages. Returns whether the advice was taken; does
 // nothing without glibc, under AddressSanitizer, or with TILTOPS_HUGE_HEAP=0 in the
 // environment (for measuring the difference).
-bool PrepareMainHeap(size_t reserve_bytes);
+// 32 MiB: a 4-day headless run's session heap with room (peak RSS +1.7 MB for 30 days of Fig. 9).
+inline constexpr size_t kMainHeapReserveBytes = size_t{32} << 20;
+bool PrepareMainHeap(size_t reserve_bytes = kMainHeapReserveBytes);
 
 }  // namespace tiltops::util

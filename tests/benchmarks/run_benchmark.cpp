@@ -24,6 +24,7 @@
 #include "scripting/headless_run.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "sim/simulator.hpp"
+#include "util/main_heap.hpp"
 
 namespace {
 
@@ -136,4 +137,12 @@ BENCHMARK(DailyPlanThreeDays)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// As `tiltops` does first (console/main.cpp): the headless benchmarks run on the same heap.
+int main(int argc, char** argv) {
+  tiltops::util::PrepareMainHeap();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
