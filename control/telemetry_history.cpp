@@ -81,7 +81,9 @@ TelemetryHistory::Block TelemetryHistory::TakeBlock(double t_now) {
   Block b = next_block_.valid() ? next_block_.get() : NewBlock();
   // Another block is needed if, at the rate the window has filled so far, this one fills
   // before the window spans window_s (a wrong guess costs one block, or one inline fault).
-  bool another = false;
+  // At the first block the rate is not known yet: the second is prepared too (a 50-h window
+  // fills a block in 3.6 h of 2-s frames; a run shorter than that wastes one 2-MiB block).
+  bool another = prepare_blocks_ && ring_count_ <= 1;
   if (prepare_blocks_ && ring_count_ > 1) {
     const double span = t_now - ring_at(0)[kChT];
     const double per_frame = span / static_cast<double>(ring_count_ - 1);
