@@ -180,7 +180,7 @@ void Ekf::PropagatePiece(double dt, const sim::PiecewiseInputs& commanded) {
   const EkfVector k4 = CalcDerivative(x4, u_end, g_end,
                                       sim::MakeAttitudeTrig(x4(sim::kYaw), x4(sim::kRoll), sin_g_end, cos_g_end));
   x_ += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  pivot_ = std::clamp(g0 + dt * gr, -model_.pivot_max, model_.pivot_max);
+  pivot_ = std::clamp(g_end, -model_.pivot_max, model_.pivot_max);
   t_ += dt;
 }
 

@@ -186,11 +186,8 @@ const T* FrameLookahead<T>::Get(double t_s) {
   }
   ++served_;
   const size_t i = static_cast<size_t>(k - held_.k0);
-  if (i + 1 < held_.frames.size()) {
-    // The next frame's value was written on the worker's core: ask for its lines now.
-    const char* next = reinterpret_cast<const char*>(&held_.frames[i + 1]);
-    for (size_t b = 0; b < sizeof(T); b += 64) __builtin_prefetch(next + b);
-  }
+  // The next frame's value was written on the worker's core: ask for its lines now.
+  if (i + 1 < held_.frames.size()) util::PrefetchLines(&held_.frames[i + 1], sizeof(T));
   return &held_.frames[i];
 }
 

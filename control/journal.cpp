@@ -84,7 +84,7 @@ Journal::Journal(const std::string& path, const JournalRunInfo& info, bool threa
   }
   try {
     // A new file: its creation (the switch to WAL, the schema, the run's facts) is not
-    // synced (6 fsyncs on the session's thread, 3–30 ms here), and needs not be: a killed
+    // synced (6 fsyncs on the session's thread, 3–30 ms here), and need not be: a killed
     // process loses nothing the kernel has, and a machine that fails in the run's first
     // milliseconds has no run to keep. From the first flush on, commits are as NORMAL syncs them.
     Exec("PRAGMA synchronous = OFF");

@@ -270,12 +270,13 @@ Attitude321 Session::ReferenceAtFrame(double* t_node_s) {
     auto on_grid = [](double t, double period) {
       return period > 0.0 && std::nearbyint(t / period) * period == t;
     };
+    // (A target's reference is not cached: nothing to solve ahead for the cycles.)
     const sim::ControlParams& cp = scenario_.control;
-    const bool pitch = cp.pitch.enabled, torquer = cp.torquer.enabled && !reference_.follows_target();
+    const bool cached = !reference_.follows_target();
     reference_lookahead_ = std::make_unique<FrameLookahead<FrameReference>>(
         scenario_.sensors.telemetry_period_s, t_,
-        [model = reference_, pitch_law = pitch_, pitch = pitch && !reference_.follows_target(), torquer,
-         pitch_dt = cp.pitch.update_s, torquer_dt = cp.torquer.update_s,
+        [model = reference_, pitch_law = pitch_, pitch = cp.pitch.enabled && cached,
+         torquer = cp.torquer.enabled && cached, pitch_dt = cp.pitch.update_s, torquer_dt = cp.torquer.update_s,
          on_grid](double t, FrameReference& out) {
           out.paper = model.PaperAt(t, &out.t_node_s);
           out.extras = 0;

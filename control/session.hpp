@@ -240,7 +240,6 @@ class Session {
   // `extra`: an object whose members are added to the summary (the procedure's, the console's).
   void Finish(double wall_s, const nlohmann::ordered_json& extra = nlohmann::ordered_json::object());
   void Finish(double wall_s, const nlohmann::ordered_json& extra, const RunVerdict& verdict, const RunFacts& facts);
-  void FinishWith(const std::function<std::string()>& summary);  // both Finishes
   std::string SummaryJson(double wall_s, const nlohmann::ordered_json& extra = nlohmann::ordered_json::object()) const;
   std::string SummaryJson(double wall_s, const nlohmann::ordered_json& extra, const RunVerdict& verdict,
                           const RunFacts& facts) const;
@@ -255,6 +254,7 @@ class Session {
   Eigen::Vector3d FeedbackAttitude() const;  // (yaw, roll, pitch) rad
 
  private:
+  void FinishWith(const std::function<std::string()>& summary);  // both Finishes
   void ProcessFrame();
   void OnFrameLost();  // a frame the telemetry gap swallowed (session_faults.cpp)
   void PitchCycle();
@@ -290,9 +290,11 @@ class Session {
   struct FrameReference {
     Attitude321 paper;
     double t_node_s = 0.0;
+    // At most five: the torquer cycle's t ± 5 s and the pitch cycle's three (with the
+    // default periods four: the pitch cycle's t + 10 ± 5 s shares t + 5 s).
     int extras = 0;
-    std::array<double, 6> extra_t{}, extra_node_s{};
-    std::array<Attitude321, 6> extra{};
+    std::array<double, 5> extra_t{}, extra_node_s{};
+    std::array<Attitude321, 5> extra{};
   };
   std::unique_ptr<FrameLookahead<FrameReference>> reference_lookahead_;
   bool reference_lookahead_wanted_ = false;

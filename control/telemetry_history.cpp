@@ -68,8 +68,7 @@ std::optional<Channel> ParseChannel(std::string_view name) {
   return std::nullopt;
 }
 
-TelemetryHistory::Block TelemetryHistory::NewBlock(bool touch, const char* helper_thread) {
-  if (helper_thread != nullptr) util::BecomeHelperThread(helper_thread);
+TelemetryHistory::Block TelemetryHistory::NewBlock(bool touch) {
   void* p = std::aligned_alloc(kBlockBytes, kBlockBytes);
   if (p == nullptr) throw std::bad_alloc();
   ::madvise(p, kBlockBytes, MADV_HUGEPAGE);  // advice only: 4-KiB pages where refused
@@ -89,8 +88,15 @@ TelemetryHistory::Block TelemetryHistory::TakeBlock(double t_now) {
     const double per_frame = span / static_cast<double>(ring_count_ - 1);
     another = span + per_frame * static_cast<double>(kBlockFrames) < window_s_;
   }
-  if (another) next_block_ = std::async(std::launch::async, [] { return NewBlock(/*touch=*/true, "tiltops-block"); });
+  if (another) next_block_ = PrepareBlock();
   return b;
+}
+
+std::future<TelemetryHistory::Block> TelemetryHistory::PrepareBlock() {
+  return std::async(std::launch::async, [] {
+    util::BecomeHelperThread("tiltops-block");
+    return NewBlock(/*touch=*/true);
+  });
 }
 
 void TelemetryHistory::FreeBlock::operator()(FrameRecord* p) const noexcept { std::free(p); }
@@ -99,7 +105,7 @@ TelemetryHistory::TelemetryHistory(double head_s, double window_s)
     : head_s_(head_s), window_s_(window_s), prepare_blocks_(util::SecondCoreFree()) {
   TILTOPS_DEMAND(head_s >= 0.0 && window_s > 0.0);
   // The first block, made ready while the session starts.
-  if (prepare_blocks_) next_block_ = std::async(std::launch::async, [] { return NewBlock(/*touch=*/true, "tiltops-block"); });
+  if (prepare_blocks_) next_block_ = PrepareBlock();
 }
 
 const FrameRecord& TelemetryHistory::operator[](size_t i) const {
@@ -115,10 +121,9 @@ void TelemetryHistory::PushRing(const FrameRecord& r) {
     blocks_.push_back(std::move(spare_));
   }
   blocks_[end / kBlockFrames][end % kBlockFrames] = r;
+  // The next slot's lines (a block made ready on another core, or reused), for writing.
   if ((end + 1) % kBlockFrames != 0) {
-    // The next slot's lines (a block made ready on another core, or reused): for writing.
-    const char* next = reinterpret_cast<const char*>(&blocks_[end / kBlockFrames][end % kBlockFrames + 1]);
-    for (size_t b = 0; b < sizeof(FrameRecord); b += 64) __builtin_prefetch(next + b, 1);
+    util::PrefetchLines(&blocks_[end / kBlockFrames][end % kBlockFrames + 1], sizeof(FrameRecord), /*for_write=*/true);
   }
   ++ring_count_;
   const double t_oldest = r[kChT] - window_s_;

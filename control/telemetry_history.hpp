@@ -120,8 +120,9 @@ class TelemetryHistory {
   };
   using Block = std::unique_ptr<FrameRecord[], FreeBlock>;
   // `touch`: write the block once, so that its pages exist (see TakeBlock).
-  // `helper_thread`: called on a helper thread of that name (util::BecomeHelperThread).
-  static Block NewBlock(bool touch = false, const char* helper_thread = nullptr);
+  static Block NewBlock(bool touch = false);
+  // A touched block, made on a helper thread of its own.
+  static std::future<Block> PrepareBlock();
   // The block the window grows by. A fresh block's first touch is ≈ 500 page faults, and a
   // page fault costs about 16 µs on the project machine (4-KiB pages; 0.12 s for a 50-h
   // window): where a second core is free the next block is allocated and touched on a
