@@ -203,7 +203,7 @@ std::string Session::SummaryJson(double wall_s, const Json& extra, const RunVerd
 }
 
 // Writes the journal's last transaction and the run folder's summary and closing files. The
-// journal's last batches (and its checkpoint) are written on its thread while the summary and
+// journal's last batches (and its checkpoint) are written on its thread (where it has one) while the summary and
 // the recorder's last rows are made here; Finish returns when both are done.
 void Session::FinishWith(const std::function<std::string()>& summary) {
   if (journal_) journal_->FinalFlush(*this);
