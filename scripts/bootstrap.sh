@@ -30,7 +30,7 @@ jobs=$(nproc 2>/dev/null || echo 2)
 # Warnings are errors in every mode (Debian 12's g++ 12 builds it clean), and the same
 # flags in every mode, so `test` after `console` only builds what is missing.
 # CVODE from Debian's source package, compiled at the project's -O2 (scripts/sundials.sh;
-# Debian's binary package is built at -O0). Without a deb-src entry: Debian's library.
+# Debian's binary package is built at -O0). Where the source cannot be had: Debian's library.
 sundials_dir=$(bash scripts/sundials.sh build/sundials) ||
   { echo "bootstrap: scripts/sundials.sh failed; linking Debian's libsundials" >&2; sundials_dir=; }
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_WERROR=ON \

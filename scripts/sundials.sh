@@ -6,8 +6,8 @@
 # builds and installs CVODE's static libraries into PREFIX (once per Debian version: the
 # stamp PREFIX/tiltops-sundials.stamp, written last, names the source package) and prints
 # PREFIX's CMake package directory. It prints nothing, and says why on stderr, when the
-# source package cannot be had (no deb-src entry for apt): the build then links Debian's
-# libsundials. The same version and source as Debian's library: run folders compared byte
+# source package cannot be had (neither apt's deb-src entries nor its archives' source
+# indices reach it): the build then links Debian's libsundials. The same version and source as Debian's library: run folders compared byte
 # for byte.
 set -euo pipefail
 prefix=$(realpath -m "$1")
@@ -30,9 +30,32 @@ work="$prefix-src"
 rm -rf "$work"
 mkdir -p "$work"
 # `apt-get source` unpacks with Debian's patches applied (dpkg-source, from dpkg-dev).
-if ! (cd "$work" && apt-get source -qq "$source" >"$work/apt.log" 2>&1); then
-  echo "sundials.sh: Debian's source package $source is not available (apt needs a deb-src entry" \
-       "and an apt-get update after it; see $work/apt.log): linking Debian's libsundials (built at -O0) instead" >&2
+# Debian 12 as installed has no deb-src entry. Then the same archives' source indices are
+# fetched into a private apt state under $work (apt's own sources turned from deb into
+# deb-src; the machine's apt configuration and lists are not touched).
+private_apt() {
+  local parts="$work/apt/sources.list.d" f
+  mkdir -p "$parts" "$work/apt/lists/partial" "$work/apt/cache/archives/partial"
+  for f in /etc/apt/sources.list.d/*.sources; do
+    [ -f "$f" ] && sed 's/^Types:.*/Types: deb-src/' "$f" >"$parts/$(basename "$f")"
+  done
+  [ -f /etc/apt/sources.list ] && sed -n 's/^[[:space:]]*deb[[:space:]]/deb-src /p' /etc/apt/sources.list >"$work/apt/sources.list"
+  for f in /etc/apt/sources.list.d/*.list; do
+    [ -f "$f" ] && sed -n 's/^[[:space:]]*deb[[:space:]]/deb-src /p' "$f" >"$parts/$(basename "$f")"
+  done
+  touch "$work/apt/sources.list"
+  apt_options=(-o Dir::Etc::SourceList="$work/apt/sources.list" -o Dir::Etc::SourceParts="$parts"
+               -o Dir::State::Lists="$work/apt/lists" -o Dir::Cache="$work/apt/cache"
+               -o APT::Sandbox::User=root)
+  apt-get "${apt_options[@]}" update -qq
+}
+apt_options=()
+if ! (cd "$work" && apt-get source -qq "$source" >"$work/apt.log" 2>&1) &&
+   ! { private_apt >>"$work/apt.log" 2>&1 &&
+       (cd "$work" && apt-get "${apt_options[@]}" source -qq "$source" >>"$work/apt.log" 2>&1); }; then
+  echo "sundials.sh: Debian's source package $source is not available (neither from apt's" \
+       "deb-src entries nor from its archives' source indices; see $work/apt.log):" \
+       "linking Debian's libsundials (built at -O0) instead" >&2
   exit 0
 fi
 src=$(find "$work" -mindepth 1 -maxdepth 1 -type d -name 'sundials-*' | head -n 1)
