@@ -62,6 +62,14 @@ void BindText(sqlite3_stmt* s, int i, const std::string& v) {
 
 }  // namespace
 
+void ConfigureSqlite() {
+  static const bool configured = [] {
+    // SQLITE_MISUSE once SQLite has started: then it keeps its defaults, which are correct.
+    return sqlite3_config(SQLITE_CONFIG_MEMSTATUS, 0) == SQLITE_OK;
+  }();
+  (void)configured;
+}
+
 std::string HashText(const std::string& text) {
   std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64 offset basis
   for (unsigned char c : text) {
@@ -73,6 +81,7 @@ std::string HashText(const std::string& text) {
 
 Journal::Journal(const std::string& path, const JournalRunInfo& info, bool threaded)
     : path_(path), worker_("tiltops-journal", 4, [this](Batch& batch) { Execute(batch); }, /*keep_written=*/1) {
+  ConfigureSqlite();
   std::error_code ec;
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix, ec);
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=

@@ -70,6 +70,11 @@ struct JournalRunInfo {
 // FNV-1a 64-bit of a text, as 16 hex digits (the scenario's identity in the journal).
 std::string HashText(const std::string& text);
 
+// SQLite without its memory statistics (nothing here reads them), which otherwise take a
+// process-wide mutex at every allocation SQLite makes. Only before SQLite's first use (a
+// later call does nothing): main() calls it first, and so does every Journal.
+void ConfigureSqlite();
+
 class Journal {
  public:
   static constexpr double kFlushWall_s = 0.25;

@@ -114,6 +114,7 @@ void HeadlessFourDays(benchmark::State& state) {
   o.duration_s = 4 * 86400.0;
   o.out_dir = out;
   std::ostringstream log;
+  control::ResetPeakRss();  // this benchmark's own peak, not an earlier one's
   for (auto _ : state) benchmark::DoNotOptimize(scripting::RunHeadless(o, log));
   std::filesystem::remove_all(out);
   state.counters["peak_rss_MB"] = control::PeakRssMegabytes();
