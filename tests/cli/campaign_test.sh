@@ -129,10 +129,12 @@ EOF
 [ "$(sqlite3 "$T/full/runs/0000/session.db" 'PRAGMA integrity_check')" = ok ] || fail "journal = true must keep session.db"
 echo "telemetry and journal options: ok"
 
-# A crash and a timeout are recorded; the campaign goes on to the end and exits 1.
+# A crash and a timeout are recorded; the campaign goes on to the end and exits 1. The
+# timed-out run is 400 days (about half a minute here): 60 days came to finish inside the
+# 6-s timeout once the runs got faster.
 cat > "$T/long.lua" <<'EOF'
 return {
-  name = "long", scenario = "koreasat_i2", duration = "60d", timeout = "6",
+  name = "long", scenario = "koreasat_i2", duration = "400d", timeout = "6",
   metrics = { "result" }, sweep = { ["initial.roll_deg"] = { 0.1, 0.2 } },
 }
 EOF
