@@ -3,6 +3,7 @@
 #include <nvector/nvector_serial.h>
 
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 // Each operation below does what the same-named N_V*_Serial function of SUNDIALS 6.4
@@ -30,10 +31,43 @@ inline void ForEach(Index n, F f) {
   }
 }
 
+// Two elements at once (GCC's vector extension: + − × of two doubles, a scalar operand
+// broadcast). Each element's operations, and their rounding, are the scalar ones: only the
+// count of instructions changes. z may be x or y exactly (CVODE's in-place calls): a pair is
+// read before it is written, and pairs do not overlap.
+using Pair = double __attribute__((vector_size(16)));
+inline Pair LoadPair(const double* p) {
+  Pair v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void StorePair(double* p, Pair v) { std::memcpy(p, &v, sizeof v); }
+
+// z[i] = f(x[i]) element by element, a pair at a time for the truth state; f is generic
+// (called with a double or a Pair).
+template <typename F>
+inline void Map(const double* xd, double* zd, Index n, F f) {
+  if (n == kTruthLength) {
+#pragma GCC unroll 4
+    for (Index i = 0; i < kTruthLength; i += 2) StorePair(zd + i, f(LoadPair(xd + i)));
+  } else {
+    for (Index i = 0; i < n; ++i) zd[i] = f(xd[i]);
+  }
+}
+
+// z[i] = f(x[i], y[i]) element by element (z may be x or y), as Map.
+template <typename F>
+inline void Map2(const double* xd, const double* yd, double* zd, Index n, F f) {
+  if (n == kTruthLength) {
+#pragma GCC unroll 4
+    for (Index i = 0; i < kTruthLength; i += 2) StorePair(zd + i, f(LoadPair(xd + i), LoadPair(yd + i)));
+  } else {
+    for (Index i = 0; i < n; ++i) zd[i] = f(xd[i], yd[i]);
+  }
+}
+
 void Copy(N_Vector x, N_Vector z) {
-  const double* xd = Data(x);
-  double* zd = Data(z);
-  ForEach(Length(x), [&](Index i) { zd[i] = xd[i]; });
+  Map(Data(x), Data(z), Length(x), [](auto p) { return p; });
 }
 
 // y <- a x + y, with the serial version's cases for a = ±1.
@@ -42,47 +76,44 @@ void Axpy(double a, N_Vector x, N_Vector y) {
   double* yd = Data(y);
   const Index n = Length(x);
   if (a == 1.0) {
-    ForEach(n, [&](Index i) { yd[i] += xd[i]; });
+    Map2(yd, xd, yd, n, [](auto p, auto q) { return p + q; });
   } else if (a == -1.0) {
-    ForEach(n, [&](Index i) { yd[i] -= xd[i]; });
+    Map2(yd, xd, yd, n, [](auto p, auto q) { return p - q; });
   } else {
-    ForEach(n, [&](Index i) { yd[i] += a * xd[i]; });
+    Map2(yd, xd, yd, n, [a](auto p, auto q) { return p + a * q; });
   }
 }
 
 // z = f(x[i], y[i]) element by element (z may be x or y).
 template <typename F>
 void Zip(N_Vector x, N_Vector y, N_Vector z, F f) {
-  const double* xd = Data(x);
-  const double* yd = Data(y);
-  double* zd = Data(z);
-  ForEach(Length(x), [&](Index i) { zd[i] = f(xd[i], yd[i]); });
+  Map2(Data(x), Data(y), Data(z), Length(x), f);
 }
 
 void LinearSum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
   if (b == 1.0 && z == y) return Axpy(a, x, y);
   if (a == 1.0 && z == x) return Axpy(b, y, x);
-  if (a == 1.0 && b == 1.0) return Zip(x, y, z, [](double p, double q) { return p + q; });
+  if (a == 1.0 && b == 1.0) return Zip(x, y, z, [](auto p, auto q) { return p + q; });
   if ((a == 1.0 && b == -1.0) || (a == -1.0 && b == 1.0)) {
     const bool test = a == 1.0 && b == -1.0;
     N_Vector v1 = test ? y : x, v2 = test ? x : y;
-    return Zip(v2, v1, z, [](double p, double q) { return p - q; });
+    return Zip(v2, v1, z, [](auto p, auto q) { return p - q; });
   }
   if (a == 1.0 || b == 1.0) {
     const bool test = a == 1.0;
     const double c = test ? b : a;
     N_Vector v1 = test ? y : x, v2 = test ? x : y;
-    return Zip(v1, v2, z, [c](double p, double q) { return (c * p) + q; });
+    return Zip(v1, v2, z, [c](auto p, auto q) { return (c * p) + q; });
   }
   if (a == -1.0 || b == -1.0) {
     const bool test = a == -1.0;
     const double c = test ? b : a;
     N_Vector v1 = test ? y : x, v2 = test ? x : y;
-    return Zip(v1, v2, z, [c](double p, double q) { return (c * p) - q; });
+    return Zip(v1, v2, z, [c](auto p, auto q) { return (c * p) - q; });
   }
-  if (a == b) return Zip(x, y, z, [a](double p, double q) { return a * (p + q); });
-  if (a == -b) return Zip(x, y, z, [a](double p, double q) { return a * (p - q); });
-  Zip(x, y, z, [a, b](double p, double q) { return (a * p) + (b * q); });
+  if (a == b) return Zip(x, y, z, [a](auto p, auto q) { return a * (p + q); });
+  if (a == -b) return Zip(x, y, z, [a](auto p, auto q) { return a * (p - q); });
+  Zip(x, y, z, [a, b](auto p, auto q) { return (a * p) + (b * q); });
 }
 
 void Const(double c, N_Vector z) {
@@ -94,7 +125,7 @@ void Scale(double c, N_Vector x, N_Vector z) {
   const Index n = Length(x);
   if (z == x) {
     double* xd = Data(x);
-    ForEach(n, [&](Index i) { xd[i] *= c; });
+    Map(xd, xd, n, [c](auto p) { return p * c; });
     return;
   }
   const double* xd = Data(x);
@@ -102,9 +133,9 @@ void Scale(double c, N_Vector x, N_Vector z) {
   if (c == 1.0) {
     Copy(x, z);
   } else if (c == -1.0) {
-    ForEach(n, [&](Index i) { zd[i] = -xd[i]; });
+    Map(xd, zd, n, [](auto p) { return -p; });
   } else {
-    ForEach(n, [&](Index i) { zd[i] = c * xd[i]; });
+    Map(xd, zd, n, [c](auto p) { return c * p; });
   }
 }
 
@@ -117,23 +148,34 @@ void Abs(N_Vector x, N_Vector z) {
 void Inv(N_Vector x, N_Vector z) {
   const double* xd = Data(x);
   double* zd = Data(z);
-  ForEach(Length(x), [&](Index i) { zd[i] = 1.0 / xd[i]; });
+  Map(xd, zd, Length(x), [](auto p) { return 1.0 / p; });
 }
 
 void AddConst(N_Vector x, double b, N_Vector z) {
   const double* xd = Data(x);
   double* zd = Data(z);
-  ForEach(Length(x), [&](Index i) { zd[i] = xd[i] + b; });
+  Map(xd, zd, Length(x), [b](auto p) { return p + b; });
 }
 
 double WSqrSumLocal(N_Vector x, N_Vector w) {
   const double* xd = Data(x);
   const double* wd = Data(w);
+  const Index n = Length(x);
   double sum = 0.0;
-  ForEach(Length(x), [&](Index i) {
+  if (n == kTruthLength) {  // the squares a pair at a time, their sum in order
+    double squares[kTruthLength];
+    Map2(xd, wd, squares, n, [](auto p, auto q) {
+      const auto r = p * q;
+      return r * r;
+    });
+#pragma GCC unroll 8
+    for (Index i = 0; i < kTruthLength; ++i) sum += squares[i];
+    return sum;
+  }
+  for (Index i = 0; i < n; ++i) {
     const double p = xd[i] * wd[i];
     sum += p * p;  // in order, as the serial version sums
-  });
+  }
   return sum;
 }
 
