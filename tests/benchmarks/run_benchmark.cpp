@@ -14,6 +14,7 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <malloc.h>
 #include <vector>
 #include <sstream>
 
@@ -114,10 +115,17 @@ void HeadlessFourDays(benchmark::State& state) {
   o.duration_s = 4 * 86400.0;
   o.out_dir = out;
   std::ostringstream log;
-  control::ResetPeakRss();  // this benchmark's own peak, not an earlier one's
+  // The benchmark process's peak while this benchmark runs, not an earlier one's: what the
+  // earlier benchmarks freed goes back to the kernel and the high-water mark starts again;
+  // process_rss_before_MB is what stays resident from them and the binary. Successive runs in
+  // one process also keep what their threads' arenas touched, so this is above one run's
+  // own peak: `tiltops run` reports that (summary.json performance.peak_rss_MB).
+  malloc_trim(0);
+  control::ResetPeakRss();
+  state.counters["process_rss_before_MB"] = control::CurrentRssMegabytes();
   for (auto _ : state) benchmark::DoNotOptimize(scripting::RunHeadless(o, log));
   std::filesystem::remove_all(out);
-  state.counters["peak_rss_MB"] = control::PeakRssMegabytes();
+  state.counters["process_peak_rss_MB"] = control::PeakRssMegabytes();
 }
 BENCHMARK(HeadlessFourDays)->Unit(benchmark::kMillisecond);
 
