@@ -23,7 +23,8 @@ TEST(PeakRss, HoldsTheHighWaterMarkUntilReset) {
   ASSERT_TRUE(std::isfinite(before));
   TouchAndFree();
   const double peak = PeakRssMegabytes();
-  EXPECT_GE(peak, CurrentRssMegabytes());
+  // (Within what this thread touches between two readings: the current set is read after.)
+  EXPECT_GE(peak + 1.0, CurrentRssMegabytes());
   EXPECT_GE(peak, before);
   if (!ResetPeakRss()) GTEST_SKIP() << "no /proc/self/clear_refs here";
   const double after = PeakRssMegabytes(), now = CurrentRssMegabytes();
