@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "util/install_paths.hpp"
+
 namespace tiltops::scripting::scenario {
 
 namespace fs = std::filesystem;
@@ -74,10 +76,19 @@ Value LoadWithBases(std::string_view source, const std::string& file, const fs::
   const std::string prefix = "scenario " + file + ": ";
   if (extends.kind != Value::Kind::kString || extends.string.empty()) {
     throw std::invalid_argument(prefix +
-                                "extends must be the name of a scenario in the same directory "
-                                "(\"koreasat_i2\") or a path, got " + Describe(extends));
+                                "extends must be the name of a scenario (next to this file or in "
+                                "procedures/scenarios/: \"koreasat_i2\") or a path, got " + Describe(extends));
   }
-  const std::vector<fs::path> candidates = Candidates(extends.string, dir);
+  std::vector<fs::path> candidates = Candidates(extends.string, dir);
+  // A bare name not found next to the file is one of the scenarios that come with tiltops
+  // (procedures/scenarios/, as `--scenario NAME` finds them): an operator's own scenario
+  // elsewhere can extend "koreasat_i2".
+  if (extends.string.find('/') == std::string::npos) {
+    const fs::path shipped = fs::path(util::ProceduresDir()) / "scenarios";
+    if (CanonicalOrSame(shipped) != CanonicalOrSame(dir)) {
+      for (fs::path& c : Candidates(extends.string, shipped)) candidates.push_back(std::move(c));
+    }
+  }
   const auto found = std::find_if(candidates.begin(), candidates.end(), IsRegularFile);
   if (found == candidates.end()) {
     throw std::invalid_argument(prefix + "extends = " + Quote(extends.string) +

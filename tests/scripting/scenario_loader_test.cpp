@@ -10,12 +10,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include "sim/units.hpp"
+#include "scratch_dir.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -296,6 +298,33 @@ TEST(Extends, CycleAndMissingBaseAreReported) {
   EXPECT_THAT(FileError("extends_missing.lua"),
               AllOf(StartsWith("scenario " + kData + "extends_missing.lua: extends = \"no_such_base\": no such scenario"),
                     HasSubstr(kData + "no_such_base.lua")));
+}
+
+// An operator's own scenario outside procedures/scenarios/ extends a shipped one by name; a
+// scenario of that name next to it comes first.
+TEST(Extends, ABareNameFallsBackToTheShippedScenarios) {
+  const std::filesystem::path dir = tiltops::testing::ProcessScratch("tiltops-extends-test");
+  std::filesystem::create_directories(dir);
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const std::string mine = write("bad_day.lua", "return { extends = 'koreasat_i2', seed = 77 }");
+  const sim::Scenario s = LoadScenarioFile(mine);
+  EXPECT_EQ(s.seed, 77u);
+  EXPECT_EQ(s.name, "bad_day");
+  const sim::Scenario shipped = LoadScenarioFile(DefaultScenarioPath());
+  EXPECT_EQ(s.spacecraft.h_max_Nms, shipped.spacecraft.h_max_Nms);  // from the shipped base
+
+  // A local paper_fig9.lua is the one extended, not the shipped one.
+  write("paper_fig9.lua", "return { extends = 'koreasat_i2', seed = 5, duration = '2d' }");
+  const sim::Scenario local = LoadScenarioFile(write("child.lua", "return { extends = 'paper_fig9' }"));
+  EXPECT_EQ(local.seed, 5u);
+
+  // Not found anywhere: both places are named.
+  const std::string msg = ErrorOf([&] { LoadScenarioFile(write("lost.lua", "return { extends = 'no_such_base' }")); });
+  EXPECT_THAT(msg, HasSubstr((dir / "no_such_base.lua").string()));
+  EXPECT_THAT(msg, HasSubstr((std::filesystem::path(ProceduresDir()) / "scenarios" / "no_such_base.lua").string()));
 }
 
 // ----- Bad files: each message names the file and the field (or file:line).
