@@ -7,8 +7,8 @@
 # stamp PREFIX/tiltops-sundials.stamp, written last, names the source package) and prints
 # PREFIX's CMake package directory. It prints nothing, and says why on stderr, when the
 # source package cannot be had (neither apt's deb-src entries nor its archives' source
-# indices reach it): the build then links Debian's libsundials. The same version and source as Debian's library: run folders compared byte
-# for byte.
+# indices reach it): the build then links Debian's libsundials. The same version and source
+# as Debian's library: run folders compared byte for byte.
 set -euo pipefail
 prefix=$(realpath -m "$1")
 config_dir="$prefix/lib/cmake/sundials"
@@ -47,7 +47,10 @@ private_apt() {
   apt_options=(-o Dir::Etc::SourceList="$work/apt/sources.list" -o Dir::Etc::SourceParts="$parts"
                -o Dir::State::Lists="$work/apt/lists" -o Dir::Cache="$work/apt/cache"
                -o APT::Sandbox::User=root)
-  apt-get "${apt_options[@]}" update -qq
+  # A third-party archive without source indices makes update fail as a whole; what counts
+  # is whether Debian's own indices came, which `apt-get source` then tells.
+  apt-get "${apt_options[@]}" update -qq ||
+    echo "sundials.sh: apt-get update of the source indices reported errors (above); trying the source anyway"
 }
 apt_options=()
 if ! (cd "$work" && apt-get source -qq "$source" >"$work/apt.log" 2>&1) &&
