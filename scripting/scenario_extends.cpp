@@ -36,6 +36,8 @@ bool IsRegularFile(const fs::path& p) {
   return fs::is_regular_file(p, ec);
 }
 
+fs::path ShippedScenariosDir() { return fs::path(util::ProceduresDir()) / "scenarios"; }
+
 namespace {
 bool EndsWithLua(std::string_view s) { return s.size() >= 4 && s.substr(s.size() - 4) == ".lua"; }
 }  // namespace
@@ -84,7 +86,7 @@ Value LoadWithBases(std::string_view source, const std::string& file, const fs::
   // (procedures/scenarios/, as `--scenario NAME` finds them): an operator's own scenario
   // elsewhere can extend "koreasat_i2".
   if (extends.string.find('/') == std::string::npos) {
-    const fs::path shipped = fs::path(util::ProceduresDir()) / "scenarios";
+    const fs::path shipped = ShippedScenariosDir();
     if (CanonicalOrSame(shipped) != CanonicalOrSame(dir)) {
       for (fs::path& c : Candidates(extends.string, shipped)) candidates.push_back(std::move(c));
     }

@@ -21,6 +21,8 @@ Value LoadMerged(std::string_view source, const std::string& file, const std::fi
 void MergeInto(Table& base, Table&& child);
 
 bool IsRegularFile(const std::filesystem::path& p);
+// procedures/scenarios/: the scenarios that come with tiltops (where a bare name is found).
+std::filesystem::path ShippedScenariosDir();
 // name or path, in dir; then with ".lua" appended.
 std::vector<std::filesystem::path> Candidates(const std::string& name, const std::filesystem::path& dir);
 std::string JoinCandidates(const std::vector<std::filesystem::path>& candidates);

@@ -64,13 +64,13 @@ sim::Scenario LoadScenarioFile(const std::string& path) {
 sim::Scenario LoadScenarioString(std::string_view source, const std::string& name) {
   // `extends` is resolved next to `name` when it has a directory, else in scenarios/.
   const fs::path parent = fs::path(name).parent_path();
-  return Load(source, name, parent.empty() ? fs::path(ProceduresDir()) / "scenarios" : parent);
+  return Load(source, name, parent.empty() ? ShippedScenariosDir() : parent);
 }
 
 std::string ProceduresDir() { return util::ProceduresDir(); }  // relative to the executable
 
 std::string DefaultScenarioPath() {
-  return (fs::path(ProceduresDir()) / "scenarios" / "koreasat_i2.lua").string();
+  return (ShippedScenariosDir() / "koreasat_i2.lua").string();
 }
 
 std::string ResolveScenarioPath(const std::string& name_or_path) {
@@ -80,7 +80,7 @@ std::string ResolveScenarioPath(const std::string& name_or_path) {
   if (IsRegularFile(name_or_path)) return name_or_path;
   std::vector<fs::path> looked{fs::path(name_or_path)};
   if (!fs::path(name_or_path).is_absolute()) {
-    for (const fs::path& c : Candidates(name_or_path, fs::path(ProceduresDir()) / "scenarios")) {
+    for (const fs::path& c : Candidates(name_or_path, ShippedScenariosDir())) {
       if (IsRegularFile(c)) return c.string();
       looked.push_back(c);
     }
