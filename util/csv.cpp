@@ -254,12 +254,8 @@ CsvTable ParseCsv(std::string_view text, const std::string& path) {
   return t;
 }
 
-CsvTable ReadCsv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open: " + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseCsv(text.str(), path);
+CsvTable ReadCsv(const std::string& path, const InputKind& kind) {
+  return ParseCsv(ReadInputFile(path, kind), path);  // issue 26
 }
 
 }  // namespace tiltops::util

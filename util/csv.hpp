@@ -17,6 +17,8 @@
 #include <string_view>
 #include <vector>
 
+#include "util/input_file.hpp"
+
 namespace tiltops::util {
 
 // Appends `v` with `decimals` digits after the point ("-0.125"; "nan", "inf", "-inf" for
@@ -89,7 +91,8 @@ std::vector<std::string> ParseCsvLine(std::string_view line);
 // The whole of `text`; `path` names it in messages. Rows with a different number of
 // fields than the header are errors ("PATH:LINE: 3 fields, the header has 5").
 CsvTable ParseCsv(std::string_view text, const std::string& path);
-// Reads the file; throws std::invalid_argument "PATH: cannot open: ..." .
-CsvTable ReadCsv(const std::string& path);
+// Reads the file through ReadInputFile (issue 26: a regular file within the kind's cap);
+// throws std::invalid_argument "PATH: cannot read the ...: ..." .
+CsvTable ReadCsv(const std::string& path, const InputKind& kind = input::kResultCsv);
 
 }  // namespace tiltops::util

@@ -1,5 +1,7 @@
 #include "util/time_grammar.hpp"
 
+#include "util/echo_value.hpp"
+
 #include <fmt/format.h>
 
 #include <charconv>
@@ -64,19 +66,7 @@ std::optional<double> InRange(double seconds, std::string& why) {
 }  // namespace
 
 std::string QuoteForMessage(std::string_view text) {
-  constexpr std::size_t kMaxShown = 64;
-  std::string out = "\"";
-  for (std::size_t i = 0; i < text.size() && i < kMaxShown; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c < 0x20 || c == 0x7f) {
-      out += fmt::format("\\x{:02x}", c);
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  if (text.size() > kMaxShown) out += fmt::format("…\" ({} characters)", text.size());
-  else out += '"';
-  return out;
+  return EchoValue(text, '"', 64);  // issue 26: the one echo of a user's value (util/echo_value.hpp)
 }
 
 std::optional<double> TryParseDuration(std::string_view text, std::string& why) {

@@ -58,7 +58,7 @@ TEST(Duration, EchoIsBoundedAndPrintable) {
   const std::string huge(10'000'000, '7');
   const std::string message = ErrorOf([&] { ParseDuration(huge + "x"); });
   EXPECT_LT(message.size(), 300u);
-  EXPECT_THAT(message, HasSubstr("(10000001 characters)"));
+  EXPECT_THAT(message, HasSubstr("(10000001 bytes)"));
   EXPECT_THAT(ErrorOf([] { ParseDuration(std::string("5\0x", 3)); }), HasSubstr("\\x00"));
 }
 
