@@ -19,6 +19,7 @@
 #include "console/run_command.hpp"
 #include "console/test_command.hpp"
 #include "tiltops_version.hpp"
+#include "util/echo_value.hpp"
 
 namespace tiltops::console {
 namespace {
@@ -75,7 +76,7 @@ int RunCli(int argc, char** argv) {
       if (first == c.name) return c.run(argc, argv);
     }
     if (!first.empty() && first[0] != '-') {
-      throw std::invalid_argument("unknown command '" + first + "' (see tiltops --help)");
+      throw std::invalid_argument("unknown command " + util::EchoValue(first) + " (see tiltops --help)");
     }
     // Options only: the console, as if `tiltops console OPTIONS` had been typed.
     std::vector<char*> args(argv, argv + argc);
@@ -83,10 +84,10 @@ int RunCli(int argc, char** argv) {
     args.insert(args.begin() + 1, console.data());
     return RunConsoleCommand(static_cast<int>(args.size()), args.data());
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "tiltops %s\n", e.what());
+    std::fprintf(stderr, "tiltops %s\n", util::BoundMessage(e.what()).c_str());  // issue 26: at most 64 KiB
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "tiltops: error: %s\n", e.what());
+    std::fprintf(stderr, "tiltops: error: %s\n", util::BoundMessage(e.what()).c_str());
     return 2;
   }
 }

@@ -11,6 +11,9 @@
 #include "console/console_app.hpp"
 #include "console/subcommand.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "scripting/headless_run.hpp"
+#include "util/echo_value.hpp"
+#include "util/input_file.hpp"
 
 namespace tiltops::console {
 
@@ -42,22 +45,22 @@ int RunConsoleCommand(int argc, char** argv) {
   }
   if (!o.no_procedure) {
     o.procedure_path = app.count("--procedure") ? procedure : scripting::ProceduresDir() + "/daily_plan.lua";
-    if (!std::filesystem::is_regular_file(o.procedure_path)) {
-      throw std::invalid_argument("console: procedure " + o.procedure_path + ": no such file");
-    }
+    util::CheckInputFile(o.procedure_path, "procedure");  // issue 26: missing, a FIFO, a folder, a device
   }
   if (app.count("--warp")) {
     double warp = 0.0;
     const auto [ptr, ec] = std::from_chars(warp_text.data(), warp_text.data() + warp_text.size(), warp);
     if (warp_text.empty() || ec != std::errc() || ptr != warp_text.data() + warp_text.size() ||
         !(warp >= 1.0 && warp <= 100000.0)) {
-      throw std::invalid_argument("console: --warp must be a number from 1 to 100000, got '" + warp_text + "'");
+      throw std::invalid_argument("console: --warp must be a number from 1 to 100000, got " + util::EchoValue(warp_text));
     }
     o.warp = warp;
   }
   o.out_dir = out.empty() ? "runs/console-" + std::to_string(static_cast<long>(std::time(nullptr))) : out;
   o.instructor = instructor;
   if (!from.empty() || !at.empty()) ApplyConsoleBranchOptions(app, from, at, o);  // issue 11
+  scripting::CheckRunFolder(o.out_dir, o.scenario_path, o.procedure_path, "", "",
+                            o.branch ? o.branch->parent.dir : std::string());  // issue 26
   return RunConsole(o);
 }
 

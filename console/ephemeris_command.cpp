@@ -24,6 +24,7 @@
 #include "sim/ephemeris.hpp"
 #include "sim/oem.hpp"
 #include "sim/units.hpp"
+#include "util/names.hpp"
 
 namespace tiltops::console {
 namespace {
@@ -91,6 +92,7 @@ int RunEphemerisCommand(int argc, char** argv) {
     throw std::invalid_argument("ephemeris: --station " + station_name + " is not in scenario " + path +
                                 " (stations: " + (known.empty() ? "none" : known) + ")");
   }
+  if (!out.empty() && out != "-") util::CheckOutputFile(out, "ephemeris: --out", {{"scenario", path}});  // issue 26
   File f = OpenOut(out);
   const std::string shown = out.empty() ? "standard output" : out;
 

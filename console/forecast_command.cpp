@@ -14,6 +14,7 @@
 #include "scripting/scenario_loader.hpp"
 #include "sim/earth.hpp"
 #include "sim/units.hpp"
+#include "util/names.hpp"
 
 namespace tiltops::console {
 namespace {
@@ -77,6 +78,7 @@ int RunForecastCommand(int argc, char** argv) {
   }
   try {
     const sim::Scenario sc = scripting::LoadScenarioFile(scripting::ResolveScenarioPath(scenario));
+    util::CheckOutputFile(out, "forecast: --out", {{"scenario", sc.source_path}});  // issue 26
     control::ForecastOptions o;
     o.years = years;
     o.step_days = step_days;
@@ -102,6 +104,9 @@ int RunForecastCommand(int argc, char** argv) {
         plot += ".png";
       }
       const std::string gp = plot + ".gp";
+      for (const std::string& written : {plot, gp}) {  // issue 26: never the scenario nor the CSV
+        util::CheckOutputFile(written, "forecast: --plot", {{"scenario", sc.source_path}, {"--out CSV", out}});
+      }
       std::string title = sc.name + ": secular Sun, Moon and J2 drift";
       if (r.first_refusal >= 0) {
         const control::ForecastDay& f = r.days[static_cast<std::size_t>(r.first_refusal)];

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "control/journal.hpp"
+#include "util/input_file.hpp"
 
 namespace tiltops::console {
 namespace {
@@ -33,8 +34,9 @@ std::string DbPath(const std::string& dir_or_file) {
 }
 
 Db OpenReadOnly(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path))
+  if (!std::filesystem::exists(path))
     throw std::invalid_argument(fmt::format("journal: {}: no such file (a run folder holds session.db)", path));
+  util::CheckInputFile(path, "session journal");  // issue 26: a FIFO, a device, a NUL in the path
   sqlite3* raw = nullptr;
   const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
   Db db(raw);

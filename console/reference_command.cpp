@@ -13,6 +13,7 @@
 #include "scripting/scenario_loader.hpp"
 #include "sim/units.hpp"
 #include "util/csv.hpp"
+#include "util/names.hpp"
 
 namespace tiltops::console {
 
@@ -34,6 +35,7 @@ int RunReferenceCommand(int argc, char** argv) {
   const double days = PositiveNumber("reference", "days", days_text);
   const double step = PositiveNumber("reference", "step", step_text);
 
+  if (!out.empty()) util::CheckOutputFile(out, "reference: --out", {{"scenario", s.source_path}});  // issue 26
   std::unique_ptr<util::CsvWriter> csv;
   try {
     csv = out.empty() ? std::make_unique<util::CsvWriter>(util::CsvWriter::StandardOutput{})

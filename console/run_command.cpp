@@ -15,7 +15,9 @@
 #include "console/subcommand.hpp"
 #include "scripting/headless_run.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "util/input_file.hpp"
 #include "util/time_grammar.hpp"
+#include "util/echo_value.hpp"
 
 namespace tiltops::console {
 
@@ -56,9 +58,7 @@ int RunRunCommand(int argc, char** argv) {
   scripting::RunOptions o;
   if (!procedure.empty()) {
     o.procedure_path = procedure;
-    if (!std::filesystem::is_regular_file(o.procedure_path)) {
-      throw std::invalid_argument("run: procedure " + o.procedure_path + ": no such file");
-    }
+    util::CheckInputFile(o.procedure_path, "procedure");  // issue 26: missing, a FIFO, a folder, a device
   }
   o.scenario_path = scripting::ResolveScenarioPath(app.count("--scenario") ? scenario : scripting::DefaultScenarioPath());
   if (app.count("--duration")) {
@@ -79,7 +79,7 @@ int RunRunCommand(int argc, char** argv) {
     std::uint64_t v = 0;
     const auto [ptr, ec] = std::from_chars(seed.data(), seed.data() + seed.size(), v);
     if (seed.empty() || ec != std::errc() || ptr != seed.data() + seed.size()) {
-      throw std::invalid_argument("run: --seed must be a whole number, got '" + seed + "'");
+      throw std::invalid_argument("run: --seed must be a whole number, got " + util::EchoValue(seed));
     }
     o.seed = v;
   }
@@ -87,7 +87,7 @@ int RunRunCommand(int argc, char** argv) {
   o.out_dir = out.empty() ? "runs/run-" + std::to_string(static_cast<long>(std::time(nullptr))) : out;
   for (const std::string& kv : answers) {
     const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) throw std::invalid_argument("run: --answer needs KEY=VALUE, got '" + kv + "'");
+    if (eq == std::string::npos || eq == 0) throw std::invalid_argument("run: --answer needs KEY=VALUE, got " + util::EchoValue(kv));
     o.answers.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
   }
   o.instructor = instructor;

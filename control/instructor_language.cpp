@@ -8,6 +8,7 @@
 
 #include "sim/units.hpp"
 #include "util/time_grammar.hpp"
+#include "util/echo_value.hpp"
 
 namespace tiltops::control {
 namespace {
@@ -75,7 +76,7 @@ sim::FaultSpec ParseFaultLine(const std::string& line, double now) {
     case sim::FaultParam::kNone: break;
     case sim::FaultParam::kAxisValueDeg: {
       const std::string& axis = take("the axis (roll or pitch)");
-      if (axis != "roll" && axis != "pitch") throw std::invalid_argument(name + ": axis must be roll or pitch, got '" + axis + "'");
+      if (axis != "roll" && axis != "pitch") throw std::invalid_argument(name + ": axis must be roll or pitch, got " + util::EchoValue(axis));
       f.axis = axis == "roll" ? sim::FaultAxis::kRoll : sim::FaultAxis::kPitch;
       f.value = rad(Number(take("the bias in deg"), name + ": the bias (deg)"));
       break;
@@ -83,7 +84,7 @@ sim::FaultSpec ParseFaultLine(const std::string& line, double now) {
     case sim::FaultParam::kFactor: f.value = Number(take("the factor"), name + ": the factor"); break;
     case sim::FaultParam::kBody: {
       const std::string& body = take("the body (sun or moon)");
-      if (body != "sun" && body != "moon") throw std::invalid_argument(name + ": body must be sun or moon, got '" + body + "'");
+      if (body != "sun" && body != "moon") throw std::invalid_argument(name + ": body must be sun or moon, got " + util::EchoValue(body));
       f.body = body == "sun" ? sim::FaultBody::kSun : sim::FaultBody::kMoon;
       f.value = rad(f.body == sim::FaultBody::kSun ? sim::kSunIntrusionPeak_deg : sim::kMoonIntrusionPeak_deg);
       if (next < w.size() && w[next] != "at" && w[next] != "for") f.value = rad(Number(w[next++], name + ": the peak (deg)"));

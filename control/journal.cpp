@@ -16,6 +16,7 @@
 
 #include "control/session.hpp"
 #include "util/cores.hpp"
+#include "util/input_file.hpp"
 
 namespace tiltops::control {
 namespace {
@@ -438,11 +439,11 @@ namespace {
 // The text of the file at `path` as read, empty when it cannot be read (the journal then
 // records the hash of nothing, which no file matches).
 std::string FileText(const std::string& path) {
-  std::ifstream in{path};
-  if (!in) return {};
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  try {
+    return util::ReadInputFile(path, util::input::kScenario);  // issue 26: never a FIFO's wait
+  } catch (const std::invalid_argument&) {
+    return {};
+  }
 }
 
 }  // namespace

@@ -15,7 +15,9 @@
 #include <utility>
 
 #include "sim/units.hpp"
+#include "util/input_file.hpp"
 #include "util/time_grammar.hpp"
+#include "util/echo_value.hpp"
 
 namespace tiltops::control {
 namespace {
@@ -140,7 +142,7 @@ std::vector<Axis> ParseAxes(const std::vector<std::string>& w, size_t i) {
 // Options "at TIME", "rate X|auto", "tau S" from position i on.
 void ParseOptions(const std::vector<std::string>& w, size_t i, CommandRequest& r, double now, bool allow_rate) {
   for (; i < w.size(); i += 2) {
-    if (i + 1 >= w.size()) throw std::invalid_argument("'" + w[i] + "' needs a value");
+    if (i + 1 >= w.size()) throw std::invalid_argument(util::EchoValue(w[i]) + " needs a value");
     const std::string& key = w[i];
     const std::string& val = w[i + 1];
     if (key == "at") {
@@ -155,7 +157,7 @@ void ParseOptions(const std::vector<std::string>& w, size_t i, CommandRequest& r
     } else if (allow_rate && key == "tau") {
       r.tau = ParseNumber(val, "tau");
     } else {
-      throw std::invalid_argument("unknown option '" + key + "'");
+      throw std::invalid_argument("unknown option " + util::EchoValue(key));
     }
   }
 }
@@ -202,7 +204,7 @@ Parsed Parse(const std::string& line, double now) {
       p.request.polarity = (a[0] == '+') ? 1 : (a[0] == '-') ? -1 : 0;
       ParseOptions(w, 2, p.request, now, false);
     } else {
-      throw std::invalid_argument("torquer needs one of +, -, 0, auto, manual; got '" + a + "'");
+      throw std::invalid_argument("torquer needs one of +, -, 0, auto, manual; got " + util::EchoValue(a));
     }
   } else if (v == "pitch" || v == "pitch_bias") {
     const size_t next = v == "pitch" ? 2 : 1;
@@ -257,7 +259,7 @@ Parsed Parse(const std::string& line, double now) {
     if (w.size() != 4) throw std::invalid_argument("limit needs NAME yellow|red VALUE|off, e.g. limit yaw_err red 0.4");
     const auto id = FindLimit(w[1]);
     if (!id) throw std::invalid_argument("unknown limit '" + w[1] + "' (" + LimitNames() + ")");
-    if (w[2] != "yellow" && w[2] != "red") throw std::invalid_argument("limit " + w[1] + ": the level must be yellow or red, got '" + w[2] + "'");
+    if (w[2] != "yellow" && w[2] != "red") throw std::invalid_argument("limit " + w[1] + ": the level must be yellow or red, got " + util::EchoValue(w[2]));
     p.verb = Parsed::Verb::kLimit;
     p.limit = *id;
     p.limit_level = w[2] == "red" ? AlarmLevel::kRed : AlarmLevel::kYellow;
@@ -269,7 +271,7 @@ Parsed Parse(const std::string& line, double now) {
                     std::all_of(n.begin(), n.end(), [](char c) {
                       return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '-' || c == '_' || c == '.';
                     });
-    if (!ok) throw std::invalid_argument("mark: the name must start with a letter, then letters, digits, - _ . (at most 64), got '" + n + "'");
+    if (!ok) throw std::invalid_argument("mark: the name must start with a letter, then letters, digits, - _ . (at most 64), got " + util::EchoValue(n));
     p.verb = Parsed::Verb::kMark;
     p.text = n;
   } else if (v == "note") {
@@ -280,7 +282,7 @@ Parsed Parse(const std::string& line, double now) {
   } else if (v == "fault") {  // issue 11: control/instructor_language.hpp
     throw std::invalid_argument("fault is an instructor command (start tiltops --instructor; a scenario schedules faults with faults = {...})");
   } else {
-    throw std::invalid_argument("unknown command '" + v + "' (type ? or help for the list)");
+    throw std::invalid_argument("unknown command " + util::EchoValue(v) + " (type ? or help for the list)");
   }
   return p;
 }
@@ -451,8 +453,7 @@ std::string OperatorLanguageHelp() {
 }
 
 std::vector<TimedOperatorLine> LoadOperatorFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument("operator file " + path + ": cannot open");
+  std::istringstream in(util::ReadInputFile(path, util::input::kOperatorFile));  // issue 26
   std::vector<TimedOperatorLine> lines;
   std::string text;
   int n = 0;

@@ -21,6 +21,7 @@
 #include <system_error>
 
 #include "plot/run_folder.hpp"
+#include "util/input_file.hpp"
 
 namespace tiltops::plot {
 namespace {
@@ -492,9 +493,11 @@ std::string RunGnuplot(const std::string& gnuplot, const std::string& script, co
 PlotResult MakePlots(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw std::invalid_argument("plot " + dir + ": no such folder");
+  util::CheckInputDirectory(dir, "run folder");  // issue 26: a NUL in its name
   const fs::path folder(dir);
   const fs::path tel_path = folder / "telemetry.csv", ref_path = folder / "reference.csv";
-  const bool have_tel = fs::is_regular_file(tel_path, ec), have_ref = fs::is_regular_file(ref_path, ec);
+  // issue 26: present but not a regular file (a FIFO, a device) is refused by ScanCsv, naming it
+  const bool have_tel = fs::exists(tel_path, ec), have_ref = fs::exists(ref_path, ec);
   if (!have_tel && !have_ref) throw std::invalid_argument("plot " + dir + ": no telemetry.csv or reference.csv found");
 
   std::optional<CsvInfo> tel, ref;
@@ -510,7 +513,7 @@ PlotResult MakePlots(const std::string& dir) {
   PlotResult result;
   std::vector<double> pivot_pairs;
   const fs::path commands_path = folder / "commands.csv";
-  if (have_tel && fs::is_regular_file(commands_path, ec)) {
+  if (have_tel && fs::exists(commands_path, ec)) {
     pivot_pairs = ExecutedPivotPairs(commands_path, result.warnings);
   }
 

@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "util/csv.hpp"
+#include "util/input_file.hpp"
 
 namespace tiltops::plot {
 
@@ -55,6 +56,7 @@ CsvInfo ScanCsv(const std::filesystem::path& path, const std::string& var) {
   CsvInfo info;
   info.file = path.filename().string();
   info.var = var;
+  util::CheckInputFile(path.string(), util::input::kTelemetry.what, util::input::kTelemetry.max_bytes);  // issue 26
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument("plot: cannot read " + path.string());
   std::string line;
@@ -116,6 +118,7 @@ CsvInfo ScanCsv(const std::filesystem::path& path, const std::string& var) {
 
 std::vector<double> ExecutedPivotPairs(const std::filesystem::path& path, std::vector<std::string>& warnings) {
   std::vector<double> times;
+  util::CheckInputFile(path.string(), util::input::kResultCsv.what, util::input::kResultCsv.max_bytes);  // issue 26
   std::ifstream in(path, std::ios::binary);
   if (!in) return times;
   std::string line;

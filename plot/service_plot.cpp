@@ -1,10 +1,13 @@
 // Service figures for `tiltops plot` (see plot/service_plot.hpp).
 #include "plot/service_plot.hpp"
 
+#include "util/input_file.hpp"
+
 #include <cstdlib>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -24,6 +27,7 @@ std::string Quoted(const std::string& s) {
 
 ServicePlots BuildServicePlots(const std::string& dir, const std::string& telemetry_csv) {
   ServicePlots out;
+  util::CheckInputFile(telemetry_csv, util::input::kTelemetry.what, util::input::kTelemetry.max_bytes);  // issue 26
   std::ifstream in(telemetry_csv);
   std::string header;
   if (!in || !std::getline(in, header)) return out;
@@ -60,7 +64,8 @@ ServicePlots BuildServicePlots(const std::string& dir, const std::string& teleme
     << "svc = " << Quoted(telemetry_csv) << "\n";
   // The trace is drawn about the target from summary.json (else about the mean beam centre).
   double target_lat = NAN, target_lon = NAN, from_s = 0.0;
-  if (std::ifstream sj(dir + "/summary.json"); sj) {
+  if (std::error_code ec; std::filesystem::exists(dir + "/summary.json", ec)) {
+    std::istringstream sj(util::ReadInputFile(dir + "/summary.json", util::input::kRunRecord));  // issue 26
     const nlohmann::json j = nlohmann::json::parse(sj, nullptr, false);
     if (j.is_object() && j.contains("service") && j["service"].contains("target")) {
       target_lat = j["service"]["target"].value("lat_deg", NAN);

@@ -1,5 +1,6 @@
 // The procedure API: files in the run folder (output.write, output.append).
 #include "scripting/api_support.hpp"
+#include "util/echo_value.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -28,11 +29,11 @@ int OutputWrite(lua_State* L, bool append) {
                            return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
                          });
       if (!plain) {
-        throw std::invalid_argument("'" + n + "' is outside the run folder: give a plain file name (letters, digits, _ - .), no path");
+        throw std::invalid_argument(util::EchoValue(n) + " is outside the run folder: give a plain file name (letters, digits, _ - .), no path");
       }
       static const char* const kReserved[] = {"telemetry.csv", "events.csv", "commands.csv", "summary.json", "operator.txt"};
       for (const char* r : kReserved) {
-        if (n == r) throw std::invalid_argument("'" + n + "' is written by the session itself");
+        if (n == r) throw std::invalid_argument(util::EchoValue(n) + " is written by the session itself");
       }
       if (e->options.out_dir.empty()) throw std::invalid_argument("this run has no run folder to write to");
       // The run folder's share of one procedure is capped: what it has written (a rewrite
@@ -42,7 +43,7 @@ int OutputWrite(lua_State* L, bool append) {
       const std::size_t after = append ? before + len : len;
       const std::size_t total = e->output_bytes - before + after;
       if (total > e->options.output_limit_bytes) {
-        throw std::invalid_argument("'" + n + "': the procedure's files in the run folder would reach " +
+        throw std::invalid_argument(util::EchoValue(n) + ": the procedure's files in the run folder would reach " +
                                     std::to_string(total) + " bytes, over its limit of " +
                                     std::to_string(e->options.output_limit_bytes) + " bytes");
       }

@@ -4,11 +4,14 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "scripting/scenario_loader.hpp"
+#include "util/echo_value.hpp"
+#include "util/input_file.hpp"
 
 namespace tiltops::scripting {
 
@@ -37,16 +40,14 @@ int L_require(lua_State* L) {
                         return std::islower(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) ||
                                c == '_' || c == '.';
                       });
-      if (!ok) throw std::invalid_argument("'" + n + "' is not a library name (lower case, digits, _ and . only)");
+      if (!ok) throw std::invalid_argument(util::EchoValue(n) + " is not a library name (lower case, digits, _ and . only)");
       std::string rel = n;
       std::replace(rel.begin(), rel.end(), '.', '/');
       const std::string dir = e->options.lib_dir.empty() ? ProceduresDir() + "/lib" : e->options.lib_dir;
       const std::string file = dir + "/" + rel + ".lua";
-      std::ifstream in(file, std::ios::binary);
-      if (!in) throw std::invalid_argument("no library '" + n + "' (looked for " + file + ")");
-      std::stringstream ss;
-      ss << in.rdbuf();
-      const std::string source = ss.str();
+      std::error_code ec;
+      if (!std::filesystem::exists(file, ec)) throw std::invalid_argument("no library " + util::EchoValue(n) + " (looked for " + file + ")");
+      const std::string source = util::ReadInputFile(file, util::input::kProcedureLibrary);  // issue 26
       std::snprintf(path, sizeof path, "%s", file.c_str());
       std::snprintf(chunkname, sizeof chunkname, "@%s", file.c_str());
       status = LoadText(L, source, chunkname);  // protected: pushes the chunk or the message

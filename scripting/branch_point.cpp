@@ -18,6 +18,7 @@
 
 #include "control/journal.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "util/input_file.hpp"
 #include "util/time_grammar.hpp"
 
 namespace tiltops::scripting {
@@ -43,6 +44,7 @@ std::string Text(sqlite3_stmt* s, int i) {
 class Reader {
  public:
   Reader(const std::string& what, const std::string& dir, const std::string& path) : what_(what), dir_(dir) {
+    util::CheckInputFile(path, "session journal");  // issue 26: never a FIFO or a device
     sqlite3* raw = nullptr;
     const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
     db_.reset(raw);
@@ -83,11 +85,9 @@ double ParseStoredNumber(const std::string& text, const std::string& what, const
                                           util::QuoteForMessage(text)));
 }
 
+// A file the parent ran from (scenario, procedure, operator file), as the one reader reads it.
 std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return util::ReadInputFile(path, "file the parent run read", util::input::kOperatorFile.max_bytes, false);
 }
 
 bool LooksLikeMarkName(const std::string& s) {
@@ -110,10 +110,11 @@ ParentRun ReadParentRun(const std::string& dir, const std::string& what) {
   if (!fs::is_directory(dir, ec)) {
     throw std::invalid_argument(fmt::format("{} {}: no such run folder", what, util::QuoteForMessage(dir)));
   }
+  util::CheckInputDirectory(dir, what + " run folder");  // issue 26: a NUL in the name, a FIFO
   ParentRun p;
   p.dir = dir;
   p.db_path = (fs::path(dir) / "session.db").string();
-  if (!fs::is_regular_file(p.db_path, ec)) {
+  if (!fs::exists(p.db_path, ec)) {  // issue 26: one that is no regular file: the Reader names it
     throw std::invalid_argument(fmt::format(
         "{} {}: not a run folder with a session journal (no session.db; runs since issue 11 keep one)", what, dir));
   }
@@ -320,6 +321,11 @@ std::string NextBranchDir(const std::string& dir) {
 std::string CheckReplay(const BranchPoint& branch, const std::string& branch_db) {
   const char* kSql = "SELECT * FROM telemetry WHERE t_s < ? ORDER BY t_s";
   auto rows = [&](const std::string& path, std::vector<std::vector<double>>& out) -> std::string {
+    try {
+      util::CheckInputFile(path, "session journal");  // issue 26
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
     sqlite3* raw = nullptr;
     const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
     Db db(raw);

@@ -20,6 +20,7 @@
 
 #include "scripting/campaign_report.hpp"
 #include "scripting/campaign_runner.hpp"
+#include "util/input_file.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -59,6 +60,7 @@ std::string Label(const Json& v) { return v.is_string() ? v.get<std::string>() :
 // The column of a telemetry.csv, decimated by `stride` rows (t_s and the column).
 bool ReadColumn(const std::string& path, const std::string& column, std::size_t stride, std::vector<double>& t,
                 std::vector<double>& v) {
+  if (std::filesystem::exists(path)) util::CheckInputFile(path, util::input::kTelemetry.what, util::input::kTelemetry.max_bytes);  // issue 26
   std::ifstream in(path);
   std::string line;
   if (!std::getline(in, line)) return false;
@@ -80,6 +82,7 @@ bool ReadColumn(const std::string& path, const std::string& column, std::size_t 
 }
 
 std::size_t CountLines(const std::string& path) {
+  if (std::filesystem::exists(path)) util::CheckInputFile(path, util::input::kTelemetry.what, util::input::kTelemetry.max_bytes);  // issue 26
   std::ifstream in(path);
   std::size_t n = 0;
   for (std::string line; std::getline(in, line);) ++n;

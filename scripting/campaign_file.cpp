@@ -28,6 +28,7 @@
 #include "scripting/lua_util.hpp"
 #include "scripting/sandbox.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "util/input_file.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -498,11 +499,7 @@ ParamValue Typical(const Distribution& d) {
 }
 
 std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument("campaign " + path + ": cannot open: no such file or not readable");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return util::ReadInputFile(path, util::input::kCampaign);  // issue 26: the one reader
 }
 
 std::string ParamsText(const std::vector<std::pair<std::string, ParamValue>>& params) {

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "scripting/campaign_runner.hpp"
+#include "util/input_file.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -45,11 +46,9 @@ std::string Shown(const Json& v) {
 }
 
 std::optional<Json> ReadJson(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  Json j = Json::parse(ss.str(), nullptr, false);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return std::nullopt;
+  Json j = Json::parse(util::ReadInputFile(path, util::input::kRunRecord), nullptr, false);  // issue 26
   if (j.is_discarded()) return std::nullopt;
   return j;
 }

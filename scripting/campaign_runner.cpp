@@ -29,6 +29,8 @@
 #include <thread>
 
 #include "scripting/signal_guard.hpp"
+#include "util/input_file.hpp"
+#include "util/names.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -42,12 +44,8 @@ double UnixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+std::string ReadText(const std::string& path, const util::InputKind& kind = util::input::kRunRecord) {
+  return util::ReadInputFile(path, kind);  // issue 26: the one reader
 }
 
 // Writes path.tmp, then renames it over path: a reader sees the old file or the new one.
@@ -192,7 +190,10 @@ double CampaignTimeout(const Json& manifest, double override_s) {
 
 bool NeedsRun(const CampaignRunState& s) { return s.state != "done"; }
 
-std::string RunDir(const std::string& dir, const std::string& id) { return dir + "/runs/" + id; }
+std::string RunDir(const std::string& dir, const std::string& id) {
+  util::CheckPlainName(id, "campaign " + dir + ": run id");  // issue 26: an id is a path component
+  return dir + "/runs/" + id;
+}
 
 std::string SelfExecutable() {
   std::error_code ec;
@@ -259,7 +260,7 @@ void PrepareCampaignDir(const std::string& dir, const Campaign& c, const std::ve
   fs::create_directories(dir + "/runs", ec);
   if (ec) throw std::invalid_argument("cannot create campaign folder " + dir + ": " + ec.message());
   WriteFileAtomic(dir + "/campaign.json", manifest.dump(2) + "\n");
-  WriteFileAtomic(dir + "/campaign.lua", ReadText(c.file));
+  WriteFileAtomic(dir + "/campaign.lua", ReadText(c.file, util::input::kCampaign));
   const std::string exe = SelfExecutable();
   std::string command;
   for (const std::string& a : ChildArguments(manifest)) command += " " + ShellQuote(a);

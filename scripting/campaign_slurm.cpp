@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "scripting/campaign_runner.hpp"
+#include "util/input_file.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -151,11 +152,9 @@ std::vector<std::string> SubmitSlurm(const std::string& dir_in, const SlurmOptio
 }
 
 std::vector<std::string> RecordedSlurmJobs(const std::string& dir) {
-  std::ifstream in(dir + "/slurm/jobs.json");
-  if (!in) return {};
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const Json j = Json::parse(ss.str(), nullptr, false);
+  std::error_code ec;
+  if (!std::filesystem::exists(dir + "/slurm/jobs.json", ec)) return {};
+  const Json j = Json::parse(util::ReadInputFile(dir + "/slurm/jobs.json", util::input::kRunRecord), nullptr, false);
   std::vector<std::string> out;
   if (j.is_object() && j.contains("jobs") && j["jobs"].is_array()) {
     for (const Json& x : j["jobs"]) {

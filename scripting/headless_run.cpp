@@ -19,6 +19,7 @@
 #include "scripting/procedure_engine.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "scripting/signal_guard.hpp"
+#include "util/names.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -40,6 +41,20 @@ RunOptions WithParentInputs(const RunOptions& given) {
 
 }  // namespace
 
+const std::vector<std::string>& RunFolderFiles() {
+  static const std::vector<std::string> files = {"telemetry.csv", "events.csv",    "operator.txt",   "commands.csv",
+                                                 "summary.json",  "session.db",    "session.db-wal", "session.db-shm"};
+  return files;
+}
+
+void CheckRunFolder(const std::string& out, const std::string& scenario, const std::string& procedure,
+                    const std::string& operator_file, const std::string& opm, const std::string& parent_run) {
+  util::CheckOutputFolder(out, "--out",
+                          {{"scenario", scenario}, {"procedure", procedure}, {"--operator file", operator_file},
+                           {"--opm file", opm}},
+                          RunFolderFiles(), parent_run);
+}
+
 RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
   const RunOptions o = WithParentInputs(given);
   RunOutcome out;
@@ -50,6 +65,10 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
   std::vector<control::TimedOperatorLine> operator_lines;
   double duration = 0.0;
   try {
+    if (!o.out_dir.empty()) {
+      CheckRunFolder(o.out_dir, o.scenario_path, o.procedure_path, o.operator_path, o.opm_path,
+                     o.branch ? o.branch->parent.dir : std::string());  // issue 26
+    }
     sim::Scenario scenario =
         !o.scenario_source.empty()
             ? LoadScenarioString(o.scenario_source, o.scenario_name.empty() ? "inline" : o.scenario_name)

@@ -74,4 +74,12 @@ struct RunOutcome {
 // Never throws for bad input: reports it in the outcome (exit code 2) and on `log`.
 RunOutcome RunHeadless(const RunOptions& options, std::ostream& log);
 
+// The files a session writes into its run folder (the recorder's, the journal's).
+const std::vector<std::string>& RunFolderFiles();
+// issue 26: the run folder `out` of a run or console session is never one of its inputs,
+// never holds one of them under a name it writes, and never is (or is inside) `parent_run`,
+// the folder a branch replays (its journal would be rewritten). Throws std::invalid_argument.
+void CheckRunFolder(const std::string& out, const std::string& scenario, const std::string& procedure,
+                    const std::string& operator_file, const std::string& opm, const std::string& parent_run);
+
 }  // namespace tiltops::scripting

@@ -22,6 +22,7 @@
 #include "scripting/source_file.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "sim/units.hpp"
+#include "util/echo_value.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -237,7 +238,7 @@ class Checker {
     if (locals_.count(name) > 0) return;
     const auto& forbidden = ForbiddenGlobals();
     if (std::find(forbidden.begin(), forbidden.end(), name) != forbidden.end() && !IsSym(T(i + 1), "=")) {
-      Problem(T(i).line, "'" + name + "' is not available in a procedure (sandbox): " + ForbiddenHint(name));
+      Problem(T(i).line, "" + util::EchoValue(name) + " is not available in a procedure (sandbox): " + ForbiddenHint(name));
       return;
     }
     for (const ApiTable& table : ApiTables()) {
@@ -355,7 +356,7 @@ class Checker {
     for (const auto& [key, value] : args) {
       bool known = false;
       for (const ArgSpec& a : spec.args) known = known || (a.name != nullptr && key == a.name);
-      if (!known) Problem(value.second, what + ": unknown argument '" + key + "' (expected " + ArgNames(spec) + ")");
+      if (!known) Problem(value.second, what + ": unknown argument " + util::EchoValue(key) + " (expected " + ArgNames(spec) + ")");
       if (has_time && key == "at") Problem(value.second, what + ": the time is the first argument; 'at' is not allowed here");
     }
     control::CommandRequest r;

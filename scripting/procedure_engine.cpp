@@ -24,6 +24,8 @@
 #include "control/recorder.hpp"
 #include "scripting/procedure_api.hpp"
 #include "scripting/procedure_summary.hpp"
+#include "util/input_file.hpp"
+#include "util/echo_value.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -432,11 +434,7 @@ void ProcedureEngine::Start(const std::string& path) {
     throw std::invalid_argument("procedure " + e.name + " is still " + std::string(ToString(e.state)) +
                                 ": abort it before starting " + path);
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument("procedure " + path + ": cannot open (no such file?)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string source = ss.str();
+  const std::string source = util::ReadInputFile(path, util::input::kProcedure);  // issue 26: the one reader
 
   e.ResetRun();
   e.path = path;
@@ -581,7 +579,7 @@ std::string ProcedureEngine::ControlProcedure(const std::string& verb) {
     e.Stop(ProcedureState::kAborted, StopKind::kAborted, "aborted by the operator at " + where, {});
     return "procedure " + e.name + " aborted";
   }
-  throw std::invalid_argument("proc: unknown verb '" + verb + "' (pause, resume, step, abort)");
+  throw std::invalid_argument("proc: unknown verb " + util::EchoValue(verb) + " (pause, resume, step, abort)");
 }
 
 void ProcedureEngine::AnswerPrompt(const std::string& answer) {
@@ -615,7 +613,7 @@ std::string ProcedureEngine::AnswerPrompt(const std::string& key, const std::str
     }
   }
   if (!e.active() || e.wait != WaitKind::kPrompt || e.ready || e.prompt.key != key) {
-    throw std::invalid_argument("no prompt '" + key + "' is open");
+    throw std::invalid_argument("no prompt " + util::EchoValue(key) + " is open");
   }
   AnswerPrompt(value);
   return e.prompt.kind + " " + key + ": answered " + e.prompt_answer;

@@ -38,6 +38,7 @@
 #include "scripting/source_file.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "sim/units.hpp"
+#include "util/names.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -331,6 +332,8 @@ TestResult RunOneTest(const std::string& file, const fs::path& work) {
   const auto wall0 = std::chrono::steady_clock::now();
   try {
     const TestSpec spec = ReadTestSpec(file);
+    // issue 26: the name is a folder and file names under `work` (removed first): plain only
+    util::CheckPlainName(spec.name, "test " + file + ": name");
     res.name = spec.name;
     RunOptions o;
     const fs::path out_dir = work / spec.name;
@@ -429,8 +432,8 @@ int RunProcedureTests(const std::vector<std::string>& paths, const std::string& 
       }
       std::sort(in_dir.begin(), in_dir.end());
       files.insert(files.end(), in_dir.begin(), in_dir.end());
-    } else if (fs::is_regular_file(p, ec)) {
-      files.push_back(p);
+    } else if (fs::exists(p, ec)) {
+      files.push_back(p);  // issue 26: a FIFO or a device is refused by the reader, naming it
     } else {
       out << "tiltops test: " << p << ": no such file or folder\n";
       return 2;

@@ -33,7 +33,8 @@ void MergeInto(Table& base, Table&& child) {
 
 bool IsRegularFile(const fs::path& p) {
   std::error_code ec;
-  return fs::is_regular_file(p, ec);
+  // issue 26: a FIFO or a device there is found, and the reader refuses it by name
+  return fs::exists(p, ec) && !fs::is_directory(p, ec);
 }
 
 fs::path ShippedScenariosDir() { return fs::path(util::ProceduresDir()) / "scenarios"; }

@@ -15,6 +15,7 @@
 #include "scripting/lua_util.hpp"
 #include "scripting/sandbox.hpp"
 #include "sim/units.hpp"
+#include "util/input_file.hpp"
 
 namespace tiltops::scripting::scenario {
 namespace {
@@ -186,21 +187,7 @@ Value EvaluateChunk(std::string_view source, const std::string& file, int origin
 }
 
 std::string ReadFile(const std::string& path) {
-  const auto cannot_open = [&path](int err) {
-    return std::invalid_argument("scenario " + path + ": cannot open: " + std::strerror(err));
-  };
-  errno = 0;
-  struct Closer {
-    void operator()(std::FILE* f) const noexcept { std::fclose(f); }
-  };
-  const std::unique_ptr<std::FILE, Closer> f(std::fopen(path.c_str(), "rb"));
-  if (!f) throw cannot_open(errno);
-  std::string text;
-  std::array<char, 65536> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), f.get())) > 0) text.append(buf.data(), n);
-  if (std::ferror(f.get()) != 0) throw cannot_open(errno != 0 ? errno : EIO);
-  return text;
+  return util::ReadInputFile(path, util::input::kScenario);  // issue 26: the one reader
 }
 
 std::string FormatNumber(double v) {

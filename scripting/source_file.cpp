@@ -4,14 +4,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "util/input_file.hpp"
+
 namespace tiltops::scripting {
 
 std::string ReadSourceFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open (no such file?)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return util::ReadInputFile(path, util::input::kProcedure);  // issue 26: the one reader
 }
 
 }  // namespace tiltops::scripting

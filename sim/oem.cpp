@@ -11,6 +11,8 @@
 
 #include "sim/earth.hpp"
 #include "sim/opm.hpp"
+#include "util/input_file.hpp"
+#include "util/echo_value.hpp"
 
 namespace tiltops::sim {
 namespace {
@@ -120,7 +122,7 @@ Oem ParseOem(std::string_view text, const std::string& source) {
       if (!(is >> x)) throw std::invalid_argument(where + ": ephemeris line needs EPOCH X Y Z X_DOT Y_DOT Z_DOT");
     }
     std::string extra;
-    if (is >> extra) throw std::invalid_argument(where + ": unexpected '" + extra + "' (accelerations are not supported)");
+    if (is >> extra) throw std::invalid_argument(where + ": unexpected " + util::EchoValue(extra) + " (accelerations are not supported)");
     OemState s;
     s.t_unix_s = ParseEpoch(epoch, where);
     if (!out.states.empty() && !(s.t_unix_s > out.states.back().t_unix_s)) {
@@ -149,12 +151,7 @@ std::vector<OemState> TwoBodyEphemeris(const OrbitParams& orbit, double duration
 }
 
 Oem LoadOemFile(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::invalid_argument(path + ": cannot open the OEM file");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (ss.str().size() > (16u << 20)) throw std::invalid_argument(path + ": larger than 16 MiB: not an OEM of one satellite");
-  return ParseOem(ss.str(), path);
+  return ParseOem(util::ReadInputFile(path, util::input::kOem), path);  // issue 26
 }
 
 OrbitParams OemToOrbitParams(const Oem& oem, const std::string& source) {

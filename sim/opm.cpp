@@ -17,6 +17,7 @@
 #include "sim/earth.hpp"
 #include "sim/sun_moon.hpp"
 #include "sim/units.hpp"
+#include "util/input_file.hpp"
 
 namespace tiltops::sim {
 namespace {
@@ -338,12 +339,7 @@ Opm ParseOpm(std::string_view text, const std::string& source) {
 }
 
 Opm LoadOpmFile(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::invalid_argument(path + ": cannot open the OPM file");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (ss.str().size() > (1u << 20)) throw std::invalid_argument(path + ": larger than 1 MiB: not an OPM");
-  return ParseOpm(ss.str(), path);
+  return ParseOpm(util::ReadInputFile(path, util::input::kOpm), path);  // issue 26
 }
 
 CartesianState OpmStateEme2000(const Opm& opm) {

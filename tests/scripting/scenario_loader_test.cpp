@@ -393,9 +393,9 @@ TEST(BadScenario, MustReturnATable) {
 
 TEST(BadScenario, MissingFile) {
   EXPECT_THAT(FileError("no_such_file.lua"),
-              StartsWith("scenario " + kData + "no_such_file.lua: cannot open: No such file or directory"));
+              StartsWith(kData + "no_such_file.lua: cannot open the scenario: no such file"));
   EXPECT_THAT(ErrorOf([] { LoadScenarioFile(kData); }),
-              HasSubstr(": cannot open: Is a directory"));
+              HasSubstr(": cannot read the scenario: it is a directory, not a regular file"));
 }
 
 TEST(BadScenario, EveryProblemIsReportedOnItsOwnLine) {
