@@ -38,8 +38,18 @@ std::string PivotGauge(double value, double limit, int width, const Glyphs& g) {
 
 void DrawAttitude(Canvas& canvas, const Rect& r, const AttitudeModel& m, const Glyphs& g) {
   if (r.empty()) return;
-  DrawPanelTitle(canvas, r, std::string("Attitude (") + (g.utf8 ? "°" : "deg") + ")", false, g,
-                 m.show_truth ? "TRUTH (instructor)" : "", Style::kTruth);
+  // The title says what the values are: the truth, stale (a telemetry gap), or not yet
+  // watched by their limits (the first settle_s of a run).
+  std::string extra = m.show_truth ? "TRUTH (instructor)" : "";
+  Style extra_style = Style::kTruth;
+  if (m.have_frame && m.stale) {
+    extra = "telemetry " + FormatAge(m.frame_age_s) + " old?" + (extra.empty() ? "" : " " + extra);
+    extra_style = Style::kCaution;
+  } else if (!m.limits_watched) {
+    extra += std::string(extra.empty() ? "" : " ") + "limits from " + FormatClock(m.limits_from_s);
+    if (!m.show_truth) extra_style = Style::kWarn;
+  }
+  DrawPanelTitle(canvas, r, std::string("Attitude (") + (g.utf8 ? "°" : "deg") + ")", false, g, extra, extra_style);
   if (r.h < 2) return;
   // Columns by priority, shown in their natural order.
   std::vector<Column> priority = {Column::kEst, Column::kRef, Column::kErr, Column::kMeas};
@@ -80,7 +90,7 @@ void DrawAttitude(Canvas& canvas, const Rect& r, const AttitudeModel& m, const G
     ++y;
     const AttitudeRow& row = m.rows[i];
     const bool yaw = i == 2;
-    canvas.Put(r.x, y, yaw ? "YAW" : row.axis, yaw ? Style::kEst : Style::kBold);
+    canvas.Put(r.x, y, yaw ? "YAW" : row.axis, Style::kBold);
     int x = r.x + kLabel;
     for (Column c : cols) {
       double v = kNoValue;
@@ -90,13 +100,16 @@ void DrawAttitude(Canvas& canvas, const Rect& r, const AttitudeModel& m, const G
         case Column::kMeas: v = row.meas; break;
         case Column::kEst: v = row.est; st = Style::kEst; break;
         case Column::kRef: v = row.ref; st = Style::kRef; break;
-        case Column::kErr: v = row.err; break;
+        case Column::kErr: v = row.err; st = LevelStyle(row.err_level); break;
         case Column::kSigma: v = row.sigma; dec = 4; st = Style::kDim; break;
         case Column::kTruth: v = row.truth; st = Style::kTruth; break;
         case Column::kTruthErr: v = row.truth_err; st = Style::kTruth; break;
       }
       std::string t = !m.have_frame ? "" : std::isnan(v) ? dash : c == Column::kSigma ? fmt::format("{:.4f}", v) : FormatSigned(v, dec);
-      if (yaw && c == Column::kEst && m.have_frame) st = Style::kSelected;  // the estimated yaw, prominent
+      if (m.have_frame && m.stale && !std::isnan(v)) {  // older than its frame: dim and "?"
+        t += "?";
+        if (c != Column::kTruth && c != Column::kTruthErr) st = Style::kDim;
+      }
       canvas.Put(x + kCol - 1 - Columns(t), y, t, st);
       x += kCol;
     }
@@ -107,7 +120,8 @@ void DrawAttitude(Canvas& canvas, const Rect& r, const AttitudeModel& m, const G
     x += canvas.Put(x, y, "wheel", Style::kBold) + 1;
     std::string t = m.have_frame ? fmt::format("h {:.3f} {}", m.h_meas, g.nms) : "h " + dash;
     if (m.have_frame && !std::isnan(m.h_est)) t += fmt::format("  est {:.3f} {}{:.3f}", m.h_est, g.pm, m.h_sigma);
-    x += canvas.Put(x, y, t, m.wheel_alarm ? Style::kAlarm : Style::kNormal, r.right() - x);
+    if (m.have_frame && m.stale) t += "?";
+    x += canvas.Put(x, y, t, m.stale ? Style::kDim : LevelStyle(m.wheel_level), r.right() - x);
     const std::string range = fmt::format("  [{:.1f}, {:.1f}]", m.h_min, m.h_max);
     if (r.right() - x >= Columns(range)) x += canvas.Put(x, y, range, Style::kDim);
     if (m.show_truth && !std::isnan(m.h_truth)) canvas.Put(x, y, fmt::format("  truth {:.3f}", m.h_truth), Style::kTruth, r.right() - x);
@@ -116,8 +130,9 @@ void DrawAttitude(Canvas& canvas, const Rect& r, const AttitudeModel& m, const G
   if (++y < r.bottom()) {
     int x = r.x;
     x += canvas.Put(x, y, "pivot", Style::kBold) + 1;
-    const std::string v = m.have_frame ? FormatSigned(m.pivot_deg, 3) + (g.utf8 ? "°" : "") : dash;
-    x += canvas.Put(x, y, Fit(v, 7, g.utf8), m.pivot_alarm ? Style::kAlarm : Style::kNormal) + 1;
+    const std::string v =
+        m.have_frame ? FormatSigned(m.pivot_deg, 3) + (m.stale ? "?" : g.utf8 ? "°" : "") : dash;
+    x += canvas.Put(x, y, Fit(v, 7, g.utf8), m.stale ? Style::kDim : LevelStyle(m.pivot_level)) + 1;
     std::string tail = fmt::format(" {}{:.1f}", g.pm, m.pivot_max_deg);
     if (m.have_frame && std::abs(m.pivot_projected_deg - m.pivot_deg) > 5e-4) {
       tail += " " + std::string(g.arrow) + FormatSigned(m.pivot_projected_deg, 3);
@@ -126,7 +141,7 @@ void DrawAttitude(Canvas& canvas, const Rect& r, const AttitudeModel& m, const G
     const int gauge_w = std::clamp(r.right() - x - Columns(tail), 0, 25);
     if (gauge_w >= 5) {
       x += canvas.Put(x, y, PivotGauge(m.pivot_deg, m.pivot_max_deg, gauge_w, g),
-                      m.pivot_alarm ? Style::kAlarm : Style::kRef);
+                      LevelStyle(m.pivot_level, Style::kRef));
     }
     canvas.Put(x, y, tail, m.pivot_held ? Style::kAlarm : Style::kDim, r.right() - x);
   }
@@ -145,11 +160,18 @@ void DrawAttitude(Canvas& canvas, const Rect& r, const AttitudeModel& m, const G
     if (m.torquer_held) canvas.Put(x, y, " HELD", Style::kAlarm, r.right() - x);
   }
   // Estimator health.
-  if (++y < r.bottom() && !std::isnan(m.nis_mean)) {
+  // Estimator health: DIVERGING? while the NIS now is beyond its limit (not while an old
+  // alarm waits for its acknowledgement); blank, it says why.
+  if (++y < r.bottom() && (!std::isnan(m.nis_mean) || !m.ekf_note.empty())) {
     int x = r.x;
     x += canvas.Put(x, y, "EKF", Style::kBold) + 3;
-    canvas.Put(x, y, fmt::format("NIS {:.1f} (60 s mean, expect 3){}", m.nis_mean, m.ekf_alarm ? "  DIVERGING?" : ""),
-               m.ekf_alarm ? Style::kAlarm : Style::kDim, r.right() - x);
+    if (!std::isnan(m.nis_mean)) {
+      const bool diverging = m.nis_level != control::AlarmLevel::kNone;
+      canvas.Put(x, y, fmt::format("NIS {:.1f} (60 s mean, expect 3){}", m.nis_mean, diverging ? "  DIVERGING?" : ""),
+                 LevelStyle(m.nis_level, Style::kDim), r.right() - x);
+    } else {
+      canvas.Put(x, y, m.ekf_note, Style::kWarn, r.right() - x);
+    }
   }
 }
 

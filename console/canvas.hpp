@@ -20,7 +20,8 @@ enum class Style : std::uint8_t {
   kHeader,      // the top bar
   kGood,
   kWarn,
-  kAlarm,
+  kAlarm,       // a red alarm, a value beyond its red limit
+  kCaution,     // a yellow alarm, a value beyond its yellow limit
   kEst,         // the estimate (EKF)
   kRef,         // the reference
   kTruth,       // instructor-only truth

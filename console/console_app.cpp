@@ -15,6 +15,7 @@
 
 #include "console/console_controller.hpp"
 #include "console/terminal.hpp"
+#include "control/run_verdict.hpp"
 #include "scripting/signal_guard.hpp"
 
 namespace tiltops::console {
@@ -81,18 +82,18 @@ int RunConsole(const ConsoleOptions& options) {
     error = e.what();
     code = 2;
   }
-  // The terminal is restored (the guard's destructor ran): now the run folder.
+  // The terminal is restored: now the run folder, with the verdict summary.json states and
+  // the exit code that says the same (130 for Ctrl-C: "interrupted", as a headless run's).
+  const int sig = scripting::SignalGuard::received();
   try {
-    console.Finish(Seconds(Clock::now() - start));
+    const int verdict_code = console.Finish(Seconds(Clock::now() - start), sig);
+    if (code == 0) code = verdict_code;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tiltops: writing the run folder: %s\n", e.what());
     if (code == 0) code = 2;
   }
   if (!error.empty()) std::fprintf(stderr, "tiltops: %s\n", error.c_str());
-  if (const int sig = scripting::SignalGuard::received(); sig != 0) {
-    std::fprintf(stderr, "tiltops: stopped by signal %d; the run folder is complete\n", sig);
-    if (code == 0) code = 128 + sig;  // the shell's convention (130 for Ctrl-C)
-  }
+  if (sig != 0) std::fprintf(stderr, "tiltops: stopped by %s; the run folder is complete\n", control::SignalName(sig).c_str());
   // A rewind moved the session to a branch folder: that is the one to name.
   const ConsoleOptions& now = console.options();
   if (!now.out_dir.empty()) {

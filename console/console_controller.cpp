@@ -7,10 +7,12 @@
 
 #include "console/chart_view.hpp"
 #include "console/layout.hpp"
+#include "console/limits_view.hpp"
 #include "console/panel_view.hpp"
 #include "control/operator_language.hpp"
 #include "control/journal.hpp"
 #include "control/recorder.hpp"
+#include "control/run_verdict.hpp"
 #include "scripting/branch_point.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "sim/opm.hpp"
@@ -97,13 +99,31 @@ void ConsoleController::Message(const std::string& text, bool error) {
   dirty_ = true;
 }
 
-void ConsoleController::Finish(double wall_s) {
-  if (finished_) return;
+int ConsoleController::Finish(double wall_s, int signal) {
+  if (finished_) return finished_code_;
   finished_ = true;
   nlohmann::ordered_json extra = engine_ != nullptr ? engine_->Summary() : nlohmann::ordered_json::object();
   extra["console"] = {{"operator_inputs", session_->operator_inputs().size()}, {"warp_at_exit", ui_.warp}};
   if (options_.branch != nullptr) extra["branch"] = scripting::BranchSummary(*options_.branch);  // issue 11
-  session_->Finish(wall_s, extra);
+  // The same verdict as a headless run's (issue 28): the signal, the checks, the procedure,
+  // the operational record; an operator's rejected line was answered on the screen.
+  control::RunFacts facts;
+  facts.simulated_s = session_->time();
+  facts.signal = signal;
+  facts.checks_failed = session_->failed_checks();
+  if (engine_ != nullptr) {
+    facts.procedure_state = std::string(scripting::ToString(engine_->state()));
+    facts.procedure_error = engine_->error();
+    facts.procedure_errored = engine_->errored();
+  }
+  if (signal != 0) {
+    session_->Log(control::EventKind::kInfo, "session",
+                  "interrupted by " + control::SignalName(signal) + "; the run folder is written");
+  }
+  const control::RunVerdict verdict = control::DecideVerdict(facts, *session_);
+  finished_code_ = verdict.exit_code;
+  session_->Finish(wall_s, extra, verdict, facts);
+  return finished_code_;
 }
 
 ConsoleController::Clock::time_point ConsoleController::Tick(Clock::time_point now) {
@@ -194,6 +214,7 @@ HandlerResult ConsoleController::HandleKey(int k) {
   }
   if (dialog_ != DialogKind::kNone) return HandleDialogKey(k);
   if (help_open_) return HandleHelpKey(k);
+  if (limits_open_) return HandleLimitsKey(k);
   if (line_.open() || search_line_.open()) return HandleLineKey(k);
   const KeyBinding* b = FindBinding(k, search_active());
   if (b == nullptr) return kIgnored;
@@ -269,6 +290,7 @@ void ConsoleController::DispatchAction(Action action, int k) {
         Message(ui_.show_instructor ? "Instructor panel shown" : "strip charts shown");
       }
       break;
+    case Action::kLimits: OpenLimits(); break;
     case Action::kHelp:
       help_open_ = true;
       help_scroll_ = 0;
@@ -286,6 +308,46 @@ void ConsoleController::DispatchAction(Action action, int k) {
     case Action::kRepaint:
     case Action::kQuitNow: break;  // handled before any dialog (HandleKey)
   }
+}
+
+void ConsoleController::OpenLimits(const std::string& name) {
+  limits_open_ = true;
+  limits_selected_ = 0;
+  if (const auto id = control::FindLimit(name)) limits_selected_ = static_cast<int>(*id);  // LimitTable is in LimitId order
+}
+
+HandlerResult ConsoleController::HandleLimitsKey(int k) {
+  const std::vector<LimitsViewRow> rows = LimitsViewRows(last_vm_);
+  const int n = static_cast<int>(rows.size());
+  switch (k) {
+    case key::kEscape:
+    case 'q':
+    case 'L': limits_open_ = false; break;
+    case key::kUp:
+    case 'k': --limits_selected_; break;
+    case key::kDown:
+    case 'j': ++limits_selected_; break;
+    case key::kPageUp: limits_selected_ -= 10; break;
+    case key::kPageDown: limits_selected_ += 10; break;
+    case key::kHome:
+    case 'g': limits_selected_ = 0; break;
+    case key::kEnd:
+    case 'G': limits_selected_ = n - 1; break;
+    case 'a': RunOperatorLine("ack", false); break;
+    case key::kEnter:
+      if (limits_selected_ >= 0 && limits_selected_ < n) {
+        const LimitsViewRow& r = rows[static_cast<size_t>(limits_selected_)];
+        if (r.alarm_id != 0 && !r.acknowledged) {
+          RunOperatorLine("ack " + std::to_string(r.alarm_id), false);
+        } else {
+          Message("no alarm to acknowledge on that row");
+        }
+      }
+      break;
+    default: return kHandled;
+  }
+  limits_selected_ = std::clamp(limits_selected_, 0, std::max(0, n - 1));
+  return kRedraw;
 }
 
 HandlerResult ConsoleController::HandleHelpKey(int k) {
@@ -420,6 +482,8 @@ void ConsoleController::Render(Canvas& canvas) {
   overlay.line = search_line_.open() ? &search_line_ : &line_;
   overlay.help = help_open_;
   overlay.help_scroll = help_scroll_;
+  overlay.limits = limits_open_;
+  overlay.limits_selected = limits_selected_;
   overlay.dialog = dialog_ != DialogKind::kNone ? &dialog_model_ : nullptr;
   overlay.message = message_;
   overlay.message_error = message_error_;

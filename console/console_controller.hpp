@@ -51,8 +51,10 @@ class ConsoleController {
   Clock::time_point Tick(Clock::time_point now);
   // The whole screen for this frame (the canvas's size is the terminal's).
   void Render(Canvas& canvas);
-  // Writes the run folder (once).
-  void Finish(double wall_s);
+  // Writes the run folder (once), with the verdict of a console session: `signal` (SIGINT,
+  // SIGTERM, SIGHUP; 0 none) makes it "interrupted", as in a headless run. Returns the exit
+  // code that summary.json's "exit_code" says (control/run_verdict.hpp); later calls return it again.
+  int Finish(double wall_s, int signal = 0);
 
   bool quit() const { return quit_; }
   bool running() const { return ui_.mode != RunMode::kPaused; }
@@ -67,6 +69,7 @@ class ConsoleController {
   const CommandLine& search_line() const { return search_line_; }
   const PanelMetrics& metrics() const { return metrics_; }
   bool help_open() const { return help_open_; }
+  bool limits_open() const { return limits_open_; }
   DialogKind dialog() const { return dialog_; }
   const DialogModel& dialog_model() const { return dialog_model_; }
   const std::string& message() const { return message_; }
@@ -98,6 +101,8 @@ class ConsoleController {
   void DispatchAction(Action action, int key);
   HandlerResult HandleDialogKey(int k);
   HandlerResult HandleHelpKey(int k);
+  HandlerResult HandleLimitsKey(int k);  // issue 28
+  void OpenLimits(const std::string& name = {});
   HandlerResult HandleLineKey(int k);
   void Scroll(int k);
   void Faster();
@@ -136,6 +141,8 @@ class ConsoleController {
   Search search_;
   bool help_open_ = false;
   int help_scroll_ = 0;
+  bool limits_open_ = false;  // issue 28: the Limits view
+  int limits_selected_ = 0;
   DialogKind dialog_ = DialogKind::kNone;
   DialogModel dialog_model_;
   std::string pending_line_;
@@ -147,6 +154,7 @@ class ConsoleController {
   bool quit_ = false;
   bool dirty_ = true;
   bool finished_ = false;
+  int finished_code_ = 0;  // the verdict's exit code (Finish)
   Clock::time_point last_advance_{}, next_frame_{};
   Clock::time_point session_wall0_{};  // when this session (or branch) started
   size_t events_seen_ = 0;

@@ -79,6 +79,14 @@ bool ConsoleController::ConsoleCommand(const std::string& text) {
     help_scroll_ = 0;
     return true;
   }
+  // issue 28: `limit`, `limit list`, `limit NAME` open the Limits view (a table does not fit
+  // the status line); `limit NAME yellow|red VALUE` is the operator language's.
+  if ((verb == "limit" || verb == "limits") && more.empty() &&
+      (arg.empty() || arg == "list" || control::FindLimit(arg).has_value())) {
+    done();
+    OpenLimits(arg == "list" ? std::string() : arg);
+    return true;
+  }
   if (verb == "quit" || verb == "q" || verb == "exit") {
     done();
     RequestQuit();

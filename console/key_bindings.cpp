@@ -43,7 +43,11 @@ const std::vector<KeyBinding>& KeyBindings() {
        "the full record of the focused panel's highlighted row (every field, nothing cut)"),
       row({'['}, "[", kWindowShorter, "strip chart window shorter (1 h, 3 h, 6 h, 12 h, 1 d, 2 d)", "[ ]", "window", 10),
       row({']'}, "]", kWindowLonger, "strip chart window longer"),
-      row({'a'}, "a", kAcknowledge, "acknowledge the alarms (= :ack)", "a", "ack", 9),
+      row({'a'}, "a", kAcknowledge, "acknowledge every alarm (= :ack; one alarm: Enter on it in the Limits view, :ack ID)", "a",
+       "ack", 9),
+      row({'L'}, "L", kLimits,
+       "the Limits view: every limit, its levels, from when it is watched, its value and alarm (= :limit); Enter "
+       "acknowledges the selected row's alarm, a every alarm, Esc closes", "L", "limits", 11),
       row({'p'}, "p", kProcedurePause, "pause / resume the procedure (= :proc pause, :proc resume)"),
       row({'s'}, "s", kProcedureStep, "step the paused procedure to its next wait (= :proc step)"),
       row({'x'}, "x", kProcedureAbort, "abort the procedure, after confirming (= :proc abort)"),

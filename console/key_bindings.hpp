@@ -17,7 +17,8 @@ enum class Action {
   kRunToNext,
   kCommandLine,
   kSearch,
-  kHistorySearch,   // Ctrl-R: the : line's reverse search of its history (issue 11)
+  kHistorySearch,
+  kLimits,          // issue 28: the Limits view (console/limits_view.hpp)   // Ctrl-R: the : line's reverse search of its history (issue 11)
   kSearchOlder,
   kSearchNewer,
   kFocusNext,

@@ -66,7 +66,7 @@ int DrawLog(Canvas& canvas, const Rect& r, const std::vector<LogRow>& rows, cons
   for (const AlarmRow& a : alarms) unacked += a.acknowledged ? 0 : 1;
   DrawPanelTitle(canvas, r, tabs.empty() ? "Log" : tabs, focused, g,
                  unacked > 0 ? std::to_string(unacked) + " alarm(s) to acknowledge (a)" : "events, newest last",
-                 unacked > 0 ? Style::kAlarm : Style::kDim);
+                 unacked > 0 ? Style::kAlarm : Style::kDim);  // as the header's badge
   int y = r.y + 1;
   // Alarms stay on top until acknowledged (and, once acknowledged, while still active).
   const int alarm_rows = static_cast<int>(std::min<size_t>(alarms.size(), static_cast<size_t>(std::max(0, r.h / 2))));
@@ -87,10 +87,14 @@ int DrawLog(Canvas& canvas, const Rect& r, const std::vector<LogRow>& rows, cons
   const int time_w = ColumnWidth("", 10, times);
   for (int i = 0; i < alarm_rows; ++i) {
     const AlarmRow& a = alarms[static_cast<size_t>(i)];
-    const std::string state = a.acknowledged ? "ack'd, active" : a.active ? "ALARM" : "ALARM (cleared)";
+    const bool red = a.level == control::AlarmLevel::kRed;
+    const std::string state = fmt::format("#{} {}", a.id, a.acknowledged ? "ack'd, active" : a.active ? red ? "ALARM" : "CAUTION"
+                                                                         : red ? "ALARM (cleared)" : "CAUTION (clr)");
+    // Red on red, yellow on yellow; acknowledged, the colour alone (issue 28).
+    const Style st = a.acknowledged ? (red ? Style::kError : Style::kWarn) : LevelStyle(a.level);
     RowWriter w(canvas, r.x + 1, y++, r.right());
-    w.Col(a.time, time_w, Style::kAlarm, g.utf8).Col(state, 15, a.acknowledged ? Style::kWarn : Style::kAlarm, g.utf8);
-    w.Rest(a.text, a.acknowledged ? Style::kWarn : Style::kAlarm, g.utf8);
+    w.Col(a.time, time_w, st, g.utf8).Col(state, 19, st, g.utf8);
+    w.Rest(a.text, st, g.utf8);
   }
   for (int i = first; i < last; ++i) {
     const LogRow& row = rows[static_cast<size_t>(i)];

@@ -13,6 +13,7 @@
 
 #include "console/branch_options.hpp"
 #include "console/subcommand.hpp"
+#include "control/run_verdict.hpp"
 #include "scripting/headless_run.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "util/time_grammar.hpp"
@@ -22,7 +23,7 @@ namespace tiltops::console {
 int RunRunCommand(int argc, char** argv) {
   CLI::App app(
       "Headless run: DIR/telemetry.csv, commands.csv, events.csv, operator.txt, summary.json.\n"
-      "Exit 0 every check passed, 1 a check failed, 2 bad input or error.",
+      "Exit 0 every check passed, 1 a check failed (or what --fail-on names happened), 2 bad input or error.",
       "tiltops run");
   std::string procedure, scenario, duration, seed, operator_path, out, opm, telemetry_every;
   std::vector<std::string> answers;
@@ -44,6 +45,11 @@ int RunRunCommand(int argc, char** argv) {
                  "telemetry.csv: one row per this period instead of every 2-s frame (1m, 10m: a year's run "
                  "at 1m is 290 MB instead of 10 GB; the summary, journal and checks still see every frame)")
       ->type_name("DURATION");
+  std::string fail_on;  // issue 28
+  app.add_option("--fail-on", fail_on,
+                 "what fails the run besides the checks: red (a red alarm), unverified (a command failed "
+                 "verification), limits (any limit alarm), none; comma-separated (default: the scenario's fail_on)")
+      ->type_name("red,unverified,limits");
   app.add_flag("--no-journal", no_journal, "no session journal (session.db) in the run folder (what campaign runs do)");
   std::string from, at;  // issue 11
   app.add_option("--from", from, "branch a run: replay DIR's journal up to --at, then go on (new folder DIR-b1)")->type_name("DIR");
@@ -95,13 +101,19 @@ int RunRunCommand(int argc, char** argv) {
   o.opm_path = opm;
   o.strict_operator = strict_operator;
   o.journal = !no_journal;
+  if (app.count("--fail-on")) o.fail_on = control::ParseFailOn(fail_on, "run: --fail-on");
   if (!from.empty() || !at.empty()) ApplyBranchOptions(app, from, at, o);  // issue 11: branch_options.cpp
   const scripting::RunOutcome r = scripting::RunHeadless(o, std::cerr);
   // Bad input was reported as it was found (stderr); nothing ran, so no run line.
   if (r.exit_code == 2 && r.sim_s == 0.0) return 2;
   if (!quiet || r.exit_code != 0) {
-    fmt::print("{}: {} — {:.2f} d simulated in {:.2f} s ({:.0f}x real time), checks {} passed, {} failed\n",
-               r.exit_code == 0 ? "PASS" : r.exit_code == 1 ? "FAIL" : "ERROR", r.message, r.sim_s / 86400.0, r.wall_s,
+    // The verdict line (control/run_verdict.hpp): the result and the operational record.
+    const std::string verdict = !r.verdict_line.empty() ? r.verdict_line
+                                : r.exit_code == 0      ? "PASS"
+                                : r.exit_code == 1      ? "FAIL"
+                                                        : "ERROR";
+    fmt::print("{}: {} — {:.2f} d simulated in {:.2f} s ({:.0f}x real time), checks {} passed, {} failed\n", verdict,
+               r.message, r.sim_s / 86400.0, r.wall_s,
                r.wall_s > 0 ? r.sim_s / r.wall_s : 0.0, r.checks_passed, r.checks_failed);
     if (r.exit_code != 2 || r.sim_s > 0) fmt::print("run folder: {}\n", o.out_dir);
   }

@@ -8,6 +8,7 @@
 #include "console/help_view.hpp"
 #include "console/instructor_view.hpp"
 #include "console/key_bindings.hpp"
+#include "console/limits_view.hpp"
 #include "console/log_view.hpp"
 #include "console/procedure_view.hpp"
 #include "console/schedule_view.hpp"
@@ -96,6 +97,7 @@ PanelMetrics DrawScreen(Canvas& c, const Layout& L, const ViewModel& vm, const U
   } else {
     DrawStatusLine(c, L.status, overlay.message, overlay.message_error, g);
   }
+  if (overlay.limits) DrawLimits(c, {0, 0, L.width, L.height - 1}, vm, overlay.limits_selected, g);
   if (overlay.help) m.help_scroll = DrawHelp(c, {0, 0, L.width, L.height - 1}, HelpLines(ui.instructor), overlay.help_scroll, g);
   if (overlay.dialog != nullptr) DrawDialog(c, {0, 0, L.width, L.height}, *overlay.dialog, g);
   return m;

@@ -18,6 +18,8 @@ struct ScreenOverlay {
   const CommandLine* line = nullptr;    // drawn when open
   bool help = false;
   int help_scroll = 0;
+  bool limits = false;                  // issue 28: the Limits view
+  int limits_selected = 0;
   const DialogModel* dialog = nullptr;  // drawn when set
   std::string message;                  // the status line's message (else the key hints)
   bool message_error = false;

@@ -19,15 +19,6 @@ struct Piece {
 };
 using Line = std::vector<Piece>;
 
-Style LevelStyle(control::AlarmLevel level) {
-  switch (level) {
-    case control::AlarmLevel::kRed: return Style::kAlarm;
-    case control::AlarmLevel::kYellow: return Style::kWarn;
-    case control::AlarmLevel::kNone: break;
-  }
-  return Style::kNormal;
-}
-
 std::string Km(double v) { return std::isfinite(v) ? fmt::format("{:.1f} km", v) : "off Earth"; }
 std::string Db(double v) { return std::isfinite(v) ? fmt::format("{:.3f} dB", v) : "—"; }
 std::string Deg(double v, const Glyphs& g) {
@@ -88,6 +79,9 @@ std::vector<Line> ColumnLines(const ServicePanelModel& m, int width, const Glyph
   row("EIRP", Db(m.est.eirp_loss_dB), m.eirp_limit.level, Db(m.truth.eirp_loss_dB));
   row("pol", Deg(m.est.pol_error_deg, g), m.pol_limit.level, Deg(m.truth.pol_error_deg, g));
   out.push_back({{fmt::format("  loss {:.3f} dB  XPD {:.1f} dB", m.est.pol_loss_dB, m.est.xpd_dB), Style::kDim}});
+  if (m.show_truth) {
+    out.push_back({{fmt::format("  truth {:.3f} dB  XPD {:.1f} dB", m.truth.pol_loss_dB, m.truth.xpd_dB), Style::kTruth}});
+  }
   Line links = {{"links ", Style::kBold},
                 {fmt::format("{}/{}", m.links_kept, m.stations.size()),
                  m.links_kept < static_cast<int>(m.stations.size()) ? Style::kWarn : Style::kGood}};
@@ -168,7 +162,7 @@ std::string ServiceRecordText(const ServicePanelModel& m) {
                    "polarization {:.2f} deg from north\n",
                    m.target_lat_deg, m.target_lon_deg, m.target_given ? "given" : "the slot's sub-satellite point",
                    m.peak_eirp_dBW, m.beamwidth_deg, m.pol_angle_deg);
-  s += fmt::format("limits (watched from {:.0f} s): beam_err {}; eirp_loss {}; pol_err {}\n", m.settle_s,
+  s += fmt::format("limits (watched from {}): beam_err {}; eirp_loss {}; pol_err {}\n", FormatClock(m.settle_s),
                    limit(m.beam_limit, "km"), limit(m.eirp_limit, "dB"), limit(m.pol_limit, "deg"));
   if (!m.have_frame) return s + "no telemetry yet\n";
   beam("estimate", m.est);

@@ -43,6 +43,7 @@ StyleAttr AttrOf(Style s) {
     case Style::kGood: return {COLOR_GREEN, kDefault, A_NORMAL, A_NORMAL};
     case Style::kWarn: return {COLOR_YELLOW, kDefault, A_BOLD, A_BOLD};
     case Style::kAlarm: return {COLOR_WHITE, COLOR_RED, A_BOLD, A_REVERSE | A_BOLD};
+    case Style::kCaution: return {COLOR_BLACK, COLOR_YELLOW, A_BOLD, A_BOLD | A_UNDERLINE};
     case Style::kEst: return {COLOR_YELLOW, kDefault, A_BOLD, A_BOLD};
     case Style::kRef: return {COLOR_CYAN, kDefault, A_NORMAL, A_NORMAL};
     case Style::kTruth: return {COLOR_MAGENTA, kDefault, A_NORMAL, A_UNDERLINE};

@@ -106,10 +106,19 @@ void BuildAttitude(const control::Session& s, const UiState& ui, AttitudeModel& 
   m.rows[0].axis = "roll";
   m.rows[1].axis = "pitch";
   m.rows[2].axis = "yaw";
+  m.limits_from_s = s.limits().settle_s();
+  m.limits_watched = s.time() >= m.limits_from_s;
   const control::FrameRecord* f = s.latest();
   if (f == nullptr) return;
   m.have_frame = true;
   const control::FrameRecord& r = *f;
+  m.frame_age_s = s.time() - r[control::kChT];
+  m.stale = m.frame_age_s > kStaleFramePeriods * sc.sensors.telemetry_period_s;
+  // Where a value is against its limit, as the alarm board classifies it (watched or not:
+  // a value beyond its limit is coloured; the title says when the alarms begin).
+  const auto level = [&](control::LimitId id, double v) {
+    return s.limits().Classify(id, v, control::AlarmLevel::kNone);
+  };
   struct Channels {
     int meas, est, ref, err, sigma, truth, truth_err;
   };
@@ -133,6 +142,9 @@ void BuildAttitude(const control::Session& s, const UiState& ui, AttitudeModel& 
       row.truth = at(kAxes[i].truth);
       row.truth_err = at(kAxes[i].truth_err);
     }
+    constexpr std::array<control::LimitId, 3> kErrLimits = {control::kLimRollErr, control::kLimPitchErr,
+                                                             control::kLimYawErr};
+    row.err_level = level(kErrLimits[i], std::abs(row.err));
   }
   m.h_meas = r[control::kChHMeas];
   m.h_est = r[control::kChHEst];
@@ -149,7 +161,23 @@ void BuildAttitude(const control::Session& s, const UiState& ui, AttitudeModel& 
   long on = 0;
   for (size_t i = first; i < hist.size(); ++i) on += hist[i][control::kChTorquer] != 0.0 ? 1 : 0;
   m.torquer_duty = static_cast<double>(on) / static_cast<double>(std::max<size_t>(1, hist.size() - first));
-  if (sc.estimator.enabled) m.nis_mean = hist.Stats(control::kChNis, 60.0).mean;
+  m.pivot_level = level(control::kLimPivot, std::abs(m.pivot_deg));
+  m.wheel_level = level(control::kLimWheel, std::min(m.h_max - m.h_meas, m.h_meas - m.h_min));
+  if (!sc.estimator.enabled) return;
+  m.nis_mean = hist.Stats(control::kChNis, 60.0).mean;
+  if (std::isfinite(m.nis_mean)) {
+    m.nis_level = level(control::kLimNis, m.nis_mean);  // DIVERGING? follows the NIS now, not the board
+  } else if (m.stale) {
+    m.ekf_note = "no NIS: no telemetry for " + FormatAge(m.frame_age_s);
+  } else if (s.ekf().EarthSensorMasked(s.time())) {
+    m.ekf_note = "no NIS: Earth sensor masked, wheel speed only";
+  } else if (!std::isfinite(r[control::kChRollMeas]) || !std::isfinite(r[control::kChPitchMeas])) {
+    const double es_age = s.alarm_board().value_of(control::kLimEarthSensorAge);
+    m.ekf_note = "no NIS: Earth-sensor dropout" + (std::isfinite(es_age) ? " for " + FormatAge(es_age) : std::string()) +
+                 ", wheel speed only";
+  } else {
+    m.ekf_note = "no NIS in the last 60 s";
+  }
 }
 
 void BuildCharts(const control::Session& s, const UiState& ui, const BuildOptions& o, std::vector<ChartModel>& out) {
@@ -320,8 +348,9 @@ LogRow LogRowOf(const control::Event& e) {
   r.time = FormatClock(e.t_s);
   r.kind = std::string(control::ToString(e.kind));
   r.source = e.source;
-  r.text = e.text;
+  r.text = ScreenTimes(e.text);
   r.style = EventStyle(e.kind);
+  if (e.kind == control::EventKind::kAlarm) r.style = LevelStyle(control::AlarmLevelOfText(e.text));  // yellow is yellow
   return r;
 }
 
@@ -342,7 +371,8 @@ void BuildLog(const control::Session& s, size_t limit, std::vector<LogRow>& log,
   for (size_t i = first; i < ev.size(); ++i) log.push_back(LogRowOf(ev[i]));
   for (const control::Alarm& a : s.alarms()) {
     if (a.acknowledged && !a.active) continue;
-    alarms.push_back({a.t_raised, FormatClock(a.t_raised), a.key, a.text, a.active, a.acknowledged});
+    alarms.push_back({a.t_raised, FormatClock(a.t_raised), a.key, ScreenTimes(a.text), a.active, a.acknowledged, a.id,
+                      a.level});
   }
 }
 
@@ -366,7 +396,7 @@ std::vector<LogRow> BuildLogRows(const control::Session& session, size_t limit) 
 }
 
 std::string ScreenTimes(const std::string& message) {
-  static const std::regex kTime(R"((t=|time tag |now |until )(-?[0-9]+(\.[0-9]+)?) s\b)");
+  static const std::regex kTime(R"((t=|time tag |now |until |from |at )(-?[0-9]+(\.[0-9]+)?) s\b)");
   std::string out;
   auto last = message.cbegin();
   for (std::sregex_iterator it(message.begin(), message.end(), kTime), end; it != end; ++it) {
@@ -378,6 +408,26 @@ std::string ScreenTimes(const std::string& message) {
   }
   out.append(last, message.cend());
   return out;
+}
+
+Style LevelStyle(control::AlarmLevel level, Style normal) {
+  switch (level) {
+    case control::AlarmLevel::kRed: return Style::kAlarm;
+    case control::AlarmLevel::kYellow: return Style::kCaution;
+    case control::AlarmLevel::kNone: break;
+  }
+  return normal;
+}
+
+std::string FormatAge(double seconds) {
+  if (!std::isfinite(seconds)) return "?";
+  if (seconds < 120.0) return fmt::format("{:.0f} s", seconds);
+  if (seconds < 3600.0) return fmt::format("{:.0f} min", seconds / 60.0);
+  if (seconds < 86400.0) {
+    const long m = std::lround(seconds / 60.0);
+    return fmt::format("{} h {:02d} min", m / 60, m % 60);
+  }
+  return FormatClock(seconds);
 }
 
 const char* PanelName(Panel p) {
@@ -449,6 +499,7 @@ ViewModel BuildViewModel(const control::Session& session, const scripting::Proce
   BuildHistory(session, options.history_rows, vm.history);
   BuildLog(session, options.log_rows, vm.log, vm.alarms);
   vm.service = BuildServicePanel(session, ui.instructor && ui.show_truth);  // issue 14
+  vm.limits = control::LimitTable(session);  // issue 28
   if (ui.instructor && ui.show_instructor) vm.instructor = BuildInstructorModel(session);  // issue 11
   if (procedure != nullptr && procedure->state != scripting::ProcedureState::kNone) {
     vm.procedure.loaded = true;

@@ -15,6 +15,7 @@
 #include "console/canvas.hpp"
 #include "console/instructor_view.hpp"
 #include "console/service_model.hpp"
+#include "control/limits_table.hpp"
 #include "control/session.hpp"
 #include "scripting/procedure_engine.hpp"
 #include "util/time_grammar.hpp"
@@ -87,6 +88,7 @@ struct AttitudeRow {
   double sigma = kNoValue;        // EKF 1σ
   double truth = kNoValue;        // instructor only
   double truth_err = kNoValue;    // truth − ref, instructor only
+  control::AlarmLevel err_level = control::AlarmLevel::kNone;  // est − ref against its limit (roll_err, ...)
 };
 
 struct AttitudeModel {
@@ -103,8 +105,23 @@ struct AttitudeModel {
   double duty_window_s = 0.0;
   double nis_mean = kNoValue;
   bool pivot_held = false, torquer_held = false, pitch_held = false;
-  bool pivot_alarm = false, wheel_alarm = false, ekf_alarm = false;
+  bool pivot_alarm = false, wheel_alarm = false, ekf_alarm = false;  // their alarm is on the board, unacknowledged or active
+  // Issue 28: where each value is against its limit now (yellow/red as the alarm board draws them).
+  control::AlarmLevel pivot_level = control::AlarmLevel::kNone, wheel_level = control::AlarmLevel::kNone,
+                      nis_level = control::AlarmLevel::kNone;
+  // Staleness: the values are the latest frame's; older than a frame (a telemetry gap) they
+  // are marked, with their age.
+  double frame_age_s = 0.0;       // now − the latest frame's time
+  bool stale = false;             // frame_age_s beyond 1.5 telemetry periods
+  std::string ekf_note;           // why the NIS is blank: "Earth-sensor dropout 2 min: wheel speed only"
+  bool limits_watched = true;     // the pointing limits are watched (from settle_s on)
+  double limits_from_s = 0.0;     // settle_s
 };
+
+// Stale values: dim and "?" (issue 28); a frame more than this many periods old is stale.
+inline constexpr double kStaleFramePeriods = 1.5;
+// "12 s", "5 min", "2 h 03 min", "1d02:03:04" (an age for a stale mark or a note).
+std::string FormatAge(double seconds);
 
 struct SeriesModel {
   std::string name;
@@ -159,7 +176,13 @@ struct AlarmRow {
   double t_s = 0.0;
   std::string time, key, text;
   bool active = true, acknowledged = false;
+  int id = 0;                     // Alarm::id (`ack ID`, Enter on it)
+  control::AlarmLevel level = control::AlarmLevel::kRed;
 };
+
+// The style of a value or an alarm at `level`: red on the board's red, yellow on yellow
+// (issue 28: a yellow alarm is not drawn red); kNone: `normal`.
+Style LevelStyle(control::AlarmLevel level, Style normal = Style::kNormal);
 
 struct ProcedureModel {
   bool loaded = false;
@@ -180,6 +203,7 @@ struct ViewModel {
   ProcedureModel procedure;
   ServicePanelModel service;            // issue 14 (console/service_model.hpp)
   InstructorModel instructor;           // instructor mode only (issue 11)
+  std::vector<control::LimitRow> limits;  // issue 28: every limit (the Limits view)
 };
 
 struct BuildOptions {

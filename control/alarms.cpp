@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 
 namespace tiltops::control {
 
@@ -71,11 +73,32 @@ std::vector<Alarm>::iterator AlarmBoard::FindLimit(LimitId id) {
   return std::find_if(alarms_.begin(), alarms_.end(), [id](const Alarm& a) { return a.limit_id == id; });
 }
 
-AlarmChange AlarmBoard::Evaluate(double t, LimitId id, double value, const Limits& limits) {
+AlarmLevel AlarmLevelOfText(std::string_view text) {
+  const auto word = [&](std::string_view w) {
+    for (size_t at = text.find(w); at != std::string_view::npos; at = text.find(w, at + 1)) {
+      const bool start = at == 0 || std::isalpha(static_cast<unsigned char>(text[at - 1])) == 0;
+      const size_t end = at + w.size();
+      const bool stop = end >= text.size() || std::isalpha(static_cast<unsigned char>(text[end])) == 0;
+      if (start && stop) return true;
+    }
+    return false;
+  };
+  return word("yellow") && !word("red") ? AlarmLevel::kYellow : AlarmLevel::kRed;
+}
+
+AlarmChange AlarmBoard::Evaluate(double t, LimitId id, double value, const Limits& limits, bool watched) {
+  values_[static_cast<size_t>(id)] = value;
+  watched_[static_cast<size_t>(id)] = watched;
+  if (!watched) value = std::numeric_limits<double>::quiet_NaN();
   auto it = FindLimit(id);
   if (it == alarms_.end() && std::isnan(value)) return {};
   const AlarmLevel now = (it != alarms_.end() && it->active) ? it->level : AlarmLevel::kNone;
   const AlarmLevel level = limits.Classify(id, value, now);
+  if (it != alarms_.end() && it->active && !std::isnan(value) && value != it->value) {
+    // The text says what holds now ("telemetry 600 s old"), not what held at the onset.
+    it->text = AlarmText(id, it->level, value, it->limit);
+    if (!it->procedure.empty()) it->text += " → procedure " + it->procedure;
+  }
   if (it != alarms_.end()) it->value = value;
   if (level == now) return {};
   if (level == AlarmLevel::kNone) {  // cleared
@@ -127,11 +150,24 @@ int AlarmBoard::Acknowledge() {
     }
   }
   std::erase_if(alarms_, [](const Alarm& a) { return a.acknowledged && !a.active; });
+  Reindex();
+  return n;
+}
+
+bool AlarmBoard::Acknowledge(int id) {
+  const auto it = std::find_if(alarms_.begin(), alarms_.end(), [id](const Alarm& a) { return a.id == id; });
+  if (it == alarms_.end() || it->acknowledged) return false;
+  it->acknowledged = true;
+  if (!it->active) alarms_.erase(it);
+  Reindex();
+  return true;
+}
+
+void AlarmBoard::Reindex() {
   on_board_.fill(false);
   for (const Alarm& a : alarms_) {
     if (a.limit_id >= 0) on_board_[static_cast<size_t>(a.limit_id)] = true;
   }
-  return n;
 }
 
 int AlarmBoard::unacknowledged() const {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -311,11 +312,7 @@ void Journal::Submit(const Session& session, bool last) {
       s.Int(5, c.passed ? 1 : 0);
       s.Int(6, c.fatal ? 1 : 0);
     }
-    for (const Alarm& a : session.alarms()) {
-      auto it = alarm_state_.find(a.id);
-      const std::pair<bool, bool> state{a.active, a.acknowledged};
-      if (it != alarm_state_.end() && it->second == state) continue;
-      alarm_state_[a.id] = state;
+    const auto write_alarm = [this](const Alarm& a) {
       Row& s = Add(upsert_alarm_);
       s.Int(1, a.id);
       s.Text(2, a.key);
@@ -323,6 +320,29 @@ void Journal::Submit(const Session& session, bool last) {
       s.Double(4, a.t_raised);
       s.Int(5, a.active ? 1 : 0);
       s.Int(6, a.acknowledged ? 1 : 0);
+    };
+    std::set<int> on_board;
+    for (const Alarm& a : session.alarms()) {
+      on_board.insert(a.id);
+      auto it = alarm_state_.find(a.id);
+      if (it != alarm_state_.end() && it->second.active == a.active && it->second.acknowledged == a.acknowledged &&
+          it->second.t_raised == a.t_raised && it->second.text == a.text) {
+        continue;
+      }
+      alarm_state_[a.id] = a;
+      write_alarm(a);
+    }
+    // Dropped from the board since the last flush: acknowledged and cleared.
+    for (auto it = alarm_state_.begin(); it != alarm_state_.end();) {
+      if (on_board.contains(it->first)) {
+        ++it;
+        continue;
+      }
+      Alarm& dropped = it->second;
+      dropped.active = false;
+      dropped.acknowledged = true;
+      write_alarm(dropped);
+      it = alarm_state_.erase(it);
     }
     for (const auto& row : tlm_pending_) {
       Row& s = Add(insert_tlm_);

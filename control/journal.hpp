@@ -32,6 +32,7 @@
 
 #include "control/batch_worker.hpp"
 #include "control/command.hpp"
+#include "control/alarms.hpp"
 #include "control/event_log.hpp"
 
 struct sqlite3;
@@ -192,7 +193,9 @@ class Journal {
   int last_command_seen_ = 0;  // the newest command id written
   std::deque<Command> retiring_;  // retired, not yet in a batch (oldest first)
   static constexpr size_t kRetiringPerBatch = 512;
-  std::map<int, std::pair<bool, bool>> alarm_state_;  // id → (active, acknowledged) written
+  // id → the alarm as last written: a row changes when the board's does, and an alarm the
+  // board dropped (acknowledged and cleared) gets its last state written (issue 28).
+  std::map<int, Alarm> alarm_state_;
   std::vector<std::vector<double>> tlm_pending_;
   double next_tlm_t_ = 0.0;
   std::chrono::steady_clock::time_point last_flush_;

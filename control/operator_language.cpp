@@ -1,6 +1,7 @@
 #include "control/operator_language.hpp"
 
 #include <fmt/format.h>
+#include "control/limits_table.hpp"  // issue 28
 #include "control/orbit_knowledge.hpp"  // issue 13
 
 #include <algorithm>
@@ -73,7 +74,7 @@ int ParseCommandId(const std::string& word) {
 
 // A parsed line: what it does, without doing it.
 struct Parsed {
-  enum class Verb { kHold, kRelease, kCommand, kTorquerMode, kCancel, kSchedule, kAck, kProc, kNote, kAnswer, kOrbitUpdate, kLimit, kMark } verb;
+  enum class Verb { kHold, kRelease, kCommand, kTorquerMode, kCancel, kSchedule, kAck, kProc, kNote, kAnswer, kOrbitUpdate, kLimit, kLimitList, kMark } verb;
   std::vector<Axis> axes;
   CommandRequest request;
   bool torquer_auto = false;
@@ -233,9 +234,10 @@ Parsed Parse(const std::string& line, double now) {
     }
     p.verb = Parsed::Verb::kSchedule;
     p.schedule_on = w[2] == "auto";
-  } else if (v == "ack") {
-    if (w.size() != 1) throw std::invalid_argument("ack takes no arguments");
+  } else if (v == "ack") {  // issue 28: `ack` every alarm, `ack ID` one
+    if (w.size() > 2) throw std::invalid_argument("ack takes at most an alarm id, e.g. ack or ack 3");
     p.verb = Parsed::Verb::kAck;
+    if (w.size() == 2) p.cancel_id = ParseCommandId(w[1]);
   } else if (v == "proc") {
     if (w.size() != 2 || (w[1] != "pause" && w[1] != "resume" && w[1] != "step" && w[1] != "abort")) {
       throw std::invalid_argument("proc needs pause, resume, step or abort");
@@ -254,6 +256,17 @@ Parsed Parse(const std::string& line, double now) {
     p.text = w[2];
   } else if (v == "limit") {
     // limit NAME yellow|red VALUE|off   (VALUE in the limit's unit: deg, N·m·s, s)
+    // limit, limit list, limit NAME: the table (issue 28, control/limits_table.hpp)
+    if (w.size() <= 2) {
+      p.verb = Parsed::Verb::kLimitList;
+      if (w.size() == 2 && w[1] != "list") {
+        const auto id = FindLimit(w[1]);
+        if (!id) throw std::invalid_argument("unknown limit '" + w[1] + "' (" + LimitNames() + ")");
+        p.limit = *id;
+        p.text = w[1];
+      }
+      return p;
+    }
     if (w.size() != 4) throw std::invalid_argument("limit needs NAME yellow|red VALUE|off, e.g. limit yaw_err red 0.4");
     const auto id = FindLimit(w[1]);
     if (!id) throw std::invalid_argument("unknown limit '" + w[1] + "' (" + LimitNames() + ")");
@@ -334,6 +347,12 @@ OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, Pr
       session.SetPivotAutoschedule(p.schedule_on, op, "operator");
       return {true, p.schedule_on ? "ground loop schedules pivot pairs" : "ground loop pivot schedule off"};
     case Parsed::Verb::kAck: {
+      if (p.cancel_id > 0) {
+        if (!session.AcknowledgeAlarm(p.cancel_id)) {
+          return {false, fmt::format("no unacknowledged alarm {} (the board: Limits view or :limit)", p.cancel_id)};
+        }
+        return {true, fmt::format("alarm {} acknowledged", p.cancel_id)};
+      }
       const int n = session.AcknowledgeAlarms();
       return {true, fmt::format("{} alarm(s) acknowledged", n)};
     }
@@ -351,6 +370,8 @@ OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, Pr
         session.Log(EventKind::kError, "operator", std::string("orbit update: ") + e.what());
         return {false, e.what()};
       }
+    case Parsed::Verb::kLimitList:
+      return {true, LimitTableText(LimitTable(session), p.text.empty() ? std::nullopt : std::optional(p.limit))};
     case Parsed::Verb::kLimit:
       try {
         session.SetLimit(p.limit, p.limit_level, p.limit_value, "operator");
@@ -439,13 +460,14 @@ std::string OperatorLanguageHelp() {
          "cancel ID                        cancel a planned command\n"
          "insert TIME COMMAND              a time-tagged command (TIME: +HH:MM:SS, 5400, 1.5h)\n"
          "schedule pivot auto|off          the ground loop's own pivot schedule\n"
-         "ack                              acknowledge alarms\n"
+         "ack [ID]                         acknowledge every alarm, or alarm ID\n"
          "proc pause|resume|step|abort     control the running procedure\n"
          "answer KEY [VALUE...]            answer the procedure's ask/confirm prompt KEY (no VALUE: its default)\n"
          "note TEXT                        write a note into the log\n"
          "mark NAME                        a named point of the session (rewind NAME comes back to it)\n"
          "orbit update FILE.opm            replace the ground's orbit knowledge (CCSDS OPM)\n"
 
+         "limit [list|NAME]                every limit: levels, watched from, state, value\n"
          "limit NAME yellow|red VALUE|off  change an alarm limit (roll_err, pitch_err, yaw_err deg; pivot deg;\n"
          "                                 wheel N·m·s margin; nis; tlm_age s; schedule s left)\n";
 }

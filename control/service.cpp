@@ -133,7 +133,7 @@ BeamGeometry ServiceModel::Geometry(double t_s, const sim::CartesianState& s_eci
   return g;
 }
 
-BeamSample ServiceModel::Beam(const BeamGeometry& g, const Attitude321& attitude, bool polarization_losses) const {
+BeamSample ServiceModel::Beam(const BeamGeometry& g, const Attitude321& attitude) const {
   const Eigen::Matrix3d body_eci = g.orbit_eci * DcmFromEuler(attitude).transpose();  // BodyAxesInEci
   const Eigen::Matrix3d B = g.eci_to_ecef * body_eci;
   const Eigen::Vector3d bore = -B.col(0);
@@ -156,7 +156,6 @@ BeamSample ServiceModel::Beam(const BeamGeometry& g, const Attitude321& attitude
   const Eigen::Vector3d p_t = p - p.dot(k) * k;
   const double delta = std::remainder(std::atan2(p_t.dot(g.h), p_t.dot(g.v)) - params_.pol_angle_rad, kPi);
   out.pol_error_deg = deg(delta);
-  if (!polarization_losses) return out;
   out.pol_loss_dB = -20.0 * std::log10(std::abs(std::cos(delta)));
   const double t = std::abs(std::tan(delta));
   out.xpd_dB = t > 0.0 ? std::min(kXpdCap_dB, -20.0 * std::log10(t)) : kXpdCap_dB;
@@ -294,7 +293,7 @@ StationSample ServiceMonitor::SampleOf(const sim::StationParams& st, const Stati
 void ServiceMonitor::UpdateWith(double t_s, const TimeGeometry& tg, const Attitude321& truth,
                                 const Attitude321& estimate) {
   truth_ = model_.Beam(tg.beam, truth);
-  estimate_ = model_.Beam(tg.beam, estimate, false);
+  estimate_ = model_.Beam(tg.beam, estimate);
   const auto& list = model_.params().stations;
   for (size_t i = 0; i < list.size(); ++i) {
     const sim::StationParams& st = list[i];
@@ -338,7 +337,8 @@ void ServiceMonitor::AddTo(Window& w, const BeamSample& t, const BeamSample& e, 
 }
 
 std::vector<std::string> ServiceMonitor::Columns() const {
-  std::vector<std::string> c = {"beam_lat_deg", "beam_lon_deg", "pol_loss_dB", "xpd_dB"};  // truth
+  std::vector<std::string> c = {"beam_lat_deg", "beam_lon_deg", "pol_loss_dB", "xpd_dB",  // truth
+                                "pol_loss_est_dB", "xpd_est_dB"};                         // estimate
   for (const sim::StationParams& st : model_.params().stations) {
     for (const char* suffix : {"_az_deg", "_el_deg", "_range_km", "_loss_dB", "_link"}) c.push_back(st.name + suffix);
   }
@@ -347,7 +347,8 @@ std::vector<std::string> ServiceMonitor::Columns() const {
 
 void ServiceMonitor::ValuesInto(std::vector<double>& v) const {
   v.clear();
-  v.insert(v.end(), {truth_.lat_deg, truth_.lon_deg, truth_.pol_loss_dB, truth_.xpd_dB});
+  v.insert(v.end(), {truth_.lat_deg, truth_.lon_deg, truth_.pol_loss_dB, truth_.xpd_dB, estimate_.pol_loss_dB,
+                     estimate_.xpd_dB});
   for (const StationSample& s : stations_) {
     v.insert(v.end(), {s.az_deg, s.el_deg, s.range_km, s.loss_dB, s.link ? 1.0 : 0.0});
   }

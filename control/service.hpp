@@ -100,9 +100,8 @@ class ServiceModel {
 
   BeamSample Beam(double t_s, const sim::CartesianState& s_eci, const Attitude321& attitude) const;
   BeamGeometry Geometry(double t_s, const sim::CartesianState& s_eci) const;
-  // The same sample as Beam(t, s, a) from the frame's geometry; without `polarization_losses`
-  // pol_loss_dB and xpd_dB are left 0 (the estimate's are not recorded).
-  BeamSample Beam(const BeamGeometry& g, const Attitude321& attitude, bool polarization_losses = true) const;
+  // The same sample as Beam(t, s, a) from the frame's geometry.
+  BeamSample Beam(const BeamGeometry& g, const Attitude321& attitude) const;
   const sim::Ephemeris& ephemeris() const { return ephemeris_; }
   const sim::ServiceParams& params() const { return params_; }
   double target_lat_rad() const { return target_lat_; }
@@ -149,7 +148,8 @@ class ServiceMonitor {
   const ServiceModel& model() const { return model_; }
 
   // The telemetry.csv columns after the channels: the truth's beam intercept (beam_lat_deg,
-  // beam_lon_deg), pol_loss_dB, xpd_dB, then per station <name>_az_deg, _el_deg, _range_km,
+  // beam_lon_deg), pol_loss_dB, xpd_dB, the estimate's pol_loss_est_dB, xpd_est_dB (what the
+  // operator's Service panel shows), then per station <name>_az_deg, _el_deg, _range_km,
   // _loss_dB, _link; and their values for the latest frame, in the same order.
   std::vector<std::string> Columns() const;
   // Into `v` (cleared first; the session reuses one buffer a frame).

@@ -148,6 +148,16 @@ int Session::AcknowledgeAlarms() {
   return n;
 }
 
+bool Session::AcknowledgeAlarm(int id) {
+  std::string text;
+  for (const Alarm& a : alarms_.alarms()) {
+    if (a.id == id) text = a.text;
+  }
+  if (!alarms_.Acknowledge(id)) return false;
+  Log(EventKind::kOperator, "operator", fmt::format("acknowledged alarm {}: {}", id, text));
+  return true;
+}
+
 void Session::SetLimit(LimitId id, AlarmLevel level, double value, const std::string& origin) {
   limits_.Set(id, level, value);
   Log(EventKind::kOperator, origin, "limit " + limits_.Describe(id));
@@ -375,23 +385,23 @@ void Session::ProcessFrame() {
 }
 
 void Session::CheckLimits(const FrameRecord* r) {
-  auto check = [&](LimitId id, double value) {
-    const AlarmChange c = alarms_.Evaluate(t_, id, value, limits_);
+  auto check = [&](LimitId id, double value, bool watched = true) {
+    const AlarmChange c = alarms_.Evaluate(t_, id, value, limits_, watched);
     if (c.kind == AlarmChange::Kind::kRaised) Log(EventKind::kAlarm, "session", c.text);
     if (c.kind == AlarmChange::Kind::kCleared) Log(EventKind::kInfo, "session", c.text);
   };
   if (r != nullptr) {
     const bool settled = t_ >= limits_.settle_s();
-    check(kLimRollErr, settled ? std::abs((*r)[kChRollEstErr]) : kNaN);
-    check(kLimPitchErr, settled ? std::abs((*r)[kChPitchEstErr]) : kNaN);
-    check(kLimYawErr, settled ? std::abs((*r)[kChYawEstErr]) : kNaN);
+    check(kLimRollErr, std::abs((*r)[kChRollEstErr]), settled);
+    check(kLimPitchErr, std::abs((*r)[kChPitchEstErr]), settled);
+    check(kLimYawErr, std::abs((*r)[kChYawEstErr]), settled);
     check(kLimPivot, std::abs((*r)[kChPivot]));
     const auto& sc = scenario_.spacecraft;
     check(kLimWheel, std::min(sc.h_max_Nms - (*r)[kChHMeas], (*r)[kChHMeas] - sc.h_min_Nms));
     check(kLimNis, nis_window_.full() ? nis_window_.mean() : kNaN);
-    check(kLimBeamErr, settled ? (*r)[kChBeamErrEst] : kNaN);  // issue 14: the operator's service view
-    check(kLimEirpLoss, settled ? (*r)[kChEirpLossEst] : kNaN);
-    check(kLimPolErr, settled ? std::abs((*r)[kChPolErrEst]) : kNaN);
+    check(kLimBeamErr, (*r)[kChBeamErrEst], settled);  // issue 14: the operator's service view
+    check(kLimEirpLoss, (*r)[kChEirpLossEst], settled);
+    check(kLimPolErr, std::abs((*r)[kChPolErrEst]), settled);
   }
   check(kLimTlmAge, std::isfinite(last_frame_t_) ? t_ - last_frame_t_ : kNaN);
   check(kLimSchedule, ScheduleRemaining());

@@ -212,6 +212,8 @@ class Session {
   const AlarmBoard& alarm_board() const { return alarms_; }
   int unacknowledged_alarms() const { return alarms_.unacknowledged(); }
   int AcknowledgeAlarms();  // returns how many were acknowledged
+  // Acknowledges alarm `id` (Alarm::id): false when no unacknowledged alarm has it.
+  bool AcknowledgeAlarm(int id);
   const Limits& limits() const { return limits_; }
   // Changes one level of a limit (deg, N·m·s, s as in control/limits.hpp); throws
   // std::invalid_argument naming what is wrong. Logged; takes effect at the next check.

@@ -192,7 +192,8 @@ std::string Session::SummaryJson(double wall_s, const Json& extra) const {
   facts.requested_s = t_;
   facts.simulated_s = t_;
   facts.checks_failed = failed_checks();
-  return SummaryJson(wall_s, extra, DecideVerdict(facts), facts);
+  const RunVerdict verdict = DecideVerdict(facts, *this);  // with the operational record
+  return SummaryJson(wall_s, extra, verdict, facts);
 }
 
 std::string Session::SummaryJson(double wall_s, const Json& extra, const RunVerdict& verdict,

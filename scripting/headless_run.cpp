@@ -201,7 +201,8 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
     session->Log(control::EventKind::kInfo, "session",
                  "interrupted by " + control::SignalName(facts.signal) + "; the run folder is written");
   }
-  control::RunVerdict verdict = control::DecideVerdict(facts);
+  facts.fail_on = o.fail_on;  // issue 28: the operational record beside the checks
+  control::RunVerdict verdict = control::DecideVerdict(facts, *session);
   try {
     nlohmann::ordered_json extra = engine ? engine->Summary() : nlohmann::ordered_json::object();
     if (o.branch) extra["branch"] = BranchSummary(*o.branch);  // issue 11
@@ -217,6 +218,7 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
   if (!facts.write_failure.empty()) log << "tiltops run: " << facts.write_failure << "\n";
   out.exit_code = verdict.exit_code;
   out.result = verdict.result;
+  out.verdict_line = verdict.line;
   out.operator_rejected = facts.operator_rejected;
   if (verdict.result == "pass") {
     out.message = "ok";

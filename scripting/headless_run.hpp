@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "control/run_verdict.hpp"
 #include "scripting/branch_point.hpp"
 
 namespace tiltops::control {
@@ -45,6 +46,7 @@ struct RunOptions {
   std::string scenario_name;    // its name for messages and `extends` (default "inline")
   bool stop_when_done = false;  // end the run when the procedure ends
   bool strict_operator = false; // a rejected operator line ends the run: exit 2 (CI)
+  std::optional<control::FailOn> fail_on;  // issue 28 --fail-on; unset: the scenario's fail_on
   int instruction_limit = 0;    // 0: the engine's default
   // Issue 11: a branch (`tiltops run --from DIR --at T`): the parent's inputs before T are
   // replayed first (operator_path's lines must be at T or later), prompts wait as the parent's
@@ -69,6 +71,7 @@ struct RunOutcome {
   std::string procedure_traceback;
   std::string result;           // summary.json's "result": pass, fail, aborted, interrupted, error
   int operator_rejected = 0;    // operator lines the session refused
+  std::string verdict_line;     // "PASS with 2 red alarms, 4 commands failed verification"
 };
 
 // Never throws for bad input: reports it in the outcome (exit code 2) and on `log`.

@@ -3,7 +3,9 @@
 #include "scripting/scenario_schema.hpp"
 
 #include <filesystem>
+#include <stdexcept>
 
+#include "control/run_verdict.hpp"
 #include "sim/scenario_validation.hpp"
 #include "sim/units.hpp"
 
@@ -283,6 +285,18 @@ void ReadTop(Reader& top, const std::string& default_name, sim::Scenario& s) {
                                 : static_cast<std::uint64_t>(seed->number);
     } else {
       top.WrongType("seed", *seed, "an integer >= 0");
+    }
+  }
+  if (const Value* f = top.Get("fail_on")) {  // issue 28: control/run_verdict.hpp
+    if (f->kind != Value::Kind::kString) {
+      top.WrongType("fail_on", *f, "a string such as \"red,unverified\"");
+    } else {
+      try {
+        control::ParseFailOn(f->string, "fail_on");
+        s.fail_on = f->string;
+      } catch (const std::invalid_argument& e) {
+        top.Invalid("fail_on", *f, "red, unverified, limits or none, separated by commas", e.what());
+      }
     }
   }
   if (const Value* d = top.Get("duration")) {

@@ -222,6 +222,7 @@ struct Scenario {
   ServiceParams service;
   std::vector<LimitSetting> limits;
   std::vector<FaultSpec> faults;  // issue 11: scheduled faults (truth only; sim/faults.hpp)
+  std::string fail_on;  // issue 28: what fails a run besides the checks (control::ParseFailOn)
 };
 
 }  // namespace tiltops::sim

@@ -11,3 +11,8 @@ if(TILTOPS_TMUX)
 else()
   message(STATUS "tmux not found: the console end-to-end test (console_e2e) is not registered")
 endif()
+
+# Issue 28: the verdict line and summary.json carry the operational record; --fail-on.
+add_test(NAME console_verdict COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/console/verdict_e2e.sh $<TARGET_FILE:tiltops>
+                                      ${PROJECT_SOURCE_DIR})
+set_tests_properties(console_verdict PROPERTIES LABELS "console;e2e" TIMEOUT 180)

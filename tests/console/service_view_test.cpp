@@ -7,6 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -20,8 +24,10 @@
 #include "console/service_view.hpp"
 #include "console/view_model.hpp"
 #include "control/operator_language.hpp"
+#include "control/recorder.hpp"
 #include "control/session.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "scratch_dir.hpp"
 
 namespace tiltops::console {
 namespace {
@@ -98,6 +104,53 @@ TEST_F(ServiceViewTest, TheModelIsTheEstimatesServiceAndTruthOnlyForAnInstructor
   m = BuildViewModel(session, nullptr, ui).service;
   EXPECT_EQ(m.truth.beam_error_km, mon.truth().beam_error_km);
   EXPECT_EQ(m.truth.pol_error_deg, f[control::kChPolErr]);
+}
+
+// Issue 28: every number the panel shows is the one its frame's telemetry.csv row holds
+// (the estimate's polarization losses were 0 on the screen and absent from the file).
+TEST(ServiceFileTest, ThePanelsLossesAndXpdAreTheFramesTelemetryCsvColumns) {
+  const std::filesystem::path dir = testing::ProcessScratch("service-file") / "run";
+  control::Session s{scripting::LoadScenarioFile(scripting::DefaultScenarioPath())};
+  auto recorder = std::make_unique<control::Recorder>(dir.string());
+  recorder->SetThreadedWriter(false);
+  s.AttachRecorder(std::move(recorder));
+  ASSERT_TRUE(s.AdvanceTo(2 * 3600.0).ok());
+  s.recorder()->Flush();
+  std::ifstream in(dir / "telemetry.csv");
+  std::string header, line, last;
+  ASSERT_TRUE(std::getline(in, header));
+  while (std::getline(in, line)) last = line;
+  const auto split = [](const std::string& l) {
+    std::vector<std::string> out;
+    std::stringstream ss(l);
+    for (std::string cell; std::getline(ss, cell, ',');) out.push_back(cell);
+    return out;
+  };
+  const std::vector<std::string> names = split(header), cells = split(last);
+  ASSERT_EQ(names.size(), cells.size());
+  std::map<std::string, double> row;
+  for (size_t i = 0; i < names.size(); ++i) row[names[i]] = std::stod(cells[i]);
+  ASSERT_EQ(row.at("t_s"), s.time());
+  UiState ui;
+  ui.instructor = ui.show_truth = true;
+  const ServicePanelModel m = BuildViewModel(s, nullptr, ui).service;
+  EXPECT_NEAR(m.est.pol_loss_dB, row.at("pol_loss_est_dB"), 5e-5);
+  EXPECT_NEAR(m.est.xpd_dB, row.at("xpd_est_dB"), 5e-5);
+  EXPECT_NEAR(m.truth.pol_loss_dB, row.at("pol_loss_dB"), 5e-5);
+  EXPECT_NEAR(m.truth.xpd_dB, row.at("xpd_dB"), 5e-5);
+  EXPECT_NEAR(m.est.pol_error_deg, row.at("pol_error_est_deg"), 5e-6);
+  EXPECT_NEAR(m.est.eirp_loss_dB, row.at("eirp_loss_est_dB"), 5e-6);
+  // Not the 0 they were: a polarization error costs something and the XPD is finite.
+  EXPECT_GT(m.est.pol_loss_dB, 0.0);
+  EXPECT_GT(m.est.xpd_dB, 0.0);
+  EXPECT_NEAR(m.est.xpd_dB, std::min(99.0, -20.0 * std::log10(std::abs(std::tan(m.est.pol_error_deg * std::numbers::pi / 180.0)))),
+              1e-6);
+  // And the screen shows them, the truth's beside the estimate's for the instructor.
+  ui.lower_tab = Panel::kService;
+  const std::string text = Render(s, ui, 80, 24);
+  EXPECT_TRUE(Contains(text, fmt::format("XPD {:.1f} dB", m.est.xpd_dB))) << text;
+  EXPECT_TRUE(Contains(text, fmt::format("truth {:.3f} dB  XPD {:.1f} dB", m.truth.pol_loss_dB, m.truth.xpd_dB)))
+      << text;
 }
 
 TEST_F(ServiceViewTest, BeforeTheFirstFrameThereIsNothingToShow) {
