@@ -6,6 +6,7 @@
 
 #include "console/keys.hpp"
 #include "control/operator_language.hpp"
+#include "sim/fault_spec.hpp"
 
 namespace tiltops::console {
 namespace {
@@ -25,7 +26,7 @@ std::string U8(const std::u32string& s) {
 }
 
 // Keywords by the words before them.
-std::vector<std::string> Keywords(const std::vector<std::string>& before) {
+std::vector<std::string> Keywords(const std::vector<std::string>& before, bool instructor) {
   static const std::map<std::string, std::vector<std::string>> kSecond = {
       {"hold", {"pivot", "pitch", "torquer", "all"}},
       {"release", {"pivot", "pitch", "torquer", "all"}},
@@ -40,12 +41,23 @@ std::vector<std::string> Keywords(const std::vector<std::string>& before) {
   if (before.empty()) {
     std::vector<std::string> all = control::OperatorCommandWords();
     for (const std::string& w : ConsoleCommandWords()) all.push_back(w);
+    if (instructor) all.emplace_back("fault");  // the instructor language (control/instructor_language.hpp)
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
     return all;
+  }
+  if (instructor && before[0] == "fault") {
+    if (before.size() == 1) {
+      std::vector<std::string> kinds = {"clear", "list"};
+      for (const sim::FaultKindInfo& k : sim::FaultKinds()) kinds.emplace_back(k.name);
+      return kinds;
+    }
+    return before[1] == "clear" || before[1] == "list" ? std::vector<std::string>{} : std::vector<std::string>{"at", "for"};
   }
   if (before[0] == "insert") {
     // insert TIME COMMAND...: complete the command after the time.
     if (before.size() == 2) return {"pivot", "torquer", "pitch"};
-    if (before.size() >= 3) return Keywords(std::vector<std::string>(before.begin() + 2, before.end()));
+    if (before.size() >= 3) return Keywords(std::vector<std::string>(before.begin() + 2, before.end()), false);
     return {};
   }
   if (before.size() == 1) {
@@ -64,7 +76,7 @@ std::vector<std::string> Keywords(const std::vector<std::string>& before) {
 
 std::vector<std::string> ConsoleCommandWords() { return {"help", "quit", "warp", "window", "rewind"}; }
 
-std::vector<std::string> CompletionCandidates(const std::string& before_cursor) {
+std::vector<std::string> CompletionCandidates(const std::string& before_cursor, bool instructor) {
   std::vector<std::string> words = Words(before_cursor);
   std::string partial;
   if (!before_cursor.empty() && before_cursor.back() != ' ' && !words.empty()) {
@@ -72,7 +84,7 @@ std::vector<std::string> CompletionCandidates(const std::string& before_cursor) 
     words.pop_back();
   }
   std::vector<std::string> out;
-  for (const std::string& k : Keywords(words)) {
+  for (const std::string& k : Keywords(words, instructor)) {
     if (k.rfind(partial, 0) == 0) out.push_back(k);
   }
   return out;
@@ -92,8 +104,15 @@ void CommandLine::StartReverseSearch() {
   candidates_.clear();
 }
 
+void CommandLine::OpenReverseSearch() {
+  Open();
+  StartReverseSearch();
+  close_on_cancel_ = true;
+}
+
 void CommandLine::Close() {
   open_ = false;
+  close_on_cancel_ = false;
   reverse_search_.Stop();
   text_.clear();
   cursor_ = 0;
@@ -121,7 +140,7 @@ void CommandLine::Edited() {
 
 void CommandLine::Complete() {
   const std::string before = U8(text_.substr(0, cursor_));
-  const std::vector<std::string> c = CompletionCandidates(before);
+  const std::vector<std::string> c = CompletionCandidates(before, instructor_);
   candidates_.clear();
   if (c.empty()) return;
   std::string partial;
@@ -152,6 +171,8 @@ void CommandLine::Complete() {
 CommandLine::Action CommandLine::HandleKey(int k) {
   if (reverse_search_.active()) {  // issue 11: Ctrl-R owns the keys until taken or cancelled
     const HistorySearch::Result r = reverse_search_.HandleKey(k, history_);
+    if (r == HistorySearch::Result::kCancel && close_on_cancel_) return Action::kCancel;  // nothing left behind
+    if (r == HistorySearch::Result::kTake) close_on_cancel_ = false;
     if (r != HistorySearch::Result::kNone) {
       SetText(r == HistorySearch::Result::kTake ? reverse_search_.taken() : reverse_search_.saved());
       if (k == key::kHome) cursor_ = 0;
@@ -210,23 +231,32 @@ CommandLine::Action CommandLine::HandleKey(int k) {
       return Action::kNone;
     }
     case key::kUp:
-    case key::Ctrl('p'):
-      if (history_pos_ > 0) {
-        if (history_pos_ == history_.size()) typed_ = text_;
-        text_ = U32(history_[--history_pos_]);
+    case key::Ctrl('p'): {
+      // vim's : history: only the lines that begin with what was typed before browsing.
+      if (history_pos_ == history_.size()) typed_ = text_;
+      const std::string prefix = U8(typed_);
+      for (size_t i = history_pos_; i > 0; --i) {
+        if (history_[i - 1].rfind(prefix, 0) != 0) continue;
+        history_pos_ = i - 1;
+        text_ = U32(history_[history_pos_]);
         cursor_ = text_.size();
         Edited();
+        break;
       }
       return Action::kNone;
+    }
     case key::kDown:
-    case key::Ctrl('n'):
-      if (history_pos_ < history_.size()) {
-        ++history_pos_;
-        text_ = history_pos_ == history_.size() ? typed_ : U32(history_[history_pos_]);
-        cursor_ = text_.size();
-        Edited();
-      }
+    case key::Ctrl('n'): {
+      if (history_pos_ >= history_.size()) return Action::kNone;
+      const std::string prefix = U8(typed_);
+      size_t i = history_pos_ + 1;
+      while (i < history_.size() && history_[i].rfind(prefix, 0) != 0) ++i;
+      history_pos_ = i;
+      text_ = i == history_.size() ? typed_ : U32(history_[i]);
+      cursor_ = text_.size();
+      Edited();
       return Action::kNone;
+    }
     default:
       if (k >= 0x20 && k < key::kNamed && k != 0x7f) {
         text_.insert(cursor_++, 1, static_cast<char32_t>(k));

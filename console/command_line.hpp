@@ -15,8 +15,9 @@ namespace tiltops::console {
 
 // Console-only words of the : line (not recorded; they do not change the session).
 std::vector<std::string> ConsoleCommandWords();
-// What Tab may complete the last (partial) word of `before_cursor` to.
-std::vector<std::string> CompletionCandidates(const std::string& before_cursor);
+// What Tab may complete the last (partial) word of `before_cursor` to: every command of the
+// station's role (an instructor's `fault` lines too).
+std::vector<std::string> CompletionCandidates(const std::string& before_cursor, bool instructor = false);
 
 class CommandLine {
  public:
@@ -41,6 +42,11 @@ class CommandLine {
   const std::vector<std::string>& history() const { return history_; }
   // Ctrl-R (issue 11): the reverse incremental search of the history (history_search.hpp).
   void StartReverseSearch();
+  // Ctrl-R from normal mode: the line opens for the search alone, and Esc closes it again
+  // (no empty : line left behind).
+  void OpenReverseSearch();
+  // Tab completes the instructor's commands too.
+  void set_instructor(bool on) { instructor_ = on; }
   const HistorySearch& reverse_search() const { return reverse_search_; }
 
  private:
@@ -57,6 +63,8 @@ class CommandLine {
   std::string error_;
   std::vector<std::string> candidates_;
   HistorySearch reverse_search_;
+  bool close_on_cancel_ = false;  // OpenReverseSearch: a cancelled search closes the line
+  bool instructor_ = false;
 };
 
 // The line in `row` (":" text, the cursor as a highlighted cell), its error or the

@@ -27,6 +27,7 @@ double Seconds(std::chrono::steady_clock::duration d) { return std::chrono::dura
 ConsoleController::ConsoleController(const ConsoleOptions& options) : options_(options), search_line_(U'/') {
   ui_.warp = std::clamp(options.warp, 1.0, 100000.0);
   ui_.instructor = options.instructor;
+  line_.set_instructor(options.instructor);  // Tab completes the instructor's `fault` lines
   StartSession();
 }
 
@@ -197,8 +198,14 @@ void ConsoleController::WatchEvents() {
   const control::EventLog& log = session_->events();
   for (long seq = std::max(static_cast<long>(events_seen_) + 1, log.first_seq()); seq <= static_cast<long>(log.size()); ++seq) {
     const control::Event& e = *log.Find(seq);
-    if (e.kind == control::EventKind::kAlarm) Message("ALARM " + FormatClock(e.t_s) + ": " + e.text + " (a: ack)", true);
+    if (e.kind == control::EventKind::kAlarm) {
+      Message("ALARM " + FormatClock(e.t_s) + ": " + ScreenTimes(e.text) + " (a: ack)", true);
+    }
   }
+  // A log scrolled back stays on the rows the operator left it at (less's way): it moves
+  // back with every event logged since, until End (or G) goes to the newest again.
+  int& back = ui_.scroll[static_cast<size_t>(Panel::kLog)];
+  if (back > 0 && log.size() > events_seen_) back += static_cast<int>(log.size() - events_seen_);
   events_seen_ = log.size();
 }
 
@@ -233,10 +240,7 @@ void ConsoleController::DispatchAction(Action action, int k) {
       break;
     case Action::kCommandLine: line_.Open(); break;
     case Action::kSearch: search_line_.Open(); break;
-    case Action::kHistorySearch:
-      line_.Open();
-      line_.StartReverseSearch();
-      break;
+    case Action::kHistorySearch: line_.OpenReverseSearch(); break;
     case Action::kSearchOlder: StepSearch(+1); break;
     case Action::kSearchNewer: StepSearch(-1); break;
     case Action::kFocusNext: Focus(static_cast<Panel>((static_cast<int>(ui_.focus) + 1) % kPanelCount)); break;
@@ -436,7 +440,9 @@ void ConsoleController::Scroll(int k) {
     case key::kDown: s += dir; break;
     case key::kPageUp: s -= dir * page; break;
     case key::kPageDown: s += dir * page; break;
+    case 'g':
     case key::kHome: s = p == Panel::kLog ? static_cast<int>(LogReach(*session_)) : 0; break;
+    case 'G':
     case key::kEnd: s = p == Panel::kLog ? 0 : rows; break;
     default: break;
   }
@@ -474,8 +480,16 @@ void ConsoleController::Render(Canvas& canvas) {
   // that execute are neither logged nor shown): rebuilt only then.
   const std::pair<size_t, size_t> key{session_->events().size(), history_rows};
   if (key != history_key_) {
+    const int newest_id = history_cache_.empty() ? 0 : history_cache_.front().id;
     history_cache_ = BuildHistoryRows(*session_, history_rows);
     history_key_ = key;
+    // Scrolled down the history (newest first), the view stays on its rows as commands close.
+    int& down = ui_.scroll[history];
+    if (down > 0 && newest_id != 0) {
+      const auto at = std::find_if(history_cache_.begin(), history_cache_.end(),
+                                   [&](const HistoryRow& r) { return r.id == newest_id; });
+      if (at != history_cache_.end()) down += static_cast<int>(at - history_cache_.begin());
+    }
   }
   last_vm_.history = history_cache_;
   ScreenOverlay overlay;

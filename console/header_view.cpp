@@ -1,5 +1,7 @@
 #include "console/header_view.hpp"
 
+#include <vector>
+
 #include <fmt/format.h>
 
 namespace tiltops::console {
@@ -18,20 +20,44 @@ std::string RunStateText(const HeaderModel& h, const Glyphs& g) {
 void DrawHeader(Canvas& canvas, const Rect& r, const HeaderModel& h, const Glyphs& g) {
   if (r.empty()) return;
   for (int y = r.y; y < r.bottom(); ++y) canvas.Fill({r.x, y, r.w, 1}, U' ', Style::kHeader);
-  // Row 0: clocks and orbit phase; the alarm count right-aligned.
-  std::string clocks = " tiltops  " + h.utc + "  " + h.elapsed;
+  // Row 0: clocks and orbit phase; the alarm count right-aligned. Where they do not both
+  // fit, whole parts of the clocks are dropped (inclination, phase, node, name, UTC, in that
+  // order) and the badge is shortened: nothing is cut mid-word, the badge never covers a clock.
+  std::string node, phase, incl;
   if (!std::isnan(h.since_node_s)) {
-    const std::string phase = fmt::format(" ({:.1f}{})", h.orbit_phase_deg, g.utf8 ? "°" : " deg");
-    clocks += "  node+" + FormatClock(h.since_node_s) + phase;
+    node = "  node+" + FormatClock(h.since_node_s);
+    phase = fmt::format(" ({:.1f}{})", h.orbit_phase_deg, g.utf8 ? "°" : " deg");
   }
-  if (!std::isnan(h.inclination_deg)) clocks += fmt::format("  i {:.4f}{}", h.inclination_deg, g.utf8 ? "°" : " deg");  // issue 13
-  std::string alarms = h.alarms_unacknowledged > 0 ? "ALARMS " + std::to_string(h.alarms_unacknowledged) + " (a: ack)"
-                       : h.alarms_active > 0       ? "alarms " + std::to_string(h.alarms_active) + " active"
-                                                   : "no alarms";
-  alarms += " ";
+  if (!std::isnan(h.inclination_deg)) incl = fmt::format("  i {:.4f}{}", h.inclination_deg, g.utf8 ? "°" : " deg");  // issue 13
+  const std::string name = " tiltops ", utc = " " + h.utc + " ", elapsed = " " + h.elapsed;
+  const std::vector<std::string> clock_forms = {name + utc + elapsed + node + phase + incl, name + utc + elapsed + node + phase,
+                                                name + utc + elapsed + node, name + utc + elapsed, utc + elapsed, elapsed};
+  const std::vector<std::string> badge_forms =
+      h.alarms_unacknowledged > 0
+          ? std::vector<std::string>{"ALARMS " + std::to_string(h.alarms_unacknowledged) + " (a: ack) ",
+                                     "ALARMS " + std::to_string(h.alarms_unacknowledged) + " ",
+                                     "!" + std::to_string(h.alarms_unacknowledged) + " "}
+      : h.alarms_active > 0 ? std::vector<std::string>{"alarms " + std::to_string(h.alarms_active) + " active ",
+                                                       std::to_string(h.alarms_active) + " active "}
+                            : std::vector<std::string>{"no alarms ", ""};
+  std::string clocks = clock_forms.back(), alarms = badge_forms.back();
+  bool placed = false;
+  for (const std::string& badge : badge_forms) {  // the fullest badge with the fullest clocks beside it
+    for (const std::string& c : clock_forms) {
+      if (Columns(c) + 1 + Columns(badge) <= r.w && (c != elapsed || &badge == &badge_forms.back())) {
+        clocks = c;
+        alarms = badge;
+        placed = true;
+        break;
+      }
+    }
+    if (placed) break;
+  }
   const int alarm_w = Columns(alarms);
-  canvas.Put(r.x, r.y, clocks, Style::kHeader, r.w - alarm_w - 1);
-  canvas.Put(r.right() - alarm_w, r.y, alarms, h.alarms_unacknowledged > 0 ? Style::kAlarm : Style::kHeader, alarm_w);
+  canvas.Put(r.x, r.y, clocks, Style::kHeader, std::max(0, r.w - alarm_w - 1));
+  if (alarm_w > 0) {
+    canvas.Put(r.right() - alarm_w, r.y, alarms, h.alarms_unacknowledged > 0 ? Style::kAlarm : Style::kHeader, alarm_w);
+  }
   if (r.h < 2) return;
   // Row 1: run state and warp, the procedure and its step; holds right-aligned.
   const int y = r.y + 1;

@@ -81,14 +81,47 @@ std::vector<std::string> HelpLines(bool instructor) {
 
 namespace {
 
-// A help line folded to `width`: key tables keep their description column.
+// Where the description column of a two-column help line starts ("  KEY   what it does"), or
+// npos for a line of prose.
+size_t DescriptionColumn(const std::string& line) {
+  if (line.rfind("  ", 0) != 0 || line.size() < 3 || line[2] == ' ') return std::string::npos;
+  const size_t gap = line.find("  ", 2);
+  const size_t text = gap == std::string::npos ? std::string::npos : line.find_first_not_of(' ', gap);
+  return text != std::string::npos && text <= 40 ? text : std::string::npos;
+}
+
+// The help's lines with each item whole: a line indented to the description column of the
+// item above continues its description (the operator language's help is laid out for 100
+// columns), so that it is folded by words at any width, never mid-phrase.
+std::vector<std::string> Unfold(const std::vector<std::string>& lines) {
+  std::vector<std::string> out;
+  size_t column = std::string::npos;
+  for (const std::string& l : lines) {
+    const size_t lead = l.find_first_not_of(' ');
+    if (column != std::string::npos && !out.empty() && lead != std::string::npos && lead >= column && lead > 8) {
+      out.back() += " " + l.substr(lead);
+      continue;
+    }
+    out.push_back(l);
+    column = DescriptionColumn(l);
+  }
+  return out;
+}
+
+// A help line folded to `width` (issue 28: laid out per width): a key table keeps its
+// description column where 20 columns are left for it, else the key stands on its line
+// and the description follows, indented, folded by words.
 std::vector<std::string> Fold(const std::string& line, int width) {
   if (Columns(line) <= width) return {line};
   size_t indent = 2;
-  if (line.rfind("  ", 0) == 0) {
-    const size_t gap = line.find("  ", 2);
-    const size_t text = gap == std::string::npos ? std::string::npos : line.find_first_not_of(' ', gap);
-    if (text != std::string::npos && text <= 34 && static_cast<int>(text) + 20 < width) indent = text;
+  if (const size_t text = DescriptionColumn(line); text != std::string::npos) {
+    if (static_cast<int>(text) + 20 <= width) {
+      indent = text;
+    } else {
+      std::vector<std::string> out = {line.substr(0, text)};
+      for (const std::string& part : WrapText(line.substr(text), width - 6)) out.push_back("      " + part);
+      return out;
+    }
   }
   std::vector<std::string> out;
   const std::string head = line.substr(0, indent);
@@ -106,7 +139,7 @@ int DrawHelp(Canvas& canvas, const Rect& r, const std::vector<std::string>& line
   canvas.Fill(r, U' ', Style::kNormal);
   DrawPanelTitle(canvas, r, "Help", true, g, "Up/Down scroll, Esc closes", Style::kDim);
   std::vector<std::pair<std::string, bool>> folded;  // text, is the first part of a line
-  for (const std::string& l : lines) {
+  for (const std::string& l : Unfold(lines)) {
     const std::vector<std::string> parts = Fold(l, r.w - 2);
     for (size_t i = 0; i < parts.size(); ++i) folded.emplace_back(parts[i], i == 0);
   }

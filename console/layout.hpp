@@ -22,7 +22,12 @@ inline constexpr int kMinHeight = 24;
 inline constexpr int kWideWidth = 150;
 inline constexpr int kServicePanelWidth = 40;  // issue 14: the Service column
 inline constexpr int kMinChartsBesideService = 40;  // narrow layout: the column only if the charts keep this
-inline constexpr int kInstructorPanelWidth = 56;  // issue 11: beside the charts when they keep 40 columns
+inline constexpr int kInstructorPanelWidth = 56;
+// Issue 28: smaller terminals (down to 60×15) drop panels rather than overlap them: the
+// lower panels keep kMinLowerRows (the top band shrinks, then goes), and charts narrower
+// than kMinChartWidth are not drawn (the attitude table takes the row).
+inline constexpr int kMinLowerRows = 7;
+inline constexpr int kMinChartWidth = 24;  // issue 11: beside the charts when they keep 40 columns
 
 struct Layout {
   int width = 0, height = 0;

@@ -11,10 +11,13 @@ void DrawPanelTitle(Canvas& canvas, const Rect& r, const std::string& title, boo
   for (int x = r.x; x < r.right(); ++x) canvas.Put(x, r.y, g.hline, Style::kTitle, 1);
   int x = r.x;
   x += canvas.Put(x, r.y, g.hline, Style::kTitle, 1);
-  x += canvas.Put(x, r.y, " " + title + " ", style, r.right() - x);
-  if (!extra.empty() && x + 2 < r.right()) {
+  // The rule's last dash stays (issue 28): a title is never run into the panel beside it.
+  x += canvas.Put(x, r.y, " " + title + " ", style, std::max(0, r.right() - 1 - x));
+  if (!extra.empty() && x + 4 < r.right()) {
     x += canvas.Put(x, r.y, g.hline, Style::kTitle, 1);
-    canvas.Put(x, r.y, " " + extra + " ", extra_style, r.right() - x);
+    const int room = r.right() - 1 - x;
+    const std::string e = " " + extra + " ";
+    canvas.Put(x, r.y, Columns(e) <= room ? e : Fit(e, room, g.utf8), extra_style, room);
   }
 }
 

@@ -22,7 +22,9 @@ int DrawSchedule(Canvas& canvas, const Rect& r, const std::vector<ScheduleRow>& 
   const int visible = ScheduleVisibleRows(r);
   const int first = ClampScroll(scroll, static_cast<int>(rows.size()), visible);
   std::string extra = std::to_string(commands) + " upcoming";
-  if (first > 0 || first + visible < static_cast<int>(rows.size())) {
+  if (visible <= 0) {
+    extra += " (no room for rows)";  // not "rows 1-0 of 47"
+  } else if (first > 0 || first + visible < static_cast<int>(rows.size())) {
     extra += ", rows " + std::to_string(first + 1) + "-" +
              std::to_string(std::min(static_cast<int>(rows.size()), first + visible)) + " of " +
              std::to_string(rows.size());

@@ -74,7 +74,7 @@ int ParseCommandId(const std::string& word) {
 
 // A parsed line: what it does, without doing it.
 struct Parsed {
-  enum class Verb { kHold, kRelease, kCommand, kTorquerMode, kCancel, kSchedule, kAck, kProc, kNote, kAnswer, kOrbitUpdate, kLimit, kLimitList, kMark } verb;
+  enum class Verb { kHold, kRelease, kCommand, kTorquerMode, kCancel, kSchedule, kAck, kProc, kNote, kAnswer, kOrbitUpdate, kLimit, kLimitList, kMark, kComment } verb;
   std::vector<Axis> axes;
   CommandRequest request;
   bool torquer_auto = false;
@@ -163,9 +163,13 @@ void ParseOptions(const std::vector<std::string>& w, size_t i, CommandRequest& r
 
 Parsed Parse(const std::string& line, double now) {
   CheckLineText(line);
+  Parsed p{};
+  if (const size_t b = line.find_first_not_of(kBlanks); b != std::string::npos && line[b] == '#') {
+    p.verb = Parsed::Verb::kComment;  // issue 28: a recorded input that did not run (NotRunComment)
+    return p;
+  }
   const std::vector<std::string> w = Split(line);
   if (w.empty()) throw std::invalid_argument("empty command");
-  Parsed p{};
   p.request.source = CommandSource::kOperator;
   p.request.origin = "operator";
   const std::string& v = w[0];
@@ -302,6 +306,26 @@ Parsed Parse(const std::string& line, double now) {
 
 double ParseTimeTag(const std::string& text, double now) { return util::ParseTimeTag(text, now); }
 
+std::string NotRunComment(const std::string& line, const std::string& reason) {
+  std::string out = "# not run: ";
+  const auto add = [&out](const std::string& text, size_t max) {
+    size_t n = 0;
+    for (const char c : text) {
+      if (n++ == max) {
+        out += fmt::format("... ({} bytes)", text.size());
+        break;
+      }
+      const auto u = static_cast<unsigned char>(c);
+      out += (u < 0x20 || u == 0x7f) ? '?' : c;  // a comment is a line of text too
+    }
+  };
+  add(line, 100);
+  out += "  (";
+  add(reason, 100);
+  out += ")";
+  return out;
+}
+
 void ValidateOperatorLine(const std::string& line) { (void)Parse(line, 0.0); }
 
 OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, ProcedureControl* procedures) {
@@ -312,6 +336,9 @@ OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, Pr
       throw std::invalid_argument("no procedure is running");
     }
   } catch (const std::invalid_argument& e) {
+    // Issue 28: every input is in operator.txt and the journal's inputs, a line that did not
+    // run as a comment (a replay reads it and does nothing, as the session did).
+    session.RecordOperatorInput(NotRunComment(line, e.what()));
     return {false, e.what()};
   }
   session.RecordOperatorInput(line);
@@ -381,6 +408,7 @@ OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, Pr
       }
     case Parsed::Verb::kMark:  // issue 11: the recorded input is the mark (scripting/branch_point.cpp reads it)
       return {true, "mark " + p.text + " at " + util::FormatClock(session.time()) + " (rewind " + p.text + " comes back here)"};
+    case Parsed::Verb::kComment: return {true, "comment"};
     case Parsed::Verb::kNote:
       session.Log(EventKind::kOperator, "operator", "note: " + p.text);
       return {true, "noted"};

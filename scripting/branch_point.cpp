@@ -281,7 +281,9 @@ BranchPoint PlanBranch(const ParentRun& parent, const std::string& at, const std
     instructor_lines_up_to(i.seq - 1);
     ++line_no;
     if (auto a = control::ParseAnswerLine(i.line)) b.parent_answers.emplace_back(i.t_s, a->first);
-    const bool replayed = last_seq > 0 ? i.seq <= last_seq : i.t_s < b.t_s;
+    // Issue 28: a mark typed at the branch instant itself is the branch's too (it changes
+    // nothing; without it a later `rewind NAME` in the branch would not find it).
+    const bool replayed = last_seq > 0 ? i.seq <= last_seq : i.t_s < b.t_s || (i.t_s == b.t_s && !MarkName(i.line).empty());
     if (replayed) b.replay.push_back({i.t_s, i.line, line_no});
   }
   instructor_lines_up_to(std::numeric_limits<long>::max());

@@ -113,6 +113,17 @@ void ReadFaults(Reader& top, std::vector<sim::FaultSpec>& faults) {
   for (std::size_t i = 0; i < list->table->items.size(); ++i) {
     ReadFault(*top.checker(), list->table->items[i], "faults[" + std::to_string(i + 1) + "]", faults);
   }
+  // Issue 28: the same fault twice over the same time is refused (control/session_faults.cpp
+  // refuses it live).
+  for (std::size_t i = 0; i < faults.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      const sim::FaultSpec &a = faults[j], &b = faults[i];
+      if (sim::DescribeFault(a) != sim::DescribeFault(b) || !(a.at_s < b.end_s() && b.at_s < a.end_s())) continue;
+      top.Invalid("faults", *list, "faults that do not repeat one another",
+                  "faults[" + std::to_string(i + 1) + "] (" + sim::DescribeFault(b) + ") overlaps the same fault faults[" +
+                      std::to_string(j + 1) + "]");
+    }
+  }
 }
 
 }  // namespace tiltops::scripting::scenario

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "console/keys.hpp"
 #include "control/operator_language.hpp"
 
@@ -87,8 +89,7 @@ TEST(CommandLineTest, HistoryBrowsesAndRestoresTheLineBeingTyped) {
   l.AddHistory("pivot step 0.1");  // no duplicates in a row
   EXPECT_EQ(l.history().size(), 2u);
   l.Open();
-  Type(l, "rel");
-  l.HandleKey(key::kUp);
+  l.HandleKey(key::kUp);  // nothing typed: every line
   EXPECT_EQ(l.text(), "pivot step 0.1");
   l.HandleKey(key::kUp);
   EXPECT_EQ(l.text(), "hold pivot");
@@ -96,7 +97,92 @@ TEST(CommandLineTest, HistoryBrowsesAndRestoresTheLineBeingTyped) {
   EXPECT_EQ(l.text(), "hold pivot");
   l.HandleKey(key::kDown);
   l.HandleKey(key::kDown);
+  EXPECT_EQ(l.text(), "");
+  l.Close();
+  l.Open();
+  Type(l, "rel");  // a prefix no line has: the line stays as typed
+  l.HandleKey(key::kUp);
   EXPECT_EQ(l.text(), "rel");
+}
+
+// Issue 28: as vim's : history, Up and Down go only through the lines that begin with what
+// was typed, and Down past the newest gives it back.
+TEST(CommandLineTest, UpAndDownFilterTheHistoryByTheTypedPrefix) {
+  CommandLine l;
+  for (const char* h : {"pivot step 0.1", "hold pivot", "pitch bias 0.02", "pivot pair rate auto", "note x", "pivot step -0.2"}) {
+    l.AddHistory(h);
+  }
+  l.Open();
+  Type(l, "piv");
+  l.HandleKey(key::kUp);
+  EXPECT_EQ(l.text(), "pivot step -0.2");
+  l.HandleKey(key::kUp);
+  EXPECT_EQ(l.text(), "pivot pair rate auto");  // "note x" and "pitch bias" skipped
+  l.HandleKey(key::kUp);
+  EXPECT_EQ(l.text(), "pivot step 0.1");
+  l.HandleKey(key::kUp);  // no older match: stays
+  EXPECT_EQ(l.text(), "pivot step 0.1");
+  l.HandleKey(key::kDown);
+  EXPECT_EQ(l.text(), "pivot pair rate auto");
+  l.HandleKey(key::kDown);
+  EXPECT_EQ(l.text(), "pivot step -0.2");
+  l.HandleKey(key::kDown);
+  EXPECT_EQ(l.text(), "piv");  // back to what was typed
+  l.Close();
+  l.Open();
+  Type(l, "pi");
+  l.HandleKey(key::kUp);
+  l.HandleKey(key::kUp);
+  l.HandleKey(key::kUp);
+  EXPECT_EQ(l.text(), "pitch bias 0.02");  // "pi" takes the pitch line too
+}
+
+// Issue 28: Tab knows every command of the station's role.
+TEST(CompletionTest, AnInstructorsLineCompletesTheInstructorsCommands) {
+  EXPECT_TRUE(CompletionCandidates("fa").empty()) << "an operator has no fault command";
+  EXPECT_EQ(CompletionCandidates("fa", true), std::vector<std::string>{"fault"});
+  const std::vector<std::string> kinds = CompletionCandidates("fault ", true);
+  for (const char* k : {"clear", "list", "pivot_stuck", "telemetry_gap", "earth_sensor_dropout"}) {
+    EXPECT_NE(std::find(kinds.begin(), kinds.end(), k), kinds.end()) << k;
+  }
+  EXPECT_EQ(CompletionCandidates("fault pivot_s", true), std::vector<std::string>{"pivot_stuck"});
+  EXPECT_EQ(CompletionCandidates("fault pivot_stuck ", true), (std::vector<std::string>{"at", "for"}));
+  // Every first word of both languages, and of the console, completes from its first letters.
+  for (const std::string& w : control::OperatorCommandWords()) {
+    const std::vector<std::string> c = CompletionCandidates(w.substr(0, w.size() - 1), true);
+    EXPECT_NE(std::find(c.begin(), c.end(), w), c.end()) << w;
+  }
+  CommandLine l;
+  l.set_instructor(true);
+  l.Open();
+  Type(l, "fau");
+  l.HandleKey(key::kTab);
+  EXPECT_EQ(l.text(), "fault ");
+}
+
+// Issue 28: Ctrl-R from normal mode opens the line for the search alone: Esc leaves nothing.
+TEST(CommandLineTest, AReverseSearchOpenedAloneLeavesNoLineAfterEsc) {
+  CommandLine l;
+  l.AddHistory("hold pivot");
+  l.OpenReverseSearch();
+  EXPECT_TRUE(l.open());
+  EXPECT_TRUE(l.reverse_search().active());
+  EXPECT_EQ(l.HandleKey(key::kEscape), CommandLine::Action::kCancel);
+  // From the : line, Esc ends the search and the line stays with what it had.
+  l.Close();
+  l.Open();
+  Type(l, "pi");
+  l.StartReverseSearch();
+  EXPECT_EQ(l.HandleKey(key::kEscape), CommandLine::Action::kNone);
+  EXPECT_TRUE(l.open());
+  EXPECT_EQ(l.text(), "pi");
+  // Taken, the line stays open with the match.
+  l.Close();
+  l.OpenReverseSearch();
+  Type(l, "hold");
+  EXPECT_EQ(l.HandleKey(key::kEnter), CommandLine::Action::kNone);
+  EXPECT_EQ(l.text(), "hold pivot");
+  EXPECT_EQ(l.HandleKey(key::kEscape), CommandLine::Action::kCancel);
 }
 
 TEST(CommandLineTest, ErrorStaysUntilTheNextEdit) {

@@ -95,7 +95,8 @@ start() {
   done
   fail "tmux: cannot start a session"
 }
-lines_of() { grep -cvE '^#|^$' "$1" || true; }
+# The inputs that ran (issue 28: a line that did not is there too, as `TIME # not run: ...`).
+lines_of() { grep -cvE '^#|^$|^[0-9.e+]+ #' "$1" || true; }
 json_number() { grep -oE "\"$2\": [0-9.]+" "$1" | head -1 | awk '{print $2}'; }
 # same_prefix A B: the telemetry rows both files have are byte-identical.
 same_prefix() {
@@ -160,7 +161,9 @@ command_line "pivto step 1"
 wait_for "unknown command 'pivto'" 5
 capture | tail -1 | grep -q "pivto step 1: unknown command 'pivto'" || fail "the error is not on the status line"
 if capture | grep -qE '^:'; then fail "the mistyped line stays open"; fi
-[[ $(lines_of "$RUN/operator.txt") == "$before" ]] || fail "a bad command was recorded"
+[[ $(lines_of "$RUN/operator.txt") == "$before" ]] || fail "a bad command was recorded as an input that ran"
+grep -qE "^[0-9.e+]+ # not run: pivto step 1  \(unknown command 'pivto'" "$RUN/operator.txt" ||
+  fail "operator.txt lacks the mistyped line (as a comment: # not run: ...)"
 grep -q "pivto step 1: unknown command" "$RUN/events.csv" || fail "events.csv lacks the rejected input"
 keys ']'  # a key typed after it is a key: the chart window gets longer
 wait_for 'last 6 h' 5
@@ -187,7 +190,31 @@ keys Escape
 sleep 0.2
 pass "an out-of-family pivot step asks for confirmation; no: not sent"
 
-# --- 4. resize: 80x24 and 200x60 redraw without garbage -----------------------------------------
+# --- 4. resize: 60x15, 80x24 and 200x60 redraw without garbage, nothing drawn over anything ----
+# Issue 28: panels are dropped, never drawn over one another: the header's clocks are whole
+# beside the alarm badge, every panel title line is whole ("─ Title ─...─" to its edge), the
+# schedule never says "rows 1-0", the log (or the lower panel's tabs) is there.
+check_overwrites() {
+  local a=$1 w=$2 h=$3 first
+  first=$(head -1 <<<"$a")
+  grep -qE 'T\+([0-9]+d)?[0-9]{2}:[0-9]{2}:[0-9]{2}( |$)' <<<"$first" || fail "${w}x${h}: the elapsed clock is cut: $first"
+  grep -qE '(no alarms|alarms [0-9]+ active|[0-9]+ active|ALARMS [0-9]+( \(a: ack\))?|![0-9]+) *$' <<<"$first" ||
+    fail "${w}x${h}: the alarm badge is not whole at the right end: $first"
+  if grep -qE 'Z  T\+' <<<"$first"; then
+    grep -qE ' 2[0-9]{3}-[0-9]{2}-[0-9]{2} [0-9]{2}:[0-9]{2}:[0-9]{2}Z  T\+' <<<"$first" || fail "${w}x${h}: the UTC clock is cut: $first"
+  fi
+  if grep -q 'rows 1-0' <<<"$a"; then fail "${w}x${h}: the schedule says rows 1-0"; fi
+  grep -qE '(─ Log|Log\]|\[Log)' <<<"$a" || fail "${w}x${h}: no log panel or tab"
+  # The lower panels' title lines run to the right edge and end in the rule's last dash
+  # (console/panel_view.cpp keeps it): text drawn over one would not.
+  local l n=0
+  while IFS= read -r l; do
+    [[ $l =~ ^─\ (\[?)(Schedule|History|Log|Procedure|Service) ]] || continue
+    n=$((n + 1))
+    [[ $l =~ ─$ ]] || fail "${w}x${h}: a panel title line is cut or drawn over: $l"
+  done <<<"$a"
+  ((n >= 2)) || fail "${w}x${h}: fewer than two lower panels (schedule and log)"
+}
 check_size() {
   local w=$1 h=$2 a b
   tmx resize-window -t "$PANE" -x "$w" -y "$h"
@@ -208,18 +235,25 @@ check_size() {
   [[ "$a" == "$b" ]] || { diff <(echo "$a") <(echo "$b") >&2; fail "${w}x${h}: the redraw differs from a full repaint"; }
   [[ $(echo "$a" | wc -l) -eq $h ]] || fail "${w}x${h}: not $h rows"
   (($(wc -L <<<"$a") <= w)) || fail "${w}x${h}: a line wider than the pane"
-  echo "$a" | head -1 | grep -qE '^ tiltops +2[0-9]{3}-' || fail "${w}x${h}: no header on the first row"
+  check_overwrites "$a" "$w" "$h"
+  if ((w >= 80)); then
+    echo "$a" | head -1 | grep -qE '^ tiltops +2[0-9]{3}-' || fail "${w}x${h}: no header on the first row"
+    echo "$a" | grep -qE '^YAW ' || fail "${w}x${h}: no estimated yaw"
+  fi
   echo "$a" | grep -qE '^─ Attitude' || fail "${w}x${h}: no attitude panel"
   echo "$a" | grep -qE '^─ Schedule' || fail "${w}x${h}: no schedule panel"
-  echo "$a" | grep -qE '^YAW ' || fail "${w}x${h}: no estimated yaw"
   [[ $(echo "$a" | grep -c 'Schedule') -eq 1 ]] || fail "${w}x${h}: stale panels left on screen"
-  tail -1 <<<"$a" | grep -qE '^ \? help  Space pause  \+/- warp  : command  n next cmd  Tab focus  q quit( +/ search( +a ack( +\[ \] window)?)?)?$' ||
+  tail -1 <<<"$a" | grep -qE '^ \? help  Space pause( +\+/- warp( +: command( +n next cmd( +Tab focus( +q quit( +/ search( +a ack( +\[ \] window( +L limits)?)?)?)?)?)?)?)?)?$' ||
     fail "${w}x${h}: the status line is not clean to the right edge"
   # The header's right end (the alarm count) sits at the new right edge.
   local len
   len=$(head -1 <<<"$a" | wc -L)
   ((len >= w - 2)) || fail "${w}x${h}: the header does not span the width ($len of $w)"
 }
+check_size 60 15
+a=$(capture)
+grep -qE '^─ Schedule ─ [0-9]+ upcoming' <<<"$a" || fail "60x15: the schedule title"
+pass "resize to 60x15: panels dropped, none drawn over another, the log kept"
 check_size 80 24
 pass "resize to 80x24"
 check_size 200 60

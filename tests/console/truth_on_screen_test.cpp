@@ -16,13 +16,18 @@
 
 #include "console/attitude_view.hpp"
 #include "console/canvas.hpp"
+#include "console/chart_view.hpp"
 #include "console/console_controller.hpp"
+#include "console/help_view.hpp"
 #include "console/layout.hpp"
 #include "console/limits_view.hpp"
 #include "console/log_view.hpp"
+#include "console/screen_view.hpp"
 #include "console/view_model.hpp"
+#include "control/instructor_language.hpp"
 #include "control/limits_table.hpp"
 #include "control/operator_language.hpp"
+#include "control/recorder.hpp"
 #include "control/run_verdict.hpp"
 #include "control/session.hpp"
 #include "scripting/scenario_loader.hpp"
@@ -367,6 +372,161 @@ TEST(ConsoleVerdict, AnInterruptedConsoleWritesInterruptedAndReturnsItsExitCode)
     }
     std::filesystem::remove_all(dir);
   }
+}
+
+}  // namespace
+}  // namespace tiltops::console
+
+namespace tiltops::console {
+namespace {
+
+// Issue 28: from 60×15 up, panels are dropped, never drawn over one another; the header's
+// clocks are whole beside the alarm badge; the schedule never says "rows 1-0".
+TEST(LayoutDegrades, DownTo60x15PanelsAreDroppedNeverOverwritten) {
+  control::Session s(Scenario());
+  ASSERT_TRUE(s.AdvanceTo(3600.0).ok());
+  // Two alarms unacknowledged: the badge at its longest.
+  ASSERT_TRUE(control::ExecuteOperatorLine(s, "limit nis yellow 0.01", nullptr).ok);
+  ASSERT_TRUE(control::ExecuteOperatorLine(s, fmt::format("limit pivot yellow {:.4f}",
+                                                          std::abs((*s.latest())[control::kChPivot]) / 2), nullptr).ok);
+  ASSERT_TRUE(s.AdvanceTo(3700.0).ok());
+  ASSERT_EQ(s.unacknowledged_alarms(), 2);
+  for (auto [w, h] : {std::pair{60, 15}, {64, 16}, {70, 20}, {80, 24}, {100, 30}, {132, 40}, {200, 60}}) {
+    const Layout l = ComputeLayout(w, h, false);
+    std::vector<Rect> rects = {l.header, l.attitude, l.charts, l.schedule, l.status, l.service};
+    if (l.wide) {
+      rects.insert(rects.end(), {l.history, l.log, l.procedure});
+    } else {
+      rects.push_back(l.tabbed);
+    }
+    for (size_t i = 0; i < rects.size(); ++i) {
+      for (size_t j = i + 1; j < rects.size(); ++j) {
+        const Rect &a = rects[i], &b = rects[j];
+        if (a.empty() || b.empty()) continue;
+        EXPECT_TRUE(a.right() <= b.x || b.right() <= a.x || a.bottom() <= b.y || b.bottom() <= a.y)
+            << w << "x" << h << " panels " << i << " and " << j;
+      }
+    }
+    EXPECT_GE(l.schedule.h, 3) << w << "x" << h << ": a schedule row";
+    EXPECT_GE(l.wide ? l.log.h : l.tabbed.h, 4) << w << "x" << h << ": three log rows";
+    UiState ui;
+    BuildOptions o;
+    o.chart_columns = ChartDataColumns(l.charts, true);
+    const ViewModel vm = BuildViewModel(s, nullptr, ui, o);
+    Canvas c(w, h);
+    DrawScreen(c, l, vm, ui, {});
+    const std::string header = c.RowText(0);
+    EXPECT_TRUE(Contains(header, vm.header.elapsed)) << w << "x" << h << ": " << header;
+    EXPECT_TRUE(Contains(header, "ALARMS 2")) << w << "x" << h << ": " << header;
+    if (w >= 80) EXPECT_TRUE(Contains(header, vm.header.utc + "  " + vm.header.elapsed)) << header;
+    if (w >= 80) EXPECT_TRUE(Contains(header, "ALARMS 2 (a: ack)")) << header;
+    const std::string text = c.Text();
+    EXPECT_FALSE(Contains(text, "rows 1-0")) << text;
+    EXPECT_TRUE(Contains(text, "─ Schedule ─")) << text;
+    EXPECT_TRUE(Contains(text, l.wide ? "─ Log ─" : "[Log]")) << w << "x" << h << "\n" << text;
+    // Every lower panel's title line ends in its rule (nothing drawn over it).
+    for (int y = 0; y < h; ++y) {
+      const std::string row = c.RowText(y);
+      if (row.rfind("─ Schedule", 0) == 0 || row.rfind("─ History", 0) == 0 || row.rfind("─ [", 0) == 0) {
+        EXPECT_EQ(row.substr(row.size() - 3), "─") << w << "x" << h << " row " << y << ": " << row;
+      }
+      EXPECT_LE(Columns(row), w);
+    }
+  }
+}
+
+// Help laid out per width: no item cut mid-phrase; at 80 columns a command's description
+// that continued on an indented line is one description, folded by words.
+TEST(LayoutDegrades, HelpIsLaidOutPerWidth) {
+  for (const int w : {60, 80, 120, 200}) {
+    Canvas c(w, 400);
+    DrawHelp(c, {0, 0, w, 400}, HelpLines(true), 0, GlyphsFor(true));
+    const std::string text = c.Text();
+    for (int y = 0; y < 400; ++y) EXPECT_LE(Columns(c.RowText(y)), w);
+    // The limit command's two-line description reads on, whatever the width.
+    std::string flat;
+    for (int y = 0; y < 400; ++y) {
+      std::string row = c.RowText(y);
+      const size_t b = row.find_first_not_of(' ');
+      flat += (b == std::string::npos ? std::string() : row.substr(b)) + " ";
+    }
+    EXPECT_TRUE(Contains(flat, "yaw_err deg; pivot deg; wheel N·m·s margin; nis;")) << w << "\n" << text;
+    EXPECT_TRUE(Contains(flat, "fault")) << "the instructor's commands";
+  }
+}
+
+}  // namespace
+}  // namespace tiltops::console
+
+namespace tiltops::console {
+namespace {
+
+// Issue 28: operator.txt and the journal's inputs hold every input; a line that did not run
+// is there as a comment ("# not run: LINE  (REASON)"), which a replay reads and does nothing
+// with, as the session did.
+TEST(EveryInputRecorded, ALineThatDidNotRunIsRecordedAsAComment) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / fmt::format("tiltops-not-run-{}", ::getpid());
+  control::Session s(Scenario());
+  s.AttachRecorder(std::make_unique<control::Recorder>(dir.string()));
+  ASSERT_TRUE(s.AdvanceTo(600.0).ok());
+  ASSERT_TRUE(control::ExecuteOperatorLine(s, "note before", nullptr).ok);
+  for (const char* bad : {"pivto step 1", "pivot step x", "proc pause", "limit roll_err red"}) {
+    const control::OperatorResult r = control::ExecuteOperatorLine(s, bad, nullptr);
+    ASSERT_FALSE(r.ok) << bad;
+    ASSERT_FALSE(s.operator_inputs().empty());
+    EXPECT_EQ(s.operator_inputs().back().second, control::NotRunComment(bad, r.message));
+    EXPECT_EQ(s.operator_inputs().back().second.rfind(std::string("# not run: ") + bad + "  (", 0), 0u);
+  }
+  EXPECT_EQ(s.operator_inputs().size(), 5u);
+  // A control character or a very long line: the comment is still one line of text.
+  const std::string nasty = "pivot\x01step " + std::string(5000, 'x');
+  EXPECT_FALSE(control::ExecuteOperatorLine(s, nasty, nullptr).ok);
+  const std::string& c = s.operator_inputs().back().second;
+  EXPECT_LT(c.size(), 400u);
+  EXPECT_EQ(c.find('\x01'), std::string::npos);
+  s.Finish(0.0);
+  // The file loads as an --operator file, and replaying it runs the comments as nothing.
+  const std::vector<control::TimedOperatorLine> lines = control::LoadOperatorFile((dir / "operator.txt").string());
+  ASSERT_EQ(lines.size(), 6u);
+  control::Session replay(Scenario());
+  ASSERT_TRUE(replay.AdvanceTo(600.0).ok());
+  const size_t events = replay.events().size();
+  for (size_t i = 1; i < lines.size(); ++i) {
+    const control::OperatorResult r = control::ExecuteOperatorLine(replay, lines[i].line, nullptr);
+    EXPECT_TRUE(r.ok) << lines[i].line << ": " << r.message;
+  }
+  EXPECT_EQ(replay.operator_inputs().size(), 5u);  // recorded again, as they were
+  for (size_t i = events; i < replay.events().size(); ++i) {
+    EXPECT_NE(replay.events().Find(static_cast<long>(i + 1))->kind, control::EventKind::kError);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 28: the same fault twice over the same time is refused, with the one it repeats;
+// the refused line is not the instructor's record.
+TEST(EveryInputRecorded, AnIdenticalOverlappingFaultIsRefused) {
+  control::Session s(Scenario());
+  ASSERT_TRUE(s.AdvanceTo(600.0).ok());
+  ASSERT_TRUE(control::ExecuteInstructorLine(s, "fault pivot_stuck for 1h").ok);
+  const control::OperatorResult again = control::ExecuteInstructorLine(s, "fault pivot_stuck at 00:30:00 for 1h");
+  EXPECT_FALSE(again.ok);
+  EXPECT_TRUE(Contains(again.message, "repeats fault #1")) << again.message;
+  EXPECT_TRUE(Contains(again.message, "fault clear 1 first")) << again.message;
+  EXPECT_EQ(s.faults().size(), 1u);
+  EXPECT_EQ(s.instructor_inputs().size(), 1u);
+  // After it (not overlapping), or another kind: accepted.
+  EXPECT_TRUE(control::ExecuteInstructorLine(s, "fault pivot_stuck at 02:00:00 for 1h").ok);
+  EXPECT_TRUE(control::ExecuteInstructorLine(s, "fault telemetry_gap for 10m").ok);
+  EXPECT_EQ(s.faults().size(), 3u);
+  sim::FaultSpec same;
+  same.kind = sim::FaultKind::kTelemetryGap;
+  same.at_s = 700.0;
+  same.duration_s = 60.0;
+  EXPECT_THROW(s.InjectFault(same, "test"), std::invalid_argument);
+  // Cleared, the same fault may come again.
+  ASSERT_TRUE(s.ClearFault(3));
+  EXPECT_NO_THROW(s.InjectFault(same, "test"));
 }
 
 }  // namespace
