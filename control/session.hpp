@@ -153,6 +153,9 @@ class Session {
   // Schedules a fault (spec.at_s before now: now). Throws std::invalid_argument. Recorded in
   // the instructor's record (journal, summary "instructor"), never in the operator's log.
   int InjectFault(const sim::FaultSpec& spec, const std::string& origin);
+  // Why `spec` would be refused (issue 28: it repeats a fault not cleared over the same
+  // time); empty when it would not.
+  std::string FaultConflict(const sim::FaultSpec& spec) const;
   bool ClearFault(int id);
   const std::vector<sim::FaultStatus>& faults() const { return sim_.faults().statuses(); }
   const std::vector<sim::FaultEvent>& fault_events() const { return sim_.faults().events(); }
@@ -212,6 +215,8 @@ class Session {
   const AlarmBoard& alarm_board() const { return alarms_; }
   int unacknowledged_alarms() const { return alarms_.unacknowledged(); }
   int AcknowledgeAlarms();  // returns how many were acknowledged
+  // Acknowledges alarm `id` (Alarm::id): false when no unacknowledged alarm has it.
+  bool AcknowledgeAlarm(int id);
   const Limits& limits() const { return limits_; }
   // Changes one level of a limit (deg, N·m·s, s as in control/limits.hpp); throws
   // std::invalid_argument naming what is wrong. Logged; takes effect at the next check.
