@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -47,12 +48,14 @@ double Duration(const std::string& text, const std::string& what) {
   }
 }
 
-void PrintReport(const std::string& dir, bool figures) {
+// Returns the exit status: 0 when every run is done with a readable result.
+int PrintReport(const std::string& dir, bool figures) {
   const scripting::ReportFiles r = scripting::WriteCampaignReport(dir, figures);
   std::fputs(r.text.c_str(), stdout);
   for (const std::string& w : r.warnings) std::fprintf(stderr, "campaign report: %s\n", w.c_str());
   std::printf("\nreport files: %s/results.csv, summary.json, report.md%s\n", dir.c_str(),
               figures ? ", figures/*.png" : "");
+  return r.done == r.runs ? 0 : 1;
 }
 
 int ExitFor(const CampaignTally& t) { return t.done == t.total ? 0 : 1; }
@@ -63,14 +66,17 @@ int CmdStatus(int argc, char** argv) {
   app.add_option("DIR", dir, "campaign folder")->required();
   int code = 0;
   if (ParseOrExit(app, argc - 1, argv + 1, code) != 0) return code;
+  dir = scripting::CampaignDir(dir);
   const CampaignTally t = scripting::Tally(dir);
-  std::printf("campaign %s: %d runs, %d done, %d failed, %d not run yet\n", dir.c_str(), t.total, t.done, t.failed, t.missing);
+  std::printf("campaign %s: %d runs, %d done, %d failed, %d not run yet%s\n", dir.c_str(), t.total, t.done, t.failed,
+              t.missing, t.unreadable > 0 ? (", " + std::to_string(t.unreadable) + " unreadable").c_str() : "");
   const nlohmann::json m = scripting::ReadManifest(dir);
   for (const auto& r : m.at("runs")) {
     const scripting::CampaignRunState s = scripting::ReadRunState(dir, r.at("id").get<std::string>());
     if (s.state != "done" && s.state != "missing") {
-      std::printf("  run %s: %s%s\n", r.at("id").get<std::string>().c_str(), s.state.c_str(),
-                  s.exit_code >= 0 ? (" (exit " + std::to_string(s.exit_code) + ")").c_str() : "");
+      std::printf("  run %s: %s%s%s\n", r.at("id").get<std::string>().c_str(), s.state.c_str(),
+                  s.exit_code >= 0 ? (" (exit " + std::to_string(s.exit_code) + ")").c_str() : "",
+                  s.problem.empty() ? "" : (": " + s.problem).c_str());
     }
   }
   const std::vector<std::string> jobs = scripting::RecordedSlurmJobs(dir);
@@ -91,8 +97,8 @@ int CmdReport(int argc, char** argv) {
   app.add_flag("--no-figures", no_figures, "skip gnuplot");
   int code = 0;
   if (ParseOrExit(app, argc - 1, argv + 1, code) != 0) return code;
-  PrintReport(dir, !no_figures);
-  return ExitFor(scripting::Tally(dir));
+  dir = scripting::CampaignDir(dir);
+  return PrintReport(dir, !no_figures);
 }
 
 int CmdCampaignRun(int argc, char** argv) {
@@ -103,6 +109,7 @@ int CmdCampaignRun(int argc, char** argv) {
   app.add_option("--timeout", timeout, "kill the run after this long (default: the campaign's)");
   int code = 0;
   if (ParseOrExit(app, argc, argv, code) != 0) return code;
+  dir = scripting::CampaignDir(dir);
   const nlohmann::json m = scripting::ReadManifest(dir);
   const std::string run = scripting::ResolveRunId(m, id);
   const scripting::CampaignRunState s = scripting::ExecuteRun(dir, run, Duration(timeout, "--timeout"));
@@ -141,6 +148,8 @@ int CmdCampaign(int argc, char** argv) {
   int code = 0;
   if (ParseOrExit(app, argc - 1, argv + 1, code) != 0) return code;
   if (detach && backend != "slurm") throw std::invalid_argument("campaign: --detach needs --backend slurm");
+  // Runs execute in their own folders: a relative --out is made absolute once, here.
+  out = scripting::CampaignDir(out);
 
   const scripting::Campaign c = scripting::LoadCampaignFile(file);
   const std::vector<scripting::RunSpec> runs = scripting::ExpandRuns(c);
@@ -157,8 +166,9 @@ int CmdCampaign(int argc, char** argv) {
     o.jobs = jobs;
     o.timeout_s = Duration(timeout, "--timeout");
     t = scripting::RunLocal(out, o, std::cerr);
-    std::fprintf(stderr, "campaign %s: %d runs run in %.1f s with %d jobs (%.2f runs/s); %d/%d done, %d failed\n",
-                 c.name.c_str(), t.ran, t.wall_s, jobs, t.wall_s > 0 ? t.ran / t.wall_s : 0.0, t.done, t.total, t.failed);
+    std::fprintf(stderr, "campaign %s: %d runs run in %.1f s with %d jobs (%.2f runs/s); %d/%d done, %d failed%s\n",
+                 c.name.c_str(), t.ran, t.wall_s, jobs, t.wall_s > 0 ? t.ran / t.wall_s : 0.0, t.done, t.total, t.failed,
+                 t.unreadable > 0 ? (", " + std::to_string(t.unreadable) + " unreadable").c_str() : "");
   } else {
     scripting::SlurmOptions so = c.slurm;
     if (!partition.empty()) so.partition = partition;
@@ -176,7 +186,7 @@ int CmdCampaign(int argc, char** argv) {
     std::fprintf(stderr, "campaign %s: %d/%d done, %d failed, %d missing (a task that left no run.json: see %s/slurm/)\n",
                  c.name.c_str(), t.done, t.total, t.failed, t.missing, out.c_str());
   }
-  if (!no_report) PrintReport(out, true);
+  if (!no_report) return std::max(PrintReport(out, true), ExitFor(t));
   return ExitFor(t);
 }
 

@@ -14,6 +14,7 @@
 #include "scripting/scenario_loader.hpp"
 #include "sim/earth.hpp"
 #include "sim/units.hpp"
+#include "util/gnuplot.hpp"
 
 namespace tiltops::console {
 namespace {
@@ -25,24 +26,15 @@ void WriteFile(const std::string& path, const std::string& text) {
   if (!f) throw std::invalid_argument("forecast: cannot write " + path);
 }
 
-std::string GnuplotString(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
 std::string PlotScript(const std::string& csv, const std::string& png, const std::string& title,
                        double limit_deg) {
   std::string s;
   s += "set datafile separator ','\n";
   s += "set terminal pngcairo size 1100,650\n";
-  s += "set output " + GnuplotString(png) + "\n";
-  s += "set title " + GnuplotString(title) + " noenhanced\n";
+  s += "set output " + util::GnuplotPath(png, "forecast --plot") + "\n";
+  s += "set title " + util::GnuplotString(title) + " noenhanced\n";
   s += "set xlabel 'years from epoch'\nset ylabel 'deg'\nset grid\nset key center top\n";
-  s += "plot " + GnuplotString(csv) +
+  s += "plot " + util::GnuplotPath(csv, "forecast --out") +
        " using ($1/365.25):3 every ::1 with lines lw 2 title 'inclination i', '' using "
        "($1/365.25):5 every ::1 with lines lw 2 title 'pivot needed (max |gamma| of the day)', " +
        std::to_string(limit_deg) + " with lines dt 2 lw 2 title 'pivot travel'\n";
@@ -76,6 +68,17 @@ int RunForecastCommand(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
+    if (!no_plot) {
+      if (plot.empty()) {
+        plot = out;
+        const auto dot = plot.rfind('.');
+        if (dot != std::string::npos && plot.find('/', dot) == std::string::npos) plot.resize(dot);
+        plot += ".png";
+      }
+      // File names gnuplot cannot be given (a newline) are refused before anything is written.
+      (void)util::GnuplotPath(out, "forecast --out");
+      (void)util::GnuplotPath(plot, "forecast --plot");
+    }
     const sim::Scenario sc = scripting::LoadScenarioFile(scripting::ResolveScenarioPath(scenario));
     control::ForecastOptions o;
     o.years = years;
@@ -95,12 +98,6 @@ int RunForecastCommand(int argc, char** argv) {
     std::printf("  %s\n", r.verdict.c_str());
     std::printf("  csv: %s\n", out.c_str());
     if (!no_plot) {
-      if (plot.empty()) {
-        plot = out;
-        const auto dot = plot.rfind('.');
-        if (dot != std::string::npos && plot.find('/', dot) == std::string::npos) plot.resize(dot);
-        plot += ".png";
-      }
       const std::string gp = plot + ".gp";
       std::string title = sc.name + ": secular Sun, Moon and J2 drift";
       if (r.first_refusal >= 0) {
@@ -109,9 +106,10 @@ int RunForecastCommand(int argc, char** argv) {
                  " at i = " + std::to_string(f.i_deg).substr(0, 5) + " deg";
       }
       WriteFile(gp, PlotScript(out, plot, title, deg(sc.spacecraft.pivot_max_rad)));
-      const std::string cmd = "gnuplot '" + gp + "' 2>&1";
-      if (gp.find('\'') != std::string::npos || std::system(cmd.c_str()) != 0) {
-        std::fprintf(stderr, "forecast: gnuplot failed on %s (the CSV is written)\n", gp.c_str());
+      const util::ChildResult g = util::RunGnuplot(gp);  // no shell between us and gnuplot
+      if (!g.started || g.exit_code != 0) {
+        std::fprintf(stderr, "forecast: gnuplot failed on %s (the CSV is written)%s%s\n", gp.c_str(),
+                     g.output.empty() ? "" : ":\n", g.output.c_str());
         return 1;
       }
       std::printf("  plot: %s\n", plot.c_str());

@@ -6,19 +6,20 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "util/gnuplot.hpp"
+
 namespace tiltops::plot {
 namespace {
 
-std::string Quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
-  return q + "'";
-}
+// Names and titles by util/gnuplot.hpp's rules; file names as single-quoted literals.
+std::string Quoted(const std::string& s) { return util::GnuplotString(s); }
+std::string QuotedPath(const std::string& s) { return util::GnuplotPath(s, "plot: file name"); }
 
 }  // namespace
 
@@ -52,21 +53,29 @@ ServicePlots BuildServicePlots(const std::string& dir, const std::string& teleme
   const auto c = [&col](const std::string& name) { return "$" + std::to_string(col.at(name)); };
   const auto png = [&](const std::string& file) {
     out.files.push_back(dir + "/" + file);
-    return "set output " + Quoted(dir + "/" + file) + "\n";
+    return "set output " + QuotedPath(dir + "/" + file) + "\n";
   };
   std::ostringstream s;
   s << "\n# ---- service figures (issue 14, console/service_plot.cpp)\n"
     << "reset\nset datafile separator ','\nset grid lc rgb '#d9d9d9'\n"
-    << "svc = " << Quoted(telemetry_csv) << "\n";
+    << "svc = " << QuotedPath(telemetry_csv) << "\n";
   // The trace is drawn about the target from summary.json (else about the mean beam centre).
   double target_lat = NAN, target_lon = NAN, from_s = 0.0;
   if (std::ifstream sj(dir + "/summary.json"); sj) {
     const nlohmann::json j = nlohmann::json::parse(sj, nullptr, false);
-    if (j.is_object() && j.contains("service") && j["service"].contains("target")) {
-      target_lat = j["service"]["target"].value("lat_deg", NAN);
-      target_lon = j["service"]["target"].value("lon_deg", NAN);
-      from_s = j["service"].value("window_start_s", 0.0);  // after settling: no acquisition transient
-    }
+    // A finite number at service.<path>, else the fallback: a summary.json of another shape
+    // (or hand-edited) draws about the mean, it never throws a JSON library error.
+    const auto number = [&j](std::initializer_list<const char*> path, double fallback) {
+      const nlohmann::json* v = &j;
+      for (const char* k : path) {
+        if (!v->is_object() || !v->contains(k)) return fallback;
+        v = &(*v)[k];
+      }
+      return v->is_number() && std::isfinite(v->get<double>()) ? v->get<double>() : fallback;
+    };
+    target_lat = number({"service", "target", "lat_deg"}, NAN);
+    target_lon = number({"service", "target", "lon_deg"}, NAN);
+    from_s = std::max(0.0, number({"service", "window_start_s"}, 0.0));  // after settling: no acquisition transient
   }
   // A run that ends before, or just after, it settles: the whole run, never an empty trace.
   if (from_s > 0.0 && last_t - from_s < 0.25 * last_t) from_s = 0.0;

@@ -5,8 +5,6 @@
 //   monte_carlo:  hist_<metric>.png, a histogram per numeric metric (√n bins, at most 30)
 //   bands:        band_<column>.png, the 5/50/95 % percentiles across runs over time of a
 //                 telemetry.csv column (every run shares the telemetry time grid)
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -20,6 +18,7 @@
 
 #include "scripting/campaign_report.hpp"
 #include "scripting/campaign_runner.hpp"
+#include "util/gnuplot.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -35,16 +34,20 @@ std::string FileName(const std::string& s) {
   return out;
 }
 
-std::string GpString(const std::string& s) {
-  std::string out = "'";
-  for (char ch : s) out += ch == '\'' ? std::string("''") : std::string(1, ch);
-  return out + "'";
+// Titles and labels (any text) and file names, by gnuplot's rules (util/gnuplot.hpp).
+std::string GpString(const std::string& s) { return util::GnuplotString(s); }
+std::string GpPath(const std::string& s) { return util::GnuplotPath(s, "campaign figures: file name"); }
+
+// A string column of a data file: "..." with no quote or control character inside (a
+// newline would start a row of its own).
+std::string DataLabel(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) out += ch == '"' ? '\'' : (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f ? '?' : ch);
+  return out + "\"";
 }
 
 std::string Num(double v) {
-  std::string buf;
-  buf = fmt::format("{:.10g}", v);
-  return buf;
+  return std::isfinite(v) ? fmt::format("{:.10g}", v) : "NaN";  // gnuplot's NaN, never "inf" (a name)
 }
 
 void WriteFile(const std::string& path, const std::string& text) {
@@ -96,8 +99,8 @@ std::vector<std::string> WriteCampaignFigures(const FigureInput& in, std::vector
   const std::vector<std::string> params = in.manifest.at("parameters").get<std::vector<std::string>>();
   const std::vector<std::string> metrics = in.manifest.at("metrics").get<std::vector<std::string>>();
   std::vector<std::string> pngs;
-  std::string gp = "# tiltops campaign figures; rerun with: gnuplot " + fig + "/report.gp\n"
-                   "cd " + GpString(fig) + "\n"
+  std::string gp = "# tiltops campaign figures; rerun with: gnuplot " + util::GnuplotComment(fig) + "/report.gp\n"
+                   "cd " + util::GnuplotPath(fig, "campaign figures: folder") + "\n"
                    "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) { set terminal pngcairo size 1000,700 noenhanced } "
                    "else { set terminal png size 1000,700 noenhanced }\nset grid\nset key below\n";
   const auto numeric_metric = [&](const std::string& k) {
@@ -147,19 +150,19 @@ std::vector<std::string> WriteCampaignFigures(const FigureInput& in, std::vector
         for (auto& [label, members] : groups) {
           std::sort(members.begin(), members.end(),
                     [&](const Json* a, const Json* b) { return (*a)["params"][x].get<double>() < (*b)["params"][x].get<double>(); });
-          dat += "# " + label + "\n";
+          dat += "# " + util::GnuplotComment(label) + "\n";
           for (const Json* r : members) {
             const Json& v = (*r)["metrics"][k];
             dat += Num((*r)["params"][x].get<double>()) + " " + (v.is_number() ? Num(v.get<double>()) : "NaN") + "\n";
           }
           dat += "\n\n";
-          plot += std::string(block == 0 ? "plot " : ", ") + GpString(FileName(k) + ".dat") + " index " +
+          plot += std::string(block == 0 ? "plot " : ", ") + GpPath(FileName(k) + ".dat") + " index " +
                   std::to_string(block) + " using 1:2 with linespoints pointtype 7 title " +
                   GpString(label.empty() ? k : label);
           ++block;
         }
         WriteFile(fig + "/" + FileName(k) + ".dat", dat);
-        gp += "\nset output " + GpString(FileName(k) + ".png") + "\nset title " + GpString(k + " against " + x) +
+        gp += "\nset output " + GpPath(FileName(k) + ".png") + "\nset title " + GpString(k + " against " + x) +
               "\nset xlabel " + GpString(x) + "\nset ylabel " + GpString(k) + "\n" + plot + "\n";
         pngs.push_back(fig + "/" + FileName(k) + ".png");
       }
@@ -171,7 +174,7 @@ std::vector<std::string> WriteCampaignFigures(const FigureInput& in, std::vector
     // with its parameters.
     for (const std::string& k : metrics) {
       if (!numeric_metric(k)) continue;
-      std::string dat = "# run, " + k + ", label\n";
+      std::string dat = "# run, " + util::GnuplotComment(k) + ", label\n";
       for (std::size_t i = 0; i < in.rows.size(); ++i) {
         const Json& row = in.rows[i];
         std::string label;
@@ -181,13 +184,13 @@ std::vector<std::string> WriteCampaignFigures(const FigureInput& in, std::vector
           label += (label.empty() ? "" : " ") + p.substr(p.rfind('.') + 1) + "=" + (v.is_number() ? Num(v.get<double>()) : Label(v));
         }
         const Json& v = row["metrics"][k];
-        dat += std::to_string(i) + " " + (v.is_number() ? Num(v.get<double>()) : "NaN") + " \"" + label + "\"\n";
+        dat += std::to_string(i) + " " + (v.is_number() ? Num(v.get<double>()) : "NaN") + " " + DataLabel(label) + "\n";
       }
       const std::string name = "cases_" + FileName(k);
       WriteFile(fig + "/" + name + ".dat", dat);
-      gp += "\nset output " + GpString(name + ".png") + "\nset title " + GpString(k + " by run") +
+      gp += "\nset output " + GpPath(name + ".png") + "\nset title " + GpString(k + " by run") +
             "\nset xlabel ''\nset ylabel " + GpString(k) + "\nset xtics rotate by -20\nset bmargin 8\nset style fill solid 0.5\n"
-            "set boxwidth 0.7\nplot " + GpString(name + ".dat") + " using 1:2:xticlabels(3) with boxes notitle\n"
+            "set boxwidth 0.7\nplot " + GpPath(name + ".dat") + " using 1:2:xticlabels(3) with boxes notitle\n"
             "set style fill empty\nset xtics norotate\nset bmargin\n";
       pngs.push_back(fig + "/" + name + ".png");
     }
@@ -209,10 +212,10 @@ std::vector<std::string> WriteCampaignFigures(const FigureInput& in, std::vector
       std::string dat = "# bin centre, runs\n";
       for (std::size_t b = 0; b < bins; ++b) dat += Num(lo + (static_cast<double>(b) + 0.5) * w) + " " + std::to_string(count[b]) + "\n";
       WriteFile(fig + "/hist_" + FileName(k) + ".dat", dat);
-      gp += "\nset output " + GpString("hist_" + FileName(k) + ".png") + "\nset title " +
+      gp += "\nset output " + GpPath("hist_" + FileName(k) + ".png") + "\nset title " +
             GpString(k + ": " + std::to_string(v.size()) + " runs") + "\nset xlabel " + GpString(k) +
             "\nset ylabel 'runs'\nset style fill solid 0.5\nset boxwidth " + Num(0.9 * w) + "\nplot " +
-            GpString("hist_" + FileName(k) + ".dat") + " using 1:2 with boxes notitle\nset style fill empty\n";
+            GpPath("hist_" + FileName(k) + ".dat") + " using 1:2 with boxes notitle\nset style fill empty\n";
       pngs.push_back(fig + "/hist_" + FileName(k) + ".png");
     }
   }
@@ -235,7 +238,7 @@ std::vector<std::string> WriteCampaignFigures(const FigureInput& in, std::vector
       series.push_back(std::move(v));
     }
     if (series.empty()) continue;
-    std::string dat = "# t_h p5 p50 p95 of " + column + " across " + std::to_string(series.size()) + " runs\n";
+    std::string dat = "# t_h p5 p50 p95 of " + util::GnuplotComment(column) + " across " + std::to_string(series.size()) + " runs\n";
     for (std::size_t i = 0; i < t_ref.size(); ++i) {
       std::vector<double> at;
       for (const auto& s : series) {
@@ -247,29 +250,23 @@ std::vector<std::string> WriteCampaignFigures(const FigureInput& in, std::vector
     }
     const std::string name = "band_" + FileName(column);
     WriteFile(fig + "/" + name + ".dat", dat);
-    gp += "\nset output " + GpString(name + ".png") + "\nset title " +
+    gp += "\nset output " + GpPath(name + ".png") + "\nset title " +
           GpString(column + ": 5-95 % band and median over " + std::to_string(series.size()) + " runs") +
           "\nset xlabel 'time (h)'\nset ylabel " + GpString(column) + "\nset style fill transparent solid 0.3\nplot " +
-          GpString(name + ".dat") + " using 1:2:4 with filledcurves title '5-95 %', '' using 1:3 with lines linewidth 2 title 'median'\nset style fill empty\n";
+          GpPath(name + ".dat") + " using 1:2:4 with filledcurves title '5-95 %', '' using 1:3 with lines linewidth 2 title 'median'\nset style fill empty\n";
     pngs.push_back(fig + "/" + name + ".png");
   }
 
   const std::string script = fig + "/report.gp";
   WriteFile(script, gp);
   if (pngs.empty()) return {script};
-  const std::string cmd = "gnuplot '" + script + "' 2>&1";
-  std::FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (pipe == nullptr) {
-    warnings.push_back("cannot start gnuplot; the script is " + script);
+  const util::ChildResult r = util::RunGnuplot(script);  // no shell: the folder's name is never a command
+  if (!r.started) {
+    warnings.push_back("cannot start gnuplot (" + r.output + "); the script is " + script);
     return {script};
   }
-  std::string output;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) output.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    warnings.push_back("gnuplot failed on " + script + (output.empty() ? "" : ":\n" + output));
+  if (r.exit_code != 0) {
+    warnings.push_back("gnuplot failed on " + script + (r.output.empty() ? "" : ":\n" + r.output));
     return {script};
   }
   pngs.insert(pngs.begin(), script);

@@ -21,10 +21,12 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
+#include "scripting/campaign_slurm.hpp"
 #include "scripting/lua_util.hpp"
 #include "scripting/sandbox.hpp"
 #include "scripting/scenario_loader.hpp"
@@ -349,7 +351,7 @@ Campaign Parse(const Json& root, const std::string& file, const fs::path& dir) {
     } catch (const std::invalid_argument& e) {
       throw top.Error("timeout", std::string("must be a duration such as \"10m\": ") + e.what());
     }
-    if (!(c.timeout_s > 0.0)) throw top.Error("timeout", "must be > 0");
+    if (!(c.timeout_s > 0.0) || !std::isfinite(c.timeout_s)) throw top.Error("timeout", "must be finite and > 0");
   }
   if (const Json* t = top.Get("telemetry_every")) {
     if (!t->is_string()) throw top.Error("telemetry_every", "must be a duration such as \"1m\", or \"frame\" for every frame");
@@ -413,6 +415,11 @@ Campaign Parse(const Json& root, const std::string& file, const fs::path& dir) {
       }
     }
     f.Finish();
+    try {
+      (void)SbatchOptions("/", c.name, c.slurm);  // refused here, before any run, as at submission
+    } catch (const std::invalid_argument& e) {
+      throw error(e.what());
+    }
   }
 
   const Json* sweep = top.Get("sweep");
@@ -507,7 +514,10 @@ std::string ReadText(const std::string& path) {
 
 std::string ParamsText(const std::vector<std::pair<std::string, ParamValue>>& params) {
   std::string out;
-  for (const auto& [p, v] : params) out += (out.empty() ? "" : ", ") + p + " = " + ToLuaLiteral(v);
+  for (const auto& [p, v] : params) {
+    out += (out.empty() ? "" : ", ") + p + " = " +
+           (std::holds_alternative<std::string>(v) ? "\"" + ToText(v) + "\"" : ToText(v));
+  }
   return out;
 }
 
@@ -515,20 +525,40 @@ std::string ParamsText(const std::vector<std::pair<std::string, ParamValue>>& pa
 
 std::string ToLuaLiteral(const ParamValue& v) {
   if (const double* d = std::get_if<double>(&v)) {
-    std::string s = Number(*d);
-    return s;
+    if (!std::isfinite(*d)) {
+      throw std::invalid_argument("a value of " + Number(*d) + " has no Lua literal (a parameter must be finite)");
+    }
+    if (*d == 0.0 && std::signbit(*d)) return "-0.0";  // "-0" would read back as the integer 0
+    return Number(*d);  // shortest round-trip form: reads back as exactly this double
   }
   if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  // string.format("%q") rules: \ and " escaped, control characters (NUL included) as
+  // decimal \ddd, every other byte as is. Nothing ends the literal early, whatever it holds
+  // ("]]", quotes, newlines).
   std::string out = "\"";
   for (char ch : std::get<std::string>(v)) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    if (ch == '\n') {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (ch == '\n') {
       out += "\\n";
-      continue;
+    } else if (u < 0x20 || u == 0x7f) {
+      out += fmt::format("\\{:03d}", u);
+    } else {
+      out += ch;
     }
-    out += ch;
   }
   return out + "\"";
+}
+
+std::string ToLuaKey(const std::string& key) {
+  static const std::set<std::string, std::less<>> kReserved = {
+      "and", "break", "do", "else", "elseif", "end", "false", "for", "function", "goto", "if",
+      "in", "local", "nil", "not", "or", "repeat", "return", "then", "true", "until", "while"};
+  bool name = !key.empty() && std::isdigit(static_cast<unsigned char>(key.front())) == 0 && kReserved.count(key) == 0;
+  for (char ch : key) name = name && (std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '_');
+  return name ? key : "[" + ToLuaLiteral(key) + "]";
 }
 
 std::string ToText(const ParamValue& v) {
@@ -635,7 +665,9 @@ std::string DerivedScenarioSource(const Campaign& c, const RunSpec& run) {
     }
     n->literal = ToLuaLiteral(value);
   }
-  std::string out = "-- campaign " + c.name + ", run " + run.id + " (written by tiltops campaign; re-run with\n" +
+  std::string comment_name;  // a comment ends at a line break: none may come from the name
+  for (char ch : c.name) comment_name += static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f ? '?' : ch;
+  std::string out = "-- campaign " + comment_name + ", run " + run.id + " (written by tiltops campaign; re-run with\n" +
                     "-- tiltops run" + (c.procedure.empty() ? "" : " PROCEDURE") + " --scenario scenario.lua --out DIR)\n";
   out += "return {\n  extends = " + ToLuaLiteral(c.scenario) + ",\n";
   out += "  name = " + ToLuaLiteral(c.name + "-" + run.id) + ",\n";
@@ -643,7 +675,7 @@ std::string DerivedScenarioSource(const Campaign& c, const RunSpec& run) {
   if (!c.duration.empty()) out += "  duration = " + ToLuaLiteral(c.duration) + ",\n";
   const std::function<void(const Node&, int)> emit = [&](const Node& n, int depth) {
     for (const auto& [key, child] : n.children) {
-      out += std::string(static_cast<std::size_t>(2 * depth), ' ') + key + " = ";
+      out += std::string(static_cast<std::size_t>(2 * depth), ' ') + ToLuaKey(key) + " = ";
       if (child.children.empty()) {
         out += child.literal + ",\n";
       } else {

@@ -30,8 +30,12 @@ namespace tiltops::scripting {
 // A value a scenario field takes: a number, a string or a boolean.
 using ParamValue = std::variant<double, std::string, bool>;
 
-// A Lua literal that reads back as exactly this value ("0.1", "\"paper\"", "true").
+// A Lua literal that reads back as exactly this value ("0.1", "\"paper\"", "true"): strings
+// by string.format("%q") rules (any byte, "]]", quotes, newlines, NUL), numbers in shortest
+// round-trip form. Throws std::invalid_argument for inf or nan.
 std::string ToLuaLiteral(const ParamValue& v);
+// A table key: the name itself when it is a Lua name, else ["..."].
+std::string ToLuaKey(const std::string& key);
 // As shown in tables and CSV cells (numbers in shortest round-trip form, strings bare).
 std::string ToText(const ParamValue& v);
 

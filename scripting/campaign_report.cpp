@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "scripting/campaign_json.hpp"
 #include "scripting/campaign_runner.hpp"
 
 namespace tiltops::scripting {
@@ -42,16 +43,6 @@ std::string Shown(const Json& v) {
   if (v.is_null()) return "–";
   if (v.is_number()) return Fmt(v.get<double>(), 4);
   return v.is_string() ? v.get<std::string>() : v.dump();
-}
-
-std::optional<Json> ReadJson(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  Json j = Json::parse(ss.str(), nullptr, false);
-  if (j.is_discarded()) return std::nullopt;
-  return j;
 }
 
 void Write(const std::string& path, const std::string& text, std::vector<std::string>& files) {
@@ -129,7 +120,8 @@ std::optional<Json> JsonAtPath(const Json& doc, const std::string& path) {
   }
 }
 
-ReportFiles WriteCampaignReport(const std::string& dir, bool figures) {
+ReportFiles WriteCampaignReport(const std::string& dir_in, bool figures) {
+  const std::string dir = CampaignDir(dir_in);
   const Json m = ReadManifest(dir);
   const std::vector<std::string> params = m.at("parameters").get<std::vector<std::string>>();
   const std::vector<std::string> metrics = m.at("metrics").get<std::vector<std::string>>();
@@ -137,20 +129,47 @@ ReportFiles WriteCampaignReport(const std::string& dir, bool figures) {
 
   // One row per run.
   Json rows = Json::array();
-  int done = 0, failed = 0, missing = 0;
+  int done = 0, failed = 0, unreadable = 0, missing = 0;
+  Json unreadable_runs = Json::array();
   double first_start = 0, last_end = 0, sum_wall = 0, sum_cpu = 0, sum_inside = 0, sum_sim_days = 0, sum_loop = 0;
   int timed = 0;
   for (const Json& r : m.at("runs")) {
     const std::string id = r.at("id").get<std::string>();
-    const CampaignRunState s = ReadRunState(dir, id);
+    CampaignRunState s = ReadRunState(dir, id);
+    // A done run's summary.json, every field read through the one accessor: a file that is
+    // missing, half-written or of the wrong shape makes the run unreadable, never a pass.
+    std::optional<Json> summary;
+    double inside_s = 0, loop_s = 0, duration_s = 0;
+    if (s.state == "done") {
+      const std::string path = RunDir(dir, id) + "/summary.json";
+      try {
+        Json j = ReadJsonObject(path);
+        const JsonFields f(j, path);
+        if (f.String("result") != s.result) {
+          f.Fail("result", "\"" + s.result + "\" as run.json recorded", &j.at("result"));
+        }
+        duration_s = f.Number("duration_s", 0.0);
+        if (f.Has("performance")) {
+          const JsonFields perf = f.Object("performance");
+          inside_s = perf.Number("wall_s", 0.0);
+          for (const char* part : {"sim_s", "ekf_s", "control_s", "record_s", "procedure_s"}) loop_s += perf.Number(part, 0.0);
+        }
+        summary = std::move(j);
+      } catch (const std::invalid_argument& e) {
+        s.state = "unreadable";
+        s.problem = e.what();
+      }
+    }
+    if (s.state == "unreadable") s.result.clear();  // what it said is not known: not a pass
     Json row = {{"id", id}, {"seed", r.at("seed")}, {"state", s.state}, {"exit_code", s.exit_code},
                 {"result", s.result}, {"params", r.at("params")}, {"metrics", Json::object()}};
-    std::optional<Json> summary;
-    if (s.state == "done") summary = ReadJson(RunDir(dir, id) + "/summary.json");
     if (s.state == "done") {
       ++done;
     } else if (s.state == "missing") {
       ++missing;
+    } else if (s.state == "unreadable") {
+      ++unreadable;
+      unreadable_runs.push_back({{"id", id}, {"problem", s.problem}});
     } else {
       ++failed;
     }
@@ -166,12 +185,9 @@ ReportFiles WriteCampaignReport(const std::string& dir, bool figures) {
       last_end = std::max(last_end, s.ended_unix);
       sum_wall += s.wall_s;
       sum_cpu += s.cpu_s;
-      const Json perf = summary->value("performance", Json::object());
-      sum_inside += perf.value("wall_s", 0.0);
-      double loop = 0;
-      for (const char* part : {"sim_s", "ekf_s", "control_s", "record_s", "procedure_s"}) loop += perf.value(part, 0.0);
-      sum_loop += loop;
-      sum_sim_days += summary->value("duration_s", 0.0) / 86400.0;
+      sum_inside += inside_s;
+      sum_loop += loop_s;
+      sum_sim_days += duration_s / 86400.0;
       ++timed;
     }
     rows.push_back(std::move(row));
@@ -194,11 +210,17 @@ ReportFiles WriteCampaignReport(const std::string& dir, bool figures) {
 
   // Statistics per metric.
   Json summary = {{"campaign", m.at("name")}, {"kind", m.at("kind")}, {"runs", rows.size()},
-                  {"done", done}, {"failed", failed}, {"missing", missing}, {"metrics", Json::object()}};
+                  {"done", done}, {"failed", failed}, {"unreadable", unreadable}, {"missing", missing},
+                  {"unreadable_runs", unreadable_runs}, {"metrics", Json::object()}};
   std::string md = "## Campaign " + m.at("name").get<std::string>() + "\n\n";
   if (!m.value("description", "").empty()) md += m.at("description").get<std::string>() + "\n\n";
   md += std::to_string(rows.size()) + " runs: " + std::to_string(done) + " done, " + std::to_string(failed) +
-        " failed (error, crash or timeout), " + std::to_string(missing) + " not run.\n\n";
+        " failed (error, crash or timeout), " + std::to_string(unreadable) + " unreadable, " + std::to_string(missing) +
+        " not run.\n\n";
+  for (const Json& u : unreadable_runs) {
+    md += "- run " + u.at("id").get<std::string>() + " unreadable: " + u.at("problem").get<std::string>() + "\n";
+  }
+  if (unreadable > 0) md += "\n";
   std::vector<std::vector<std::string>> stat_rows;
   for (const std::string& k : metrics) {
     std::vector<double> v;
@@ -350,6 +372,11 @@ ReportFiles WriteCampaignReport(const std::string& dir, bool figures) {
     for (const std::string& f : WriteCampaignFigures(in, out.warnings)) out.files.push_back(f);
   }
   out.text = md;
+  out.runs = static_cast<int>(rows.size());
+  out.done = done;
+  out.failed = failed;
+  out.unreadable = unreadable;
+  out.missing = missing;
   Write(dir + "/report.md", md, out.files);
   return out;
 }

@@ -38,6 +38,7 @@ struct ReportFiles {
   std::vector<std::string> files;     // written
   std::vector<std::string> warnings;  // e.g. gnuplot missing
   std::string text;                   // report.md
+  int runs = 0, done = 0, failed = 0, unreadable = 0, missing = 0;  // the verdict's counts
 };
 
 // Writes the report files; throws std::invalid_argument when DIR is not a campaign folder.

@@ -28,6 +28,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "scripting/campaign_inputs.hpp"
+#include "scripting/campaign_json.hpp"
 #include "scripting/signal_guard.hpp"
 
 namespace tiltops::scripting {
@@ -77,6 +79,33 @@ Json Identity(const Json& m) {
   return id;
 }
 
+// The first difference between the input files recorded in a folder and those of the
+// campaign now: a file whose text changed, one no longer read, one newly read.
+std::string InputDifference(const Json& old_inputs, const Json& new_inputs) {
+  if (!old_inputs.is_object()) return "its manifest records no input files (made by an older tiltops)";
+  for (auto it = old_inputs.begin(); it != old_inputs.end(); ++it) {
+    if (!new_inputs.contains(it.key())) return it.key() + " is no longer read by the campaign";
+    if (new_inputs.at(it.key()) != it.value()) {
+      return it.key() + " changed since the campaign was prepared (hash " + it.value().get<std::string>() + ", now " +
+             new_inputs.at(it.key()).get<std::string>() + ")";
+    }
+  }
+  for (auto it = new_inputs.begin(); it != new_inputs.end(); ++it) {
+    if (!old_inputs.contains(it.key())) return it.key() + " is read now but was not when the campaign was prepared";
+  }
+  return {};
+}
+
+// Before any run starts: the files its runs read are those the manifest recorded.
+void CheckInputsUnchanged(const std::string& dir, const Json& manifest) {
+  const std::string why = manifest.contains("inputs") ? ChangedInput(manifest.at("inputs"))
+                                                      : "its manifest records no input files (made by an older tiltops)";
+  if (!why.empty()) {
+    throw std::invalid_argument("campaign folder " + dir + ": refused to run: " + why +
+                                "; its runs would mix two campaigns (restore the file, or give a new --out)");
+  }
+}
+
 std::vector<std::string> ChildArguments(const Json& manifest) {
   std::vector<std::string> args{"run"};
   if (const std::string p = manifest.at("procedure").get<std::string>(); !p.empty()) args.push_back(p);
@@ -123,7 +152,9 @@ Child Spawn(const std::string& exe, const std::vector<std::string>& args, const 
   std::vector<char*> argv;
   for (std::string& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);
-  const std::string log = run_dir + "/log.txt";
+  // The child changes to run_dir before it opens log.txt: both absolute.
+  const std::string log = fs::absolute(run_dir).string() + "/log.txt";
+  const std::string cwd = fs::absolute(run_dir).string();
   Child c;
   c.id = id;
   c.start = std::chrono::steady_clock::now();
@@ -133,7 +164,7 @@ Child Spawn(const std::string& exe, const std::vector<std::string>& args, const 
   if (c.pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (c.pid == 0) {
     // The child: async-signal-safe calls only.
-    if (chdir(run_dir.c_str()) != 0) _exit(126);
+    if (chdir(cwd.c_str()) != 0) _exit(126);
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     const int null_fd = open("/dev/null", O_RDONLY | O_CLOEXEC);
     if (fd < 0 || null_fd < 0 || dup2(null_fd, 0) < 0 || dup2(fd, 1) < 0 || dup2(fd, 2) < 0) _exit(126);
@@ -162,16 +193,22 @@ CampaignRunState Finish(const std::string& dir, const Child& c, int status, cons
     s.state = s.exit_code == 0 || s.exit_code == 1 ? "done" : "error";
   }
   const std::string run_dir = RunDir(dir, c.id);
-  try {
-    const Json summary = Json::parse(ReadText(run_dir + "/summary.json"));
-    if (summary.contains("result") && summary["result"].is_string()) s.result = summary["result"].get<std::string>();
-  } catch (const std::exception&) {
-    // no summary: the state already says why
+  if (s.state == "done") {
+    // Ended: its summary.json must be whole and say pass or fail, else it is unreadable.
+    try {
+      const Json summary = ReadJsonObject(run_dir + "/summary.json");
+      const JsonFields f(summary, run_dir + "/summary.json");
+      s.result = f.String("result");
+      if (s.result != "pass" && s.result != "fail") f.Fail("result", "\"pass\" or \"fail\" (the run exited 0 or 1)", &summary.at("result"));
+    } catch (const std::invalid_argument& e) {
+      s.state = "unreadable";
+      s.problem = e.what();
+    }
   }
-  if (s.state == "done" && s.result.empty()) s.state = "error";  // ended without its summary
   Json j = {{"id", c.id},         {"state", s.state},   {"exit_code", s.exit_code}, {"signal", s.signal},
             {"wall_s", s.wall_s}, {"cpu_s", s.cpu_s}, {"started_unix", s.started_unix}, {"ended_unix", s.ended_unix},
             {"result", s.result}, {"host", s.host}};
+  if (!s.problem.empty()) j["problem"] = s.problem;
   WriteFileAtomic(run_dir + "/run.json", j.dump(2) + "\n");
   return s;
 }
@@ -193,6 +230,16 @@ double CampaignTimeout(const Json& manifest, double override_s) {
 bool NeedsRun(const CampaignRunState& s) { return s.state != "done"; }
 
 std::string RunDir(const std::string& dir, const std::string& id) { return dir + "/runs/" + id; }
+
+std::string CampaignDir(const std::string& dir) {
+  if (dir.empty()) throw std::invalid_argument("campaign: an empty folder name");
+  std::error_code ec;
+  const fs::path a = fs::absolute(dir, ec);
+  if (ec) throw std::invalid_argument("campaign folder " + dir + ": " + ec.message());
+  std::string out = a.lexically_normal().string();
+  while (out.size() > 1 && out.back() == '/') out.pop_back();
+  return out;
+}
 
 std::string SelfExecutable() {
   std::error_code ec;
@@ -222,6 +269,8 @@ Json MakeManifest(const Campaign& c, const std::vector<RunSpec>& runs) {
   m["consistency"] = Json::array();
   for (const Consistency& k : c.consistency) m["consistency"].push_back({{"error", k.error}, {"sigma", k.sigma}});
   m["slurm"] = {{"partition", c.slurm.partition}, {"time", c.slurm.time}, {"mem", c.slurm.mem}, {"options", c.slurm.extra}};
+  m["inputs"] = Json::object();
+  for (const auto& [path, hash] : CampaignInputs(c)) m["inputs"][path] = hash;
   m["runs"] = Json::array();
   for (const RunSpec& r : runs) {
     Json params = Json::object();
@@ -231,29 +280,33 @@ Json MakeManifest(const Campaign& c, const std::vector<RunSpec>& runs) {
   return m;
 }
 
-Json ReadManifest(const std::string& dir) {
+Json ReadManifest(const std::string& dir_in) {
+  const std::string dir = CampaignDir(dir_in);
   const std::string path = dir + "/campaign.json";
-  std::string text;
-  try {
-    text = ReadText(path);
-  } catch (const std::invalid_argument&) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
     throw std::invalid_argument("campaign folder " + dir + ": no campaign.json (not a campaign folder?)");
   }
-  Json m = Json::parse(text, nullptr, false);
-  if (m.is_discarded() || !m.is_object() || m.value("format", "") != kFormat) {
-    throw std::invalid_argument(path + ": not a tiltops campaign manifest (" + kFormat + ")");
-  }
+  const Json m = ReadJsonObject(path);
+  CheckManifest(m, path, kFormat);  // every field any reader uses: later reads cannot fail
   return m;
 }
 
-void PrepareCampaignDir(const std::string& dir, const Campaign& c, const std::vector<RunSpec>& runs) {
+void PrepareCampaignDir(const std::string& dir_in, const Campaign& c, const std::vector<RunSpec>& runs) {
+  if (runs.empty()) throw std::invalid_argument("campaign " + c.file + ": no runs to prepare");
+  const std::string dir = CampaignDir(dir_in);
   const Json manifest = MakeManifest(c, runs);
   std::error_code ec;
   if (fs::exists(dir + "/campaign.json", ec)) {
     const Json old = ReadManifest(dir);
     if (Identity(old) != Identity(manifest)) {
-      throw std::invalid_argument("campaign folder " + dir + " holds a different campaign (" + old.value("name", "?") +
+      throw std::invalid_argument("campaign folder " + dir + " holds a different campaign (" + old.at("name").get<std::string>() +
                                   ": other runs, scenario, procedure or duration); give a new --out");
+    }
+    const std::string why = InputDifference(old.contains("inputs") ? old.at("inputs") : Json(), manifest.at("inputs"));
+    if (!why.empty()) {
+      throw std::invalid_argument("campaign folder " + dir + ": resume refused: " + why +
+                                  "; its runs would mix two campaigns (restore the file, or give a new --out)");
     }
   }
   fs::create_directories(dir + "/runs", ec);
@@ -278,28 +331,46 @@ void PrepareCampaignDir(const std::string& dir, const Campaign& c, const std::ve
 
 CampaignRunState ReadRunState(const std::string& dir, const std::string& id) {
   CampaignRunState s;
-  std::string text;
+  const std::string path = RunDir(CampaignDir(dir), id) + "/run.json";
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return s;  // not run yet (or interrupted)
   try {
-    text = ReadText(RunDir(dir, id) + "/run.json");
-  } catch (const std::invalid_argument&) {
-    return s;
+    const JsonFields j(ReadJsonObject(path), path);
+    s.state = j.String("state");
+    if (s.state != "done" && s.state != "error" && s.state != "crashed" && s.state != "timeout" && s.state != "unreadable") {
+      j.Fail("state", "done, error, crashed, timeout or unreadable", &j.json().at("state"));
+    }
+    s.exit_code = static_cast<int>(j.Integer("exit_code", -1, 255));
+    s.signal = static_cast<int>(j.Integer("signal", 0, 128));
+    s.wall_s = j.Number("wall_s", 0.0);
+    s.cpu_s = j.Number("cpu_s", 0.0);
+    s.started_unix = j.Number("started_unix", 0.0);
+    s.ended_unix = j.Number("ended_unix", 0.0);
+    s.result = j.String("result", "");
+    s.host = j.String("host", "");
+    s.problem = j.String("problem", "");
+    if (s.state == "done" && s.result != "pass" && s.result != "fail") j.Fail("result", "\"pass\" or \"fail\" for a done run", &j.json().at("result"));
+    if (s.state == "done") {
+      // Done only while its summary.json still says so: one lost or cut since is unreadable
+      // (and is run again on a resume), never a pass.
+      const std::string summary_path = RunDir(CampaignDir(dir), id) + "/summary.json";
+      const Json summary = ReadJsonObject(summary_path);
+      const JsonFields f(summary, summary_path);
+      if (f.String("result") != s.result) {
+        f.Fail("result", "\"" + s.result + "\" as run.json records", &summary.at("result"));
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    s = CampaignRunState{};
+    s.state = "unreadable";
+    s.problem = e.what();
   }
-  const Json j = Json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return s;
-  s.state = j.value("state", "missing");
-  s.exit_code = j.value("exit_code", -1);
-  s.signal = j.value("signal", 0);
-  s.wall_s = j.value("wall_s", 0.0);
-  s.cpu_s = j.value("cpu_s", 0.0);
-  s.started_unix = j.value("started_unix", 0.0);
-  s.ended_unix = j.value("ended_unix", 0.0);
-  s.result = j.value("result", "");
-  s.host = j.value("host", "");
   return s;
 }
 
 std::string ResolveRunId(const Json& manifest, const std::string& id_or_index) {
   const Json& runs = manifest.at("runs");
+  if (runs.empty()) throw std::invalid_argument("campaign-run: the campaign has no runs");
   for (const Json& r : runs) {
     if (r.at("id").get<std::string>() == id_or_index) return id_or_index;
   }
@@ -322,6 +393,8 @@ CampaignTally Tally(const std::string& dir) {
       ++t.done;
     } else if (s.state == "missing") {
       ++t.missing;
+    } else if (s.state == "unreadable") {
+      ++t.unreadable;
     } else {
       ++t.failed;
     }
@@ -329,8 +402,10 @@ CampaignTally Tally(const std::string& dir) {
   return t;
 }
 
-CampaignTally RunLocal(const std::string& dir, const LocalOptions& o, std::ostream& log) {
+CampaignTally RunLocal(const std::string& dir_in, const LocalOptions& o, std::ostream& log) {
+  const std::string dir = CampaignDir(dir_in);
   const Json manifest = ReadManifest(dir);
+  CheckInputsUnchanged(dir, manifest);
   const std::vector<std::string> args = ChildArguments(manifest);
   const std::string exe = SelfExecutable();
   const double timeout_s = CampaignTimeout(manifest, o.timeout_s);
@@ -386,11 +461,11 @@ CampaignTally RunLocal(const std::string& dir, const LocalOptions& o, std::ostre
           const CampaignRunState s = Finish(dir, *it, status, usage);
           ++finished;
           ++t.ran;
-          (s.state == "done" ? t.done : t.failed) += 1;
+          (s.state == "done" ? t.done : s.state == "unreadable" ? t.unreadable : t.failed) += 1;
           if (s.state != "done") {
             log << (tty ? "\r\x1b[K" : "") << "campaign: run " << it->id << " " << s.state
                 << (s.exit_code >= 0 ? " (exit " + std::to_string(s.exit_code) + ")" : s.signal ? " (signal " + std::to_string(s.signal) + ")" : "")
-                << ": see " << RunDir(dir, it->id) << "/log.txt\n";
+                << (s.problem.empty() ? "" : ": " + s.problem) << ": see " << RunDir(dir, it->id) << "/log.txt\n";
           }
         }
         it = running.erase(it);
@@ -409,13 +484,15 @@ CampaignTally RunLocal(const std::string& dir, const LocalOptions& o, std::ostre
   progress(true);
   if (tty && o.progress) log << "\n";
   t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  t.missing = t.total - t.done - t.failed;
+  t.missing = t.total - t.done - t.failed - t.unreadable;
   if (SignalGuard::received() != 0) throw std::runtime_error("interrupted by signal " + std::to_string(SignalGuard::received()) + "; run it again to resume");
   return t;
 }
 
-CampaignRunState ExecuteRun(const std::string& dir, const std::string& id, double timeout_s) {
+CampaignRunState ExecuteRun(const std::string& dir_in, const std::string& id, double timeout_s) {
+  const std::string dir = CampaignDir(dir_in);
   const Json manifest = ReadManifest(dir);
+  CheckInputsUnchanged(dir, manifest);
   timeout_s = CampaignTimeout(manifest, timeout_s);
   Child c = Spawn(SelfExecutable(), ChildArguments(manifest), RunDir(dir, id), id);
   while (true) {

@@ -12,8 +12,15 @@
 // Each run is `tiltops run` in a child process (this very executable, /proc/self/exe), in
 // its run folder, so a crash or a timeout is recorded and never stops the campaign. A run is
 // "done" when the child exited 0 or 1 (it simulated to the end; summary.json's result says
-// pass or fail), "error" (exit 2 or other), "crashed" (killed by a signal) or "timeout".
+// pass or fail), "error" (exit 2 or other), "crashed" (killed by a signal) or "timeout";
+// "unreadable" when it ended but its summary.json (or later its run.json) is missing,
+// half-written or of the wrong shape (`problem` says which file and field): never a pass.
 // Resuming runs what has no run.json or is not done.
+//
+// DIR may be relative: every function here makes it absolute first (the runs execute in
+// their own folders). The manifest records the hash of every file the runs read
+// (campaign_inputs.hpp); preparing, running or resuming after one of them changed is
+// refused, naming the file.
 #pragma once
 
 #include <cstdint>
@@ -29,7 +36,8 @@
 namespace tiltops::scripting {
 
 struct CampaignRunState {
-  std::string state = "missing";  // done, error, crashed, timeout, missing
+  std::string state = "missing";  // done, error, crashed, timeout, unreadable, missing
+  std::string problem;            // unreadable: "runs/0003/summary.json: unreadable: ..."
   int exit_code = -1;
   int signal = 0;
   double wall_s = 0.0;
@@ -61,7 +69,7 @@ struct LocalOptions {
 };
 
 struct CampaignTally {
-  int total = 0, done = 0, failed = 0, missing = 0, ran = 0;
+  int total = 0, done = 0, failed = 0, unreadable = 0, missing = 0, ran = 0;
   double wall_s = 0.0;
 };
 
@@ -71,6 +79,9 @@ CampaignTally RunLocal(const std::string& dir, const LocalOptions& o, std::ostre
 CampaignRunState ExecuteRun(const std::string& dir, const std::string& id, double timeout_s);
 
 CampaignTally Tally(const std::string& dir);
+
+// DIR as an absolute, normalized path (what every function above works with).
+std::string CampaignDir(const std::string& dir);
 
 // The path of this executable (for children and job scripts).
 std::string SelfExecutable();

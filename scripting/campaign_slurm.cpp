@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -76,6 +77,19 @@ std::string Trim(std::string s) {
   return s;
 }
 
+// At most ~100 characters of a value for a message, control characters as \xNN.
+std::string ShownValue(const std::string& s) {
+  std::string out;
+  for (char ch : s.substr(0, 100)) {
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+      out += fmt::format("\\x{:02x}", static_cast<unsigned>(static_cast<unsigned char>(ch)));
+    } else {
+      out += ch;
+    }
+  }
+  return s.size() > 100 ? out + "... (" + std::to_string(s.size()) + " bytes)" : out;
+}
+
 std::string ShellQuote(const std::string& s) {
   std::string out = "'";
   for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
@@ -104,6 +118,44 @@ std::string ArraySpec(const std::vector<int>& indices) {
   return out;
 }
 
+std::string SlurmJobName(const std::string& campaign_name) {
+  std::string out = "tiltops-";
+  for (char ch : campaign_name.substr(0, 64)) {
+    out += std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '_' || ch == '-' || ch == '.' ? ch : '_';
+  }
+  return campaign_name.empty() ? "tiltops-campaign" : out;
+}
+
+std::vector<std::string> SbatchOptions(const std::string& dir, const std::string& campaign_name, const SlurmOptions& o) {
+  const auto check = [](const std::string& field, const std::string& value) {
+    for (char ch : value) {
+      if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+        throw std::invalid_argument("slurm " + field + " \"" + ShownValue(value) +
+                                    "\": holds a control character (newline, tab, NUL); a Slurm value is one line");
+      }
+    }
+    return value;
+  };
+  check("folder", dir);
+  std::vector<std::string> out{"--job-name=" + SlurmJobName(campaign_name), "--output=" + dir + "/slurm/%A_%a.out",
+                               "--ntasks=1", "--cpus-per-task=1"};
+  if (!o.partition.empty()) out.push_back("--partition=" + check("partition", o.partition));
+  if (!o.time.empty()) out.push_back("--time=" + check("time", o.time));
+  if (!o.mem.empty()) out.push_back("--mem=" + check("mem", o.mem));
+  for (const std::string& e : o.extra) {
+    check("option", e);
+    // One option per entry: anything else would be taken for the script, or run a command.
+    if (e.size() < 2 || e.front() != '-') {
+      throw std::invalid_argument("slurm option \"" + ShownValue(e) + "\": must be one sbatch option such as --qos=short");
+    }
+    if (e.rfind("--wrap", 0) == 0 || e == "-W" || e.rfind("--export-file", 0) == 0) {
+      throw std::invalid_argument("slurm option \"" + ShownValue(e) + "\": not allowed (the job's command is tiltops campaign-run)");
+    }
+    out.push_back(e);
+  }
+  return out;
+}
+
 std::vector<std::string> SubmitSlurm(const std::string& dir_in, const SlurmOptions& o, double timeout_s,
                                      std::ostream& log) {
   const std::string dir = fs::absolute(dir_in).lexically_normal().string();
@@ -113,29 +165,31 @@ std::vector<std::string> SubmitSlurm(const std::string& dir_in, const SlurmOptio
     if (NeedsRun(ReadRunState(dir, r.at("id").get<std::string>()))) pending.push_back(r.at("index").get<int>());
   }
   if (pending.empty()) return {};
+  // Nothing the user wrote becomes a line of the script: the options are sbatch arguments,
+  // checked before anything is written.
+  const std::vector<std::string> options = SbatchOptions(dir, manifest.value("name", ""), o);
   std::error_code ec;
   fs::create_directories(dir + "/slurm", ec);
   if (ec) throw std::runtime_error("cannot create " + dir + "/slurm: " + ec.message());
   const std::string script = dir + "/slurm/job.sh";
-  std::string text = "#!/bin/bash\n# tiltops campaign " + manifest.value("name", "") +
-                     ": one run per array element; $1 is the index offset of this array.\n"
-                     "#SBATCH --job-name=tiltops-" + manifest.value("name", "campaign") + "\n"
-                     "#SBATCH --output=" + dir + "/slurm/%A_%a.out\n"
-                     "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n";
-  if (!o.partition.empty()) text += "#SBATCH --partition=" + o.partition + "\n";
-  if (!o.time.empty()) text += "#SBATCH --time=" + o.time + "\n";
-  if (!o.mem.empty()) text += "#SBATCH --mem=" + o.mem + "\n";
-  for (const std::string& e : o.extra) text += "#SBATCH " + e + "\n";
-  text += "exec " + ShellQuote(SelfExecutable()) + " campaign-run " + ShellQuote(dir) + " $(( SLURM_ARRAY_TASK_ID + ${1:-0} ))" +
-          (timeout_s > 0 ? " --timeout " + std::to_string(timeout_s) : std::string()) + "\n";
+  const std::string text = "#!/bin/bash\n# tiltops campaign: one run per array element; $1 is the index offset of this array.\n"
+                           "# Submitted with the sbatch options in sbatch.json (none are in this script).\n"
+                           "exec " + ShellQuote(SelfExecutable()) + " campaign-run " + ShellQuote(dir) +
+                           " $(( SLURM_ARRAY_TASK_ID + ${1:-0} ))" +
+                           (timeout_s > 0 ? " --timeout " + std::to_string(timeout_s) : std::string()) + "\n";
   WriteText(script, text, true);
+  WriteText(dir + "/slurm/sbatch.json", Json{{"options", options}}.dump(2) + "\n", false);
 
   std::vector<std::string> jobs;
   for (std::size_t i = 0; i < pending.size();) {
     const int offset = pending[i] / (kMaxArrayIndex + 1) * (kMaxArrayIndex + 1);
     std::vector<int> chunk;
     for (; i < pending.size() && pending[i] - offset <= kMaxArrayIndex; ++i) chunk.push_back(pending[i] - offset);
-    const Captured c = RunCapture({"sbatch", "--parsable", "--array=" + ArraySpec(chunk), script, std::to_string(offset)});
+    std::vector<std::string> args{"sbatch", "--parsable", "--array=" + ArraySpec(chunk)};
+    args.insert(args.end(), options.begin(), options.end());
+    args.push_back(script);  // the first argument that is not an option: every option is checked to be one
+    args.push_back(std::to_string(offset));
+    const Captured c = RunCapture(args);
     const std::string out = Trim(c.output);
     if (c.status != 0 || out.empty()) throw std::runtime_error("sbatch failed: " + out);
     const std::string id = out.substr(0, out.find(';'));  // "1234" or "1234;cluster"

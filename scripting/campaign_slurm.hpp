@@ -3,7 +3,9 @@
 // and writes its run.json. The campaign folder must be on a filesystem the compute nodes
 // share; the executable (this one, /proc/self/exe, or an installed module) likewise.
 //
-//   DIR/slurm/job.sh            the batch script (its #SBATCH lines and the command)
+//   DIR/slurm/job.sh            the batch script: the command only, no #SBATCH line and no
+//                               text from the campaign or the command line
+//   DIR/slurm/sbatch.json       the sbatch options it was submitted with (as arguments)
 //   DIR/slurm/jobs.json         the submitted job ids (for `tiltops campaign status DIR`)
 //   DIR/slurm/<job>_<index>.out a task's own output
 //
@@ -21,6 +23,13 @@ namespace tiltops::scripting {
 
 // "0-3,7,9-12" for the sorted indices given.
 std::string ArraySpec(const std::vector<int>& indices);
+
+// "tiltops-" and the campaign's name with anything but [A-Za-z0-9_.-] as '_' (64 at most).
+std::string SlurmJobName(const std::string& campaign_name);
+// The sbatch options of a campaign, each one argument (the job is submitted without a
+// shell and its script holds none of them). Throws std::invalid_argument naming the field
+// for a control character in any value, an option that is not one ("-..."), or --wrap.
+std::vector<std::string> SbatchOptions(const std::string& dir, const std::string& campaign_name, const SlurmOptions& o);
 
 // Submits every run that needs it; returns the job ids (empty: nothing to do). Throws
 // std::runtime_error with sbatch's message when a submission fails.

@@ -108,8 +108,14 @@ EOF
 "$bin" campaign "$T/mc.lua" --out "$T/slurm" --backend slurm --poll 0.5 --time 00:05:00 --mem 100M \
   --sbatch-option=--job-name=tiltops-ci > "$T/slurm.log" 2>&1 || fail "slurm backend: $(cat "$T/slurm.log")"
 grep -q "submitted Slurm job array" "$T/slurm.log" || fail "no job array submitted: $(cat "$T/slurm.log")"
-grep -q -- "--job-name=tiltops-ci" "$T/slurm/slurm/job.sh" || fail "extra sbatch option missing from job.sh"
-grep -q -- "--mem=100M" "$T/slurm/slurm/job.sh" || fail "--mem missing from job.sh"
+# Issue 26: the options are sbatch arguments (recorded in sbatch.json), never script lines.
+grep -q -- '"--job-name=tiltops-ci"' "$T/slurm/slurm/sbatch.json" || fail "extra sbatch option missing from sbatch.json"
+grep -q -- '"--mem=100M"' "$T/slurm/slurm/sbatch.json" || fail "--mem missing from sbatch.json"
+grep -q "SBATCH" "$T/slurm/slurm/job.sh" && fail "job.sh must hold no #SBATCH line: $(cat "$T/slurm/slurm/job.sh")"
+job=$(head -1 "$T/slurm.log" | true; grep -o "submitted Slurm job array [0-9]*" "$T/slurm.log" | head -1 | awk '{print $NF}')
+if command -v scontrol > /dev/null && scontrol show job "$job" > "$T/job.txt" 2>/dev/null; then
+  grep -q "JobName=tiltops-ci" "$T/job.txt" || fail "the job name given as an argument: $(cat "$T/job.txt")"
+fi
 ls "$T"/slurm/slurm/*_*.out >/dev/null || fail "no Slurm task output in $T/slurm/slurm"
 
 compare() {  # every run folder of $1 against $2

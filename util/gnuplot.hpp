@@ -1,0 +1,34 @@
+// Text that tiltops writes into a gnuplot script, quoted by gnuplot's own rules. Every
+// generator of a .gp file (plot/, the campaign figures, forecast) goes through these.
+//
+// gnuplot runs `...` as a shell command inside double-quoted strings and on bare command
+// lines, and a newline ends a command. A single-quoted string is taken literally (its
+// only escape is '' for a quote): no backquote substitution, no @macro, no \ escape. So:
+//   GnuplotString: any text (a title, a label, a name from a file) as a string expression
+//                  of single-quoted pieces; a control character (newline, tab, ...) is
+//                  joined in as a double-quoted octal escape ("\012"), the only characters
+//                  ever inside double quotes. A NUL byte is refused.
+//   GnuplotPath:   a file name (set output, plot '...', cd, load) as one single-quoted
+//                  literal; a control character is refused: a file name with a newline is
+//                  not one gnuplot, the shell or a user can be expected to handle.
+//   GnuplotComment: text after '#': control characters shown as '?', and never a trailing
+//                  backslash (which would continue the comment onto the next command).
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "util/child_process.hpp"
+
+namespace tiltops::util {
+
+// Throws std::invalid_argument for a NUL byte.
+std::string GnuplotString(std::string_view text);
+// Throws std::invalid_argument "<what> <path>: ..." for a control character or a NUL byte.
+std::string GnuplotPath(std::string_view path, std::string_view what);
+std::string GnuplotComment(std::string_view text);
+
+// `gnuplot script` as a child without a shell (util::RunCaptured), in `cwd` if given.
+ChildResult RunGnuplot(const std::string& script, const std::string& cwd = "");
+
+}  // namespace tiltops::util
