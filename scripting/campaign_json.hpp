@@ -16,7 +16,8 @@ namespace tiltops::scripting {
 // is not a JSON object.
 nlohmann::json ReadJsonObject(const std::string& path);
 
-// A view of one object of a file: field(key) checks the type and names file and field.
+// A view of one object of a file (which must outlive it): each accessor checks the type
+// and names file and field.
 class JsonFields {
  public:
   JsonFields(const nlohmann::json& object, std::string file, std::string where = "");

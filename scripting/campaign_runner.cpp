@@ -335,7 +335,8 @@ CampaignRunState ReadRunState(const std::string& dir, const std::string& id) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return s;  // not run yet (or interrupted)
   try {
-    const JsonFields j(ReadJsonObject(path), path);
+    const Json doc = ReadJsonObject(path);
+    const JsonFields j(doc, path);
     s.state = j.String("state");
     if (s.state != "done" && s.state != "error" && s.state != "crashed" && s.state != "timeout" && s.state != "unreadable") {
       j.Fail("state", "done, error, crashed, timeout or unreadable", &j.json().at("state"));

@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "scripting/campaign_runner.hpp"
+#include "util/child_process.hpp"
 
 namespace tiltops::scripting {
 namespace {
@@ -35,40 +36,13 @@ struct Captured {
   std::string output;  // stdout and stderr
 };
 
-// Runs argv[0] found on PATH, capturing its output.
+// Runs args[0] found on PATH without a shell (util/child_process.hpp), capturing its output.
 Captured RunCapture(const std::vector<std::string>& args) {
-  std::vector<std::string> copy = args;
-  std::vector<char*> argv;
-  for (std::string& a : copy) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  int fds[2];
-  if (pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-  std::fflush(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-  if (pid == 0) {
-    close(fds[0]);
-    if (dup2(fds[1], 1) < 0 || dup2(fds[1], 2) < 0) _exit(126);
-    execvp(argv[0], argv.data());
-    _exit(127);
-  }
-  close(fds[1]);
+  const util::ChildResult r = util::RunCaptured(args);
   Captured c;
-  char buf[4096];
-  ssize_t n = 0;
-  while ((n = read(fds[0], buf, sizeof buf)) != 0) {
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    c.output.append(buf, static_cast<std::size_t>(n));
-  }
-  close(fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  c.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  if (c.status == 127) c.output = args[0] + ": command not found (is Slurm installed and on PATH?)";
+  c.status = r.started ? (r.signal == 0 ? r.exit_code : -1) : 127;
+  c.output = r.output;
+  if (!r.started) c.output = args[0] + ": command not found (is Slurm installed and on PATH?)";
   return c;
 }
 

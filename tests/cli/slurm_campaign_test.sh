@@ -112,7 +112,7 @@ grep -q "submitted Slurm job array" "$T/slurm.log" || fail "no job array submitt
 grep -q -- '"--job-name=tiltops-ci"' "$T/slurm/slurm/sbatch.json" || fail "extra sbatch option missing from sbatch.json"
 grep -q -- '"--mem=100M"' "$T/slurm/slurm/sbatch.json" || fail "--mem missing from sbatch.json"
 grep -q "SBATCH" "$T/slurm/slurm/job.sh" && fail "job.sh must hold no #SBATCH line: $(cat "$T/slurm/slurm/job.sh")"
-job=$(head -1 "$T/slurm.log" | true; grep -o "submitted Slurm job array [0-9]*" "$T/slurm.log" | head -1 | awk '{print $NF}')
+job=$(grep -o "submitted Slurm job array [0-9]*" "$T/slurm.log" | head -1 | awk '{print $NF}')
 if command -v scontrol > /dev/null && scontrol show job "$job" > "$T/job.txt" 2>/dev/null; then
   grep -q "JobName=tiltops-ci" "$T/job.txt" || fail "the job name given as an argument: $(cat "$T/job.txt")"
 fi

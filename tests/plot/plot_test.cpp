@@ -310,5 +310,32 @@ TEST_F(PlotTest, ReferenceOnlyMakesFig2AndSaysWhatIsMissing) {
   EXPECT_TRUE(Contains(r.warnings, "no telemetry.csv")) << ::testing::PrintToString(r.warnings);
 }
 
+// Issue 26: a run folder whose name holds shell syntax is data to gnuplot (single-quoted),
+// never a command; one whose name holds a newline is refused naming it.
+TEST_F(PlotTest, HostileFolderNamesRunNothingAndNewlinesAreRefused) {
+  if (!GnuplotOnPath()) GTEST_SKIP() << "gnuplot not on PATH";
+  const fs::path mark = dir_ / "pwned";
+  for (const std::string& name : {"a `touch " + mark.string() + "` b", "c $(touch " + mark.string() + ") d",
+                                  "it's \"q\" \\ @x #y"}) {
+    const fs::path run = dir_ / name;
+    fs::create_directories(run);
+    WriteTelemetry(run / "telemetry.csv", 600, Estimator::kOn);
+    WriteReference(run / "reference.csv", 100);
+    const PlotResult r = MakePlots(run.string());
+    EXPECT_EQ(r.files.size(), 6u) << name;
+    for (const std::string& f : r.files) EXPECT_TRUE(IsPng(f)) << f;
+    EXPECT_FALSE(fs::exists(mark)) << name << ": a folder name ran a shell command";
+  }
+  const fs::path bad = dir_ / "new\nline";
+  fs::create_directories(bad);
+  WriteTelemetry(bad / "telemetry.csv", 600, Estimator::kOn);
+  try {
+    (void)MakePlots(bad.string());
+    ADD_FAILURE() << "a folder with a newline was plotted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("control characters"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace tiltops::plot
