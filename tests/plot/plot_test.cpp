@@ -316,7 +316,7 @@ TEST_F(PlotTest, HostileFolderNamesRunNothingAndNewlinesAreRefused) {
   if (!GnuplotOnPath()) GTEST_SKIP() << "gnuplot not on PATH";
   const fs::path mark = dir_ / "pwned";
   for (const std::string& name : {"a `touch " + mark.string() + "` b", "c $(touch " + mark.string() + ") d",
-                                  "it's \"q\" \\ @x #y"}) {
+                                  std::string("it's \"q\" \\ @x #y")}) {
     const fs::path run = dir_ / name;
     fs::create_directories(run);
     WriteTelemetry(run / "telemetry.csv", 600, Estimator::kOn);
