@@ -25,6 +25,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "scripting/campaign_slurm.hpp"
 #include "scripting/lua_util.hpp"
 #include "scripting/sandbox.hpp"
 #include "scripting/scenario_loader.hpp"
@@ -350,7 +351,7 @@ Campaign Parse(const Json& root, const std::string& file, const fs::path& dir) {
     } catch (const std::invalid_argument& e) {
       throw top.Error("timeout", std::string("must be a duration such as \"10m\": ") + e.what());
     }
-    if (!(c.timeout_s > 0.0)) throw top.Error("timeout", "must be > 0");
+    if (!(c.timeout_s > 0.0) || !std::isfinite(c.timeout_s)) throw top.Error("timeout", "must be finite and > 0");
   }
   if (const Json* t = top.Get("telemetry_every")) {
     if (!t->is_string()) throw top.Error("telemetry_every", "must be a duration such as \"1m\", or \"frame\" for every frame");
@@ -414,6 +415,11 @@ Campaign Parse(const Json& root, const std::string& file, const fs::path& dir) {
       }
     }
     f.Finish();
+    try {
+      (void)SbatchOptions("/", c.name, c.slurm);  // refused here, before any run, as at submission
+    } catch (const std::invalid_argument& e) {
+      throw error(e.what());
+    }
   }
 
   const Json* sweep = top.Get("sweep");
@@ -504,35 +510,14 @@ std::string ReadText(const std::string& path) {
 
 std::string ParamsText(const std::vector<std::pair<std::string, ParamValue>>& params) {
   std::string out;
-  for (const auto& [p, v] : params) out += (out.empty() ? "" : ", ") + p + " = " + ToLuaLiteral(v);
+  for (const auto& [p, v] : params) {
+    out += (out.empty() ? "" : ", ") + p + " = " +
+           (std::holds_alternative<std::string>(v) ? "\"" + ToText(v) + "\"" : ToText(v));
+  }
   return out;
 }
 
 }  // namespace
-
-std::string ToLuaLiteral(const ParamValue& v) {
-  if (const double* d = std::get_if<double>(&v)) {
-    std::string s = Number(*d);
-    return s;
-  }
-  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
-  std::string out = "\"";
-  for (char ch : std::get<std::string>(v)) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    if (ch == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += ch;
-  }
-  return out + "\"";
-}
-
-std::string ToText(const ParamValue& v) {
-  if (const double* d = std::get_if<double>(&v)) return Number(*d);
-  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
-  return std::get<std::string>(v);
-}
 
 Campaign LoadCampaignFile(const std::string& path) {
   return Parse(Evaluate(ReadText(path), path), path, fs::absolute(path).parent_path());
@@ -612,46 +597,6 @@ std::vector<RunSpec> ExpandRuns(const Campaign& c) {
     runs.push_back(std::move(r));
   }
   return runs;
-}
-
-std::string DerivedScenarioSource(const Campaign& c, const RunSpec& run) {
-  // Nest the dotted paths: { orbit = { i_deg = 2 }, control = { torquer = { ... } } }.
-  struct Node {
-    std::map<std::string, Node> children;
-    std::string literal;
-  };
-  Node root;
-  for (const auto& [path, value] : run.params) {
-    Node* n = &root;
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t dot = path.find('.', start);
-      n = &n->children[path.substr(start, dot == std::string::npos ? std::string::npos : dot - start)];
-      if (dot == std::string::npos) break;
-      start = dot + 1;
-    }
-    n->literal = ToLuaLiteral(value);
-  }
-  std::string out = "-- campaign " + c.name + ", run " + run.id + " (written by tiltops campaign; re-run with\n" +
-                    "-- tiltops run" + (c.procedure.empty() ? "" : " PROCEDURE") + " --scenario scenario.lua --out DIR)\n";
-  out += "return {\n  extends = " + ToLuaLiteral(c.scenario) + ",\n";
-  out += "  name = " + ToLuaLiteral(c.name + "-" + run.id) + ",\n";
-  if (run.has_seed) out += "  seed = " + std::to_string(run.seed) + ",\n";
-  if (!c.duration.empty()) out += "  duration = " + ToLuaLiteral(c.duration) + ",\n";
-  const std::function<void(const Node&, int)> emit = [&](const Node& n, int depth) {
-    for (const auto& [key, child] : n.children) {
-      out += std::string(static_cast<std::size_t>(2 * depth), ' ') + key + " = ";
-      if (child.children.empty()) {
-        out += child.literal + ",\n";
-      } else {
-        out += "{\n";
-        emit(child, depth + 1);
-        out += std::string(static_cast<std::size_t>(2 * depth), ' ') + "},\n";
-      }
-    }
-  };
-  emit(root, 1);
-  return out + "}\n";
 }
 
 void ValidateCampaign(const Campaign& c, const std::vector<RunSpec>& runs) {
