@@ -13,6 +13,7 @@
 #include "control/recorder.hpp"
 #include "scripting/branch_point.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "sim/orbit_checks.hpp"
 #include "sim/opm.hpp"
 
 namespace tiltops::console {
@@ -43,7 +44,10 @@ void ConsoleController::StartSession() {
     inputs.answers = branch->parent.answers;
     inputs.opm_path = branch->parent.opm_path;
     inputs.instructor = inputs.instructor || branch->parent.instructor;
-    if (!inputs.opm_path.empty()) scenario.orbit = sim::OpmToOrbitParams(sim::LoadOpmFile(inputs.opm_path));
+    if (!inputs.opm_path.empty()) {  // the scenario's orbit model and slot stay (sim/orbit_checks.hpp)
+      scenario.orbit = sim::AdoptMessageOrbit(scenario.orbit, sim::OpmToOrbitParams(sim::LoadOpmFile(inputs.opm_path)),
+                                              inputs.opm_path);
+    }
   }
   session_ = std::make_unique<control::Session>(std::move(scenario));
   if (!options.out_dir.empty()) {

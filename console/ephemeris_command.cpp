@@ -24,9 +24,13 @@
 #include "sim/ephemeris.hpp"
 #include "sim/oem.hpp"
 #include "sim/units.hpp"
+#include "util/number.hpp"
+#include "util/time_grammar.hpp"
 
 namespace tiltops::console {
 namespace {
+
+constexpr double kMaxDays = 3650.0;  // the time grammar's longest duration
 
 struct FileCloser {
   void operator()(std::FILE* f) const {
@@ -58,13 +62,12 @@ int RunEphemerisCommand(int argc, char** argv) {
   CLI::App app{"Satellite ephemeris over the rotating Earth (GMST IAU 1982, UTC as UT1): a program-track "
                "table, or the IESS-412 11-parameter set fitted to it.",
                "tiltops ephemeris"};
-  std::string scenario_name, station_name, step_text = "10m", out, format = "csv", start_text = "0";
-  double days = 7.0;
+  std::string scenario_name, station_name, step_text = "10m", out, format = "csv", start_text = "0", days_text = "7";
   app.add_option("--scenario", scenario_name, "scenario file or name (default: the default scenario)");
   app.add_option("--station", station_name, "a station of the scenario's `stations`: adds az_deg, el_deg, range_km");
-  app.add_option("--days", days, "window length in days")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--step", step_text, "table step, a duration (600, 10m, 1h)")->capture_default_str();
-  app.add_option("--start", start_text, "window start after the scenario epoch, a duration")->capture_default_str();
+  app.add_option("--days", days_text, "window length in days, (0, 3650]")->capture_default_str();
+  app.add_option("--step", step_text, "table step, a duration from 1 s to 30 d (600, 10m, 1h)")->capture_default_str();
+  app.add_option("--start", start_text, "window start after the scenario epoch, a duration (at most 3650 d)")->capture_default_str();
   app.add_option("--format", format, "csv (the table), i11 (the IESS-412 11-parameter set) or oem (a CCSDS OEM of the orbit)")
       ->check(CLI::IsMember({"csv", "i11", "oem"}))
       ->capture_default_str();
@@ -75,12 +78,14 @@ int RunEphemerisCommand(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
 
+  // Every number bounded, and the size of the table, before the scenario is even read.
+  const double days = util::ParseNumber(days_text, {"--days", "d", 0.0, kMaxDays, "ephemeris", /*min_open=*/true});
+  const double step = util::ParseDuration(step_text, {"--step", "s", 1.0, 30.0 * 86400.0, "ephemeris"});
+  const double start = util::ParseDuration(start_text, {"--start", "s", 0.0, util::kMaxDuration_s, "ephemeris"});
+  const double span = days * 86400.0;
+  util::CheckRowCount(span, step, fmt::format("--days {} at --step {} s", days, step), "ephemeris");
   const std::string path = scripting::ResolveScenarioPath(scenario_name.empty() ? scripting::DefaultScenarioPath() : scenario_name);
   const sim::Scenario sc = scripting::LoadScenarioFile(path);
-  const double step = scripting::ParseDuration(step_text);
-  const double start = scripting::ParseDuration(start_text);
-  if (!(step > 0.0)) throw std::invalid_argument("ephemeris: --step must be > 0, got '" + step_text + "'");
-  const double span = days * 86400.0;
   const sim::StationParams* station = nullptr;
   for (const sim::StationParams& st : sc.service.stations) {
     if (st.name == station_name) station = &st;

@@ -9,11 +9,13 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include "control/forecast.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "sim/earth.hpp"
 #include "sim/units.hpp"
+#include "util/number.hpp"
 
 namespace tiltops::console {
 namespace {
@@ -57,12 +59,12 @@ int RunForecastCommand(int argc, char** argv) {
                "pivot travel, rate and wheel range.",
                "tiltops forecast"};
   std::string scenario = scripting::DefaultScenarioPath();
-  double years = 10.0, step_days = 1.0;
+  std::string years_text = "10", step_text = "1";
   std::string out = "forecast.csv", plot, equator = "date";
   bool no_plot = false;
   app.add_option("--scenario", scenario, "scenario name or file")->capture_default_str();
-  app.add_option("--years", years, "how long to forecast (years, ≤ 50)")->capture_default_str();
-  app.add_option("--step", step_days, "output step (days)")->capture_default_str();
+  app.add_option("--years", years_text, "how long to forecast (years, (0, 50])")->capture_default_str();
+  app.add_option("--step", step_text, "output step (days, [0.01, 365])")->capture_default_str();
   app.add_option("--out", out, "CSV to write (one row per step)")->capture_default_str();
   app.add_option("--plot", plot, "PNG to draw with gnuplot (default: the CSV's name .png)");
   app.add_flag("--no-plot", no_plot, "write no plot");
@@ -76,10 +78,13 @@ int RunForecastCommand(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    const sim::Scenario sc = scripting::LoadScenarioFile(scripting::ResolveScenarioPath(scenario));
+    // The numbers and the table's size are checked before the scenario is read.
     control::ForecastOptions o;
-    o.years = years;
-    o.step_days = step_days;
+    o.years = util::ParseNumber(years_text, {"--years", "years", 0.0, 50.0, "forecast", /*min_open=*/true});
+    o.step_days = util::ParseNumber(step_text, {"--step", "d", 0.01, 365.0, "forecast"});
+    util::CheckRowCount(o.years * 365.25, o.step_days, fmt::format("--years {} at --step {} d", o.years, o.step_days),
+                        "forecast");
+    const sim::Scenario sc = scripting::LoadScenarioFile(scripting::ResolveScenarioPath(scenario));
     o.of_date = equator == "date";
     const control::ForecastResult r = control::ComputeForecast(sc, o);
     WriteFile(out, control::ForecastCsv(r, sc));

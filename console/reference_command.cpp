@@ -13,6 +13,7 @@
 #include "scripting/scenario_loader.hpp"
 #include "sim/units.hpp"
 #include "util/csv.hpp"
+#include "util/number.hpp"
 
 namespace tiltops::console {
 
@@ -22,17 +23,19 @@ int RunReferenceCommand(int argc, char** argv) {
                "tiltops reference");
   std::string scenario, days_text = "2", step_text = "60", out;
   app.add_option("--scenario", scenario, "a scenario file, or a name in procedures/scenarios/ (default koreasat_i2)")->type_name("FILE|NAME");
-  app.add_option("--days", days_text, "how many days (default 2)")->type_name("DAYS");
-  app.add_option("--step", step_text, "seconds between samples (default 60)")->type_name("SECONDS");
+  app.add_option("--days", days_text, "how many days, (0, 3650] (default 2)")->type_name("DAYS");
+  app.add_option("--step", step_text, "seconds between samples, [1, 86400] (default 60)")->type_name("SECONDS");
   app.add_option("--out", out, "the CSV file (default: standard output)")->type_name("FILE.csv");
   bool help = false;
   const std::vector<std::string> extra = ParseSubcommand(app, argc, argv, help);
   if (help) return 0;
   if (!extra.empty()) throw std::invalid_argument("reference: unexpected argument '" + extra[0] + "'");
+  // The numbers and the size of the table are checked before anything is read or written.
+  const double days = util::ParseNumber(days_text, {"--days", "d", 0.0, 3650.0, "reference", /*min_open=*/true});
+  const double step = util::ParseNumber(step_text, {"--step", "s", 1.0, 86400.0, "reference"});
+  util::CheckRowCount(days * 86400.0, step, fmt::format("--days {} at --step {} s", days, step), "reference");
   const sim::Scenario s =
       scripting::LoadScenarioFile(scripting::ResolveScenarioPath(app.count("--scenario") ? scenario : scripting::DefaultScenarioPath()));
-  const double days = PositiveNumber("reference", "days", days_text);
-  const double step = PositiveNumber("reference", "step", step_text);
 
   std::unique_ptr<util::CsvWriter> csv;
   try {

@@ -15,6 +15,7 @@
 #include "console/subcommand.hpp"
 #include "scripting/headless_run.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "util/number.hpp"
 #include "util/time_grammar.hpp"
 
 namespace tiltops::console {
@@ -62,27 +63,13 @@ int RunRunCommand(int argc, char** argv) {
   }
   o.scenario_path = scripting::ResolveScenarioPath(app.count("--scenario") ? scenario : scripting::DefaultScenarioPath());
   if (app.count("--duration")) {
-    try {
-      o.duration_s = util::ParseDuration(duration);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("run: ") + e.what());
-    }
+    o.duration_s = util::ParseDuration(duration, {"--duration", "s", 0.0, util::kMaxDuration_s, "run", /*min_open=*/true});
   }
   if (app.count("--telemetry-every")) {
-    try {
-      o.telemetry_every_s = util::ParseDuration(telemetry_every);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("run: --telemetry-every: ") + e.what());
-    }
+    // 0 (or anything below a frame): every frame; at most the longest run.
+    o.telemetry_every_s = util::ParseDuration(telemetry_every, {"--telemetry-every", "s", 0.0, util::kMaxDuration_s, "run"});
   }
-  if (app.count("--seed")) {
-    std::uint64_t v = 0;
-    const auto [ptr, ec] = std::from_chars(seed.data(), seed.data() + seed.size(), v);
-    if (seed.empty() || ec != std::errc() || ptr != seed.data() + seed.size()) {
-      throw std::invalid_argument("run: --seed must be a whole number, got '" + seed + "'");
-    }
-    o.seed = v;
-  }
+  if (app.count("--seed")) o.seed = util::ParseUnsigned64(seed, "--seed", "run");
   o.operator_path = operator_path;
   o.out_dir = out.empty() ? "runs/run-" + std::to_string(static_cast<long>(std::time(nullptr))) : out;
   for (const std::string& kv : answers) {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "sim/units.hpp"
+#include "util/number.hpp"
 #include "util/time_grammar.hpp"
 
 namespace tiltops::control {
@@ -19,16 +20,10 @@ std::vector<std::string> Words(const std::string& line) {
   return words;
 }
 
-double Number(const std::string& s, const std::string& what) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != s.size() || !std::isfinite(v)) throw std::invalid_argument(what + " must be a number, got '" + s + "'");
-  return v;
+// The instructor's numbers, by the one parse-and-bound path (util/number.hpp); the fault's
+// own range (sim::ValidateFault, the scenario schema's) is checked on the whole fault.
+double Number(const std::string& s, const std::string& what, double lo = -1e6, double hi = 1e6) {
+  return util::ParseNumber(s, util::Field{what, "", lo, hi});
 }
 
 std::string KindList() {
@@ -128,8 +123,7 @@ OperatorResult ExecuteInstructorLine(Session& session, const std::string& line) 
     }
     if (w.size() >= 2 && w[1] == "clear") {
       if (w.size() != 3) throw std::invalid_argument("fault clear takes a fault number (fault list shows them)");
-      const double id = Number(w[2], "fault clear: the fault number");
-      if (id != std::floor(id) || id < 1 || id > 1e6) throw std::invalid_argument("fault clear: the fault number must be a whole number >= 1");
+      const auto id = util::ParseInteger(w[2], util::Field{"fault clear: the fault number", "", 1.0, 1e6});
       if (!session.ClearFault(static_cast<int>(id))) {
         return {false, fmt::format("fault #{} is not active or scheduled (fault list shows them)", static_cast<int>(id))};
       }

@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "sim/units.hpp"
+#include "util/number.hpp"
 #include "util/time_grammar.hpp"
 
 namespace tiltops::control {
@@ -28,19 +29,16 @@ std::vector<std::string> Split(const std::string& line) {
   return words;
 }
 
-double ParseNumber(const std::string& s, const char* what) {
-  size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != s.size() || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string(what) + " must be a number, got '" + s + "'");
-  }
-  return v;
-}
+// The operator's numbers, by the one parse-and-bound path (util/number.hpp). The ranges are
+// what a line can mean at all; the session then checks a command against the spacecraft
+// (pivot travel, rate limit, pulse gap) when it is queued.
+const util::Field kPivotStepField{"pivot step", "deg", -90.0, 90.0};
+const util::Field kPitchBiasField{"pitch bias", "deg", -90.0, 90.0};
+const util::Field kRateField{"rate", "deg/s", -10.0, 10.0};
+const util::Field kTauField{"tau", "s", 0.0, 86400.0, "", /*min_open=*/true};
+const util::Field kLimitField{"limit value", "(the limit's unit)", -1e9, 1e9};
+
+double ParseNumber(const std::string& s, const util::Field& field) { return util::ParseNumber(s, field); }
 
 // Operator lines are short text typed at a terminal or read from a file. Longer lines and
 // control characters are refused before parsing: a NUL would cut the line where it is
@@ -149,11 +147,11 @@ void ParseOptions(const std::vector<std::string>& w, size_t i, CommandRequest& r
       if (val == "auto") {
         r.closed_loop = true;
       } else {
-        r.rate = ParseNumber(val, "rate") * kDegToRad;
+        r.rate = ParseNumber(val, kRateField) * kDegToRad;
         r.closed_loop = false;
       }
     } else if (allow_rate && key == "tau") {
-      r.tau = ParseNumber(val, "tau");
+      r.tau = ParseNumber(val, kTauField);
     } else {
       throw std::invalid_argument("unknown option '" + key + "'");
     }
@@ -178,7 +176,7 @@ Parsed Parse(const std::string& line, double now) {
     if (what == "step") {
       if (w.size() <= next) throw std::invalid_argument("pivot step needs an angle in degrees, e.g. pivot step -0.1");
       p.request.kind = CommandKind::kPivotStep;
-      p.request.value = ParseNumber(w[next], "pivot step") * kDegToRad;
+      p.request.value = ParseNumber(w[next], kPivotStepField) * kDegToRad;
       ParseOptions(w, next + 1, p.request, now, false);
     } else if (what == "pair") {
       p.request.kind = CommandKind::kPivotPair;
@@ -210,7 +208,7 @@ Parsed Parse(const std::string& line, double now) {
     if (w.size() <= next) throw std::invalid_argument("pitch bias needs an angle in degrees");
     p.verb = Parsed::Verb::kCommand;
     p.request.kind = CommandKind::kPitchBias;
-    p.request.value = ParseNumber(w[next], "pitch bias") * kDegToRad;
+    p.request.value = ParseNumber(w[next], kPitchBiasField) * kDegToRad;
     ParseOptions(w, next + 1, p.request, now, false);
   } else if (v == "cancel") {
     if (w.size() != 2) throw std::invalid_argument("cancel needs a command id, e.g. cancel 17");
@@ -261,7 +259,7 @@ Parsed Parse(const std::string& line, double now) {
     p.verb = Parsed::Verb::kLimit;
     p.limit = *id;
     p.limit_level = w[2] == "red" ? AlarmLevel::kRed : AlarmLevel::kYellow;
-    p.limit_value = w[3] == "off" ? std::numeric_limits<double>::quiet_NaN() : ParseNumber(w[3], "limit value");
+    p.limit_value = w[3] == "off" ? std::numeric_limits<double>::quiet_NaN() : ParseNumber(w[3], kLimitField);
   } else if (v == "mark") {  // issue 11: an instructor's named point to rewind to
     if (w.size() != 2) throw std::invalid_argument("mark needs one name, e.g. mark before-node");
     const std::string& n = w[1];

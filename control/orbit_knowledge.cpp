@@ -8,6 +8,7 @@
 
 #include "control/reference.hpp"
 #include "control/session.hpp"
+#include "sim/orbit_checks.hpp"
 #include "sim/opm.hpp"
 #include "sim/orbit.hpp"
 #include "sim/units.hpp"
@@ -62,7 +63,12 @@ std::string UpdateOrbitKnowledgeFromOpmFile(Session& session, const std::string&
                                 path + "'");
   }
   const sim::Opm opm = sim::LoadOpmFile(path);
-  const sim::OrbitParams message = sim::OpmToOrbitParams(opm);
+  const sim::OrbitParams message = sim::OpmToOrbitParams(opm);  // checked as any orbit (sim/orbit_checks.hpp)
+  // The scenario's slot holds for the knowledge too: an update that moves the satellite out of
+  // it is another satellite's orbit or a typo (the route --opm checks the same).
+  if (const std::string slot = sim::CheckSlot(message, session.scenario().orbit.slot_lon_rad); !slot.empty()) {
+    throw std::invalid_argument("orbit update: " + path + ": " + slot);
+  }
   session.UpdateOrbitKnowledge(message, source);
   return "orbit knowledge replaced from " + path + " (" + opm.object_name + ", epoch " +
          opm.epoch_text + ", " + opm.ref_frame + ")";

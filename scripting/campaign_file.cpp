@@ -7,6 +7,7 @@
 // Random draws are ours, not <random>'s distributions (whose output differs between
 // standard libraries): SplitMix64 (Steele, Lea & Flood 2014) seeded from (seed0, run),
 // 53-bit uniforms, Box–Muller normals. A campaign's runs are the same on every machine.
+#include "util/time_grammar.hpp"
 #include "scripting/campaign_file.hpp"
 
 #include <algorithm>
@@ -345,7 +346,14 @@ Campaign Parse(const Json& root, const std::string& file, const fs::path& dir) {
   }
   if (const Json* t = top.Get("timeout")) {
     try {
-      c.timeout_s = t->is_number() ? t->get<double>() : ParseDuration(t->is_string() ? t->get<std::string>() : "");
+      if (t->is_number()) {  // seconds: the text form's range (util::TryCheckDuration)
+        std::string why;
+        const auto s = util::TryCheckDuration(t->get<double>(), why);
+        if (!s) throw std::invalid_argument(why);
+        c.timeout_s = *s;
+      } else {
+        c.timeout_s = ParseDuration(t->is_string() ? t->get<std::string>() : "");
+      }
     } catch (const std::invalid_argument& e) {
       throw top.Error("timeout", std::string("must be a duration such as \"10m\": ") + e.what());
     }

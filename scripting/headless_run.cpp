@@ -1,5 +1,6 @@
 #include "scripting/headless_run.hpp"
 
+#include "sim/orbit_checks.hpp"
 #include "sim/opm.hpp"  // issue 13
 
 #include <unistd.h>
@@ -55,7 +56,9 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
             ? LoadScenarioString(o.scenario_source, o.scenario_name.empty() ? "inline" : o.scenario_name)
             : LoadScenarioFile(o.scenario_path.empty() ? DefaultScenarioPath() : o.scenario_path);
     if (o.seed) scenario.seed = *o.seed;
-    if (!o.opm_path.empty()) scenario.orbit = sim::OpmToOrbitParams(sim::LoadOpmFile(o.opm_path));  // issue 13
+    if (!o.opm_path.empty()) {  // issue 13; the scenario's orbit model and slot stay (issue 26)
+      scenario.orbit = sim::AdoptMessageOrbit(scenario.orbit, sim::OpmToOrbitParams(sim::LoadOpmFile(o.opm_path)), o.opm_path);
+    }
     duration = std::isnan(o.duration_s) ? scenario.default_duration_s : o.duration_s;
     if (!(duration > 0.0)) throw std::invalid_argument("duration must be > 0");
     if (!o.operator_path.empty()) operator_lines = control::LoadOperatorFile(o.operator_path);

@@ -6,6 +6,7 @@
 
 #include "sim/scenario_validation.hpp"
 #include "sim/units.hpp"
+#include "util/time_grammar.hpp"
 
 namespace tiltops::scripting::scenario {
 namespace {
@@ -69,8 +70,17 @@ void ReadOrbit(Reader& top, sim::OrbitParams& orbit, const std::string& file) {
   const Value* opm = r.Get("opm");  // issue 13: an OPM or an OEM instead of elements
   const Value* oem = r.Get("oem");
   if (opm != nullptr || oem != nullptr) {
-    // The message supersedes elements a base scenario gave (extends merges tables).
-    for (const char* k : {"epoch_utc", "a_km", "e", "i_deg", "raan_deg", "argp_deg", "nu_deg"}) r.Known(k);
+    // The message supersedes elements a base scenario gave (extends merges tables); elements
+    // given beside it in the same file, or by the file loaded over a base's message, are a
+    // contradiction: which orbit was meant? Refused, not resolved silently.
+    const Value& message = opm != nullptr ? *opm : *oem;
+    for (const char* k : {"epoch_utc", "a_km", "e", "i_deg", "raan_deg", "argp_deg", "nu_deg"}) {
+      const Value* element = r.Get(k);
+      if (element != nullptr && (element->origin == message.origin || element->origin == 0)) {
+        r.Invalid(k, *element, std::string("absent when orbit.") + (opm != nullptr ? "opm" : "oem") + " is given",
+                  "the message gives the orbit; give elements or a message, not both");
+      }
+    }
     if (opm != nullptr && oem != nullptr) {
       r.Invalid("oem", *oem, "absent when opm is given", "orbit takes one message, opm or oem");
     } else if (opm != nullptr) {
@@ -290,8 +300,8 @@ void ReadTop(Reader& top, const std::string& default_name, sim::Scenario& s) {
     std::optional<double> seconds;
     if (d->kind == Value::Kind::kString) {
       seconds = TryParseDuration(d->string, why);
-    } else if (d->kind == Value::Kind::kNumber && std::isfinite(d->number) && d->number >= 0.0) {
-      seconds = d->number;
+    } else if (d->kind == Value::Kind::kNumber) {
+      seconds = util::TryCheckDuration(d->number, why);  // the text form's range: [0, 3650 d]
     } else {
       why = "expected seconds or a string";
     }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sim/units.hpp"
+#include "util/time_grammar.hpp"
 
 namespace tiltops::scripting::scenario {
 namespace {
@@ -26,13 +27,7 @@ std::optional<double> ReadTime(Reader& r, std::string_view key, bool required) {
   if (v->kind == Value::Kind::kString) {
     seconds = TryParseDuration(v->string, why);
   } else if (v->kind == Value::Kind::kNumber) {
-    if (!std::isfinite(v->number)) {
-      why = "it is not finite";
-    } else if (v->number < 0.0) {
-      why = "it is negative";
-    } else {
-      seconds = v->number;
-    }
+    seconds = util::TryCheckDuration(v->number, why);  // the text form's range: [0, 3650 d]
   } else {
     why = "expected seconds or a string";
   }

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "sim/units.hpp"
+#include "util/time_grammar.hpp"
 
 namespace tiltops::sim {
 namespace {
@@ -77,9 +78,12 @@ std::string DescribeFault(const FaultSpec& f) {
 
 std::string ValidateFault(const FaultSpec& f, std::string_view where) {
   const std::string at = where.empty() ? std::string() : std::string(where) + ".";
-  if (!std::isfinite(f.at_s) || f.at_s < 0.0) return fmt::format("{}at must be a time >= 0, got {:g} s", at, f.at_s);
-  if (std::isnan(f.duration_s) || f.duration_s < 0.0)
-    return fmt::format("{}duration must be >= 0, got {:g} s", at, f.duration_s);
+  // The time grammar's range (util/time_grammar.hpp): a fault at 1e300 s or lasting 1e300 s
+  // is a typo, whichever route (scenario, instructor line, journal) it came by.
+  if (!std::isfinite(f.at_s) || f.at_s < 0.0 || f.at_s > util::kMaxDuration_s)
+    return fmt::format("{}at must be a time in [0, 3650 d], got {:g} s", at, f.at_s);
+  if (!std::isfinite(f.duration_s) || f.duration_s < 0.0 || f.duration_s > util::kMaxDuration_s)
+    return fmt::format("{}duration must be in [0, 3650 d], got {:g} s", at, f.duration_s);
   const double v = f.value;
   switch (InfoOf(f.kind).param) {
     case FaultParam::kNone: break;

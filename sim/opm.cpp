@@ -1,7 +1,13 @@
 // CCSDS OPM (KVN) reader; see sim/opm.hpp.
 #include "sim/opm.hpp"
 
+#include "sim/orbit_checks.hpp"
+#include "util/number.hpp"
+#include "util/time_grammar.hpp"
+
 #include "sim/xml_lite.hpp"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -43,12 +49,12 @@ const std::map<std::string, std::string>& Known() {
   return k;
 }
 
-bool IgnoredFamily(const std::string& key) {
-  // Covariance (CX_X ... CZ_DOT_Z_DOT), maneuvers (MAN_*), user-defined parameters.
-  return key.rfind("USER_DEFINED_", 0) == 0 || key.rfind("MAN_", 0) == 0 ||
-         (key.size() >= 3 && key[0] == 'C' && (key[1] == 'X' || key[1] == 'Y' || key[1] == 'Z') &&
-          key[2] == '_');
+// Covariance terms (CX_X ... CZ_DOT_Z_DOT): read as numbers (garbage is refused), not used.
+bool IsCovariance(const std::string& key) {
+  return key.size() >= 3 && key[0] == 'C' && (key[1] == 'X' || key[1] == 'Y' || key[1] == 'Z') && key[2] == '_';
 }
+// User-defined parameters: the message's own, not used.
+bool IgnoredFamily(const std::string& key) { return key.rfind("USER_DEFINED_", 0) == 0; }
 
 std::string Trim(std::string_view s) {
   std::size_t b = 0, e = s.size();
@@ -107,6 +113,17 @@ class Reader {
       Fail(line, key, "before CCSDS_OPM_VERS: an OPM starts with its version line");
     }
     if (value.empty()) Fail(line, key, "has an empty value");
+    // A maneuver changes the orbit after its ignition: taking the state without it would fly
+    // the wrong orbit, so a message with one is refused rather than half read.
+    if (key.rfind("MAN_", 0) == 0) {
+      Fail(line, key, "is a maneuver; maneuvers are not supported (give the OPM of the orbit after the burn)");
+    }
+    if (IsCovariance(key)) {
+      std::string why;
+      if (!util::TryParseDecimal(value, why)) Fail(line, key, "(covariance) must be a number, got " + util::QuoteForMessage(value) + ": " + why);
+      ++covariance_terms_;
+      return;
+    }
     const auto known = Known().find(key);
     if (known == Known().end()) {
       if (IgnoredFamily(key)) return;
@@ -138,22 +155,22 @@ class Reader {
     if (it == entries_.end()) Fail(last_line_, key, "missing: " + why);
     return it->second;
   }
+  // The one decimal grammar (util/number.hpp): no hex floats, inf, nan or trailing text.
   double Number(const std::string& key, const std::string& why = "is required") const {
     const Entry& e = Get(key, why);
-    errno = 0;
-    char* end = nullptr;
-    const double v = std::strtod(e.value.c_str(), &end);
-    if (end == e.value.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v)) {
-      Fail(e.line, key, "must be a number, got \"" + e.value + "\"");
-    }
-    return v;
+    std::string not_a_number;
+    const auto v = util::TryParseDecimal(e.value, not_a_number);
+    if (!v) Fail(e.line, key, "must be a number, got " + util::QuoteForMessage(e.value) + ": " + not_a_number);
+    return *v;
   }
+  int covariance_terms() const { return covariance_terms_; }
   int Line(const std::string& key) const { return Has(key) ? entries_.at(key).line : last_line_; }
 
  private:
   std::string source_;
   std::map<std::string, Entry> entries_;
   int last_line_ = 0;
+  int covariance_terms_ = 0;
 };
 
 // The XML form (CCSDS 502.0-B-2 annex, 505.0-B): <opm id="CCSDS_OPM_VERS" version="2.0">
@@ -247,6 +264,22 @@ void CheckElliptic(const Opm& opm, const OrbitElements* el, const CartesianState
   }
 }
 
+// The Keplerian block is optional and redundant: it must describe the state vector's orbit.
+// A block that contradicts the state (another orbit, a stale copy) is refused, not silently
+// ignored. Compared in position and velocity, with the message's GM: the tolerance (1 km,
+// 0.1 m/s) is far above the rounding of printed elements and far below any real difference.
+void CheckKeplerianAgrees(const Reader& r, const Opm& o) {
+  const CartesianState k = ElementsToState(o.keplerian, o.gm_m3_s2);
+  const double dr_km = (k.r_m - o.state.r_m).norm() / 1000.0;
+  const double dv_m_s = (k.v_m_s - o.state.v_m_s).norm();
+  if (dr_km > 1.0 || dv_m_s > 0.1) {
+    r.Fail(r.Line("SEMI_MAJOR_AXIS"), "SEMI_MAJOR_AXIS",
+           fmt::format("...: the Keplerian elements contradict the state vector (they put the satellite {:.3f} km and "
+                       "{:.4f} m/s away from it; at most 1 km and 0.1 m/s): give one orbit, or leave the elements out",
+                       dr_km, dv_m_s));
+  }
+}
+
 }  // namespace
 
 Opm ParseOpm(std::string_view text, const std::string& source) {
@@ -333,6 +366,12 @@ Opm ParseOpm(std::string_view text, const std::string& source) {
     if (!(gm > 0.0)) r.Fail(r.Line("GM"), "GM", "must be > 0 km**3/s**2, got " + r.Get("GM").value);
     o.gm_m3_s2 = gm;
     o.has_keplerian = true;
+    CheckKeplerianAgrees(r, o);
+  }
+  o.covariance_terms = r.covariance_terms();
+  if (o.covariance_terms > 0 && o.covariance_terms != 21) {
+    r.Fail(r.Line("COV_REF_FRAME"), "CX_X", "... covariance: " + std::to_string(o.covariance_terms) +
+                                                " terms, the lower triangle of a 6x6 matrix has 21");
   }
   return o;
 }
@@ -382,6 +421,7 @@ OrbitParams OpmToOrbitParams(const Opm& opm) {
     p.elements = PropagateElements(p.elements, -frac);
     p.epoch_unix_s = std::floor(opm.epoch_unix_s);
   }
+  ValidateOrbit(p, opm.source);  // the checks of a scenario's orbit block, on every route
   return p;
 }
 

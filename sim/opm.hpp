@@ -3,8 +3,10 @@
 // (OBJECT_NAME, OBJECT_ID, CENTER_NAME = EARTH, REF_FRAME, TIME_SYSTEM = UTC), the state
 // vector (EPOCH, X..Z_DOT in km and km/s) and the optional Keplerian elements
 // (SEMI_MAJOR_AXIS, ECCENTRICITY, INCLINATION, RA_OF_ASC_NODE, ARG_OF_PERICENTER,
-// TRUE_ANOMALY or MEAN_ANOMALY, GM). Spacecraft parameters, covariance, maneuvers and
-// USER_DEFINED_* lines are recognised and not used. Units in brackets, where given, must be
+// TRUE_ANOMALY or MEAN_ANOMALY, GM). Spacecraft parameters, covariance (all 21 terms, each a
+// number) and USER_DEFINED_* lines are recognised and not used; a maneuver (MAN_*) is refused
+// by name (the orbit after the burn would be another); a Keplerian block that contradicts
+// the state vector (1 km, 0.1 m/s) is refused. Units in brackets, where given, must be
 // the standard's.
 //
 // Frames. The project's inertial frame is EME2000 (mean equator and equinox of J2000):
@@ -42,6 +44,7 @@ struct Opm {
   bool has_keplerian = false;
   OrbitElements keplerian;  // radians, m; ν (from MEAN_ANOMALY if that was given)
   double gm_m3_s2 = kMuEarth_m3_s2;  // the message's GM if given (Keplerian block)
+  int covariance_terms = 0;  // 0 or 21: read as numbers, not used (the console has no use for it)
 };
 
 // Throws std::invalid_argument "SOURCE:LINE: KEYWORD ...".

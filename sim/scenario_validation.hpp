@@ -1,13 +1,11 @@
 // The range a scenario must keep for the model to mean anything, checked after the loader
 // has read and type-checked every field (scripting/scenario_loader calls it).
 //
-//   orbit.a_km                  41164 … 43164 km: geosynchronous-class, the geostationary
-//                               radius 42164 km ± 1000 km (a drift of at most ≈ 13°/day).
-//                               The reference (Eqs. 1–8) and the filter take the orbit
-//                               rate as the Earth's rate ω0: an orbit that is not
-//                               near-synchronous is outside the model.
-//   orbit.e                     ≤ 0.01: near-circular (Eq. 8 is ω0 t from the node)
-//   orbit.i_deg                 ≤ 15°: an inclined geosynchronous orbit (Eqs. 3–4 small-angle)
+//   orbit                       sim/orbit_checks.hpp, the checks every orbit route shares:
+//                               a 41164 … 43164 km (the reference, Eqs. 1–8, and the filter
+//                               take the orbit rate as the Earth's rate ω0), e ≤ 0.01,
+//                               i ≤ 15° (Eqs. 3–4 small-angle; retrograde refused), perigee
+//                               above the Earth + 100 km, the slot within 0.05°
 //   sensors.telemetry_period_s  0.1 … 600 s
 //   control.pitch.update_s, control.torquer.update_s   1 … 3600 s
 //   control.pivot.interval_s    60 … 86400 s; control.pivot.lead_s ≤ interval_s

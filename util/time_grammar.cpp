@@ -1,5 +1,7 @@
 #include "util/time_grammar.hpp"
 
+#include "util/number.hpp"
+
 #include <fmt/format.h>
 
 #include <charconv>
@@ -93,21 +95,21 @@ std::optional<double> TryParseDuration(std::string_view text, std::string& why) 
     const auto seconds = ParseClock(text, why);
     return seconds ? InRange(*seconds, why) : std::nullopt;
   }
-  double value = 0.0;
-  const char* const end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value, std::chars_format::general);
-  if (ec == std::errc::result_out_of_range) {
-    why = "the number is out of range";
-    return std::nullopt;
-  }
-  if (ec != std::errc()) {
+  // The number by the one decimal grammar (util/number.hpp): no "inf", "nan", hex floats.
+  const std::size_t n = DecimalPrefixLength(text);
+  if (n == 0) {
     why = "it does not start with a number";
     return std::nullopt;
   }
-  if (!std::isfinite(value)) {
-    why = "it is not a finite number";
+  std::string number_why;
+  const auto parsed = TryParseDecimal(text.substr(0, n), number_why);
+  if (!parsed) {
+    why = "the number " + number_why;
     return std::nullopt;
   }
+  const double value = *parsed;
+  const char* const end = text.data() + text.size();
+  const char* const ptr = text.data() + n;
   std::string_view unit(ptr, static_cast<std::size_t>(end - ptr));
   unit = Trim(unit);  // "90 s" is fine too
   double scale = 0.0;
@@ -137,6 +139,30 @@ double ParseDuration(std::string_view text) {
   std::string why;
   if (const auto seconds = TryParseDuration(text, why)) return *seconds;
   throw std::invalid_argument(DurationError(text, why));
+}
+
+std::optional<double> TryCheckDuration(double seconds, std::string& why) {
+  if (!std::isfinite(seconds)) {
+    why = "it is not a finite number";
+    return std::nullopt;
+  }
+  if (seconds < 0.0) {
+    why = "it is negative";
+    return std::nullopt;
+  }
+  return InRange(seconds == 0.0 ? 0.0 : seconds, why);
+}
+
+double ParseDuration(std::string_view text, const Field& field) {
+  std::string why;
+  const auto parsed = TryParseDuration(text, why);
+  if (!parsed) {  // the grammar's own words, prefixed with where and which field
+    throw std::invalid_argument((field.where.empty() ? std::string() : std::string(field.where) + ": ") +
+                                std::string(field.name) + ": " + DurationError(text, why));
+  }
+  const double seconds = *parsed;
+  if (const auto v = TryCheckNumber(seconds, field, why)) return *v;
+  throw std::invalid_argument(NumberError(field, fmt::format("{} ({} s)", QuoteForMessage(Trim(text)), seconds), why));
 }
 
 double ParseTimeTag(std::string_view text, double now_s) {

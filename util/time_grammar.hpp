@@ -22,6 +22,8 @@
 
 namespace tiltops::util {
 
+struct Field;  // util/number.hpp
+
 inline constexpr double kMaxDuration_s = 3650.0 * 86400.0;
 
 // Seconds, or nullopt with `why` set to the reason in words ("it is negative", "it is
@@ -30,6 +32,12 @@ std::optional<double> TryParseDuration(std::string_view text, std::string& why);
 // Seconds; throws std::invalid_argument
 //   duration "1e300d": it is longer than 3650 days (expected e.g. "90", "90s", "15m", "6h", "1.5d")
 double ParseDuration(std::string_view text);
+// A duration given as a number of seconds (a scenario's `at = 3600`): the same range rule
+// as the text form (finite, >= 0, at most 3650 d; -0 is 0), nullopt with `why` set.
+std::optional<double> TryCheckDuration(double seconds, std::string& why);
+// ParseDuration, then the field's own range in seconds (a step: Field{"--step", "s", 1,
+// 86400, "ephemeris"}); throws std::invalid_argument with NumberError's words.
+double ParseDuration(std::string_view text, const Field& field);
 // The message ParseDuration throws for `text` refused because of `why`.
 std::string DurationError(std::string_view text, std::string_view why);
 

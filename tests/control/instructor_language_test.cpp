@@ -54,7 +54,7 @@ TEST(InstructorLanguage, BadLinesSayWhatIsWrong) {
   EXPECT_NE(ErrorOf("fault pivot wobble").find("unknown kind"), std::string::npos);
   EXPECT_NE(ErrorOf("fault earth_sensor bias yaw 0.1").find("axis must be roll or pitch"), std::string::npos);
   EXPECT_NE(ErrorOf("fault earth_sensor bias roll").find("the bias in deg is missing"), std::string::npos);
-  EXPECT_NE(ErrorOf("fault earth_sensor noise x").find("the factor must be a number, got 'x'"), std::string::npos);
+  EXPECT_NE(ErrorOf("fault earth_sensor noise x").find("the factor must be a number in [-1000000, 1000000], got \"x\": not a number"), std::string::npos);
   EXPECT_NE(ErrorOf("fault wheel torque degradation 2").find("factor must be in [0, 1]"), std::string::npos);
   EXPECT_NE(ErrorOf("fault pivot stuck for -2h").find("negative"), std::string::npos);
   EXPECT_NE(ErrorOf("fault pivot stuck at 10").find("in the past"), std::string::npos);
