@@ -17,6 +17,7 @@
 #include "scripting/campaign_runner.hpp"
 #include "scripting/campaign_slurm.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "util/number.hpp"
 
 namespace tiltops::console {
 namespace {
@@ -141,6 +142,7 @@ int CmdCampaign(int argc, char** argv) {
   int code = 0;
   if (ParseOrExit(app, argc - 1, argv + 1, code) != 0) return code;
   if (detach && backend != "slurm") throw std::invalid_argument("campaign: --detach needs --backend slurm");
+  poll_s = util::CheckNumber(poll_s, {"--poll", "s", 0.1, 600.0, "campaign"});  // CLI::Range lets nan through
 
   const scripting::Campaign c = scripting::LoadCampaignFile(file);
   const std::vector<scripting::RunSpec> runs = scripting::ExpandRuns(c);

@@ -1,6 +1,5 @@
 #include "console/console_command.hpp"
 
-#include <charconv>
 #include <ctime>
 #include <filesystem>
 #include <stdexcept>
@@ -11,6 +10,7 @@
 #include "console/console_app.hpp"
 #include "console/subcommand.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "util/number.hpp"
 
 namespace tiltops::console {
 
@@ -47,13 +47,7 @@ int RunConsoleCommand(int argc, char** argv) {
     }
   }
   if (app.count("--warp")) {
-    double warp = 0.0;
-    const auto [ptr, ec] = std::from_chars(warp_text.data(), warp_text.data() + warp_text.size(), warp);
-    if (warp_text.empty() || ec != std::errc() || ptr != warp_text.data() + warp_text.size() ||
-        !(warp >= 1.0 && warp <= 100000.0)) {
-      throw std::invalid_argument("console: --warp must be a number from 1 to 100000, got '" + warp_text + "'");
-    }
-    o.warp = warp;
+    o.warp = util::ParseNumber(warp_text, {"--warp", "", 1.0, 100000.0, "console"});
   }
   o.out_dir = out.empty() ? "runs/console-" + std::to_string(static_cast<long>(std::time(nullptr))) : out;
   o.instructor = instructor;

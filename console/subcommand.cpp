@@ -31,13 +31,4 @@ std::vector<std::string> ParseSubcommand(CLI::App& app, int argc, char** argv, b
   return rest;
 }
 
-double PositiveNumber(const std::string& command, const std::string& option, const std::string& text) {
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || ec != std::errc() || ptr != text.data() + text.size() || !(v > 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(command + ": --" + option + " must be a positive number, got '" + text + "'");
-  }
-  return v;
-}
-
 }  // namespace tiltops::console

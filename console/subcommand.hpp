@@ -19,7 +19,7 @@ namespace tiltops::console {
 // When --help was asked, prints the generated help and sets `help_shown`.
 std::vector<std::string> ParseSubcommand(CLI::App& app, int argc, char** argv, bool& help_shown);
 
-// "3" -> 3.0; throws std::invalid_argument "NAME: --OPTION must be a positive number, got '...'".
-double PositiveNumber(const std::string& command, const std::string& option, const std::string& text);
+// Numbers of options: util::ParseNumber / util::ParseDuration with the option's Field
+// (util/number.hpp), the one parse-and-bound path.
 
 }  // namespace tiltops::console

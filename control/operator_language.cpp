@@ -32,7 +32,7 @@ std::vector<std::string> Split(const std::string& line) {
 // The operator's numbers, by the one parse-and-bound path (util/number.hpp). The ranges are
 // what a line can mean at all; the session then checks a command against the spacecraft
 // (pivot travel, rate limit, pulse gap) when it is queued.
-const util::Field kPivotStepField{"pivot step", "deg", -90.0, 90.0};
+const util::Field kPivotStepField{"pivot step", "deg", -180.0, 180.0};  // twice the travel of a pivot ≤ 90 deg
 const util::Field kPitchBiasField{"pitch bias", "deg", -90.0, 90.0};
 const util::Field kRateField{"rate", "deg/s", -10.0, 10.0};
 const util::Field kTauField{"tau", "s", 0.0, 86400.0, "", /*min_open=*/true};

@@ -55,7 +55,10 @@ double TimeArg(lua_State* L, int idx, const char* what) {
   const int type = lua_type(L, idx);
   if (type == LUA_TNUMBER) {
     const double t = lua_tonumber(L, idx);
-    if (!std::isfinite(t)) luaL_error(L, "%s: time must be finite", what);
+    // The time grammar's range, as for the text form (no C++ object lives here: luaL_error jumps).
+    if (!std::isfinite(t) || t < 0.0 || t > util::kMaxDuration_s) {
+      luaL_error(L, "%s: time must be in [0, 3650 d] (seconds since the run start), got %f", what, t);
+    }
     return t;
   }
   if (type == LUA_TSTRING) {

@@ -278,7 +278,7 @@ class Reader {
       checker_->Error(n.path + " must be a number, got " + Describe(v), v.origin);
       return;
     }
-    n.value = v.number;
+    n.value = v.number == 0.0 ? 0.0 : v.number;  // -0 is 0 (it never reaches a CSV as "-0")
     if (!std::isfinite(v.number)) {
       checker_->Error(n.path + " must be a finite number, got " + FormatNumber(v.number), v.origin);
       return;

@@ -16,6 +16,7 @@
 
 #include "sim/earth.hpp"
 #include "sim/ephemeris.hpp"
+#include "sim/orbit_checks.hpp"
 #include "sim/units.hpp"
 
 namespace tiltops::scripting::scenario {
@@ -28,7 +29,13 @@ void ReadSlot(Reader& r, sim::OrbitParams& orbit) {
   if (v == nullptr) return;
   Num slot = r.Number("slot_lon_deg", kDeg).In(-360.0, 360.0, true, true);
   const sim::OrbitElements& el = orbit.elements;
-  if (!slot.ok || orbit.epoch_utc.empty() || !(el.a_m > kEarthRadius_m) || !(el.e >= 0.0 && el.e < 1.0)) return;
+  // An orbit that fails its own checks (sim/orbit_checks.hpp, reported by ValidateScenario)
+  // has no slot to compare with: its own message is the one to read.
+  if (!slot.ok || orbit.epoch_utc.empty() || !(el.a_m > kEarthRadius_m) || !(el.e >= 0.0 && el.e < 1.0) ||
+      !sim::CheckOrbit(orbit).empty()) {
+    if (slot.ok) orbit.slot_lon_rad = rad(*slot);
+    return;
+  }
   orbit.slot_lon_rad = rad(*slot);
   const double mismatch = deg(sim::SlotMismatchRad(orbit, orbit.slot_lon_rad));
   if (mismatch > kSlotToleranceDeg) {

@@ -26,3 +26,9 @@ set_tests_properties(secular PROPERTIES LABELS cli TIMEOUT 600)
 # Faults scheduled in a scenario, headless (issue 11): effects in telemetry, the instructor's record only.
 add_test(NAME faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
 set_tests_properties(faults PROPERTIES LABELS cli TIMEOUT 300)
+
+# Numbers and orbits from every route (issue 26): hostile numbers of every CLI option, an
+# operator file and a scenario file refused with the field named; tables beyond the row
+# limit refused before a row; every orbit route refuses the orbits the scenario block refuses.
+add_test(NAME hostile_numbers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_numbers_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(hostile_numbers PROPERTIES LABELS cli TIMEOUT 600)

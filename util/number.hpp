@@ -33,6 +33,12 @@ struct Field {
   std::string_view where;  // "ephemeris", "ops.txt:3", "" (no prefix)
   bool min_open = false;   // (min, ...: min itself is refused (a step, a period: > 0)
   bool max_open = false;   // ..., max): max itself is refused
+
+  // Any finite value.
+  constexpr Field(std::string_view name_, std::string_view unit_) : name(name_), unit(unit_) {}
+  constexpr Field(std::string_view name_, std::string_view unit_, double min_, double max_,
+                  std::string_view where_ = {}, bool min_open_ = false, bool max_open_ = false)
+      : name(name_), unit(unit_), min(min_), max(max_), where(where_), min_open(min_open_), max_open(max_open_) {}
 };
 
 // "[0, 3650] d", "(0, 1e+06]", "[-360, 360] deg".

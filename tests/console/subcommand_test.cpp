@@ -79,14 +79,5 @@ TEST(Subcommand, HelpIsGeneratedFromTheOptions) {
   EXPECT_THAT(text, HasSubstr("the run folder"));
 }
 
-TEST(Subcommand, PositiveNumbers) {
-  EXPECT_EQ(PositiveNumber("reference", "days", "1.5"), 1.5);
-  for (const char* bad : {"-1", "0", "abc", "", "1e999", "inf", "2x"}) {
-    EXPECT_THAT([&] { PositiveNumber("reference", "days", bad); },
-                ThrowsMessage<std::invalid_argument>("reference: --days must be a positive number, got '" +
-                                                     std::string(bad) + "'")) << bad;
-  }
-}
-
 }  // namespace
 }  // namespace tiltops::console
