@@ -168,7 +168,7 @@ expect "--telemetry-every takes the time grammar" 2 "--telemetry-every: duration
 expect "reference writes Fig. 2 data" 0 "" -- "$bin" reference --days 1 --out "$work/ref.csv"
 head -1 "$work/ref.csv" | grep -q "t_s,t_node_s,roll_ref_deg,pitch_ref_deg,yaw_ref_deg" && ok "reference columns" || bad "reference columns"
 [ "$(($(wc -l <"$work/ref.csv") - 1))" -eq 1441 ] && ok "reference: one row a minute for a day" || bad "reference rows"
-expect "reference bad days" 2 "days must be a positive number" -- "$bin" reference --days -1
+expect "reference bad days" 2 "--days must be a number in \(0, 3650\] d" -- "$bin" reference --days -1
 
 # plot
 if command -v gnuplot >/dev/null; then

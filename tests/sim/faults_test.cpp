@@ -50,7 +50,7 @@ TEST(FaultKinds, OneRowPerKindWithUniqueNames) {
 TEST(FaultSpec, ValidationNamesTheField) {
   EXPECT_EQ(ValidateFault(Spec(FaultKind::kPivotStuck, 10.0, 60.0)), "");
   EXPECT_NE(ValidateFault(Spec(FaultKind::kPivotStuck, -1.0), "faults[2]").find("faults[2].at must be"), std::string::npos);
-  EXPECT_NE(ValidateFault(Spec(FaultKind::kPivotStuck, 0.0, -5.0)).find("duration must be >= 0"), std::string::npos);
+  EXPECT_NE(ValidateFault(Spec(FaultKind::kPivotStuck, 0.0, -5.0)).find("duration must be in [0, 3650 d]"), std::string::npos);
   EXPECT_NE(ValidateFault(Spec(FaultKind::kWheelTorqueDegradation, 0, 0, 1.5)).find("factor must be in [0, 1]"), std::string::npos);
   EXPECT_NE(ValidateFault(Spec(FaultKind::kEarthSensorNoise, 0, 0, 0.0)).find("factor"), std::string::npos);
   EXPECT_NE(ValidateFault(Spec(FaultKind::kUplinkDelay, 0, 0, 0.0)).find("delay_s"), std::string::npos);

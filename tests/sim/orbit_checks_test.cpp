@@ -28,14 +28,14 @@ using ::testing::HasSubstr;
 
 constexpr double kEpoch = 1773964800.0;  // 2026-03-20T00:00:00Z
 
-OrbitElements Elements(double a_km, double e, double i_deg) {
+OrbitElements Elements(double a_km, double e, double i_deg, double nu_deg = 30.0) {
   OrbitElements el;
   el.a_m = a_km * 1000.0;
   el.e = e;
   el.i_rad = rad(i_deg);
   el.raan_rad = rad(10.0);
   el.argp_rad = rad(20.0);
-  el.nu_rad = rad(30.0);
+  el.nu_rad = rad(nu_deg);
   return el;
 }
 
@@ -81,7 +81,7 @@ std::vector<BadOrbit> BadOrbits() {
       {"low Earth orbit", Elements(7000.0, 0.001, 2.0), "orbit.a_km must be in [41164, 43164] km"},
       {"below GEO", Elements(40000.0, 0.0, 2.0), "orbit.a_km must be in [41164, 43164] km"},
       {"above GEO", Elements(45000.0, 0.0, 2.0), "orbit.a_km must be in [41164, 43164] km"},
-      {"perigee inside the Earth", Elements(42164.0, 0.9, 2.0), "the perigee a·(1 − e)"},
+      {"perigee inside the Earth", Elements(42164.0, 0.9, 2.0, 180.0), "the perigee a·(1 − e)"},
       {"eccentric", Elements(42164.0, 0.2, 2.0), "orbit.e must be in [0, 0.01]"},
       {"retrograde", Elements(42164.0, 0.0002, 170.0), "is a retrograde orbit"},
       {"steeply inclined", Elements(42164.0, 0.0002, 30.0), "orbit.i_deg must be in [0, 15] deg"},
