@@ -18,6 +18,7 @@
 #include "scripting/campaign_runner.hpp"
 #include "scripting/campaign_slurm.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "util/number.hpp"
 
 namespace tiltops::console {
 namespace {
@@ -150,6 +151,7 @@ int CmdCampaign(int argc, char** argv) {
   if (detach && backend != "slurm") throw std::invalid_argument("campaign: --detach needs --backend slurm");
   // Runs execute in their own folders: a relative --out is made absolute once, here.
   out = scripting::CampaignDir(out);
+  poll_s = util::CheckNumber(poll_s, {"--poll", "s", 0.1, 600.0, "campaign"});  // CLI::Range lets nan through
 
   const scripting::Campaign c = scripting::LoadCampaignFile(file);
   const std::vector<scripting::RunSpec> runs = scripting::ExpandRuns(c);

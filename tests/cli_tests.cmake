@@ -31,3 +31,9 @@ set_tests_properties(faults PROPERTIES LABELS cli TIMEOUT 300)
 # entry point that reads a file; output folders that are inputs; run ids that are paths.
 add_test(NAME hostile_files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_files_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
 set_tests_properties(hostile_files PROPERTIES LABELS cli TIMEOUT 600)
+
+# Numbers and orbits from every route (issue 26): hostile numbers of every CLI option, an
+# operator file and a scenario file refused with the field named; tables beyond the row
+# limit refused before a row; every orbit route refuses the orbits the scenario block refuses.
+add_test(NAME hostile_numbers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_numbers_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(hostile_numbers PROPERTIES LABELS cli TIMEOUT 600)
