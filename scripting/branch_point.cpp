@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "control/journal.hpp"
+#include "control/journal_reader.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "util/time_grammar.hpp"
 
@@ -25,50 +26,30 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct DbClose {
-  void operator()(sqlite3* db) const { sqlite3_close(db); }
-};
-struct StmtFinalize {
-  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
-};
-using Db = std::unique_ptr<sqlite3, DbClose>;
-using Stmt = std::unique_ptr<sqlite3_stmt, StmtFinalize>;
+using Stmt = control::JournalReader::Stmt;
 
 std::string Text(sqlite3_stmt* s, int i) {
   const unsigned char* t = sqlite3_column_text(s, i);
   return t ? reinterpret_cast<const char*>(t) : "";
 }
 
-// One query over the parent's journal; an SQLite failure is bad input (not a journal).
+// One query over the parent's journal, opened read-only (control/journal_reader.hpp); an
+// SQLite failure is bad input (not a journal).
 class Reader {
  public:
-  Reader(const std::string& what, const std::string& dir, const std::string& path) : what_(what), dir_(dir) {
-    sqlite3* raw = nullptr;
-    const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
-    db_.reset(raw);
-    if (rc != SQLITE_OK) Fail(raw ? sqlite3_errmsg(raw) : "out of memory");
-    sqlite3_busy_timeout(raw, 2000);
-  }
-  Stmt Prepare(const char* sql) {
-    sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(db_.get(), sql, -1, &s, nullptr) != SQLITE_OK || s == nullptr) Fail(sqlite3_errmsg(db_.get()));
-    return Stmt(s);
+  Reader(const std::string& what, const std::string& dir, const std::string& path)
+      : db_(path, fmt::format("{} {}: session.db is not a readable tiltops journal", what, dir)) {}
+  control::JournalReader::Stmt Prepare(const char* sql) {
+    control::JournalReader::Stmt s = db_.Prepare(sql);
+    if (!s) db_.Fail("empty statement");
+    return s;
   }
   // SQLITE_ROW or SQLITE_DONE; anything else is reported.
-  bool Step(sqlite3_stmt* s) {
-    const int rc = sqlite3_step(s);
-    if (rc == SQLITE_ROW) return true;
-    if (rc != SQLITE_DONE) Fail(sqlite3_errmsg(db_.get()));
-    return false;
-  }
-  [[noreturn]] void Fail(const std::string& why) const {
-    throw std::invalid_argument(
-        fmt::format("{} {}: session.db is not a readable tiltops journal: {}", what_, dir_, why));
-  }
+  bool Step(sqlite3_stmt* s) { return db_.Step(s); }
+  int SchemaVersion() { return db_.SchemaVersion(); }
 
  private:
-  std::string what_, dir_;
-  Db db_;
+  control::JournalReader db_;
 };
 
 double ParseStoredNumber(const std::string& text, const std::string& what, const std::string& dir,
@@ -119,8 +100,7 @@ ParentRun ReadParentRun(const std::string& dir, const std::string& what) {
   }
   Reader r(what, dir, p.db_path);
   {
-    Stmt v = r.Prepare("PRAGMA user_version");
-    const int version = r.Step(v.get()) ? sqlite3_column_int(v.get(), 0) : 0;
+    const int version = r.SchemaVersion();
     if (version != control::kJournalSchemaVersion) {
       throw std::invalid_argument(fmt::format("{} {}: journal schema version {}, this tiltops replays version {}", what,
                                               dir, version, control::kJournalSchemaVersion));
@@ -320,24 +300,21 @@ std::string NextBranchDir(const std::string& dir) {
 std::string CheckReplay(const BranchPoint& branch, const std::string& branch_db) {
   const char* kSql = "SELECT * FROM telemetry WHERE t_s < ? ORDER BY t_s";
   auto rows = [&](const std::string& path, std::vector<std::vector<double>>& out) -> std::string {
-    sqlite3* raw = nullptr;
-    const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
-    Db db(raw);
-    if (rc != SQLITE_OK) return fmt::format("cannot open {}", path);
-    sqlite3_busy_timeout(raw, 2000);
-    sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(raw, kSql, -1, &s, nullptr) != SQLITE_OK || s == nullptr) {
-      return fmt::format("{}: {}", path, sqlite3_errmsg(raw));
-    }
-    Stmt stmt(s);
-    sqlite3_bind_double(s, 1, branch.t_s);
-    const int n = sqlite3_column_count(s);
-    while (sqlite3_step(s) == SQLITE_ROW) {
-      std::vector<double> row;
-      for (int i = 0; i < n; ++i) {
-        row.push_back(sqlite3_column_type(s, i) == SQLITE_NULL ? std::nan("") : sqlite3_column_double(s, i));
+    try {
+      control::JournalReader db(path, path);
+      Stmt stmt = db.Prepare(kSql);
+      sqlite3_stmt* s = stmt.get();
+      sqlite3_bind_double(s, 1, branch.t_s);
+      const int n = sqlite3_column_count(s);
+      while (db.Step(s)) {
+        std::vector<double> row;
+        for (int i = 0; i < n; ++i) {
+          row.push_back(sqlite3_column_type(s, i) == SQLITE_NULL ? std::nan("") : sqlite3_column_double(s, i));
+        }
+        out.push_back(std::move(row));
       }
-      out.push_back(std::move(row));
+    } catch (const std::invalid_argument& e) {
+      return e.what();
     }
     return {};
   };
