@@ -1,19 +1,23 @@
-// A minimal XML reader for CCSDS messages; see sim/xml_lite.hpp.
+// CCSDS XML read with expat into a tree; see sim/xml_lite.hpp.
 #include "sim/xml_lite.hpp"
 
+#include <expat.h>
+
+#include <algorithm>
 #include <cctype>
+#include <memory>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace tiltops::sim {
 namespace {
 
-constexpr int kMaxDepth = 32;
-
-bool NameStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_' || c == ':'; }
-bool NameChar(char c) {
-  return NameStart(c) || std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '.';
-}
 bool Space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+bool NameChar(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == ':' || c == '-' || c == '.' ||
+         static_cast<unsigned char>(c) >= 0x80;
+}
 
 std::string Trim(const std::string& s) {
   std::size_t b = 0, e = s.size();
@@ -22,164 +26,168 @@ std::string Trim(const std::string& s) {
   return s.substr(b, e - b);
 }
 
-class Parser {
- public:
-  Parser(std::string_view text, std::string source) : t_(text), source_(std::move(source)) {}
+// At most 40 characters of a name or token from the document, for a message.
+std::string Cut(std::string_view s) { return std::string(s.substr(0, 40)) + (s.size() > 40 ? "…" : ""); }
 
-  XmlElement Document() {
-    SkipMisc();
-    if (AtEnd()) Fail(line_, "(document)", "has no root element");
-    if (t_.substr(p_, 9) == "<!DOCTYPE") Fail(line_, "<!DOCTYPE>", "is not supported (no DTDs in a CCSDS message)");
-    XmlElement root = Element(0);
-    SkipMisc();
-    if (!AtEnd()) Fail(line_, "<" + root.name + ">", "is followed by more content: a document has one root element");
-    return root;
+class Builder {
+ public:
+  Builder(std::string_view text, const std::string& source) : text_(text), source_(source) {}
+
+  XmlElement Parse() {
+    if (text_.size() > kMaxXmlBytes) {
+      throw std::invalid_argument(source_ + ": " + std::to_string(text_.size()) + " bytes: larger than the " +
+                                  std::to_string(kMaxXmlBytes) + " bytes an XML message may have");
+    }
+    struct Free {
+      void operator()(XML_Parser p) const { XML_ParserFree(p); }
+    };
+    // UTF-8 whatever the declaration says; no namespace processing (a prefix stays in the name).
+    std::unique_ptr<XML_ParserStruct, Free> owner(XML_ParserCreate("UTF-8"));
+    if (!owner) throw std::runtime_error(source_ + ": out of memory for the XML parser");
+    p_ = owner.get();
+    XML_SetUserData(p_, this);
+    XML_SetElementHandler(p_, &Builder::Start, &Builder::End);
+    XML_SetCharacterDataHandler(p_, &Builder::Chars);
+    XML_SetStartDoctypeDeclHandler(p_, &Builder::Doctype);
+    XML_SetEntityDeclHandler(p_, &Builder::EntityDecl);
+    XML_SetExternalEntityRefHandler(p_, &Builder::ExternalEntity);
+    XML_SetSkippedEntityHandler(p_, &Builder::SkippedEntity);
+    XML_SetParamEntityParsing(p_, XML_PARAM_ENTITY_PARSING_NEVER);
+#ifdef XML_DTD
+    XML_SetBillionLaughsAttackProtectionMaximumAmplification(p_, 2.0f);
+#endif
+    const XML_Status status = XML_Parse(p_, text_.data(), static_cast<int>(text_.size()), XML_TRUE);
+    if (!error_.empty()) throw std::invalid_argument(error_);
+    if (status != XML_STATUS_OK) Expat();
+    return std::move(root_);
   }
 
  private:
-  [[noreturn]] void Fail(int line, const std::string& what, const std::string& why) const {
-    throw std::invalid_argument(source_ + ":" + std::to_string(line) + ": " + what + " " + why);
+  int Line() const { return static_cast<int>(XML_GetCurrentLineNumber(p_)); }
+  std::string Where(int line) const { return source_ + ":" + std::to_string(line) + ": "; }
+  // Records the first refusal and stops expat (no exception crosses its C frames).
+  void Stop(int line, const std::string& what) {
+    if (error_.empty()) error_ = Where(line) + what;
+    XML_StopParser(p_, XML_FALSE);
   }
-  bool AtEnd() const { return p_ >= t_.size(); }
-  bool StartsWith(std::string_view s) const { return t_.substr(p_, s.size()) == s; }
-  void Advance(std::size_t n) {
-    for (std::size_t k = 0; k < n && p_ < t_.size(); ++k) line_ += t_[p_++] == '\n' ? 1 : 0;
-  }
-  void SkipSpace() {
-    while (!AtEnd() && Space(t_[p_])) Advance(1);
-  }
-  // Skips up to and past `end`; `what` names the construct for the message.
-  void SkipPast(std::string_view end, const std::string& what) {
-    const int start = line_;
-    const std::size_t at = t_.find(end, p_);
-    if (at == std::string_view::npos) Fail(start, what, "is never closed (no \"" + std::string(end) + "\")");
-    Advance(at + end.size() - p_);
-  }
-  // Whitespace, comments and processing instructions (the declaration) between elements.
-  void SkipMisc() {
-    while (true) {
-      SkipSpace();
-      if (StartsWith("<!--")) {
-        SkipPast("-->", "<!-- comment");
-      } else if (StartsWith("<?")) {
-        SkipPast("?>", "<? processing instruction");
-      } else {
-        return;
-      }
-    }
-  }
-  std::string Name(const std::string& context) {
-    if (AtEnd() || !NameStart(t_[p_])) Fail(line_, context, "needs an element or attribute name here");
-    const std::size_t b = p_;
-    while (!AtEnd() && NameChar(t_[p_])) Advance(1);
-    return std::string(t_.substr(b, p_ - b));
-  }
-  // Character data with entities decoded, up to the next '<' (or, in an attribute, the quote).
-  void Data(std::string& out, char stop, const std::string& context) {
-    while (!AtEnd() && t_[p_] != stop && !(stop != '<' && t_[p_] == '<')) {
-      if (t_[p_] != '&') {
-        out += t_[p_];
-        Advance(1);
-        continue;
-      }
-      const std::size_t semi = t_.find(';', p_);
-      if (semi == std::string_view::npos || semi - p_ > 10) Fail(line_, context, "has a '&' that starts no entity");
-      const std::string ent(t_.substr(p_ + 1, semi - p_ - 1));
-      if (ent == "lt") out += '<';
-      else if (ent == "gt") out += '>';
-      else if (ent == "amp") out += '&';
-      else if (ent == "quot") out += '"';
-      else if (ent == "apos") out += '\'';
-      else if (ent.size() >= 2 && ent[0] == '#') {
-        const bool hex = ent[1] == 'x';
-        long code = 0;
-        try {
-          code = std::stol(ent.substr(hex ? 2 : 1), nullptr, hex ? 16 : 10);
-        } catch (const std::exception&) {
-          code = -1;
-        }
-        if (code < 9 || code > 126) Fail(line_, context, "has the character reference &" + ent + "; (only ASCII here)");
-        out += static_cast<char>(code);
-      } else {
-        Fail(line_, context, "has the unknown entity &" + ent + ";");
-      }
-      Advance(semi + 1 - p_);
-    }
-  }
+  std::string Top() const { return stack_.empty() ? std::string("(document)") : "<" + stack_.back()->name + ">"; }
 
-  XmlElement Element(int depth) {
-    if (depth > kMaxDepth) Fail(line_, "(element)", "nests deeper than " + std::to_string(kMaxDepth) + " levels");
+  static void Start(void* self, const XML_Char* name, const XML_Char** attrs) {
+    auto* b = static_cast<Builder*>(self);
+    if (!b->error_.empty()) return;
+    const int line = b->Line();
+    if (++b->count_ > kMaxXmlElements) {
+      b->Stop(line, "<" + Cut(name) + "> is one element more than the " + std::to_string(kMaxXmlElements) +
+                        " an XML message may have");
+      return;
+    }
+    if (static_cast<int>(b->stack_.size()) >= kMaxXmlDepth) {
+      b->Stop(line, "<" + Cut(name) + "> nests deeper than " + std::to_string(kMaxXmlDepth) + " levels");
+      return;
+    }
     XmlElement e;
-    e.line = line_;
-    Advance(1);  // '<'
-    e.name = Name("'<'");
-    const std::string tag = "<" + e.name + ">";
-    while (true) {
-      const bool spaced = !AtEnd() && Space(t_[p_]);
-      SkipSpace();
-      if (AtEnd()) Fail(e.line, tag, "is never closed (the file ends inside its start tag)");
-      if (StartsWith("/>")) {
-        Advance(2);
-        return e;
-      }
-      if (t_[p_] == '>') {
-        Advance(1);
-        break;
-      }
-      if (!spaced) Fail(line_, tag, "needs a space before an attribute");
-      const std::string key = Name(tag);
-      SkipSpace();
-      if (AtEnd() || t_[p_] != '=') Fail(line_, tag, "attribute " + key + " needs '=' and a quoted value");
-      Advance(1);
-      SkipSpace();
-      if (AtEnd() || (t_[p_] != '"' && t_[p_] != '\'')) Fail(line_, tag, "attribute " + key + " needs a quoted value");
-      const char q = t_[p_];
-      Advance(1);
-      std::string value;
-      Data(value, q, tag + " attribute " + key);
-      if (AtEnd() || t_[p_] != q) Fail(line_, tag, "attribute " + key + " is never closed (no " + std::string(1, q) + ")");
-      Advance(1);
-      if (e.Attribute(key) != nullptr) Fail(line_, tag, "has the attribute " + key + " twice");
-      e.attributes.emplace_back(key, value);
+    e.name = name;
+    e.line = line;
+    for (const XML_Char** a = attrs; a[0] != nullptr; a += 2) e.attributes.emplace_back(a[0], a[1]);
+    XmlElement* at = nullptr;
+    if (b->stack_.empty()) {
+      b->root_ = std::move(e);
+      at = &b->root_;
+    } else {
+      b->stack_.back()->children.push_back(std::move(e));
+      at = &b->stack_.back()->children.back();  // stable: its parent gets no child while it is open
     }
-    std::string text;
-    while (true) {
-      if (AtEnd()) Fail(e.line, tag, "is never closed (no </" + e.name + ">)");
-      if (StartsWith("</")) {
-        const int at = line_;
-        Advance(2);
-        const std::string end = Name("'</'");
-        SkipSpace();
-        if (AtEnd() || t_[p_] != '>') Fail(at, "</" + end + ">", "is not closed by '>'");
-        Advance(1);
-        if (end != e.name) {
-          Fail(at, "</" + end + ">", "closes " + tag + " (opened on line " + std::to_string(e.line) + ")");
-        }
-        e.text = Trim(text);
-        return e;
-      }
-      if (StartsWith("<!--")) {
-        SkipPast("-->", "<!-- comment");
-      } else if (StartsWith("<![CDATA[")) {
-        Advance(9);
-        const std::size_t end = t_.find("]]>", p_);
-        if (end == std::string_view::npos) Fail(line_, "<![CDATA[", "is never closed");
-        text += std::string(t_.substr(p_, end - p_));
-        Advance(end + 3 - p_);
-      } else if (StartsWith("<?")) {
-        SkipPast("?>", "<? processing instruction");
-      } else if (t_[p_] == '<') {
-        e.children.push_back(Element(depth + 1));
-      } else {
-        Data(text, '<', tag);
-      }
-    }
+    b->stack_.push_back(at);
+    b->texts_.emplace_back();
+  }
+  static void End(void* self, const XML_Char* /*name*/) {
+    auto* b = static_cast<Builder*>(self);
+    if (!b->error_.empty() || b->stack_.empty()) return;
+    b->stack_.back()->text = Trim(b->texts_.back());
+    b->stack_.pop_back();
+    b->texts_.pop_back();
+  }
+  static void Chars(void* self, const XML_Char* s, int len) {
+    auto* b = static_cast<Builder*>(self);
+    if (b->error_.empty() && !b->texts_.empty()) b->texts_.back().append(s, static_cast<std::size_t>(len));
+  }
+  static void Doctype(void* self, const XML_Char*, const XML_Char*, const XML_Char*, int) {
+    auto* b = static_cast<Builder*>(self);
+    b->Stop(b->Line(), "<!DOCTYPE> is not supported (no DTDs or entity declarations in a CCSDS message)");
+  }
+  static void EntityDecl(void* self, const XML_Char* name, int, const XML_Char*, int, const XML_Char*,
+                         const XML_Char*, const XML_Char*, const XML_Char*) {
+    auto* b = static_cast<Builder*>(self);
+    b->Stop(b->Line(), "<!ENTITY " + Cut(name ? name : "") + "> is not supported (no entity declarations)");
+  }
+  static int ExternalEntity(XML_Parser p, const XML_Char*, const XML_Char*, const XML_Char*, const XML_Char*) {
+    auto* b = static_cast<Builder*>(XML_GetUserData(p));
+    b->Stop(b->Line(), "an external entity is not supported");
+    return XML_STATUS_ERROR;
+  }
+  static void SkippedEntity(void* self, const XML_Char* name, int) {
+    auto* b = static_cast<Builder*>(self);
+    b->Stop(b->Line(), b->Top() + " has the unknown entity &" + Cut(name ? name : "") + ";");
   }
 
-  std::string_view t_;
-  std::string source_;
-  std::size_t p_ = 0;
-  int line_ = 1;
+  // expat's refusal, named by the construct at the place it stopped.
+  [[noreturn]] void Expat() const {
+    const XML_Error code = XML_GetErrorCode(p_);
+    const int line = Line();
+    const std::string why = XML_ErrorString(code);
+    const long index = XML_GetCurrentByteIndex(p_);
+    const std::size_t at = index < 0 ? text_.size() : std::min(static_cast<std::size_t>(index), text_.size());
+    const std::string_view here = text_.substr(at);
+    const auto name_at = [&](std::size_t from) {
+      std::size_t e = from;
+      while (e < text_.size() && NameChar(text_[e])) ++e;
+      return Cut(text_.substr(from, e - from));
+    };
+    std::string what;
+    if (code == XML_ERROR_NO_ELEMENTS && !stack_.empty()) {
+      what = Top() + " is never closed (the file ends first; opened on line " + std::to_string(stack_.back()->line) +
+             ")";
+    } else if (code == XML_ERROR_NO_ELEMENTS) {
+      what = "(document) has no root element";
+    } else if (here.substr(0, 4) == "<!--") {
+      what = "<!-- comment is never closed or holds \"--\" (" + why + ")";
+    } else if (here.substr(0, 9) == "<![CDATA[") {
+      what = "<![CDATA[ is never closed (" + why + ")";
+    } else if (here.substr(0, 2) == "</") {
+      what = "</" + name_at(at + 2) + ">";
+      if (code == XML_ERROR_TAG_MISMATCH && !stack_.empty()) {
+        what += " closes " + Top() + " (opened on line " + std::to_string(stack_.back()->line) + ")";
+      } else {
+        what += " " + why;
+      }
+    } else if (here.substr(0, 1) == "&") {
+      const std::size_t semi = here.find(';');
+      what = Top() + " has the unknown entity " +
+             Cut(here.substr(0, semi == std::string_view::npos ? 1 : semi + 1)) + " (" + why + ")";
+    } else {
+      // Inside a start tag (an attribute's fault), or at one (after the root): name the tag.
+      const std::size_t open = text_.rfind('<', at);
+      const bool in_tag = open != std::string_view::npos && text_.find('>', open) >= at;
+      if (in_tag && open + 1 < text_.size() && NameChar(text_[open + 1])) {
+        what = "<" + name_at(open + 1) + "> " + why;
+      } else if (code == XML_ERROR_JUNK_AFTER_DOC_ELEMENT) {
+        what = "(document) has more content after its root element (" + why + ")";
+      } else {
+        what = Top() + " " + why;
+      }
+    }
+    if (code == XML_ERROR_JUNK_AFTER_DOC_ELEMENT) what += ": a document has one root element";
+    throw std::invalid_argument(Where(line) + what);
+  }
+
+  std::string_view text_;
+  const std::string& source_;
+  XML_Parser p_ = nullptr;
+  XmlElement root_;
+  std::vector<XmlElement*> stack_;
+  std::vector<std::string> texts_;  // the open elements' character data
+  std::size_t count_ = 0;
+  std::string error_;
 };
 
 }  // namespace
@@ -191,6 +199,6 @@ const std::string* XmlElement::Attribute(std::string_view key) const {
   return nullptr;
 }
 
-XmlElement ParseXml(std::string_view text, const std::string& source) { return Parser(text, source).Document(); }
+XmlElement ParseXml(std::string_view text, const std::string& source) { return Builder(text, source).Parse(); }
 
 }  // namespace tiltops::sim

@@ -1,4 +1,4 @@
-// Facts about the XML form of the OPM (sim/opm with sim/xml_lite): the shipped XML message
+// Facts about the XML form of the OPM (sim/opm with sim/xml_lite, expat): the shipped XML message
 // gives the KVN message's orbit to the bit; malformed XML and bad keywords are refused with
 // the element and its line, as the KVN ones are with the keyword and its line.
 #include "sim/opm.hpp"
@@ -140,6 +140,98 @@ TEST(XmlLite, NestingIsBoundedAndCdataIsText) {
   EXPECT_EQ(e.text, "a<b A");
   ASSERT_NE(e.Attribute("x"), nullptr);
   EXPECT_EQ(*e.Attribute("x"), "1");
+}
+
+std::string XmlRefusal(const std::string& text) {
+  try {
+    (void)ParseXml(text, "x.xml");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// No DTD at all: a DOCTYPE, with or without entity declarations, internal or external,
+// is refused where it starts, before anything could expand (billion laughs included).
+TEST(XmlLite, DoctypesAndEntityDeclarationsAreRefused) {
+  const std::string laughs =
+      "<?xml version=\"1.0\"?>\n<!DOCTYPE lolz [\n<!ENTITY lol \"lol\">\n"
+      "<!ENTITY lol2 \"&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;\">\n"
+      "<!ENTITY lol3 \"&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;\">\n"
+      "<!ENTITY lol9 \"&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;\">\n]>\n<opm>&lol9;</opm>\n";
+  const std::string cases[] = {
+      "<!DOCTYPE opm>\n<opm/>",
+      "<!DOCTYPE opm SYSTEM \"opm.dtd\">\n<opm/>",
+      "<!DOCTYPE opm [<!ENTITY x \"y\">]>\n<opm>&x;</opm>",
+      "<!DOCTYPE opm [<!ENTITY x SYSTEM \"file:///etc/passwd\">]>\n<opm>&x;</opm>",
+      "<!DOCTYPE opm [<!ENTITY % p SYSTEM \"http://example.com/p.dtd\"> %p;]>\n<opm/>",
+      laughs,
+  };
+  for (const std::string& c : cases) {
+    const std::string why = XmlRefusal(c);
+    EXPECT_TRUE(Has(why, "x.xml:") && Has(why, "<!DOCTYPE> is not supported")) << c << "\n" << why;
+    EXPECT_LT(why.size(), 200u) << why;
+  }
+  EXPECT_TRUE(Has(XmlRefusal(laughs), "x.xml:2: <!DOCTYPE>")) << XmlRefusal(laughs);
+}
+
+// An entity reference without a declaration is refused naming the element and the entity;
+// the five predefined ones and character references are decoded.
+TEST(XmlLite, OnlyThePredefinedEntitiesAndCharacterReferences) {
+  const XmlElement e = ParseXml("<r a=\"&lt;&#x41;\">&amp;&gt;&quot;&apos;&#66;&#xe9;</r>", "e.xml");
+  EXPECT_EQ(e.text, "&>\"'B\xc3\xa9");
+  EXPECT_EQ(*e.Attribute("a"), "<A");
+  const std::string unknown = XmlRefusal("<r>\n<s>&nbsp;</s></r>");
+  EXPECT_TRUE(Has(unknown, "x.xml:2: <s> has the unknown entity &nbsp;")) << unknown;
+  const std::string in_attribute = XmlRefusal("<r a=\"&x;\"/>");
+  EXPECT_TRUE(Has(in_attribute, "x.xml:1:") && Has(in_attribute, "entity")) << in_attribute;
+  EXPECT_TRUE(Has(XmlRefusal("<r>&#0;</r>"), "x.xml:1:"));
+}
+
+// Malformed documents: expat's finding, with the line and the construct.
+TEST(XmlLite, MalformedDocumentsAreRefusedWithLineAndConstruct) {
+  const struct {
+    std::string text, expected;
+  } cases[] = {
+      {"", "x.xml:1: (document) has no root element"},
+      {"  \n <!-- only a comment -->\n", "(document) has no root element"},
+      {"<r>\n<s>", "x.xml:2: <s> is never closed"},
+      {"<r></s>", "x.xml:1: </s> closes <r>"},
+      {"<r a=1/>", "x.xml:1: <r>"},
+      {"<r a='1' a='2'/>", "x.xml:1: <r> duplicate attribute"},
+      {"<r/>\n<r/>", "x.xml:2: <r>"},
+      {"<r/>\ntext", "x.xml:2: (document) has more content"},
+      {"<r><![CDATA[open</r>", "x.xml:1: <![CDATA["},
+      {"<r><!-- open </r>", "x.xml:1: <!-- comment"},
+      {"<r>\x01</r>", "x.xml:1: <r>"},
+      {std::string("<r>a\0b</r>", 10), "x.xml:1: <r>"},
+      {"<r>\xff\xfe</r>", "x.xml:1: <r>"},
+      {"<1r/>", "x.xml:1:"},
+  };
+  for (const auto& c : cases) {
+    const std::string why = XmlRefusal(c.text);
+    EXPECT_TRUE(Has(why, c.expected)) << "[" << c.text << "] " << why;
+  }
+}
+
+// Depth, element count and size are bounded before the tree can grow with the input.
+TEST(XmlLite, DepthElementsAndSizeAreBounded) {
+  std::string ok_deep, too_deep;
+  for (int k = 0; k < kMaxXmlDepth; ++k) ok_deep += "<a>";
+  for (int k = 0; k < kMaxXmlDepth; ++k) ok_deep += "</a>";
+  EXPECT_NO_THROW(ParseXml(ok_deep, "d.xml"));
+  for (int k = 0; k < 100000; ++k) too_deep += "<a>\n";
+  const std::string deep = XmlRefusal(too_deep);
+  EXPECT_TRUE(Has(deep, "x.xml:33: <a> nests deeper than 32 levels")) << deep;
+  std::string wide = "<r>";
+  for (std::size_t k = 0; k < kMaxXmlElements; ++k) wide += "<e/>";
+  wide += "</r>";
+  const std::string many = XmlRefusal(wide);
+  EXPECT_TRUE(Has(many, "<e> is one element more than the 10000")) << many;
+  const std::string big = XmlRefusal("<r>" + std::string(kMaxXmlBytes, ' ') + "</r>");
+  EXPECT_TRUE(Has(big, "x.xml: ") && Has(big, "larger than the 16777216 bytes")) << big.substr(0, 200);
 }
 
 }  // namespace
