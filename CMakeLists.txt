@@ -14,6 +14,10 @@ option(TILTOPS_WERROR "Treat warnings as errors" OFF)
 # The test executables parse GoogleTest, Eigen and nlohmann-json once each instead of once
 # per file (docs/design.md, "Build").
 option(TILTOPS_PCH "Precompile the heavy third-party headers" ON)
+# The libFuzzer targets of tests/fuzz/ (clang only; a build of its own: scripts/fuzz.sh).
+# The libraries they need are built with -fsanitize=fuzzer-no-link,address,undefined, the
+# targets with -fsanitize=fuzzer,address,undefined; nothing else is built in that tree.
+option(TILTOPS_FUZZ "Build only the libFuzzer targets (tests/fuzz) and the libraries they need" OFF)
 # RelWithDebInfo keeps line tables only (-g1): enough for perf, gdb backtraces and sanitizer
 # reports, and full -g made the build 40 % slower. Set CMAKE_CXX_FLAGS_RELWITHDEBINFO to
 # anything else (e.g. "-O2 -g -DNDEBUG ") and that is used instead.
@@ -73,6 +77,8 @@ find_package(CLI11 REQUIRED)
 # For the campaign store (issue 12), linked as SQLite::SQLite3 where it is used.
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)  # the telemetry writer's thread
+# The XML form of an OPM (sim/xml_lite.cpp): Debian's libexpat1-dev.
+find_package(EXPAT REQUIRED)
 
 add_library(tiltops_warnings INTERFACE)
 target_compile_options(tiltops_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -81,6 +87,15 @@ target_compile_options(tiltops_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 if(TILTOPS_SANITIZE)
   target_compile_options(tiltops_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(tiltops_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(TILTOPS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TILTOPS_FUZZ needs clang (CXX=clang++): libFuzzer is part of clang")
+  endif()
+  set(TILTOPS_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+      -fno-omit-frame-pointer)
+  target_compile_options(tiltops_warnings INTERFACE -fsanitize=fuzzer-no-link ${TILTOPS_FUZZ_SANITIZERS})
+  target_link_options(tiltops_warnings INTERFACE ${TILTOPS_FUZZ_SANITIZERS})
 endif()
 
 # tiltops_precompile(target header...): the target's precompiled header, when TILTOPS_PCH.
@@ -109,6 +124,10 @@ add_subdirectory(util)
 add_subdirectory(sim)
 add_subdirectory(control)
 add_subdirectory(scripting)
+if(TILTOPS_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(plot)
 add_subdirectory(console)
 

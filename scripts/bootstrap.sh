@@ -11,9 +11,10 @@ mode=${1:-console}
 
 packages=(build-essential cmake pkg-config libeigen3-dev libsundials-dev liblua5.4-dev
           libncurses-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox tmux python3 locales
-          libfmt-dev nlohmann-json3-dev libcli11-dev libsqlite3-dev sqlite3)
+          libfmt-dev nlohmann-json3-dev libcli11-dev libsqlite3-dev sqlite3 libexpat1-dev)
 # The suite also starts a one-node Slurm cluster (the campaign backend's end-to-end test).
-[ "$mode" = test ] && packages+=(slurm-wlm)
+# And clang's libFuzzer for the parsers' fuzz targets (scripts/fuzz.sh).
+[ "$mode" = test ] && packages+=(slurm-wlm clang libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -55,25 +56,42 @@ case "$mode" in
     # that the whole suite stays inside CI's 30 minutes on 2 cores. The sanitized build runs beside the main suite, at a lower priority: the
     # suite's longest tests (the console in tmux, the Slurm cluster) mostly wait.
     sanitize_log=build-sanitize.log
+    # After it, as low, the libFuzzer targets (clang, build-fuzz/, scripts/fuzz.sh): only
+    # the four libraries below the console and one small executable per parser.
     (
-      cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_WERROR=ON -DTILTOPS_SANITIZE=ON \
-            -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O0 -g1 -DNDEBUG" \
-            -DTILTOPS_TEST_EXCLUDE="(long_run_memory|paper_figures|service_figures|plan_service|disturbed_filter|fault_detection)_test" &&
-      nice -n 10 cmake --build build-sanitize -j"$jobs" --target tiltops_sim_tests tiltops_control_tests tiltops_scripting_tests
-    ) > "$sanitize_log" 2>&1 &
+      (
+        cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_WERROR=ON -DTILTOPS_SANITIZE=ON \
+              -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O0 -g1 -DNDEBUG" \
+              -DTILTOPS_TEST_EXCLUDE="(long_run_memory|paper_figures|service_figures|plan_service|disturbed_filter|fault_detection)_test" &&
+        nice -n 10 cmake --build build-sanitize -j"$jobs" --target tiltops_sim_tests tiltops_control_tests tiltops_scripting_tests
+      ) > "$sanitize_log" 2>&1 || exit 1
+      SUNDIALS_DIR=$sundials_dir nice -n 10 bash scripts/fuzz.sh 0 > build-fuzz.log 2>&1 || exit 3
+    ) &
     sanitize_build=$!
     suite=0
     ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900 || suite=$?
-    if ! wait "$sanitize_build"; then
+    built=0
+    wait "$sanitize_build" || built=$?
+    if [ "$built" -eq 1 ]; then
       echo "bootstrap: the sanitized build failed ($sanitize_log):" >&2
       tail -n 60 "$sanitize_log" >&2
+      exit 1
+    fi
+    if [ "$built" -ne 0 ]; then
+      echo "bootstrap: the fuzz targets' build failed (build-fuzz.log):" >&2
+      tail -n 60 build-fuzz.log >&2
       exit 1
     fi
     [ "$suite" -eq 0 ] || exit "$suite"
     echo "bootstrap: sanitized build done (log: $sanitize_log); its tests:"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir build-sanitize --output-on-failure -j"$jobs" --timeout 1200 \
-            -L '^(sim|control|scripting)$' -E 'OrbitKnowledge.InclinationError|Journal.ThreadedAndInlineHoldTheSameRows|Journal.ABurstOfRetiredCommands'
+            -L '^(sim|control|scripting)$' -E 'OrbitKnowledge.InclinationError|Journal.ThreadedAndInlineHoldTheSameRows|Journal.ABurstOfRetiredCommands' ||
+      exit $?
+    # Each parser's fuzz target for 20 s from a copy of its seed corpus: a crash, a leak,
+    # an input slower than 5 s or over 1 GiB fails the suite (longer: scripts/fuzz.sh SECONDS).
+    echo "bootstrap: fuzzing each parser for 20 s (scripts/fuzz.sh; logs in build-fuzz/logs/):"
+    FUZZ_JOBS=$jobs SUNDIALS_DIR=$sundials_dir bash scripts/fuzz.sh 20
     ;;
   build)
     echo "bootstrap: built build/tiltops"
