@@ -47,6 +47,7 @@ class Reader {
   // SQLITE_ROW or SQLITE_DONE; anything else is reported.
   bool Step(sqlite3_stmt* s) { return db_.Step(s); }
   int SchemaVersion() { return db_.SchemaVersion(); }
+  [[noreturn]] void Fail(const std::string& why) const { db_.Fail(why); }
 
  private:
   control::JournalReader db_;
