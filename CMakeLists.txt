@@ -67,6 +67,7 @@ message(STATUS "tiltops: SUNDIALS ${SUNDIALS_VERSION}, CVODE ${TILTOPS_CVODE_BUI
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
 pkg_check_modules(NCURSESW REQUIRED IMPORTED_TARGET ncursesw)
+pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)  # IAU SOFA time scales and Earth orientation (sim/earth_orientation)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -55,7 +55,7 @@ std::string Fixed(double v, int decimals) {
 }  // namespace
 
 int RunEphemerisCommand(int argc, char** argv) {
-  CLI::App app{"Satellite ephemeris over the rotating Earth (GMST IAU 1982, UTC as UT1): a program-track "
+  CLI::App app{"Satellite ephemeris over the rotating Earth (IAU 2006/2000A, UT1 = UTC + DUT1): a program-track "
                "table, or the IESS-412 11-parameter set fitted to it.",
                "tiltops ephemeris"};
   std::string scenario_name, station_name, step_text = "10m", out, format = "csv", start_text = "0";
@@ -96,13 +96,9 @@ int RunEphemerisCommand(int argc, char** argv) {
 
   if (format == "oem") {
     if (station != nullptr) throw std::invalid_argument("ephemeris: --station has no meaning with --format oem");
-    // The window's orbit: the scenario's elements moved to the window start.
-    sim::OrbitParams window = sc.orbit;
-    window.elements = sim::PropagateElements(sc.orbit.elements, start);
-    window.epoch_unix_s = sc.orbit.epoch_unix_s + start;
     sim::OemMetadata meta;
     meta.object_name = sc.name;
-    Put(f.get(), sim::WriteOem(meta, sim::TwoBodyEphemeris(window, span, step)), shown);
+    Put(f.get(), sim::WriteOem(meta, sim::TwoBodyEphemeris(sc.orbit, span, step, start)), shown);
   } else if (format == "i11") {
     const control::Iess412Fit fit = control::FitIess412(sc.orbit, start, span, step);
     const control::Iess412Elements& e = fit.elements;
@@ -110,7 +106,7 @@ int RunEphemerisCommand(int argc, char** argv) {
     const control::Iess412Position p = control::EvaluateIess412(e, t170);
     std::string s = "# IESS-412 11-parameter ephemeris of " + sc.name + ", least-squares fit to the two-body orbit\n";
     s += "# over " + Fixed(days, 3) + " d from the epoch below, " + std::to_string(fit.samples) + " samples every " +
-         Fixed(step, 0) + " s (GMST IAU 1982, UTC as UT1; geocentric latitude)\n";
+         Fixed(step, 0) + " s (ITRS, IAU 2006/2000A; geocentric latitude)\n";
     s += "EPOCH  " + sim::FormatIsoUtc(e.epoch_unix_s) + "\n";
     const auto row = [&s](const char* name, double v, const char* unit) {
       s += fmt::format("{:<6} {:+.8e}  {}\n", name, v, unit);

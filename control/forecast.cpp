@@ -7,9 +7,8 @@
 #include <stdexcept>
 
 #include "control/reference.hpp"
-#include "sim/earth.hpp"
+#include "sim/ephemeris.hpp"
 #include "sim/orbit.hpp"
-#include "sim/sun_moon.hpp"
 #include "sim/units.hpp"
 
 namespace tiltops::control {
@@ -80,19 +79,20 @@ ForecastResult ComputeForecast(const sim::Scenario& sc, const ForecastOptions& o
     throw std::invalid_argument("forecast: step must be in (0, 365] days, got " +
                                 Fixed(o.step_days, 3));
   }
-  const sim::OrbitElements& el0 = sc.orbit.elements;
+  const sim::OrbitElements& el0 = sc.orbit.elements;  // the mean equator and equinox of the epoch
   const double t0 = sc.orbit.epoch_unix_s;
   const double t1 = t0 + o.years * 365.25 * kDay;
-  const std::vector<sim::SecularSample> samples = sim::PropagateOrbitNormal(
-      sim::OrbitNormal(el0.i_rad, el0.raan_rad), t0, t1, el0.a_m, o.step_days * kDay, o.terms);
+  const sim::Ephemeris ephemeris(sc.orbit);
+  // The secular model runs in EME2000 (its Sun and Moon are): the epoch's normal taken there.
+  const Eigen::Vector3d w0 =
+      ephemeris.earth().InertialFromEme2000().transpose() * sim::OrbitNormal(el0.i_rad, el0.raan_rad);
+  const std::vector<sim::SecularSample> samples =
+      sim::PropagateOrbitNormal(w0, t0, t1, el0.a_m, o.step_days * kDay, o.terms);
 
   ForecastResult r;
   r.k = kEarthRadius_m / (el0.a_m - kEarthRadius_m);
-  // Slot longitude at the epoch: the sub-satellite point, ECI taken as the equator of date.
-  const sim::CartesianState s0 = sim::ElementsToState(el0);
-  const Eigen::Vector3d r_ecef = sim::EciToEcef(t0) * sim::PrecessionMatrix(
-                                                          sim::TtSecondsSinceJ2000(t0)) * s0.r_m;
-  r.slot_lon_deg = deg(std::atan2(r_ecef.y(), r_ecef.x()));
+  // Slot longitude at the epoch: the sub-satellite point, as the ephemeris gives it.
+  r.slot_lon_deg = deg(ephemeris.SubSatelliteAt(0.0).lon_rad);
   r.lon_accel_deg_day2 =
       deg(sim::CalcTriaxialityLongitudeAccel(rad(r.slot_lon_deg), el0.a_m)) * kDay * kDay;
   r.ew_dv_m_s_per_year = sim::CalcEastWestDeltaVPerYear(rad(r.slot_lon_deg), el0.a_m);

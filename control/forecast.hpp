@@ -11,7 +11,7 @@
 //
 // Reference equator: the Sun/Moon ephemeris and the model are in EME2000; the reference
 // attitudes depend on the inclination to the Earth's actual equator, so the plan's
-// inclination is taken in the mean equator of date (IAU 1976 precession; nutation's 9″ and
+// inclination is taken in the mean equator of date (IAU 2006 precession; nutation's 9″ and
 // polar motion neglected) unless of_date = false.
 #pragma once
 

@@ -125,7 +125,7 @@ BeamSample ServiceModel::Beam(double t_s, const sim::CartesianState& s_eci, cons
 
 BeamGeometry ServiceModel::Geometry(double t_s, const sim::CartesianState& s_eci) const {
   BeamGeometry g;
-  g.eci_to_ecef = sim::EciToEcef(ephemeris_.unix_at(t_s));
+  g.eci_to_ecef = ephemeris_.ItrsFromInertial(t_s);
   g.orbit_eci = sim::OrbitFrame(s_eci);
   g.sat_ecef = g.eci_to_ecef * s_eci.r_m;
   g.k = (target_ecef_ - g.sat_ecef).normalized();

@@ -58,7 +58,7 @@ Session::Session(sim::Scenario scenario)
       detection_(scenario_) {
   next_pivot_slot_ = scenario_.control.pivot.first_s;
   if (const sim::ServiceParams& sv = scenario_.service; sv.target_given) {  // issue 14
-    reference_.FollowTarget(std::make_shared<TargetReference>(scenario_.orbit.epoch_unix_s, sv.target_lat_rad, sv.target_lon_rad));
+    reference_.FollowTarget(std::make_shared<TargetReference>(scenario_.orbit, sv.target_lat_rad, sv.target_lon_rad));
   }
   ApplyOrbitModel(reference_, scenario_.orbit, scenario_.orbit);  // issue 13: orbit.model
   orbit_knowledge_id_ = "K0 scenario " + scenario_.orbit.epoch_utc;

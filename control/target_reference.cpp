@@ -1,5 +1,5 @@
 // Geometric reference toward an Earth-fixed target (see control/target_reference.hpp).
-//   x = −(R(t)ᵀ r_target − r_sat)/|·|,  z = (k − (k·x) x)/|·| with k the Earth's axis,
+//   x = −(M(t)ᵀ r_target − r_sat)/|·|,  z = (k − (k·x) x)/|·| with k = M(t)ᵀ ẑ the Earth's axis,
 //   y = z × x;  C_bo = [x y z]ᵀ O(t);  3-2-1 angles of C_bo.
 #include "control/target_reference.hpp"
 
@@ -7,13 +7,14 @@
 
 namespace tiltops::control {
 
-TargetReference::TargetReference(double epoch_unix_s, double lat_rad, double lon_rad)
-    : epoch_unix_s_(epoch_unix_s), target_ecef_(sim::GeodeticToEcef(lat_rad, lon_rad, 0.0)) {}
+TargetReference::TargetReference(const sim::OrbitParams& orbit, double lat_rad, double lon_rad)
+    : earth_(orbit.epoch_utc, orbit.epoch_unix_s, orbit.eop), target_ecef_(sim::GeodeticToEcef(lat_rad, lon_rad, 0.0)) {}
 
 Attitude321 TargetReference::At(double t_s, const sim::CartesianState& s) const {
-  const Eigen::Vector3d target = sim::EciToEcef(epoch_unix_s_ + t_s).transpose() * target_ecef_;
+  const Eigen::Matrix3d inertial_from_itrs = earth_.ItrsFromInertial(t_s).transpose();
+  const Eigen::Vector3d target = inertial_from_itrs * target_ecef_;
   const Eigen::Vector3d x = -(target - s.r_m).normalized();
-  const Eigen::Vector3d pole = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d pole = inertial_from_itrs.col(2);  // the Earth's axis (ITRS z)
   const Eigen::Vector3d z = (pole - pole.dot(x) * x).normalized();
   Eigen::Matrix3d body_in_eci;
   body_in_eci.col(0) = x;

@@ -68,6 +68,7 @@ void ReadOrbit(Reader& top, sim::OrbitParams& orbit, const std::string& file) {
   Reader r = top.Sub("orbit");
   const Value* opm = r.Get("opm");  // issue 13: an OPM or an OEM instead of elements
   const Value* oem = r.Get("oem");
+  ReadOrbitFrame(r, orbit, opm != nullptr || oem != nullptr);  // issue 27
   if (opm != nullptr || oem != nullptr) {
     // The message supersedes elements a base scenario gave (extends merges tables).
     for (const char* k : {"epoch_utc", "a_km", "e", "i_deg", "raan_deg", "argp_deg", "nu_deg"}) r.Known(k);
@@ -109,6 +110,7 @@ void ReadOrbit(Reader& top, sim::OrbitParams& orbit, const std::string& file) {
   el.raan_rad = rad(*r.Number("raan_deg", kDeg));
   el.argp_rad = rad(*r.Number("argp_deg", kDeg));
   el.nu_rad = rad(*r.Number("nu_deg", kDeg));
+  ConvertOrbitFrame(orbit);  // issue 27
   ReadSlot(r, orbit);  // issue 14 (scenario_schema_service.cpp)
   ReadOrbitModel(r, orbit);  // issue 13
   r.Finish();

@@ -30,6 +30,10 @@ void ReadService(Reader& top, const sim::OrbitParams& orbit, sim::ServiceParams&
 void ReadOrbitOpm(Reader& r, const Value& v, const std::string& file, sim::OrbitParams& orbit);
 void ReadOrbitOem(Reader& r, const Value& v, const std::string& file, sim::OrbitParams& orbit);
 void ReadTruthOrbit(Reader& top, sim::OrbitOffset& offset);
+// orbit.frame = "mean_of_date" (default) | "EME2000" | "GCRF", orbit.dut1_s, xp_arcsec, yp_arcsec
+// (issue 27); ConvertOrbitFrame turns the elements into the mean of the epoch.
+void ReadOrbitFrame(Reader& orbit_reader, sim::OrbitParams& orbit, bool from_message);
+void ConvertOrbitFrame(sim::OrbitParams& orbit);
 // orbit.model = "two_body" (default) | "secular" (issue 13).
 void ReadOrbitModel(Reader& orbit_reader, sim::OrbitParams& orbit);
 //   scenario_schema_pivot.cpp (issue 12): control.pivot.mode and update_s

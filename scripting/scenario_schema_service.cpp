@@ -35,7 +35,7 @@ void ReadSlot(Reader& r, sim::OrbitParams& orbit) {
     const double lm = deg(sim::Ephemeris(orbit).MeanLongitudeRad(0.0));
     slot.Require(false, "must agree with the elements within " + FormatNumber(kSlotToleranceDeg) +
                             " deg: at epoch " + orbit.epoch_utc + " they put the mean longitude at " +
-                            FormatNumber(std::round(lm * 1e4) / 1e4) + " deg E (GMST IAU 1982), " +
+                            FormatNumber(std::round(lm * 1e4) / 1e4) + " deg E (IAU 2006/2000A), " +
                             FormatNumber(std::round(mismatch * 1e4) / 1e4) + " deg from the slot");
   }
 }

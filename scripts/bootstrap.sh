@@ -11,7 +11,7 @@ mode=${1:-console}
 
 packages=(build-essential cmake pkg-config libeigen3-dev libsundials-dev liblua5.4-dev
           libncurses-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox tmux python3 locales
-          libfmt-dev nlohmann-json3-dev libcli11-dev libsqlite3-dev sqlite3)
+          libfmt-dev nlohmann-json3-dev libcli11-dev libsqlite3-dev sqlite3 liberfa-dev)
 # The suite also starts a one-node Slurm cluster (the campaign backend's end-to-end test).
 [ "$mode" = test ] && packages+=(slurm-wlm)
 missing=()

@@ -1,6 +1,4 @@
-// The rotating Earth (see sim/earth.hpp for the model and what it neglects).
-//   GMST IAU 1982:  θ = 67310.54841 s + (876600 h + 8640184.812866 s) T + 0.093104 s T² − 6.2e-6 s T³
-//   ERA IAU 2000:   θ = 2π (0.7790572732640 + 1.00273781191135448 Du)
+// The Earth's figure and the look angles (see sim/earth.hpp).
 //   WGS-84:         N = a/√(1 − e² sin² φ),  r = ((N + h) cos φ cos λ, (N + h) cos φ sin λ, (N(1 − e²) + h) sin φ)
 //   Look angles:    ENU of (r_sat − r_stn) at the station; az = atan2(E, N), el = asin(U/ρ).
 #include "sim/earth.hpp"
@@ -14,9 +12,6 @@ namespace tiltops::sim {
 namespace {
 
 constexpr double kTwoPi = 2.0 * kPi;
-constexpr double kUnixJd0 = 2440587.5;      // JD of 1970-01-01T00:00:00Z
-constexpr double kJ2000Unix_s = 946728000;  // 2000-01-01T12:00:00Z = JD 2451545.0
-constexpr double kDay_s = 86400.0;
 constexpr double kWgs84E2 = kWgs84F * (2.0 - kWgs84F);
 
 double WrapTwoPi(double x) {
@@ -27,34 +22,6 @@ double WrapTwoPi(double x) {
 }
 
 }  // namespace
-
-double JulianDateFromUnix(double unix_s) { return kUnixJd0 + unix_s / kDay_s; }
-
-double GmstIau82Rad(double unix_s) {
-  // Days from J2000 computed from the Unix time directly (not from a JD near 2.46e6) keeps
-  // ~1e-10 day of resolution. 876600 h · T = 86400 s · Du: whole turns drop out of the fmod.
-  const double du = (unix_s - kJ2000Unix_s) / kDay_s;
-  const double T = du / 36525.0;
-  const double frac_day = du - std::floor(du);
-  const double theta_s = 67310.54841 + kDay_s * frac_day + 8640184.812866 * T + 0.093104 * T * T -
-                         6.2e-6 * T * T * T;
-  return WrapTwoPi(theta_s * (kTwoPi / kDay_s));
-}
-
-double EarthRotationAngleRad(double unix_s) {
-  const double du = (unix_s - kJ2000Unix_s) / kDay_s;
-  // 1.00273781191135448 Du = Du + 0.00273781191135448 Du; the whole days are whole turns.
-  const double frac = (du - std::floor(du)) + 0.7790572732640 + 0.00273781191135448 * du;
-  return WrapTwoPi(kTwoPi * frac);
-}
-
-Eigen::Matrix3d EciToEcef(double unix_s) {
-  const double g = GmstIau82Rad(unix_s);
-  const double c = std::cos(g), s = std::sin(g);
-  Eigen::Matrix3d m;
-  m << c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0;
-  return m;
-}
 
 Eigen::Vector3d GeodeticToEcef(double lat_rad, double lon_rad, double alt_m) {
   const double sl = std::sin(lat_rad), cl = std::cos(lat_rad);

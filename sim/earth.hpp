@@ -1,13 +1,7 @@
-// The rotating Earth: time scales, Earth orientation, the WGS-84 ellipsoid and the look
-// angles from a ground station. Everything a ground product (a program-track table, a beam
-// footprint, a station's pointing loss) needs to turn the ECI orbit into what a customer sees.
-//
-// Time: UTC is taken as UT1 (|UT1 − UTC| < 0.9 s, i.e. < 0.004° of Earth rotation, below
-// every tolerance here). Leap seconds are ignored: a Unix time is a count of 86 400-s days.
-// Earth orientation: the ECI frame is the true-of-date-like frame the orbit is given in and
-// ECEF is it rotated about z by GMST (IAU 1982). Precession, nutation and polar motion are
-// neglected (they move a GEO sub-satellite point by < 0.01° over a day relative to this frame;
-// a scenario epoch is chosen in this same model, so the slot longitude is consistent).
+// The Earth's figure and the view from the ground: the WGS-84 ellipsoid, geodetic <-> ITRS
+// (ECEF) and the look angles from a ground station. Time scales and the rotation between the
+// inertial frame and the ITRS are sim/earth_orientation's (IAU 2006/2000A on ERFA); nothing
+// here rotates the Earth.
 #pragma once
 
 #include <string>
@@ -19,22 +13,6 @@ namespace tiltops::sim {
 // WGS-84 defining constants.
 inline constexpr double kWgs84A_m = 6378137.0;
 inline constexpr double kWgs84F = 1.0 / 298.257223563;
-
-// Julian date of a Unix time (UTC treated as UT1; JD 2440587.5 is 1970-01-01T00:00:00Z).
-double JulianDateFromUnix(double unix_s);
-
-// Greenwich mean sidereal time, IAU 1982 (Aoki et al.; Vallado Eq. 3-47), rad in [0, 2π):
-//   θ = 67310.54841 s + (876600 h + 8640184.812866 s) T + 0.093104 s T² − 6.2e-6 s T³,
-//   T = (JD_UT1 − 2451545.0)/36525.
-double GmstIau82Rad(double unix_s);
-
-// Earth rotation angle, IAU 2000: θ = 2π (0.7790572732640 + 1.00273781191135448 Du),
-// Du = JD_UT1 − 2451545.0; rad in [0, 2π).
-double EarthRotationAngleRad(double unix_s);
-
-// r_ecef = EciToEcef(t) · r_eci: a rotation about z by GMST (IAU 1982); precession, nutation
-// and polar motion neglected (see the banner).
-Eigen::Matrix3d EciToEcef(double unix_s);
 
 // WGS-84 geodetic latitude/longitude (rad) and ellipsoidal height (m) <-> ECEF (m).
 Eigen::Vector3d GeodeticToEcef(double lat_rad, double lon_rad, double alt_m);

@@ -1,20 +1,13 @@
 // The satellite over the rotating Earth (see sim/ephemeris.hpp).
-//   r_ecef = R3(GMST) r_eci;  lat = atan2(z, √(x² + y²)), lon = atan2(y, x)
-//   λm = Ω + ω + M − GMST
+//   r_ITRS = M(t) r_inertial (sim/earth_orientation);  lat = atan2(z, √(x² + y²)), lon = atan2(y, x)
+//   λm = lon of M(t) (cos l, sin l, 0), l = Ω + ω + M
 #include "sim/ephemeris.hpp"
 
 #include <cmath>
 
-#include "sim/earth.hpp"
 #include "sim/units.hpp"
 
 namespace tiltops::sim {
-
-CartesianState Ephemeris::EciAt(double t_s) const { return kepler_.StateAt(t_s); }
-
-Eigen::Vector3d Ephemeris::EcefAt(double t_s) const {
-  return EciToEcef(unix_at(t_s)) * EciAt(t_s).r_m;
-}
 
 SubSatellitePoint Ephemeris::SubSatelliteAt(double t_s) const {
   const Eigen::Vector3d r = EcefAt(t_s);
@@ -23,9 +16,9 @@ SubSatellitePoint Ephemeris::SubSatelliteAt(double t_s) const {
 
 double Ephemeris::MeanLongitudeRad(double t_s) const {
   const OrbitElements el = PropagateElements(orbit_.elements, t_s);
-  const double lm = el.raan_rad + el.argp_rad + TrueToMeanAnomaly(el.nu_rad, el.e) -
-                    GmstIau82Rad(unix_at(t_s));
-  return std::remainder(lm, 2.0 * kPi);
+  const double l = el.raan_rad + el.argp_rad + TrueToMeanAnomaly(el.nu_rad, el.e);
+  const Eigen::Vector3d r = earth_.ItrsFromInertial(t_s) * Eigen::Vector3d(std::cos(l), std::sin(l), 0.0);
+  return std::atan2(r.y(), r.x());
 }
 
 double SlotMismatchRad(const OrbitParams& orbit, double slot_lon_rad) {

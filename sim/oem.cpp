@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "sim/earth.hpp"
+#include "sim/earth_orientation.hpp"
 #include "sim/opm.hpp"
 
 namespace tiltops::sim {
@@ -135,15 +136,19 @@ Oem ParseOem(std::string_view text, const std::string& source) {
   return out;
 }
 
-std::vector<OemState> TwoBodyEphemeris(const OrbitParams& orbit, double duration_s, double step_s) {
+std::vector<OemState> TwoBodyEphemeris(const OrbitParams& orbit, double duration_s, double step_s, double start_s) {
   if (!(step_s > 0.0) || !(duration_s >= 0.0)) {
     throw std::invalid_argument("TwoBodyEphemeris: step must be > 0 and duration >= 0");
   }
   std::vector<OemState> out;
   const long n = static_cast<long>(std::floor(duration_s / step_s + 1e-9));
+  // The orbit is in the mean equator and equinox of its epoch: back to EME2000 for the message.
+  const EarthOrientation earth(orbit.epoch_utc, orbit.epoch_unix_s, orbit.eop);
+  const Eigen::Matrix3d to_eme2000 = earth.InertialFromEme2000().transpose();
   for (long k = 0; k <= n; ++k) {
-    const double t = static_cast<double>(k) * step_s;
-    out.push_back({orbit.epoch_unix_s + t, ElementsToState(PropagateElements(orbit.elements, t))});
+    const double t = start_s + static_cast<double>(k) * step_s;
+    const CartesianState s = ElementsToState(PropagateElements(orbit.elements, t));
+    out.push_back({earth.unix_utc_at(t), {to_eme2000 * s.r_m, to_eme2000 * s.v_m_s}});
   }
   return out;
 }

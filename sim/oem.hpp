@@ -37,11 +37,13 @@ Oem LoadOemFile(const std::string& path);
 
 // The orbit an OEM holds, as the truth of another run: epoch and elements from its FIRST
 // state vector, through the same conversion as an OPM's state vector (OpmToOrbitParams:
-// EME2000/GCRF taken as the project's frame, the project's μ, a fractional epoch second
+// EME2000 to the mean of the epoch, the project's μ, a fractional epoch second
 // moved to the whole second). Refuses a non-elliptic first state naming the source.
 OrbitParams OemToOrbitParams(const Oem& oem, const std::string& source);
 
-// Two-body ephemeris of the orbit params every step_s over [0, duration_s].
-std::vector<OemState> TwoBodyEphemeris(const OrbitParams& orbit, double duration_s, double step_s);
+// Two-body ephemeris of the orbit params every step_s over [start_s, start_s + duration_s]
+// (seconds after the orbit's epoch), in EME2000
+// (the orbit's mean-of-epoch elements rotated back by the IAU 2006 precession).
+std::vector<OemState> TwoBodyEphemeris(const OrbitParams& orbit, double duration_s, double step_s, double start_s = 0.0);
 
 }  // namespace tiltops::sim

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "sim/earth.hpp"
-#include "sim/sun_moon.hpp"
+#include "sim/earth_orientation.hpp"
 #include "sim/units.hpp"
 
 namespace tiltops::sim {
@@ -346,19 +346,19 @@ Opm LoadOpmFile(const std::string& path) {
   return ParseOpm(ss.str(), path);
 }
 
-CartesianState OpmStateEme2000(const Opm& opm) {
-  if (!IsItrf(opm.ref_frame)) return opm.state;
-  const Eigen::Matrix3d R = EciToEcef(opm.epoch_unix_s);  // date-of frame → ITRF about z
-  const Eigen::Matrix3d Pt = PrecessionMatrix(TtSecondsSinceJ2000(opm.epoch_unix_s)).transpose();
-  const Eigen::Vector3d omega(0.0, 0.0, kEarthRate_rad_s);
-  CartesianState s;
-  s.r_m = Pt * R.transpose() * opm.state.r_m;
-  s.v_m_s = Pt * R.transpose() * (opm.state.v_m_s + omega.cross(opm.state.r_m));
-  return s;
+CartesianState OpmStateEme2000(const Opm& opm, const EarthOrientationParams& eop) {
+  if (IsItrf(opm.ref_frame)) {
+    const CartesianState gcrs = GcrsStateFromItrs(opm.state, opm.epoch_unix_s, eop);
+    return {Eme2000FromGcrs() * gcrs.r_m, Eme2000FromGcrs() * gcrs.v_m_s};
+  }
+  if (opm.ref_frame == "GCRF" || opm.ref_frame == "ICRF") {
+    return {Eme2000FromGcrs() * opm.state.r_m, Eme2000FromGcrs() * opm.state.v_m_s};
+  }
+  return opm.state;
 }
 
 OrbitElements OpmElementsFromState(const Opm& opm) {
-  const CartesianState s = OpmStateEme2000(opm);
+  const CartesianState s = OpmStateEme2000(opm, {});
   CheckElliptic(opm, nullptr, &s, kMuEarth_m3_s2);
   return StateToElements(s, kMuEarth_m3_s2);
 }
@@ -371,11 +371,17 @@ OrbitElements OpmElementsFromKeplerian(const Opm& opm) {
   return StateToElements(ElementsToState(opm.keplerian, opm.gm_m3_s2), kMuEarth_m3_s2);
 }
 
-OrbitParams OpmToOrbitParams(const Opm& opm) {
+OrbitParams OpmToOrbitParams(const Opm& opm, const EarthOrientationParams& eop) {
   OrbitParams p;
   p.epoch_unix_s = opm.epoch_unix_s;
   p.epoch_utc = FormatIsoUtc(std::floor(opm.epoch_unix_s));
-  p.elements = OpmElementsFromState(opm);
+  p.given_frame = InertialFrame::kEme2000;
+  p.eop = eop;
+  // EME2000 (every OPM frame goes through it) to the simulator's frame, the mean of the epoch.
+  const CartesianState eme = OpmStateEme2000(opm, eop);
+  CheckElliptic(opm, nullptr, &eme, kMuEarth_m3_s2);
+  const Eigen::Matrix3d P = MeanOfDateFromEme2000(TtSecondsSinceJ2000(opm.epoch_unix_s));
+  p.elements = StateToElements({P * eme.r_m, P * eme.v_m_s}, kMuEarth_m3_s2);
   // A fractional epoch second: move the elements to the whole second the epoch string names.
   const double frac = opm.epoch_unix_s - std::floor(opm.epoch_unix_s);
   if (frac != 0.0) {

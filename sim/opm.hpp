@@ -7,14 +7,15 @@
 // USER_DEFINED_* lines are recognised and not used. Units in brackets, where given, must be
 // the standard's.
 //
-// Frames. The project's inertial frame is EME2000 (mean equator and equinox of J2000):
-//   * EME2000: exact (identity).
-//   * GCRF / ICRF: taken as EME2000; the frame bias (≤ 23 mas) is neglected.
-//   * ITRF (ITRF, ITRF-93, ITRF-97, ITRF2000, ITRF2008, ITRF2014, ITRF2020): approximated as
-//     r_J2000 = Pᵀ(t) R3(−GMST) r_ITRF,  v_J2000 = Pᵀ R3(−GMST) (v_ITRF + ω⊕ × r_ITRF)
-//     with IAU 1976 precession P and IAU 1982 GMST (sim/earth.hpp, UT1 = UTC); nutation
-//     (≤ 17″ in longitude, 9″ in obliquity), polar motion (≤ 0.5″), UT1 − UTC (< 0.9 s)
-//     neglected: ≲ 5 km of position at GEO, < 0.005° of inclination.
+// Frames (sim/earth_orientation, IAU 2006/2000A on ERFA; docs/frames_and_time.md):
+//   * EME2000: as given.
+//   * GCRF / ICRF: to EME2000 by the frame bias B (≈ 23 mas, ≈ 4 m at GEO).
+//   * ITRF (ITRF, ITRF-93, ITRF-97, ITRF2000, ITRF2008, ITRF2014, ITRF2020): to the GCRS by
+//     the transpose of W R3(ERA) C (UT1 = UTC + the scenario's DUT1, its polar motion),
+//     v_GCRS = Mᵀ (v_ITRF + ω⊕ × r_ITRF); then to EME2000 by B. The ITRF realisations differ
+//     by centimetres: taken as one.
+//   The scenario's orbit (OpmToOrbitParams) is the EME2000 state precessed to the mean
+//   equator and equinox of the epoch (IAU 2006), the simulator's inertial frame.
 //   Keplerian elements are accepted only in an inertial frame (they mean nothing in ITRF).
 // The XML form (<opm version="2.0"><header>…<body><segment><metadata>…<data><stateVector>…)
 // is read too (sim/xml_lite.hpp): each keyword is the element of its name, its unit the
@@ -49,12 +50,12 @@ Opm ParseOpm(std::string_view text, const std::string& source);
 Opm LoadOpmFile(const std::string& path);
 
 // The state vector in EME2000 (see the banner for the frame transformations).
-CartesianState OpmStateEme2000(const Opm& opm);
-// The project's elements (EME2000, the project's μ) from the state vector, or from the
-// Keplerian block. Both refuse a non-elliptic orbit naming the message.
+CartesianState OpmStateEme2000(const Opm& opm, const EarthOrientationParams& eop = {});
+// Elements in EME2000 (the project's μ) from the state vector, or from the Keplerian block. Both refuse a non-elliptic orbit naming the message.
 OrbitElements OpmElementsFromState(const Opm& opm);
 OrbitElements OpmElementsFromKeplerian(const Opm& opm);
-// The scenario's orbit: epoch and elements from the state vector (the mandatory part).
-OrbitParams OpmToOrbitParams(const Opm& opm);
+// The scenario's orbit: epoch and elements (mean equator and equinox of the epoch) from the
+// state vector (the mandatory part), with the scenario's Earth orientation parameters.
+OrbitParams OpmToOrbitParams(const Opm& opm, const EarthOrientationParams& eop = {});
 
 }  // namespace tiltops::sim

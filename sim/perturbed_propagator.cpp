@@ -30,7 +30,7 @@ Eigen::Vector3d CalcPerturbedAcceleration(const Eigen::Vector3d& r, double t_uni
   Eigen::Vector3d a = -kMuEarth_m3_s2 / (rn * rn * rn) * r;
   const double t_tt = TtSecondsSinceJ2000(t_unix_s);
   if (set.j2) {
-    const Eigen::Vector3d p = PrecessionMatrix(t_tt).transpose() * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d p = MeanOfDateFromEme2000(t_tt).transpose() * Eigen::Vector3d::UnitZ();
     const double zp = r.dot(p);
     const double r2 = rn * rn;
     const double k = 1.5 * kJ2 * kMuEarth_m3_s2 * kEarthRadius_m * kEarthRadius_m / (r2 * r2 * rn);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/earth_orientation_params.hpp"
 #include "sim/fault_spec.hpp"
 
 namespace tiltops::sim {
@@ -45,7 +46,11 @@ enum class OrbitModel { kTwoBody, kSecular };
 struct OrbitParams {
   std::string epoch_utc;       // ISO 8601, e.g. "2000-03-21T00:00:00Z"
   double epoch_unix_s = 0.0;   // the same instant, seconds since 1970-01-01T00:00:00Z
+  // In the mean equator and equinox of the epoch (the simulator's inertial frame, whatever
+  // frame the scenario gave: `given_frame`, converted by sim/earth_orientation at load).
   OrbitElements elements;
+  InertialFrame given_frame = InertialFrame::kMeanOfDate;  // orbit.frame
+  EarthOrientationParams eop;                              // orbit.dut1_s, orbit.xp/yp_arcsec
   // The orbital slot (east longitude); NaN: none given (no slot check). A scenario whose
   // mean longitude at the epoch is more than 0.05° from it is refused (scenario loader).
   double slot_lon_rad = std::numeric_limits<double>::quiet_NaN();

@@ -32,7 +32,7 @@ Eigen::Vector3d CalcOrbitNormalRate(const Eigen::Vector3d& w, double t_unix_s, d
   if (terms.sun) rate += ThirdBodyRate(w, SunPositionEme2000(t_tt), kMuSun_m3_s2, n);
   if (terms.moon) rate += ThirdBodyRate(w, MoonPositionEme2000(t_tt), kMuMoon_m3_s2, n);
   if (terms.j2) {
-    const Eigen::Vector3d p = PrecessionMatrix(t_tt).transpose() * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d p = MeanOfDateFromEme2000(t_tt).transpose() * Eigen::Vector3d::UnitZ();
     const double k = 1.5 * n * kJ2 * (kEarthRadius_m / a_m) * (kEarthRadius_m / a_m);
     rate += -k * w.dot(p) * p.cross(w);
   }
@@ -53,7 +53,7 @@ void InclinationAndNode(const Eigen::Vector3d& w, double& i_rad, double& raan_ra
 }
 
 Eigen::Vector3d NormalOfDate(const Eigen::Vector3d& w_eme2000, double t_unix_s) {
-  return PrecessionMatrix(TtSecondsSinceJ2000(t_unix_s)) * w_eme2000;
+  return MeanOfDateFromEme2000(TtSecondsSinceJ2000(t_unix_s)) * w_eme2000;
 }
 
 Eigen::Vector3d StepOrbitNormal(const Eigen::Vector3d& w, double t, double h, double a_m,

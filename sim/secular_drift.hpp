@@ -9,7 +9,7 @@
 // actual time (so the Moon's 18.6-year node cycle, the semi-monthly and semi-annual terms are
 // all in; averaged over them it is Soop's "Handbook of Geostationary Orbits" Ch. 4 drift
 // toward right ascension ≈ 90°, 0.75–0.95°/year). J2 turns w about the Earth's pole p (the
-// mean pole of date, IAU 1976 precession):
+// mean pole of date, IAU 2006 precession, sim/earth_orientation):
 //     dw/dt = −3/2 n J2 (re/a)² (w·p) (p × w)        (nodal regression ≈ 4.9°/year at GEO)
 // Integrated by fixed-step RK4 (12 h) and renormalized.
 //

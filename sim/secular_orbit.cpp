@@ -7,7 +7,7 @@
 
 #include "sim/ephemeris.hpp"
 #include "sim/orbit.hpp"
-#include "sim/sun_moon.hpp"
+#include "sim/earth_orientation.hpp"
 
 namespace tiltops::sim {
 namespace {
@@ -43,12 +43,8 @@ SecularOrbit::SecularOrbit(const OrbitParams& orbit, double cycle_origin_unix_s,
         "secular orbit: needs a closed orbit (a > the Earth's radius, 0 <= e < 1) at a finite "
         "epoch, got a = {} m, e = {}", el.a_m, el.e));
   }
-  // The epoch elements to the mean equator and equinox of date.
-  const CartesianState s = ElementsToState(el);
-  const Eigen::Matrix3d P = PrecessionMatrix(TtSecondsSinceJ2000(t0_));
-  epoch_of_date_ = StateToElements({P * s.r_m, P * s.v_m_s});
-  epoch_of_date_.a_m = el.a_m;  // the same orbit: keep the given a and e to the last bit
-  epoch_of_date_.e = el.e;
+  // The epoch elements are of date (the mean equator and equinox of the epoch, OrbitParams).
+  epoch_of_date_ = el;
   // The east–west station keeping holds the mean longitude on the slot: l advances at the
   // Earth's rate of date, whatever the given a says (KOREASAT's a = 42166.9 km is 2.7 km
   // above synchronous: left to itself it drifts 0.035 deg/day west, 12.8 deg in a year).
@@ -59,7 +55,8 @@ SecularOrbit::SecularOrbit(const OrbitParams& orbit, double cycle_origin_unix_s,
                                                 : Ephemeris(orbit).MeanLongitudeRad(0.0);
   lon_accel_ = CalcTriaxialityLongitudeAccel(slot_lon_, a_m_);
   dl0_ = EastWestCycleOffset(t0_ - cycle_origin_, lon_accel_);
-  const Eigen::Vector3d w0 = OrbitNormal(el.i_rad, el.raan_rad);
+  // The normal in EME2000, where the Sun and Moon torques are integrated.
+  const Eigen::Vector3d w0 = MeanOfDateFromEme2000(TtSecondsSinceJ2000(t0_)).transpose() * OrbitNormal(el.i_rad, el.raan_rad);
   forward_.push_back({w0, CalcOrbitNormalRate(w0, t0_, a_m_, terms_)});
 }
 
@@ -101,7 +98,7 @@ Eigen::Vector3d SecularOrbit::NormalEme2000At(double t) const {
 
 OrbitElements SecularOrbit::ElementsAt(double t) const {
   OrbitElements el = epoch_of_date_;
-  InclinationAndNode(PrecessionMatrix(TtSecondsSinceJ2000(t)) * NormalEme2000At(t), el.i_rad,
+  InclinationAndNode(MeanOfDateFromEme2000(TtSecondsSinceJ2000(t)) * NormalEme2000At(t), el.i_rad,
                      el.raan_rad);
   const double l = l0_ + n_ * (t - t0_) + EastWestCycleOffset(t - cycle_origin_, lon_accel_) - dl0_;
   el.argp_rad = WrapTwoPi(varpi_ - el.raan_rad);

@@ -1,13 +1,14 @@
 // The orbit a secular run flies (issue 13): two-body motion along an orbit whose plane and
 // slot longitude drift by the secular model of sim/secular_drift.
 //
-// Osculating-mean elements at time t, from elements given in EME2000 at the epoch t0:
+// Osculating-mean elements at time t, from elements given in the mean equator and equinox of
+// the epoch t0 (OrbitParams::elements):
 //   * the orbit normal w(t) (EME2000) integrated by RK4 (12 h, the steps of
 //     sim::PropagateOrbitNormal, so the nodes agree with it exactly) under the averaged Sun
 //     and Moon quadrupole torques and J2; between nodes a cubic Hermite on the node values
 //     and rates (error ~1e-8 deg). The nodes are computed once, on demand, forward and
 //     backward from t0: a run of N days costs 2N RK4 steps, not an integration per frame.
-//   * i(t), Ω(t) from P(t)·w(t): to the mean equator of date (IAU 1976 precession; nutation
+//   * i(t), Ω(t) from P(t)·w(t): to the mean equator of date (IAU 2006 precession; nutation
 //     and polar motion neglected), the equator the reference attitudes are taken about.
 //   * in the plane, the mean longitude l = Ω + ω + M and the longitude of perigee ϖ = Ω + ω
 //     (both of date) are what the plane's turning leaves alone: l(t) = l0 + ω⊕ (t − t0) +
@@ -45,7 +46,7 @@ double EastWestCycleOffset(double t_s, double lon_accel_rad_s2,
 
 class SecularOrbit {
  public:
-  // orbit: elements (EME2000) at orbit.epoch_unix_s. cycle_origin_unix_s: the instant the
+  // orbit: elements (mean equator and equinox of the epoch) at orbit.epoch_unix_s. cycle_origin_unix_s: the instant the
   // station-keeping cycle starts on the slot (the scenario epoch). Throws
   // std::invalid_argument for an orbit that is not closed.
   SecularOrbit(const OrbitParams& orbit, double cycle_origin_unix_s, SecularTerms terms = {});

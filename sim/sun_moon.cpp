@@ -1,5 +1,5 @@
-// Low-precision Sun and Moon (Montenbruck & Gill 2000, Sec. 3.3.2) and IAU 1976
-// precession (Lieske et al. 1977). See sim/sun_moon.hpp for the series.
+// Low-precision Sun and Moon (Montenbruck & Gill 2000, Sec. 3.3.2). See sim/sun_moon.hpp
+// for the series.
 #include "sim/sun_moon.hpp"
 
 #include <cmath>
@@ -65,25 +65,6 @@ Eigen::Vector3d MoonPositionEme2000(double t_tt_s) {
   const Eigen::Vector3d ecl(r * std::cos(lon) * std::cos(lat), r * std::sin(lon) * std::cos(lat),
                             r * std::sin(lat));
   return EclipticToEquatorial(ecl);
-}
-
-Eigen::Matrix3d PrecessionMatrix(double t_tt_s) {
-  const double T = t_tt_s / kSecondsPerCentury;
-  const double zeta = (2306.2181 + (0.30188 + 0.017998 * T) * T) * T * kArcsec;
-  const double z = (2306.2181 + (1.09468 + 0.018203 * T) * T) * T * kArcsec;
-  const double theta = (2004.3109 - (0.42665 + 0.041833 * T) * T) * T * kArcsec;
-  // P = R3(−z) R2(θ) R3(−ζ) with passive (frame) rotations Rk.
-  const auto R3 = [](double a) {
-    Eigen::Matrix3d m;
-    m << std::cos(a), std::sin(a), 0.0, -std::sin(a), std::cos(a), 0.0, 0.0, 0.0, 1.0;
-    return m;
-  };
-  const auto R2 = [](double a) {
-    Eigen::Matrix3d m;
-    m << std::cos(a), 0.0, -std::sin(a), 0.0, 1.0, 0.0, std::sin(a), 0.0, std::cos(a);
-    return m;
-  };
-  return R3(-z) * R2(theta) * R3(-zeta);
 }
 
 }  // namespace tiltops::sim

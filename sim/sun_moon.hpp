@@ -14,26 +14,15 @@
 
 #include <Eigen/Dense>
 
+#include "sim/earth_orientation.hpp"
+
 namespace tiltops::sim {
 
 inline constexpr double kMuSun_m3_s2 = 1.32712440018e20;
 inline constexpr double kMuMoon_m3_s2 = 4.9028000661e12;
-// TT − UTC = 32.184 s + 37 s (TAI − UTC since 2017; no leap second announced through 2026).
-// Unix time does not count leap seconds, so TT since J2000 (2000-01-01T12:00:00 TT) is
-// u + 69.184 − 946728000 for a Unix time u after 2017 (within the 37 s frozen here).
-inline constexpr double kTtMinusUtc_s = 69.184;
-inline constexpr double kJ2000NoonUnix_s = 946728000.0;  // 2000-01-01T12:00:00 on the Unix scale
-
-// Seconds of TT since J2000 from a UTC Unix time (leap seconds frozen at 37 s).
-inline double TtSecondsSinceJ2000(double unix_utc_s) {
-  return unix_utc_s + kTtMinusUtc_s - kJ2000NoonUnix_s;
-}
-
+// t: TT seconds since J2000 (sim/earth_orientation's TtSecondsSinceJ2000 of a UTC time).
 // Geocentric positions in EME2000, m; t in TT seconds since J2000.
 Eigen::Vector3d SunPositionEme2000(double t_tt_s);
 Eigen::Vector3d MoonPositionEme2000(double t_tt_s);
-
-// IAU 1976 precession: P such that r_mean_of_date = P · r_J2000 (Lieske 1977, ζ, z, θ).
-Eigen::Matrix3d PrecessionMatrix(double t_tt_s);
 
 }  // namespace tiltops::sim

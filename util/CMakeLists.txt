@@ -8,7 +8,7 @@ add_library(tiltops::util ALIAS tiltops_util)
 configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/generated/tiltops_version.hpp @ONLY)
 target_include_directories(tiltops_util PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(tiltops_util PUBLIC fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE tiltops_warnings)
+  PRIVATE PkgConfig::ERFA tiltops_warnings)  # ERFA: the leap-second table (time_grammar)
 target_compile_definitions(tiltops_util PRIVATE
   TILTOPS_PROCEDURES_FROM_BINDIR="${TILTOPS_PROCEDURES_FROM_BINDIR}"
   TILTOPS_SOURCE_PROCEDURES_DIR="${TILTOPS_SOURCE_PROCEDURES}"

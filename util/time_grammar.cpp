@@ -1,5 +1,6 @@
 #include "util/time_grammar.hpp"
 
+#include <erfa.h>
 #include <fmt/format.h>
 
 #include <charconv>
@@ -200,6 +201,15 @@ namespace {
 
 bool IsLeap(long long y) { return (y % 4 == 0 && y % 100 != 0) || y % 400 == 0; }
 
+// Whether the UTC day ends in a leap second: ΔAT (ERFA's table, eraDat) steps by 1 s after it.
+bool EndsWithLeapSecond(long long y, long long mo, long long d) {
+  const CivilDate n = CivilFromDays(DaysFromCivil(y, mo, d) + 1);
+  double before = 0.0, after = 0.0;
+  if (eraDat(static_cast<int>(y), static_cast<int>(mo), static_cast<int>(d), 0.0, &before) < 0) return false;
+  if (eraDat(static_cast<int>(n.year), static_cast<int>(n.month), static_cast<int>(n.day), 0.0, &after) < 0) return false;
+  return after - before == 1.0;
+}
+
 }  // namespace
 
 std::optional<double> TryParseUtc(std::string_view text, std::string& why) {
@@ -249,10 +259,15 @@ std::optional<double> TryParseUtc(std::string_view text, std::string& why) {
     why = fmt::format("day {} does not exist in month {} (no such day in {})", d, mo, y);
     return std::nullopt;
   }
-  if (h > 23 || mi > 59 || sec > 59) {
-    why = "the time of day is out of range (00:00:00 to 23:59:59)";
+  if (h > 23 || mi > 59 || sec > 60 || (sec == 60 && !(h == 23 && mi == 59 && EndsWithLeapSecond(y, mo, d)))) {
+    why = sec == 60 && h == 23 && mi == 59
+              ? fmt::format("{:04}-{:02}-{:02} does not end in a leap second (23:59:60 exists only on the days of "
+                            "IERS Bulletin C, e.g. 2016-12-31)", y, mo, d)
+              : "the time of day is out of range (00:00:00 to 23:59:59, or 23:59:60 in a leap second)";
     return std::nullopt;
   }
+  // 23:59:60 (a leap second) has no Unix number of its own: it reads as the next day's 00:00:00
+  // (POSIX); sim/earth_orientation converts the ISO text itself to TT exactly.
   return static_cast<double>(DaysFromCivil(y, mo, d) * 86400 + h * 3600 + mi * 60 + sec) + frac;
 }
 

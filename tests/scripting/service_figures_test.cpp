@@ -49,7 +49,7 @@ TEST(ServiceFigures, Fig9BeamErrorIsTheBoresightErrorTimesAltitudeAndYawDoesNotM
     const double d_pitch = (truth.pitch_rad - ref.pitch_rad) * std::cos(truth.roll_rad);
     const double eps = std::hypot(d_roll, d_pitch);
     const sim::CartesianState s = model.ephemeris().EciAt(t);
-    const Eigen::Vector3d sat = sim::EciToEcef(model.ephemeris().unix_at(t)) * s.r_m;
+    const Eigen::Vector3d sat = model.ephemeris().ItrsFromInertial(t) * s.r_m;
     const double altitude = (sat - model.target_ecef()).norm();
     const double expected_km = altitude * std::tan(eps) / 1e3;
     const control::BeamSample b = model.Beam(t, s, truth);

@@ -1,7 +1,6 @@
-// Facts about sim/earth.cpp against published values: Vallado's GMST example (Ex. 3-5) and
-// n-vector's published geodetic -> ECEF example, the IAU 2000 ERA at J2000, the IAU 2006 relation between GMST and
-// ERA, the WGS-84 ellipsoid's axes, geodetic <-> ECEF round trips, look-angle geometry and
-// the UTC grammar.
+// Facts about sim/earth.cpp against published values: n-vector's published geodetic -> ECEF
+// example, the WGS-84 ellipsoid's axes, geodetic <-> ECEF round trips, look-angle geometry
+// and the UTC grammar. (The Earth's rotation: tests/sim/earth_orientation_test.cpp.)
 #include "sim/earth.hpp"
 
 #include <cmath>
@@ -17,58 +16,6 @@ namespace tiltops::sim {
 namespace {
 
 constexpr double kArcsec = kPi / (180.0 * 3600.0);
-
-TEST(Earth, JulianDateOfTheUnixAndJ2000Epochs) {
-  EXPECT_DOUBLE_EQ(JulianDateFromUnix(0.0), 2440587.5);
-  EXPECT_DOUBLE_EQ(JulianDateFromUnix(946728000.0), 2451545.0);  // 2000-01-01T12:00:00Z
-}
-
-TEST(Earth, GmstMatchesValladoExample3_5) {
-  // Vallado, Fundamentals of Astrodynamics and Applications, Ex. 3-5: 1992-08-20 12:14 UT1,
-  // JD 2448855.009722, GMST = 152.578787810°.
-  const double t = ParseIsoUtc("1992-08-20T12:14:00Z");
-  EXPECT_NEAR(JulianDateFromUnix(t), 2448855.009722, 1e-6);
-  EXPECT_NEAR(deg(GmstIau82Rad(t)), 152.578787810, 1e-7);  // the book rounds T to 1e-9
-}
-
-TEST(Earth, GmstAndEraAtJ2000) {
-  // At JD_UT1 2451545.0 both reduce to their constant terms: 67310.54841 s and 0.779057273264 turn.
-  EXPECT_NEAR(deg(GmstIau82Rad(946728000.0)), 67310.54841 / 240.0, 1e-10);
-  EXPECT_NEAR(deg(EarthRotationAngleRad(946728000.0)), 0.7790572732640 * 360.0, 1e-10);
-}
-
-TEST(Earth, GmstMinusEraIsTheAccumulatedPrecessionInRightAscension) {
-  // IAU 2006: GMST = ERA + 0.014506″ + 4612.156534″ T + 1.3915817″ T² + ... The 1982 GMST
-  // agrees with it to a few ms of time (< 0.1″ here), so the difference is an independent check
-  // of both expressions over decades.
-  for (const char* when : {"1980-01-01T00:00:00Z", "2010-06-15T06:30:00Z", "2026-03-20T00:00:00Z",
-                           "2040-12-31T23:59:59Z"}) {
-    const double t = ParseIsoUtc(when);
-    const double T = (JulianDateFromUnix(t) - 2451545.0) / 36525.0;
-    double d = GmstIau82Rad(t) - EarthRotationAngleRad(t);
-    d = std::remainder(d, 2.0 * kPi);
-    const double expected = (0.014506 + 4612.156534 * T + 1.3915817 * T * T) * kArcsec;
-    EXPECT_NEAR(d / kArcsec, expected / kArcsec, 0.1) << when;
-  }
-}
-
-TEST(Earth, GmstAdvancesAtTheSiderealRate) {
-  const double t0 = ParseIsoUtc("2026-03-20T00:00:00Z");
-  const double dg = std::remainder(GmstIau82Rad(t0 + 3600.0) - GmstIau82Rad(t0), 2.0 * kPi);
-  EXPECT_NEAR(dg / 3600.0, kEarthRate_rad_s, 1e-12);
-}
-
-TEST(Earth, EciToEcefRotatesTheVernalEquinoxByMinusGmst) {
-  const double t = ParseIsoUtc("1992-08-20T12:14:00Z");
-  const double g = GmstIau82Rad(t);
-  const Eigen::Matrix3d R = EciToEcef(t);
-  EXPECT_EIGEN_NEAR(R * R.transpose(), Eigen::Matrix3d::Identity(), 1e-15);
-  EXPECT_NEAR(R.determinant(), 1.0, 1e-15);
-  // The ECI x axis (vernal equinox) is at longitude −GMST in ECEF.
-  const Eigen::Vector3d x = R * Eigen::Vector3d::UnitX();
-  EXPECT_NEAR(std::remainder(std::atan2(x.y(), x.x()) + g, 2.0 * kPi), 0.0, 1e-15);
-  EXPECT_EIGEN_NEAR(R * Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ(), 0.0);
-}
 
 TEST(Earth, GeodeticToEcefMatchesThePublishedNvectorExample) {
   // Gade's n-vector documentation, Example 4 (WGS-84): lat 1°, lon 2°, height 3 m ->

@@ -2,6 +2,8 @@
 // refused with line numbers.
 #include "sim/oem.hpp"
 
+#include "sim/earth_orientation.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -29,9 +31,13 @@ TEST(Oem, WrittenEphemerisReadsBack) {
     EXPECT_NEAR((back.states[k].state.r_m - eph[k].state.r_m).norm(), 0.0, 1e-6);
     EXPECT_NEAR((back.states[k].state.v_m_s - eph[k].state.v_m_s).norm(), 0.0, 1e-9);
   }
-  // The orbit it holds: the same elements.
+  // The orbit it holds: the same elements, in EME2000 (the orbit's are of its epoch's mean
+  // equator: 26 years of precession tilt it by up to 0.15°).
   const OrbitElements el = StateToElements(back.states.front().state);
-  EXPECT_NEAR(el.i_rad, o.elements.i_rad, 1e-12);
+  const CartesianState mean = ConvertInertialState(back.states.front().state, InertialFrame::kEme2000,
+                                                   InertialFrame::kMeanOfDate, TtSecondsSinceJ2000(o.epoch_unix_s));
+  EXPECT_NEAR(StateToElements(mean).i_rad, o.elements.i_rad, 1e-12);
+  EXPECT_GT(std::abs(el.i_rad - o.elements.i_rad), rad(0.01));
 }
 
 // The orbit an OEM holds: its first state gives back the elements it was written from,

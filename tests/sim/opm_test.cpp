@@ -52,10 +52,9 @@ TEST(Opm, ShippedMessagesLoadAndBothFormsAgree) {
   const OrbitElements el = OpmElementsFromState(k);
   EXPECT_NEAR(deg(el.i_rad), 2.0, 1e-9);
   EXPECT_NEAR(deg(el.raan_rad), 235.28, 1e-8);
-  // The slot: sub-satellite longitude at the epoch, ≈ 116° E (of date, GMST).
-  const Eigen::Vector3d r = EciToEcef(k.epoch_unix_s) *
-                            PrecessionMatrix(TtSecondsSinceJ2000(k.epoch_unix_s)) *
-                            OpmStateEme2000(k).r_m;
+  // The slot: sub-satellite longitude at the epoch, ≈ 116° E (ITRS, IAU 2006/2000A).
+  const Eigen::Vector3d r =
+      ItrsFromGcrsAtUtc(k.epoch_unix_s, {}) * Eme2000FromGcrs().transpose() * OpmStateEme2000(k).r_m;
   EXPECT_NEAR(deg(std::atan2(r.y(), r.x())), 116.0, 0.5);
 }
 
@@ -71,15 +70,21 @@ TEST(Opm, MeanAnomalyAndTheMessagesGmAreHonoured) {
   EXPECT_DOUBLE_EQ(o.epoch_unix_s, 1773964800.5);
   const OrbitParams p = OpmToOrbitParams(o);
   EXPECT_EQ(p.epoch_unix_s, 1773964800.0);  // elements moved back by the 0.5 s
-  const CartesianState back = ElementsToState(PropagateElements(p.elements, 0.5));
+  // p's elements are of the epoch's mean equator; the message's state is GCRF.
+  const CartesianState back = ConvertInertialState(ElementsToState(PropagateElements(p.elements, 0.5)),
+                                                   InertialFrame::kMeanOfDate, InertialFrame::kGcrf,
+                                                   TtSecondsSinceJ2000(o.epoch_unix_s));
   EXPECT_NEAR((back.r_m - o.state.r_m).norm(), 0.0, 1e-5);
 }
 
 TEST(Opm, ItrfStateAtRestIsGeostationaryInEme2000) {
   // A satellite fixed over 116° E at the geostationary radius: in EME2000 it moves at ω⊕,
-  // so a = (μ/ω⊕²)^(1/3) = 42164.17 km, e ≈ 0, and its plane is the equator of date, tilted
-  // from the J2000 equator by the precession angle θ = 2004.31″ T (0.146° in 2026).
-  const double a_geo = std::cbrt(kMuEarth_m3_s2 / (kEarthRate_rad_s * kEarthRate_rad_s));
+  // so a = (μ/ω⊕²)^(1/3) = 42164.17 km, e ≈ 0, and its plane is the true equator of date,
+  // tilted from the J2000 equator by the precession angle θ = 2004.31″ T (0.146° in 2026) and
+  // nutation (≤ 9.2″ in obliquity, 17.2″ sin ε in longitude: < 0.005°).
+  // (ω⊕ the Earth's inertial rate, dERA/dt; the sidereal rate kEarthRate_rad_s is 7.1e-12 rad/s
+  // faster: the precession of the equinox it is measured from.)
+  const double a_geo = std::cbrt(kMuEarth_m3_s2 / (kEraRate_rad_s * kEraRate_rad_s));
   const double lon = rad(116.0);
   char buf[512];
   std::snprintf(buf, sizeof buf,
@@ -93,7 +98,7 @@ TEST(Opm, ItrfStateAtRestIsGeostationaryInEme2000) {
   EXPECT_NEAR(el.a_m / 1000.0, 42164.17, 0.01);
   EXPECT_LT(el.e, 1e-12);
   const double T = TtSecondsSinceJ2000(o.epoch_unix_s) / (36525.0 * 86400.0);
-  EXPECT_NEAR(deg(el.i_rad), 2004.3109 * T / 3600.0, 2e-4);
+  EXPECT_NEAR(deg(el.i_rad), 2004.3109 * T / 3600.0, 5e-3);
 }
 
 struct Bad {

@@ -29,7 +29,7 @@ TEST(SunMoon, SunAtTheEquinoxAndSolstice) {
   // precessed by 26 years · 50.3″ = 0.36° along the ecliptic → |δ| ≤ 0.36° · sin ε = 0.15°.
   const Eigen::Vector3d s = SunPositionEme2000(TtSecondsSinceJ2000(kEpoch2026 + 14.77 * 3600.0));
   EXPECT_NEAR(DeclinationDeg(s), 0.0, 0.16);
-  EXPECT_NEAR(DeclinationDeg(PrecessionMatrix(TtSecondsSinceJ2000(kEpoch2026 + 14.77 * 3600.0)) * s),
+  EXPECT_NEAR(DeclinationDeg(MeanOfDateFromEme2000(TtSecondsSinceJ2000(kEpoch2026 + 14.77 * 3600.0)) * s),
               0.0, 0.01);
   EXPECT_NEAR(s.norm() / kAu, 0.9960, 0.0005);  // 2026-03-20: 0.99601 au (Meeus ch. 25)
   // June solstice 2026-06-21 08:24 UTC: δ = ε.
@@ -96,7 +96,7 @@ TEST(SecularDrift, J2RegressesTheNodeAtTheClassicalRate) {
   const double a = 42164.17e3;
   const Eigen::Vector3d w = OrbitNormal(rad(2.0), rad(235.0));
   // At J2000 the pole of date is z.
-  const Eigen::Vector3d rate = CalcOrbitNormalRate(w, kJ2000NoonUnix_s, a, {false, false, true});
+  const Eigen::Vector3d rate = CalcOrbitNormalRate(w, kJ2000Unix_s, a, {false, false, true});
   const double raan_rate = rate.dot(Eigen::Vector3d::UnitZ().cross(w)) /
                            Eigen::Vector3d::UnitZ().cross(w).squaredNorm();
   const double expected = -1.5 * MeanMotion(a) * kJ2 * std::pow(kEarthRadius_m / a, 2) *

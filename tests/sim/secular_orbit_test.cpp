@@ -36,8 +36,10 @@ double AngleBetweenDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 TEST(SecularOrbit, NodesAreThePropagatorsSamplesAndHermiteFillsBetweenThem) {
   const OrbitParams o = Koreasat();
   const SecularOrbit orbit(o, o.epoch_unix_s);
-  const Eigen::Vector3d w0 = OrbitNormal(o.elements.i_rad, o.elements.raan_rad);
   const double t0 = o.epoch_unix_s;
+  // The elements are of the epoch's mean equator; the model integrates in EME2000.
+  const Eigen::Vector3d w0 =
+      MeanOfDateFromEme2000(TtSecondsSinceJ2000(t0)).transpose() * OrbitNormal(o.elements.i_rad, o.elements.raan_rad);
   // At the 12-h nodes: the same RK4 steps, the same numbers.
   const auto nodes = PropagateOrbitNormal(w0, t0, t0 + 60.0 * kDay, o.elements.a_m, 43200.0);
   for (const SecularSample& s : nodes) EXPECT_EIGEN_NEAR(orbit.NormalEme2000At(s.t_unix_s), s.w, 1e-15);
@@ -59,7 +61,7 @@ TEST(SecularOrbit, BackwardFromTheEpochIsTheReverseIntegration) {
   // Integrating forward from the backward node returns to the epoch's normal.
   const auto there = PropagateOrbitNormal(orbit.NormalEme2000At(t_back), t_back, o.epoch_unix_s,
                                           o.elements.a_m, 10.0 * kDay);
-  EXPECT_LT(AngleBetweenDeg(there.back().w, OrbitNormal(o.elements.i_rad, o.elements.raan_rad)), 1e-9);
+  EXPECT_LT(AngleBetweenDeg(there.back().w, orbit.NormalEme2000At(o.epoch_unix_s)), 1e-9);
   EXPECT_GT(AngleBetweenDeg(orbit.NormalEme2000At(t_back), there.back().w), 0.01);
 }
 
@@ -67,12 +69,14 @@ TEST(SecularOrbit, ElementsAreOfDateAndKeepTheMeanLongitude) {
   const OrbitParams o = Koreasat();
   const SecularOrbit orbit(o, o.epoch_unix_s);
   const double t0 = o.epoch_unix_s;
-  // At the epoch: the given state, rotated to the equator of date.
+  // At the epoch: the given state (the elements are of date, the mean of the epoch), whose
+  // normal in EME2000 is the IAU 2006 precession's transpose of the given one.
   const CartesianState s0 = ElementsToState(o.elements);
-  const Eigen::Matrix3d P0 = PrecessionMatrix(TtSecondsSinceJ2000(t0));
+  const Eigen::Matrix3d P0 = MeanOfDateFromEme2000(TtSecondsSinceJ2000(t0));
   const CartesianState s0d = ElementsToState(orbit.ElementsAt(t0));
-  EXPECT_EIGEN_NEAR(s0d.r_m, P0 * s0.r_m, 1e-4);
-  EXPECT_EIGEN_NEAR(s0d.v_m_s, P0 * s0.v_m_s, 1e-8);
+  EXPECT_EIGEN_NEAR(s0d.r_m, s0.r_m, 1e-4);
+  EXPECT_EIGEN_NEAR(s0d.v_m_s, s0.v_m_s, 1e-8);
+  EXPECT_LT(AngleBetweenDeg(P0 * orbit.NormalEme2000At(t0), OrbitNormal(o.elements.i_rad, o.elements.raan_rad)), 1e-12);
   const OrbitElements e0 = orbit.ElementsAt(t0);
   const double n = kEarthRate_rad_s;  // east–west station keeping: l keeps the Earth's pace
   for (double days : {1.0, 7.25, 30.0, 59.5}) {
