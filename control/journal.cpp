@@ -440,7 +440,8 @@ namespace {
 // records the hash of nothing, which no file matches).
 std::string FileText(const std::string& path) {
   try {
-    return util::ReadInputFile(path, util::input::kScenario);  // issue 26: never a FIFO's wait
+    // issue 26: never a FIFO's wait; as large as the largest input a run reads
+    return util::ReadInputFile(path, "run input", util::input::kOperatorFile.max_bytes, false);
   } catch (const std::invalid_argument&) {
     return {};
   }

@@ -1,5 +1,6 @@
 // The procedure API: files in the run folder (output.write, output.append).
 #include "scripting/api_support.hpp"
+#include "scripting/headless_run.hpp"
 #include "util/echo_value.hpp"
 
 #include <algorithm>
@@ -31,8 +32,7 @@ int OutputWrite(lua_State* L, bool append) {
       if (!plain) {
         throw std::invalid_argument(util::EchoValue(n) + " is outside the run folder: give a plain file name (letters, digits, _ - .), no path");
       }
-      static const char* const kReserved[] = {"telemetry.csv", "events.csv", "commands.csv", "summary.json", "operator.txt"};
-      for (const char* r : kReserved) {
+      for (const std::string& r : RunFolderFiles()) {  // issue 26: the journal's files too
         if (n == r) throw std::invalid_argument(util::EchoValue(n) + " is written by the session itself");
       }
       if (e->options.out_dir.empty()) throw std::invalid_argument("this run has no run folder to write to");

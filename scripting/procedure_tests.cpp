@@ -38,6 +38,7 @@
 #include "scripting/source_file.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "sim/units.hpp"
+#include "util/input_file.hpp"
 #include "util/names.hpp"
 
 namespace tiltops::scripting {
@@ -433,7 +434,13 @@ int RunProcedureTests(const std::vector<std::string>& paths, const std::string& 
       std::sort(in_dir.begin(), in_dir.end());
       files.insert(files.end(), in_dir.begin(), in_dir.end());
     } else if (fs::exists(p, ec)) {
-      files.push_back(p);  // issue 26: a FIFO or a device is refused by the reader, naming it
+      try {  // issue 26: a test file that is no file (a FIFO, a device, too large, a NUL) is bad input
+        (void)util::ReadInputFile(p, util::input::kProcedure);
+      } catch (const std::invalid_argument& e) {
+        out << "tiltops test: " << e.what() << "\n";
+        return 2;
+      }
+      files.push_back(p);
     } else {
       out << "tiltops test: " << p << ": no such file or folder\n";
       return 2;

@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "util/install_paths.hpp"
+#include "util/names.hpp"
 
 namespace tiltops::scripting::scenario {
 
@@ -82,6 +83,7 @@ Value LoadWithBases(std::string_view source, const std::string& file, const fs::
                                 "extends must be the name of a scenario (next to this file or in "
                                 "procedures/scenarios/: \"koreasat_i2\") or a path, got " + Describe(extends));
   }
+  util::CheckPathText(extends.string, prefix + "extends");  // issue 26: a NUL would name another file
   std::vector<fs::path> candidates = Candidates(extends.string, dir);
   // A bare name not found next to the file is one of the scenarios that come with tiltops
   // (procedures/scenarios/, as `--scenario NAME` finds them): an operator's own scenario

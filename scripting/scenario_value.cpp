@@ -15,6 +15,7 @@
 #include "scripting/lua_util.hpp"
 #include "scripting/sandbox.hpp"
 #include "sim/units.hpp"
+#include "util/echo_value.hpp"
 #include "util/input_file.hpp"
 
 namespace tiltops::scripting::scenario {
@@ -197,8 +198,9 @@ std::string FormatNumber(double v) {
 }
 
 std::string Clip(std::string_view s) {
-  if (s.size() <= kMaxEchoed) return std::string(s);
-  return std::string(s.substr(0, kMaxEchoed)) + "... (" + std::to_string(s.size()) + " bytes)";
+  // issue 26: control characters and NUL escaped (a NUL would end the message in what())
+  if (s.size() <= kMaxEchoed) return util::EscapeText(s);
+  return util::EscapeText(s.substr(0, kMaxEchoed)) + "... (" + std::to_string(s.size()) + " bytes)";
 }
 
 std::string Quote(std::string_view s) { return "\"" + Clip(s) + "\""; }

@@ -47,6 +47,11 @@ std::string EchoValue(std::string_view value, char quote, std::size_t max_chars)
   return out + quote;
 }
 
+std::string EscapeText(std::string_view text) {
+  bool cut = false;
+  return Escape(text, text.size(), cut);
+}
+
 std::string EchoValue(std::string_view value) { return EchoValue(value, '\'', kEchoMaxChars); }
 
 std::string EchoPath(std::string_view path) {

@@ -16,6 +16,8 @@ inline constexpr std::size_t kEchoMaxChars = 100;
 std::string EchoValue(std::string_view value);
 // The same with another quote character and limit (QuoteForMessage: '"', 64).
 std::string EchoValue(std::string_view value, char quote, std::size_t max_chars);
+// `text` with control characters and the backslash escaped, not cut (for a caller's own cut).
+std::string EscapeText(std::string_view text);
 // The same without the quotes (for paths at the head of a message: "PATH: ...").
 std::string EchoPath(std::string_view path);
 

@@ -46,7 +46,7 @@ struct Fd {
 // Opens `path` for reading without blocking and checks it is what is asked (a regular file,
 // or a directory when `directory`). The descriptor is blocking again on return.
 Fd OpenChecked(const std::string& path, std::string_view what, bool directory, struct stat& st) {
-  CheckPathText(path, fmt::format("the {} {}", what, EchoValue(path)));
+  CheckPathText(path, fmt::format("cannot open the {}", what));
   Fd f;
   // O_NONBLOCK: opening a FIFO for reading with no writer returns at once instead of waiting
   // for one; O_NOCTTY: a terminal device never becomes our controlling terminal.

@@ -56,14 +56,14 @@ printf '0 note a\n0 note b\0c\n' >"$h/nul.txt"
 
 scen=$src/procedures/scenarios/koreasat_i2.lua
 out=$work/out
-run() { "$bin" run --scenario "$scen" --duration 1m --quiet --out "$out" "$@"; }
+run=("$bin" run --scenario "$scen" --duration 1m --quiet --out "$out")  # an array: `timeout` runs no function
 
 for kind in fifo dir zero big nul; do
   pat=${said[$kind]}
   # The run's own files.
-  expect "run --opm $kind" 2 "$kind\.opm.*($pat)" -- run --opm "$h/$kind.opm"
-  expect "run --operator $kind" 2 "$kind\.txt.*($pat)" -- run --operator "$h/$kind.txt"
-  expect "run PROCEDURE $kind" 2 "$kind\.lua.*($pat)" -- run "$h/$kind.lua"
+  expect "run --opm $kind" 2 "$kind\.opm.*($pat)" -- "${run[@]}" --opm "$h/$kind.opm"
+  expect "run --operator $kind" 2 "$kind\.txt.*($pat)" -- "${run[@]}" --operator "$h/$kind.txt"
+  expect "run PROCEDURE $kind" 2 "$kind\.lua.*($pat)" -- "${run[@]}" "$h/$kind.lua"
   # --scenario FILE: a directory is no scenario file there (the name is looked for instead).
   [ "$kind" = dir ] && spat="dir\.lua" || spat="$kind\.lua.*($pat)"
   expect "run --scenario $kind" 2 "$spat" -- "$bin" run --scenario "$h/$kind.lua" --duration 1m --out "$out"
@@ -81,7 +81,7 @@ for kind in fifo dir zero big nul; do
   fi
   # An operator line's file: orbit update FILE.opm, from an --operator file.
   printf '0 orbit update %s\n' "$h/$kind.opm" >"$work/op-$kind.txt"
-  expect "operator orbit update $kind" 2 "$kind\.opm.*($pat)" -- run --operator "$work/op-$kind.txt" --strict-operator
+  expect "operator orbit update $kind" 2 "$kind\.opm.*($pat)" -- "${run[@]}" --operator "$work/op-$kind.txt" --strict-operator
 done
 
 # require() in a procedure: a library that is not a file (TILTOPS_PROCEDURES moves lib/).
