@@ -21,7 +21,14 @@ trap 'rm -rf "$T"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 mark="$T/pwned"
 payload='`touch '"$mark"'` $(touch '"$mark"')'"'q\"d"
-nopwn() { [ ! -e "$mark" ] || fail "$1: a payload ran a shell command"; }
+# File names cannot hold the absolute $mark (a '/' is a folder): theirs touch PWNED, relative
+# to wherever a shell would run it, so any file of that name under $T is a command that ran.
+fpayload='`touch PWNED` $(touch PWNED)'
+cd "$T"
+nopwn() {
+  [ ! -e "$mark" ] || fail "$1: a payload ran a shell command"
+  [ -z "$(find "$T" -name PWNED)" ] || fail "$1: a payload ran a shell command: $(find "$T" -name PWNED)"
+}
 # expect_exit CODE TEXT LOG -- command...: the exit code and a text in its output.
 expect_exit() {
   local want=$1 text=$2 log=$3
@@ -41,12 +48,12 @@ command -v gnuplot > /dev/null && have_gnuplot=1
 printf 'return { extends = "koreasat_i2", name = [[forecast %s]] }\n' "$payload" > "$T/name.lua"
 fdir="$T/f \`touch $mark\` \$(touch $mark) it's"
 mkdir -p "$fdir"
-fcsv="$fdir/fc \`touch $mark\`.csv"
+fcsv="$fdir/fc $fpayload.csv"
 if [ $have_gnuplot = 1 ]; then
   "$bin" forecast --scenario "$T/name.lua" --years 1 --step 30 --out "$fcsv" > "$T/fc.log" 2>&1 ||
     fail "forecast: $(cat "$T/fc.log")"
-  png "$fdir/fc \`touch $mark\`.png"
-  grep -qF "touch $mark" "$fdir/fc \`touch $mark\`.png.gp" || fail "the payload must be in the script, as data"
+  png "$fdir/fc $fpayload.png"
+  grep -qF "touch $mark" "$fdir/fc $fpayload.png.gp" || fail "the payload must be in the script, as data"
   nopwn forecast
 fi
 expect_exit 2 "control characters" "$T/fc_nl.log" -- "$bin" forecast --years 1 --step 30 --out "$T/a
