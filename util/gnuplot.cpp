@@ -45,17 +45,23 @@ std::string GnuplotString(std::string_view text) {
     open = false;
   };
   for (char ch : text) {
-    if (IsControl(ch)) {
+    if (IsControl(ch) || ch == '\'') {
+      // gnuplot's '' escape is unreliable next to a closing quote (it reads 'x; ''''' as
+      // "x; '" and a stray ''): a quote is a piece "'" of its own, a control character its
+      // octal escape "\ooo".
       close();
       char buf[8];
-      std::snprintf(buf, sizeof buf, "\"\\%03o\"", static_cast<unsigned>(static_cast<unsigned char>(ch)));
+      if (ch == '\'') {
+        std::snprintf(buf, sizeof buf, "\"'\"");
+      } else {
+        std::snprintf(buf, sizeof buf, "\"\\%03o\"", static_cast<unsigned>(static_cast<unsigned char>(ch)));
+      }
       if (!out.empty()) out += '.';
       out += buf;
       continue;
     }
     open = true;
     piece += ch;
-    if (ch == '\'') piece += '\'';
   }
   close();
   return out.empty() ? "''" : out;
@@ -68,12 +74,7 @@ std::string GnuplotPath(std::string_view path, std::string_view what) {
                                   "\": a file name for gnuplot must not hold control characters (newline, tab, NUL)");
     }
   }
-  std::string out = "'";
-  for (char ch : path) {
-    out += ch;
-    if (ch == '\'') out += '\'';
-  }
-  return out + "'";
+  return GnuplotString(path);
 }
 
 std::string GnuplotComment(std::string_view text) {

@@ -2,15 +2,18 @@
 // generator of a .gp file (plot/, the campaign figures, forecast) goes through these.
 //
 // gnuplot runs `...` as a shell command inside double-quoted strings and on bare command
-// lines, and a newline ends a command. A single-quoted string is taken literally (its
-// only escape is '' for a quote): no backquote substitution, no @macro, no \ escape. So:
+// lines, and a newline ends a command. A single-quoted string is taken literally: no
+// backquote substitution, no @macro, no \ escape. So:
 //   GnuplotString: any text (a title, a label, a name from a file) as a string expression
-//                  of single-quoted pieces; a control character (newline, tab, ...) is
-//                  joined in as a double-quoted octal escape ("\012"), the only characters
-//                  ever inside double quotes. A NUL byte is refused.
-//   GnuplotPath:   a file name (set output, plot '...', cd, load) as one single-quoted
-//                  literal; a control character is refused: a file name with a newline is
-//                  not one gnuplot, the shell or a user can be expected to handle.
+//                  of single-quoted pieces joined by '.'; a quote and each control
+//                  character (newline, tab, ...) are pieces of their own in double quotes,
+//                  "'" and an octal escape such as "\012": the only text ever inside double
+//                  quotes (gnuplot's own doubled-quote escape fails next to a closing
+//                  quote). A NUL byte is refused.
+//   GnuplotPath:   a file name (set output, plot, cd, load and set print all take a string
+//                  expression) the same way; a control character is refused: a file name
+//                  with a newline is not one gnuplot, the shell or a user can be expected
+//                  to handle.
 //   GnuplotComment: text after '#': control characters shown as '?', and never a trailing
 //                  backslash (which would continue the comment onto the next command).
 #pragma once

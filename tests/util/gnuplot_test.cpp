@@ -37,6 +37,9 @@ std::vector<std::string> Hostile(const std::string& mark) {
           "ends in a backslash \\",
           "@macro #not a comment; ''",
           "'",
+          "''",
+          "x; '''",
+          "'a'''b''",
           "",
           "utf-8 φ θ ψ × 50",
           "x\" . system(\"touch " + mark + "\") . \""};
@@ -46,7 +49,7 @@ std::vector<std::string> Hostile(const std::string& mark) {
 std::string Gnuplot(const std::string& name, const std::string& script) {
   const fs::path path = Scratch() / name;
   std::ofstream(path, std::ios::binary) << script;
-  const ChildResult r = RunGnuplot(path.string());
+  const ChildResult r = RunGnuplot(path.string(), Scratch().string());  // a `touch pwned` would land here
   EXPECT_TRUE(r.started) << r.output;
   EXPECT_EQ(r.exit_code, 0) << script << "\n" << r.output;
   return r.output;
@@ -74,14 +77,17 @@ TEST(GnuplotQuote, FileNamesAreSingleQuotedAndControlCharactersRefused) {
   const std::string mark = (Scratch() / "pwned-path").string();
   const fs::path dir = Scratch() / "it's `touch x` $(touch y) dir";
   fs::create_directories(dir);
-  const std::vector<std::string> names = {"a`touch " + mark + "`.png", "b $(touch " + mark + ").png", "c'q'.png",
-                                          "d\".png", "e\\.png"};
+  // (a file name cannot hold the absolute mark: its '/' would be a folder)
+  const std::vector<std::string> names = {"a`touch pwned`.png", "b $(touch pwned).png", "c'q'.png", "it's''.png",
+                                          "d\".png", "e\\.png", "'", "''", "x; '''"};
   for (const std::string& n : names) {
     const std::string png = (dir / n).string();
     Gnuplot("p.gp", "set terminal png size 100,100\nset output " + GnuplotPath(png, "test") + "\nplot x\nset output\n");
     EXPECT_GT(fs::file_size(png), 0U) << png;
   }
   EXPECT_FALSE(fs::exists(mark));
+  EXPECT_FALSE(fs::exists(dir / "pwned"));
+  EXPECT_FALSE(fs::exists(Scratch() / "pwned"));
   for (const std::string& bad : {std::string("a\nb.png"), std::string("a\rb"), std::string("a\tb"),
                                  std::string("a\0b", 3), std::string("x\x1b[2J")}) {
     try {
