@@ -102,7 +102,7 @@ TEST(CampaignLuaLiteral, DerivedScenarioHoldsHostileNamesAndValuesAsData) {
     run.params = {{"a.end", ParamValue(name)}, {"a.x", ParamValue(0.1)}, {"b", ParamValue(false)}};
     const std::string source = DerivedScenarioSource(c, run);
     Lua lua;
-    lua.Eval(source.substr(source.find("return {") ));  // the same chunk (comments are not code)
+    lua.Eval(source.substr(source.find("\nreturn {\n")));  // the table alone (after the comment lines)
     lua.Eval(source);  // and the whole file, comments included
     lua_getfield(lua.L, -1, "name");
     EXPECT_EQ(lua.String(-1), name + "-0000");
