@@ -45,17 +45,15 @@ std::string GnuplotString(std::string_view text) {
     open = false;
   };
   for (char ch : text) {
-    if (IsControl(ch) || ch == '\'') {
-      // gnuplot's '' escape is unreliable next to a closing quote (it reads 'x; ''''' as
-      // "x; '" and a stray ''): a quote is a piece "'" of its own, a control character its
-      // octal escape "\ooo".
+    if (IsControl(ch) || std::string_view("'\"`@#\\").find(ch) != std::string_view::npos) {
+      // gnuplot scans a line for `command`, @macro and # comments before it parses it, and
+      // its scanner loses track of quotes around a doubled '' or a "'" piece (then a later
+      // @x or `...` is outside quotes to it). So none of these characters is ever written
+      // as itself: each is an octal escape piece "\ooo", like a control character, and a
+      // single-quoted piece holds nothing that scanner acts on.
       close();
       char buf[8];
-      if (ch == '\'') {
-        std::snprintf(buf, sizeof buf, "\"'\"");
-      } else {
-        std::snprintf(buf, sizeof buf, "\"\\%03o\"", static_cast<unsigned>(static_cast<unsigned char>(ch)));
-      }
+      std::snprintf(buf, sizeof buf, "\"\\%03o\"", static_cast<unsigned>(static_cast<unsigned char>(ch)));
       if (!out.empty()) out += '.';
       out += buf;
       continue;

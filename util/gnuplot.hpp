@@ -2,14 +2,14 @@
 // generator of a .gp file (plot/, the campaign figures, forecast) goes through these.
 //
 // gnuplot runs `...` as a shell command inside double-quoted strings and on bare command
-// lines, and a newline ends a command. A single-quoted string is taken literally: no
-// backquote substitution, no @macro, no \ escape. So:
+// lines, expands @name macros, cuts a line at '#', and a newline ends a command; it scans
+// a line for these before it parses it, and that scanner can lose track of quotes (around
+// a doubled '' next to a closing quote, or a "'"). So:
 //   GnuplotString: any text (a title, a label, a name from a file) as a string expression
-//                  of single-quoted pieces joined by '.'; a quote and each control
-//                  character (newline, tab, ...) are pieces of their own in double quotes,
-//                  "'" and an octal escape such as "\012": the only text ever inside double
-//                  quotes (gnuplot's own doubled-quote escape fails next to a closing
-//                  quote). A NUL byte is refused.
+//                  of single-quoted pieces joined by '.'; each of ' " ` @ # \ and each
+//                  control character (newline, tab, ...) is a piece of its own, an octal
+//                  escape in double quotes such as "\047": no quote, backquote, @ or # is
+//                  ever written as itself. A NUL byte is refused.
 //   GnuplotPath:   a file name (set output, plot, cd, load and set print all take a string
 //                  expression) the same way; a control character is refused: a file name
 //                  with a newline is not one gnuplot, the shell or a user can be expected

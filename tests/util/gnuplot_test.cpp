@@ -41,6 +41,7 @@ std::vector<std::string> Hostile(const std::string& mark) {
           "x; '''",
           "'a'''b''",
           "",
+          "it's \"q\" \\ @x #y `echo` '@x' \"@x\"",
           "utf-8 φ θ ψ × 50",
           "x\" . system(\"touch " + mark + "\") . \""};
 }
@@ -62,7 +63,7 @@ TEST(GnuplotQuote, StringsPrintBackExactlyAndRunNothing) {
   for (const std::string& v : Hostile(mark)) {
     // set print to a file: gnuplot's print writes the string's bytes as they are.
     const fs::path out = Scratch() / ("print" + std::to_string(k) + ".txt");
-    Gnuplot("s" + std::to_string(k) + ".gp", "set print " + GnuplotPath(out.string(), "test") + "\nprint " +
+    Gnuplot("s" + std::to_string(k) + ".gp", "x = 'EXPANDED'\nset print " + GnuplotPath(out.string(), "test") + "\nprint " +
                                                   GnuplotString(v) + "\nset title " + GnuplotString(v) + "\n");
     std::ifstream in(out, std::ios::binary);
     const std::string printed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
