@@ -45,7 +45,12 @@ std::string GnuplotString(std::string_view text) {
     open = false;
   };
   for (char ch : text) {
-    if (IsControl(ch)) {
+    if (IsControl(ch) || std::string_view("'\"`@#\\").find(ch) != std::string_view::npos) {
+      // gnuplot scans a line for `command`, @macro and # comments before it parses it, and
+      // its scanner loses track of quotes around a doubled '' or a "'" piece (then a later
+      // @x or `...` is outside quotes to it). So none of these characters is ever written
+      // as itself: each is an octal escape piece "\ooo", like a control character, and a
+      // single-quoted piece holds nothing that scanner acts on.
       close();
       char buf[8];
       std::snprintf(buf, sizeof buf, "\"\\%03o\"", static_cast<unsigned>(static_cast<unsigned char>(ch)));
@@ -55,7 +60,6 @@ std::string GnuplotString(std::string_view text) {
     }
     open = true;
     piece += ch;
-    if (ch == '\'') piece += '\'';
   }
   close();
   return out.empty() ? "''" : out;
@@ -68,12 +72,7 @@ std::string GnuplotPath(std::string_view path, std::string_view what) {
                                   "\": a file name for gnuplot must not hold control characters (newline, tab, NUL)");
     }
   }
-  std::string out = "'";
-  for (char ch : path) {
-    out += ch;
-    if (ch == '\'') out += '\'';
-  }
-  return out + "'";
+  return GnuplotString(path);
 }
 
 std::string GnuplotComment(std::string_view text) {
