@@ -18,6 +18,7 @@
 #include "console/reference_command.hpp"
 #include "console/run_command.hpp"
 #include "console/test_command.hpp"
+#include "scripting/signal_guard.hpp"
 #include "tiltops_version.hpp"
 
 namespace tiltops::console {
@@ -85,6 +86,9 @@ int RunCli(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "tiltops %s\n", e.what());
     return 2;
+  } catch (const scripting::Interrupted& e) {  // issue 26: the interrupted verdict, 128 + signal
+    std::fprintf(stderr, "tiltops: %s\n", e.what());
+    return 128 + e.signal();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tiltops: error: %s\n", e.what());
     return 2;

@@ -13,6 +13,7 @@ void RecordCheck(lua_State* L, bool passed, const char* text, bool fatal) {
   ErrorText err;
   {
     try {
+      e->CountCreated(Created::kEvent);
       e->session.RecordCheck(e->name, passed, text, fatal);
       ++(passed ? e->checks_passed : e->checks_failed);
     } catch (const std::exception& ex) {
@@ -74,6 +75,7 @@ int LogText(lua_State* L) {
   ErrorText err;
   {
     try {
+      e->CountCreated(Created::kEvent);
       e->Log(text != nullptr ? text : "");
     } catch (const std::exception& ex) {
       err.From(ex);
@@ -99,6 +101,7 @@ int L_print(lua_State* L) {
   ErrorText err;
   {
     try {
+      e->CountCreated(Created::kEvent);
       e->Log(lua_tostring(L, -1));
     } catch (const std::exception& ex) {
       err.From(ex);

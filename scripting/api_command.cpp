@@ -319,6 +319,7 @@ int SubmitCommand(lua_State* L, const CommandSpec& spec, int args_idx, CommandSo
         // As at the operator's command line: a forced polarity takes the Eq. 32 logic out.
         e->session.SetTorquerAuto(false, CommandSource::kProcedure, e->name);
       }
+      e->CountCreated(Created::kCommand);
       const control::SubmitResult res = e->session.Submit(r);
       ok = res.ok;
       id = res.id;

@@ -46,6 +46,7 @@ int OutputWrite(lua_State* L, bool append) {
                                     std::to_string(total) + " bytes, over its limit of " +
                                     std::to_string(e->options.output_limit_bytes) + " bytes");
       }
+      if (it == e->output_files.end()) e->CountCreated(Created::kOutputFile);
       const std::filesystem::path p = std::filesystem::path(e->options.out_dir) / n;
       std::ofstream f(p, append ? std::ios::app : std::ios::trunc);
       f.write(text, static_cast<std::streamsize>(len));

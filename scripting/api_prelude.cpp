@@ -73,6 +73,7 @@ int P_step_begin(lua_State* L) {
   ErrorText err;
   {
     try {
+      e->CountCreated(Created::kEvent);
       const double t = e->session.time();
       auto it = std::find_if(e->steps.begin(), e->steps.end(), [&](const StepStatus& s) { return s.name == name; });
       if (it != e->steps.end() && std::find(e->open_steps.begin(), e->open_steps.end(), it - e->steps.begin()) == e->open_steps.end()) {

@@ -76,6 +76,7 @@ int PromptImpl(lua_State* L, bool confirm) {
   bool yield = false;
   {
     try {
+      e->CountCreated(Created::kEvent);
       auto valid = [&](const std::string& a) {
         if (confirm) return ParseYesNo(a) >= 0;
         if (n_choices == 0) return true;

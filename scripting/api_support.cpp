@@ -18,10 +18,21 @@ int ReadOnlyNewIndex(lua_State* L) {
   return luaL_error(L, "'%s' is read-only (cannot set '%s')", lua_tostring(L, lua_upvalueindex(1)), key);
 }
 
+// The iterator of pairs(proxy): (proxy, key) -> the real table's next pair; upvalue 1: the
+// real table, which never leaves C (the `next, t, nil` of a plain __pairs would hand the
+// procedure the writable table behind the proxy).
+int ReadOnlyNext(lua_State* L) {
+  lua_settop(L, 2);
+  if (lua_next(L, lua_upvalueindex(1)) != 0) return 2;  // stack: [proxy, key, value]
+  lua_pushnil(L);
+  return 1;
+}
+
 int ReadOnlyPairs(lua_State* L) {
   // upvalue 1: the real table. pairs(proxy) iterates it.
-  lua_getglobal(L, "next");
   lua_pushvalue(L, lua_upvalueindex(1));
+  lua_pushcclosure(L, ReadOnlyNext, 1);
+  lua_pushvalue(L, 1);
   lua_pushnil(L);
   return 3;
 }
@@ -131,6 +142,7 @@ void MakeReadOnly(lua_State* L, const char* name, lua_CFunction call_fn) {
     lua_setfield(L, -2, "__call");
   }
   lua_setmetatable(L, -2);                 // stack: [t, proxy]
+  RegisterReadOnly(L, -1);                 // the sandbox's rawset refuses it
   lua_remove(L, t);                        // stack: [proxy]
 }
 

@@ -35,6 +35,7 @@ int L_watchdog_call(lua_State* L) {
   ErrorText err;
   {
     try {
+      e->CountCreated(Created::kEvent);
       Watchdog w;
       w.id = id = e->next_watchdog_id++;
       w.fn_ref = ref;

@@ -165,10 +165,9 @@ Json Evaluate(const std::string& source, const std::string& file) {
   RunLimits limits;          // the one count hook (scripting/sandbox.hpp)
   limits.max_instructions = kMaxInstructions;
   limits.max_wall_s = 10.0;
+  limits.memory_limit_bytes = kMemoryLimitBytes;
   limits.what = "the campaign";
-  ArmLimits(L, &limits);
-  const int status = ProtectedCall(L, 0, 1);
-  DisarmLimits(L);
+  const int status = RunDataChunk(L, limits, file);  // memory and signals too
   if (status != LUA_OK) {
     std::string msg = ToMessage(L, -1);
     if (const auto cut = msg.find("\nstack traceback:"); cut != std::string::npos) msg.resize(cut);

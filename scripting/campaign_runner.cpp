@@ -410,7 +410,10 @@ CampaignTally RunLocal(const std::string& dir, const LocalOptions& o, std::ostre
   if (tty && o.progress) log << "\n";
   t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.missing = t.total - t.done - t.failed;
-  if (SignalGuard::received() != 0) throw std::runtime_error("interrupted by signal " + std::to_string(SignalGuard::received()) + "; run it again to resume");
+  if (SignalGuard::received() != 0) {
+    throw Interrupted(SignalGuard::received(), std::string("campaign interrupted by ") + SignalGuard::Name(SignalGuard::received()) +
+                                                   "; run it again to resume");
+  }
   return t;
 }
 

@@ -103,6 +103,9 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
 
   control::AdvanceResult result;
   bool start_failed = false;
+  // From the procedure's first resume on, a signal ends the run with the interrupted verdict
+  // (the sandbox's hook stops whatever Lua runs; the session's stop check the stepping).
+  const SignalGuard signals;
   if (engine) {
     // The first telemetry frame, so that the procedure starts with something to read.
     result = session->AdvanceTo(0.0);
@@ -122,7 +125,6 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
   size_t next_line = 0;
   bool branched = false;  // issue 11
   const double chunk = 3600.0;
-  const SignalGuard signals;
   session->SetStopCheck([] { return SignalGuard::received() != 0; });
   control::RunFacts facts;
   facts.requested_s = duration;

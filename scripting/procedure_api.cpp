@@ -52,11 +52,12 @@ int UndefinedGlobal(lua_State* L) {
 }
 
 // A limit of a resume tripped: the stop is sticky (a pcall cannot keep the procedure going).
+// A signal aborts the procedure (the run ends interrupted); a limit is its error.
 void OnLimitExceeded(void* ctx, const std::string& message) {
   auto* e = static_cast<EngineState*>(ctx);
   if (e->fatal.empty()) {
     e->fatal = message;
-    e->stop_kind = StopKind::kError;
+    e->stop_kind = e->limits.interrupted != 0 ? StopKind::kAborted : StopKind::kError;
   }
 }
 
@@ -112,7 +113,51 @@ void EngineState::ArmInstructionBudget(lua_State* thread) {
   limits.skip_chunk = kPreludeName;
   limits.on_exceeded = OnLimitExceeded;
   limits.ctx = this;
-  ArmLimits(thread, &limits);
+  const double t = session.time();
+  const bool fresh = !(t == budget_t);  // one budget per simulated instant
+  budget_t = t;
+  ArmLimits(thread, &limits, fresh);
+}
+
+void EngineState::CountCreated(Created kind) {
+  const auto refuse = [](const std::string& what) {
+    throw std::length_error(what + " (the limit of one procedure run: a loop?)");
+  };
+  switch (kind) {
+    case Created::kCommand: {
+      if (commands_submitted >= kMaxCommandsPerRun) {
+        refuse("the procedure has submitted " + std::to_string(commands_submitted) + " commands, at most " +
+               std::to_string(kMaxCommandsPerRun));
+      }
+      int open = 0;
+      for (const int id : session.queue().open_ids()) {
+        const control::Command* c = session.queue().Find(id);
+        if (c != nullptr && c->origin == name &&
+            (c->source == control::CommandSource::kProcedure || c->source == control::CommandSource::kPlan)) {
+          ++open;
+        }
+      }
+      if (open >= kMaxPendingCommands) {
+        refuse("the procedure has " + std::to_string(open) + " commands pending, at most " +
+               std::to_string(kMaxPendingCommands) + " at once");
+      }
+      ++commands_submitted;
+      break;
+    }
+    case Created::kEvent:
+      if (events_created >= kMaxEventsPerRun) {
+        refuse("the procedure has logged " + std::to_string(events_created) + " events (log lines, checks, steps, "
+               "prompts, watchdogs), at most " + std::to_string(kMaxEventsPerRun));
+      }
+      ++events_created;
+      break;
+    case Created::kOutputFile:
+      if (output_files.size() >= kMaxOutputFiles) {
+        refuse("the procedure has written " + std::to_string(output_files.size()) + " files, at most " +
+               std::to_string(kMaxOutputFiles));
+      }
+      break;
+  }
 }
 
 // --------------------------------------------------------------------------- building the API

@@ -52,6 +52,19 @@ struct Watchdog {
 inline constexpr size_t kMaxWatchdogs = 64;
 inline constexpr size_t kMaxLogLine = 4096;
 
+// What one run of a procedure may create (CountCreated): past a limit the call that would
+// create one more is an error naming the limit, so that a loop cannot fill the session's
+// memory, the queue or the run folder.
+enum class Created {
+  kCommand,      // cmd.*, schedule.at: kMaxPendingCommands open at once, kMaxCommandsPerRun in all
+  kEvent,        // log, print, check, require_that, step, ask/confirm, watchdog: kMaxEventsPerRun
+  kOutputFile,   // output.write/append of a new name: kMaxOutputFiles
+};
+inline constexpr int kMaxPendingCommands = 1'000;
+inline constexpr int kMaxCommandsPerRun = 100'000;
+inline constexpr int kMaxEventsPerRun = 200'000;
+inline constexpr size_t kMaxOutputFiles = 256;
+
 // What one run of a procedure (Start to its end) changes; Start resets it by assignment
 // (EngineState::ResetRun), so that no field can be missed.
 struct RunState {
@@ -96,6 +109,9 @@ struct RunState {
   std::string error, traceback;
   std::string step_error, step_traceback;  // the last error caught by step() (prelude)
   int commands_sent = 0, checks_passed = 0, checks_failed = 0;
+  int commands_submitted = 0;    // accepted or not: each makes a command record
+  int events_created = 0;        // Created::kEvent
+  double budget_t = std::numeric_limits<double>::quiet_NaN();  // the instant `limits` is for
   std::vector<std::string> prompts_log;    // "key: answer (source)" for the summary
   std::size_t output_bytes = 0;            // written to the run folder by output.*
   std::vector<std::pair<std::string, std::size_t>> output_files;  // name -> size written
@@ -109,8 +125,13 @@ struct EngineState : RunState {
   control::Session& session;
   EngineOptions options;
   RunLimits limits;                // of the current resume or callback
-  // Resets the limits and arms the count hook on thread (before a resume or a callback).
+  // Arms the count hook on thread (before a resume or a callback). Everything Lua runs at
+  // one simulated instant (resumes after wait(0), watchdogs, wait_for conditions) shares one
+  // budget: the limits reset only when time has passed.
   void ArmInstructionBudget(lua_State* thread);
+  // One more thing of `kind` (Created): throws std::length_error naming the limit when the
+  // run already has as many as it may. Call inside a binding's try.
+  void CountCreated(Created kind);
   LuaStatePtr L;                 // the session's Lua state
   int api_ref = LUA_NOREF;       // registry: the API table (the __index of every _ENV)
   int loaded_ref = LUA_NOREF;    // registry: require() cache
@@ -134,7 +155,9 @@ struct EngineState : RunState {
   void LogError(const std::string& text);
   void UpdateNextWake();
   // The procedure's coroutine is about to yield for `kind`: records it (the binding then
-  // lua_yields). wake = wake-up time or timeout.
+  // lua_yields). wake = wake-up time or timeout; one later than now but less than a
+  // telemetry period away becomes a period away (time is quantized to the frame: a loop of
+  // wait(1e-9) cannot make the session step a million times per frame).
   void BeginWait(WaitKind kind, double wake, std::string text);
   // Marks the awaited thing as happened now (resumed at the session's next Wake).
   void MarkReady(double t);

@@ -113,6 +113,9 @@ void EngineState::UpdateNextWake() {
 }
 
 void EngineState::BeginWait(WaitKind kind, double wake, std::string text) {
+  const double now = session.time();
+  const double frame = session.scenario().sensors.telemetry_period_s;
+  if (wake > now && frame > 0.0 && wake < now + frame) wake = now + frame;
   wait = kind;
   wake_t = wake;
   ready = false;
@@ -273,6 +276,7 @@ std::string ErrorObjectText(EngineState& e, lua_State* thread) {
       },
       &ctx);
   DisarmLimits(L);
+  PauseLimits(&e.limits);
   if (!err.empty()) return "(error object's __tostring failed: " + SplitTraceback(err).first + ")";
   return out;
 }
@@ -308,6 +312,7 @@ void Resume(EngineState& e) {
   e.ArmInstructionBudget(co);  // one budget per resume, shared by nested coroutines
   int nres = 0;
   const int status = lua_resume(co, L, 0, &nres);
+  PauseLimits(&e.limits);
   if (status == LUA_YIELD) {
     lua_sethook(co, nullptr, 0, 0);
     lua_pop(co, nres);
@@ -348,6 +353,7 @@ bool CallCallback(EngineState& e, int ref, bool* result) {
   lua_rawgeti(L, LUA_REGISTRYINDEX, ref);            // stack: [fn]
   const int status = ProtectedCall(L, 0, 1);         // stack: [result] or [msg + traceback]
   lua_sethook(L, nullptr, 0, 0);
+  PauseLimits(&e.limits);
   e.in_callback = false;
   if (status == LUA_OK) {
     if (result != nullptr) *result = lua_toboolean(L, -1) != 0;

@@ -5,15 +5,7 @@ local rethrow, traceback = P.rethrow, P.traceback
 local type, tostring, select, error = type, tostring, select, error
 local pack, unpack, format = table.pack, table.unpack, string.format
 
--- No finalizers: Lua runs __gc with hooks off (and all of them at close), so an endless
--- loop there could not be stopped. Lua marks a table for finalization in setmetatable.
-local raw_setmetatable, raw_rawget = setmetatable, rawget
-api.setmetatable = function(t, mt)
-  if type(mt) == "table" and raw_rawget(mt, "__gc") ~= nil then
-    error("setmetatable: __gc finalizers are not allowed in procedures", 2)
-  end
-  return raw_setmetatable(t, mt)
-end
+-- No finalizers: the sandbox's setmetatable refuses __gc (scripting/sandbox.cpp).
 
 -- A pcall cannot keep a stopped procedure running (require_that, abort, endless loop).
 api.pcall = function(f, ...) return rethrow(raw_pcall(f, ...)) end

@@ -8,12 +8,62 @@
 #include <cstring>
 
 #include "scripting/lua_util.hpp"
+#include "scripting/signal_guard.hpp"
 
 namespace tiltops::scripting {
 namespace {
 
 // Registry key of the RunLimits of the running code: its address is unique.
 const char kLimitsKey = 0;
+// Registry key of the weak-keyed set of read-only tables (RegisterReadOnly).
+const char kReadOnlyKey = 0;
+
+// setmetatable(t, mt) without finalizers: Lua runs __gc with hooks off (lgc.c's GCTM), at any
+// allocation and all of them at lua_close, so no budget could stop an endless loop there.
+// Lua marks a table for finalization in setmetatable, by a raw look at mt.__gc; a __gc added
+// to mt later is never called. The original setmetatable is upvalue 1.
+int SetMetatableNoGc(lua_State* L) {
+  if (lua_type(L, 2) == LUA_TTABLE) {
+    lua_pushliteral(L, "__gc");
+    const int gc = lua_rawget(L, 2);
+    lua_pop(L, 1);
+    if (gc != LUA_TNIL) {
+      return luaL_error(L, "setmetatable: __gc finalizers are not allowed in the sandbox (Lua runs them "
+                           "outside every time and instruction limit)");
+    }
+  }
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_insert(L, 1);
+  lua_call(L, lua_gettop(L) - 1, LUA_MULTRET);
+  return lua_gettop(L);
+}
+
+// Whether the value at idx is a table registered by RegisterReadOnly.
+bool IsReadOnlyTable(lua_State* L, int idx) {
+  if (lua_type(L, idx) != LUA_TTABLE) return false;
+  idx = lua_absindex(L, idx);
+  if (lua_rawgetp(L, LUA_REGISTRYINDEX, &kReadOnlyKey) != LUA_TTABLE) {  // stack: [..., set]
+    lua_pop(L, 1);
+    return false;
+  }
+  lua_pushvalue(L, idx);
+  const bool ro = lua_rawget(L, -2) != LUA_TNIL;  // stack: [..., set, flag]
+  lua_pop(L, 2);
+  return ro;
+}
+
+// rawset(t, k, v) that refuses the read-only tables: rawset bypasses __newindex, the only
+// guard a table proxy has. The original rawset is upvalue 1.
+int RawsetGuarded(lua_State* L) {
+  if (IsReadOnlyTable(L, 1)) {
+    const char* key = lua_type(L, 2) == LUA_TSTRING ? lua_tostring(L, 2) : luaL_typename(L, 2);
+    return luaL_error(L, "rawset: the table is read-only (cannot set '%s')", key);
+  }
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_insert(L, 1);
+  lua_call(L, lua_gettop(L) - 1, LUA_MULTRET);
+  return lua_gettop(L);
+}
 
 // load(chunk [, chunkname [, mode [, env]]]) with mode forced to "t". The original load is
 // upvalue 1; the number of arguments is kept so that an absent env stays absent.
@@ -102,12 +152,19 @@ int WhereLevel(lua_State* L, const RunLimits& limits) {
   return 0;
 }
 
+// Instructions between two looks at the budget: kLimitHookChunk, or fewer for a smaller
+// limit (without an instruction limit the hook still looks at the clock and for signals).
+long long HookPeriod(const RunLimits& limits) {
+  if (limits.max_instructions <= 0) return kLimitHookChunk;
+  return std::min<long long>(kLimitHookChunk, limits.max_instructions);
+}
+
 void LimitHook(lua_State* L, lua_Debug* /*ar*/) {
   RunLimits* limits = LimitsOf(L);
   if (limits == nullptr) return;
   char what[160] = {0};  // the reason, formatted before any Lua call can raise
   if (!limits->exceeded) {
-    limits->used += std::min<long long>(kLimitHookChunk, std::max<long long>(1, limits->max_instructions));
+    limits->used += HookPeriod(*limits);
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - limits->started).count();
     if (limits->max_instructions > 0 && limits->used >= limits->max_instructions) {
@@ -116,6 +173,9 @@ void LimitHook(lua_State* L, lua_Debug* /*ar*/) {
       std::snprintf(what, sizeof what, "ran for more than %g s of wall time", limits->max_wall_s);
     } else if (limits->memory_is_fatal && TakeRefusedAllocation(L)) {
       std::snprintf(what, sizeof what, "exceeded its memory limit of %zu MiB", limits->memory_limit_bytes >> 20);
+    } else if (const int sig = SignalGuard::received(); sig != 0) {
+      limits->interrupted = sig;
+      std::snprintf(what, sizeof what, "was interrupted by %s", SignalGuard::Name(sig));
     } else {
       return;
     }
@@ -128,7 +188,11 @@ void LimitHook(lua_State* L, lua_Debug* /*ar*/) {
   // pcall raises again, so that a pcall cannot run the loop on.
   lua_sethook(L, LimitHook, LUA_MASKCOUNT, 1);
   luaL_where(L, WhereLevel(L, *limits));  // "file.lua:12: "
-  lua_pushfstring(L, "%s %s%s (an endless loop?)", limits->what.c_str(), what, limits->suffix.c_str());
+  if (limits->interrupted != 0) {
+    lua_pushfstring(L, "%s %s", limits->what.c_str(), what);
+  } else {
+    lua_pushfstring(L, "%s %s%s (an endless loop?)", limits->what.c_str(), what, limits->suffix.c_str());
+  }
   lua_concat(L, 2);
   if (limits->on_exceeded != nullptr) {
     try {
@@ -160,6 +224,12 @@ void OpenSandboxLibs(lua_State* L) {
   lua_getfield(L, -1, "load");               // stack: [_G, load]
   lua_pushcclosure(L, LoadTextOnly, 1);      // stack: [_G, LoadTextOnly]
   lua_setfield(L, -2, "load");               // stack: [_G]
+  lua_getfield(L, -1, "setmetatable");
+  lua_pushcclosure(L, SetMetatableNoGc, 1);
+  lua_setfield(L, -2, "setmetatable");
+  lua_getfield(L, -1, "rawset");
+  lua_pushcclosure(L, RawsetGuarded, 1);
+  lua_setfield(L, -2, "rawset");
   lua_getfield(L, -1, "string");             // stack: [_G, string]
   for (const char* name : {"find", "match", "gmatch", "gsub"}) {
     lua_getfield(L, -1, name);               // stack: [_G, string, f]
@@ -201,18 +271,60 @@ void PushStrictEnv(lua_State* L, int globals_index, bool guard_globals) {
   lua_setmetatable(L, -2);                       // stack: [env]
 }
 
-void ArmLimits(lua_State* thread, RunLimits* limits) {
-  limits->used = 0;
-  limits->exceeded = false;
-  limits->started = std::chrono::steady_clock::now();
+void RegisterReadOnly(lua_State* L, int idx) {
+  idx = lua_absindex(L, idx);
+  if (lua_rawgetp(L, LUA_REGISTRYINDEX, &kReadOnlyKey) != LUA_TTABLE) {  // stack: [..., set?]
+    lua_pop(L, 1);
+    lua_createtable(L, 0, 16);                // stack: [..., set]
+    lua_createtable(L, 0, 1);
+    lua_pushliteral(L, "k");
+    lua_setfield(L, -2, "__mode");            // weak keys: a dropped proxy goes
+    lua_setmetatable(L, -2);
+    lua_pushvalue(L, -1);
+    lua_rawsetp(L, LUA_REGISTRYINDEX, &kReadOnlyKey);
+  }
+  lua_pushvalue(L, idx);
+  lua_pushboolean(L, 1);
+  lua_rawset(L, -3);                          // stack: [..., set]
+  lua_pop(L, 1);
+}
+
+bool IsReadOnly(lua_State* L, int idx) { return IsReadOnlyTable(L, idx); }
+
+void ArmLimits(lua_State* thread, RunLimits* limits, bool reset) {
+  const auto now = std::chrono::steady_clock::now();
+  if (reset || limits->started == std::chrono::steady_clock::time_point{}) {
+    limits->used = 0;
+    limits->exceeded = false;
+    limits->interrupted = 0;
+    limits->started = now;
+  } else if (limits->paused != std::chrono::steady_clock::time_point{}) {
+    limits->started += now - limits->paused;  // the pause is not the code's time
+  }
+  limits->paused = {};
   TakeRefusedAllocation(thread);  // a refusal before this run is not this run's
   lua_pushlightuserdata(thread, limits);
   lua_rawsetp(thread, LUA_REGISTRYINDEX, &kLimitsKey);
-  const long long count = std::min<long long>(kLimitHookChunk, std::max<long long>(1, limits->max_instructions));
+  const long long count = limits->exceeded ? 1 : HookPeriod(*limits);
   lua_sethook(thread, LimitHook, LUA_MASKCOUNT, static_cast<int>(count));
 }
 
 void DisarmLimits(lua_State* thread) { lua_sethook(thread, nullptr, 0, 0); }
+
+void PauseLimits(RunLimits* limits) { limits->paused = std::chrono::steady_clock::now(); }
+
+int RunDataChunk(lua_State* L, RunLimits& limits, const std::string& file) {
+  if (limits.max_wall_s <= 0.0) limits.max_wall_s = kDataFileWall_s;
+  limits.memory_is_fatal = true;
+  ArmLimits(L, &limits);
+  const int status = ProtectedCall(L, 0, 1);
+  DisarmLimits(L);
+  if (limits.interrupted != 0) {
+    throw Interrupted(limits.interrupted, limits.what + " " + file + ": interrupted by " +
+                                              SignalGuard::Name(limits.interrupted) + " while it ran");
+  }
+  return status;
+}
 
 double PatternCost(std::string_view subject, std::string_view pattern) {
   const double n1 = static_cast<double>(subject.size()) + 1.0;

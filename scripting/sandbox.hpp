@@ -10,7 +10,12 @@
 //     instructions, too long in wall time, or (optionally) keeps running after the capped
 //     allocator refused it memory; every coroutine the code creates counts into the same
 //     budget (coroutines inherit the hook), and once tripped the hook fires at every
-//     instruction so that a pcall cannot run the loop on.
+//     instruction so that a pcall cannot run the loop on. It also ends the run when the
+//     process has received SIGINT/SIGTERM/SIGHUP (SignalGuard), so that a signal stops any Lua
+//     code within a hook period;
+//   - no finalizers: setmetatable refuses a metatable with __gc (Lua runs finalizers with
+//     hooks off, so no limit could stop them);
+//   - RegisterReadOnly: tables (API proxies) that the sandbox's rawset refuses to change.
 // Lua errors longjmp through C++ frames: code between a Lua API call that can raise and the
 // protected call that catches it must not own C++ objects with destructors.
 #pragma once
@@ -58,7 +63,9 @@ struct RunLimits {
   // --- the current run (ArmLimits resets these) ---
   long long used = 0;
   std::chrono::steady_clock::time_point started{};
+  std::chrono::steady_clock::time_point paused{};  // PauseLimits: not counted until re-armed
   bool exceeded = false;
+  int interrupted = 0;     // the signal that stopped the run, 0 if none
   char reason[160] = {0};  // "exceeded N Lua instructions", once exceeded
 };
 
@@ -66,10 +73,27 @@ struct RunLimits {
 inline constexpr int kLimitHookChunk = 1'000;
 
 // Resets the run and sets the count hook on `thread` (the thread about to run). The limits
-// object must outlive the run; it is found through L's registry.
-void ArmLimits(lua_State* thread, RunLimits* limits);
+// object must outlive the run; it is found through L's registry. reset = false continues
+// the current run's budget (what it used, its wall clock; once exceeded it stays so): the
+// procedure engine shares one budget among everything Lua runs at one simulated instant.
+void ArmLimits(lua_State* thread, RunLimits* limits, bool reset = true);
 // Removes the hook from `thread`.
 void DisarmLimits(lua_State* thread);
+// The run stops for now (the procedure yielded, a callback returned): the wall time until
+// the next ArmLimits(..., reset = false) does not count into its budget.
+void PauseLimits(RunLimits* limits);
+
+// Runs a data file's chunk (a scenario, a campaign): stack [..., chunk] -> [..., result] or
+// [..., message], with ProtectedCall under `limits` (armed for the call, wall time
+// kDataFileWall_s when it sets none, the capped allocator's refusal fatal). Returns the
+// status. Throws Interrupted ("<file>: interrupted by SIGTERM ...") when a signal stopped it.
+inline constexpr double kDataFileWall_s = 10.0;
+int RunDataChunk(lua_State* L, RunLimits& limits, const std::string& file);
+
+// Marks the table at idx read-only for the sandbox's rawset (its __newindex is the caller's
+// business: api_support.cpp's MakeReadOnly proxies). stack: unchanged.
+void RegisterReadOnly(lua_State* L, int idx);
+bool IsReadOnly(lua_State* L, int idx);
 
 // The worst-case number of backtracking steps of string.find/match/gmatch/gsub(s, pattern):
 // each unescaped quantifier outside a set multiplies by the choices it has ('?': 2;

@@ -166,10 +166,9 @@ Value EvaluateChunk(std::string_view source, const std::string& file, int origin
   lua_setupvalue(L, -2, 1);   // the chunk's _ENV; stack: [env, chunk]
   RunLimits limits;
   limits.max_instructions = kMaxInstructions;
+  limits.memory_limit_bytes = kMemoryLimitBytes;
   limits.what = "the scenario";
-  ArmLimits(L, &limits);
-  const int status = ProtectedCall(L, 0, 1);
-  DisarmLimits(L);
+  const int status = RunDataChunk(L, limits, file);  // wall time, memory and signals too
   if (status == LUA_ERRMEM) {  // raised without the message handler: no file:line to give
     throw std::invalid_argument("scenario " + file + ": not enough memory (a scenario may use " +
                                 std::to_string(kMemoryLimitBytes >> 20) + " MiB)");

@@ -1,5 +1,7 @@
 #include "scripting/signal_guard.hpp"
 
+#include <cstdio>
+
 namespace tiltops::scripting {
 namespace {
 
@@ -22,5 +24,22 @@ SignalGuard::~SignalGuard() {
 }
 
 int SignalGuard::received() { return static_cast<int>(g_signal); }
+
+const char* SignalGuard::Name(int sig) {
+  switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    default: return "a signal";
+  }
+}
+
+Interrupted::Interrupted(int sig, const std::string& what) : std::runtime_error(what), signal_(sig) {}
+
+void ThrowIfInterrupted(const char* doing) {
+  if (const int sig = SignalGuard::received(); sig != 0) {
+    throw Interrupted(sig, std::string("interrupted by ") + SignalGuard::Name(sig) + " while " + doing);
+  }
+}
 
 }  // namespace tiltops::scripting

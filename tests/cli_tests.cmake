@@ -26,3 +26,7 @@ set_tests_properties(secular PROPERTIES LABELS cli TIMEOUT 600)
 # Faults scheduled in a scenario, headless (issue 11): effects in telemetry, the instructor's record only.
 add_test(NAME faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
 set_tests_properties(faults PROPERTIES LABELS cli TIMEOUT 300)
+# SIGTERM/SIGINT end every kind of long work within a second with the interrupted verdict;
+# hostile Lua (finalizers, sub-frame waits, command floods) ends by itself (issue 26).
+add_test(NAME signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/signals_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(signals PROPERTIES LABELS cli TIMEOUT 600)
