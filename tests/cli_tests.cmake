@@ -37,3 +37,8 @@ set_tests_properties(hostile_files PROPERTIES LABELS cli TIMEOUT 600)
 # limit refused before a row; every orbit route refuses the orbits the scenario block refuses.
 add_test(NAME hostile_numbers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_numbers_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
 set_tests_properties(hostile_numbers PROPERTIES LABELS cli TIMEOUT 600)
+
+# SIGTERM/SIGINT end every kind of long work within a second with the interrupted verdict;
+# hostile Lua (finalizers, sub-frame waits, command floods) ends by itself (issue 26).
+add_test(NAME signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/signals_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(signals PROPERTIES LABELS cli TIMEOUT 600)
