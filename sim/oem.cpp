@@ -171,17 +171,17 @@ Oem ParseOem(std::string_view text, const std::string& source) {
     }
     std::string extra;
     if (is >> extra) throw std::invalid_argument(where + ": unexpected " + util::QuoteForMessage(extra) + " (accelerations are not supported)");
+    OemState s;
+    s.t_unix_s = ParseEpoch(epoch, where);
+    if (!out.states.empty() && !(s.t_unix_s > out.states.back().t_unix_s)) {
+      throw std::invalid_argument(where + ": EPOCH must be later than the line before");
+    }
     // A state of an Earth orbit: outside the Earth, within the Moon's distance, slower than
     // escape from the surface (each line, not only the first that becomes the orbit).
     const double r_km = std::hypot(v[0], v[1], v[2]), v_km_s = std::hypot(v[3], v[4], v[5]);
     if (!(r_km > kEarthRadius_m / 1e3 && r_km < 400000.0) || !(v_km_s < 11.2)) {
       throw std::invalid_argument(where + ": the state |r| = " + std::to_string(r_km) + " km, |v| = " + std::to_string(v_km_s) +
                                   " km/s is not of an Earth orbit (|r| in (6378, 400000) km, |v| < 11.2 km/s)");
-    }
-    OemState s;
-    s.t_unix_s = ParseEpoch(epoch, where);
-    if (!out.states.empty() && !(s.t_unix_s > out.states.back().t_unix_s)) {
-      throw std::invalid_argument(where + ": EPOCH must be later than the line before");
     }
     s.state.r_m = Eigen::Vector3d(v[0], v[1], v[2]) * 1e3;
     s.state.v_m_s = Eigen::Vector3d(v[3], v[4], v[5]) * 1e3;

@@ -63,6 +63,23 @@ std::string Trim(std::string_view s) {
   return std::string(s.substr(b, e - b));
 }
 
+// The range of each number of the message (the standard's units): generous bounds of an
+// Earth orbit, so that only nonsense is refused here; the orbit's own checks follow
+// (sim/orbit_checks.hpp).
+util::Field RangeOf(const std::string& key) {
+  static const std::map<std::string, util::Field> kRanges = {
+      {"X", {"X", "km", -1e6, 1e6}}, {"Y", {"Y", "km", -1e6, 1e6}}, {"Z", {"Z", "km", -1e6, 1e6}},
+      {"X_DOT", {"X_DOT", "km/s", -100.0, 100.0}}, {"Y_DOT", {"Y_DOT", "km/s", -100.0, 100.0}},
+      {"Z_DOT", {"Z_DOT", "km/s", -100.0, 100.0}}, {"SEMI_MAJOR_AXIS", {"SEMI_MAJOR_AXIS", "km", -1e6, 1e6}},
+      {"ECCENTRICITY", {"ECCENTRICITY", "", -1e3, 1e3}}, {"INCLINATION", {"INCLINATION", "deg", -360.0, 360.0}},
+      {"RA_OF_ASC_NODE", {"RA_OF_ASC_NODE", "deg", -360.0, 360.0}},
+      {"ARG_OF_PERICENTER", {"ARG_OF_PERICENTER", "deg", -360.0, 360.0}},
+      {"TRUE_ANOMALY", {"TRUE_ANOMALY", "deg", -360.0, 360.0}}, {"MEAN_ANOMALY", {"MEAN_ANOMALY", "deg", -360.0, 360.0}},
+      {"GM", {"GM", "km**3/s**2", -1e7, 1e7}}};
+  const auto it = kRanges.find(key);
+  return it != kRanges.end() ? it->second : util::Field{key, ""};
+}
+
 class Reader {
  public:
   Reader(std::string source) : source_(std::move(source)) {}
@@ -156,12 +173,19 @@ class Reader {
     return it->second;
   }
   // The one decimal grammar (util/number.hpp): no hex floats, inf, nan or trailing text.
+  // And the keyword's range (kKeywordRanges): a state of 1e300 km is a typo, not an orbit.
   double Number(const std::string& key, const std::string& why = "is required") const {
     const Entry& e = Get(key, why);
     std::string not_a_number;
     const auto v = util::TryParseDecimal(e.value, not_a_number);
     if (!v) Fail(e.line, key, "must be a number, got " + util::QuoteForMessage(e.value) + ": " + not_a_number);
-    return *v;
+    const util::Field field = RangeOf(key);
+    const auto checked = util::TryCheckNumber(*v, field, not_a_number);
+    if (!checked) {
+      Fail(e.line, key, "must be a number in " + util::FormatRange(field) + ", got " + util::QuoteForMessage(e.value) +
+                            ": " + not_a_number);
+    }
+    return *checked;
   }
   int covariance_terms() const { return covariance_terms_; }
   int Line(const std::string& key) const { return Has(key) ? entries_.at(key).line : last_line_; }

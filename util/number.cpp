@@ -111,7 +111,7 @@ std::optional<double> TryParseDecimal(std::string_view text, std::string& why) {
   double v = 0.0;
   const auto [ptr, ec] = std::from_chars(s.data() + skip, s.data() + s.size(), v, std::chars_format::general);
   if (ec == std::errc::result_out_of_range) {
-    why = "beyond the range of a double";  // 1e400 or 1e-400
+    why = "out of range for a double";  // 1e400 or 1e-400
     return std::nullopt;
   }
   if (ec != std::errc() || ptr != s.data() + s.size()) {

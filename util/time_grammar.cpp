@@ -98,7 +98,10 @@ std::optional<double> TryParseDuration(std::string_view text, std::string& why) 
   // The number by the one decimal grammar (util/number.hpp): no "inf", "nan", hex floats.
   const std::size_t n = DecimalPrefixLength(text);
   if (n == 0) {
-    why = "it does not start with a number";
+    const auto lower = [&](std::size_t k) { return k < text.size() ? static_cast<char>(text[k] | 0x20) : '\0'; };
+    const bool non_finite = (lower(0) == 'n' && lower(1) == 'a' && lower(2) == 'n') ||
+                            (lower(0) == 'i' && lower(1) == 'n' && lower(2) == 'f');
+    why = non_finite ? "it is not a finite number" : "it does not start with a number";
     return std::nullopt;
   }
   std::string number_why;

@@ -5,6 +5,7 @@
 #include "sim/opm.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -60,14 +61,27 @@ TEST(Opm, ShippedMessagesLoadAndBothFormsAgree) {
 }
 
 TEST(Opm, MeanAnomalyAndTheMessagesGmAreHonoured) {
+  // The state is the Keplerian block's orbit (a block that contradicts it is refused).
+  OrbitElements kep;
+  kep.a_m = 42164e3;
+  kep.e = 0.005;
+  kep.i_rad = rad(1.0);
+  kep.raan_rad = rad(10.0);
+  kep.argp_rad = rad(20.0);
+  kep.nu_rad = MeanToTrueAnomaly(rad(30.0), 0.005);
+  const CartesianState s = ElementsToState(kep, 398600.4418e9);
+  char state[512];
+  std::snprintf(state, sizeof state, "X = %.12f [km]\nY = %.12f\nZ = %.12f\nX_DOT = %.15f\nY_DOT = %.15f\nZ_DOT = %.15f\n",
+                s.r_m.x() / 1e3, s.r_m.y() / 1e3, s.r_m.z() / 1e3, s.v_m_s.x() / 1e3, s.v_m_s.y() / 1e3,
+                s.v_m_s.z() / 1e3);
   const std::string text =
       "CCSDS_OPM_VERS = 2.0\nCREATION_DATE = 2026-03-19T18:00:00\nORIGINATOR = T\n"
       "OBJECT_NAME = S\nOBJECT_ID = 1\nCENTER_NAME = EARTH\nREF_FRAME = GCRF\nTIME_SYSTEM = UTC\n"
-      "EPOCH = 2026-03-20T00:00:00.5\nX = 42164 [km]\nY = 0\nZ = 0\nX_DOT = 0\nY_DOT = 3.0746\n"
-      "Z_DOT = 0.01\nSEMI_MAJOR_AXIS = 42164\nECCENTRICITY = 0.1\nINCLINATION = 1\n"
+      "EPOCH = 2026-03-20T00:00:00.5\n" + std::string(state) +
+      "SEMI_MAJOR_AXIS = 42164\nECCENTRICITY = 0.005\nINCLINATION = 1\n"
       "RA_OF_ASC_NODE = 10\nARG_OF_PERICENTER = 20\nMEAN_ANOMALY = 30\nGM = 398600.4418\n";
   const Opm o = ParseOpm(text, "t.opm");
-  EXPECT_NEAR(o.keplerian.nu_rad, MeanToTrueAnomaly(rad(30.0), 0.1), 1e-15);
+  EXPECT_NEAR(o.keplerian.nu_rad, MeanToTrueAnomaly(rad(30.0), 0.005), 1e-15);
   EXPECT_DOUBLE_EQ(o.epoch_unix_s, 1773964800.5);
   const OrbitParams p = OpmToOrbitParams(o);
   EXPECT_EQ(p.epoch_unix_s, 1773964800.0);  // elements moved back by the 0.5 s
@@ -119,12 +133,12 @@ const std::string kGood =
     "X_DOT = 0 [km/s]\n"                      // 13
     "Y_DOT = 3.0746 [km/s]\n"                 // 14
     "Z_DOT = 0 [km/s]\n"                      // 15
-    "SEMI_MAJOR_AXIS = 42164 [km]\n"          // 16
-    "ECCENTRICITY = 0.001\n"                  // 17
-    "INCLINATION = 2 [deg]\n"                 // 18
-    "RA_OF_ASC_NODE = 235 [deg]\n"            // 19
-    "ARG_OF_PERICENTER = 0 [deg]\n"           // 20
-    "TRUE_ANOMALY = 0 [deg]\n"                // 21
+    "SEMI_MAJOR_AXIS = 42162.182142 [km]\n"   // 16  the state's orbit: at its apogee
+    "ECCENTRICITY = 0.0000431158422\n"        // 17  on the x axis, in the equator
+    "INCLINATION = 0 [deg]\n"                 // 18
+    "RA_OF_ASC_NODE = 0 [deg]\n"              // 19
+    "ARG_OF_PERICENTER = 180 [deg]\n"         // 20
+    "TRUE_ANOMALY = 180 [deg]\n"              // 21
     "GM = 398600.4418 [km**3/s**2]\n";        // 22
 
 TEST(Opm, TheGoodMessageParses) { EXPECT_NO_THROW(ParseOpm(kGood, "m.opm")); }
@@ -148,11 +162,11 @@ TEST(Opm, MalformedAndUnsupportedMessagesAreRefusedWithLineAndKeyword) {
       {"unbalanced bracket", "X_DOT = 0 [km/s]", "X_DOT = 0 km/s]", 13, "X_DOT"},
       {"missing Z_DOT", "Z_DOT = 0 [km/s]\n", "", 21, "Z_DOT"},  // at the last line read
       {"position inside the Earth", "X = 42164 [km]", "X = 6000 [km]", 10, "X"},
-      {"hyperbolic Keplerian", "ECCENTRICITY = 0.001", "ECCENTRICITY = 1.2", 17, "ECCENTRICITY"},
-      {"incomplete Keplerian", "ARG_OF_PERICENTER = 0 [deg]\n", "", 21, "ARG_OF_PERICENTER"},
-      {"both anomalies", "TRUE_ANOMALY = 0 [deg]\n", "TRUE_ANOMALY = 0 [deg]\nMEAN_ANOMALY = 0\n", 22, "TRUE_ANOMALY"},
+      {"hyperbolic Keplerian", "ECCENTRICITY = 0.0000431158422", "ECCENTRICITY = 1.2", 17, "ECCENTRICITY"},
+      {"incomplete Keplerian", "ARG_OF_PERICENTER = 180 [deg]\n", "", 21, "ARG_OF_PERICENTER"},
+      {"both anomalies", "TRUE_ANOMALY = 180 [deg]\n", "TRUE_ANOMALY = 180 [deg]\nMEAN_ANOMALY = 0\n", 22, "TRUE_ANOMALY"},
       {"negative GM", "GM = 398600.4418", "GM = -1", 22, "GM"},
-      {"inclination out of range", "INCLINATION = 2 [deg]", "INCLINATION = 190 [deg]", 18, "INCLINATION"},
+      {"inclination out of range", "INCLINATION = 0 [deg]", "INCLINATION = 190 [deg]", 18, "INCLINATION"},
       {"Keplerian in ITRF", "REF_FRAME = EME2000", "REF_FRAME = ITRF2014", 16, "SEMI_MAJOR_AXIS"},
       {"keyword missing before '='", "OBJECT_NAME = S", "= S", 4, "(none)"},
   };

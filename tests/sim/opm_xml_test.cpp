@@ -61,12 +61,12 @@ const std::string kGood =
     "<Z_DOT units=\"km/s\">0</Z_DOT>\n"                               // 22
     "</stateVector>\n"                                                // 23
     "<keplerianElements>\n"                                           // 24
-    "<SEMI_MAJOR_AXIS units=\"km\">42164</SEMI_MAJOR_AXIS>\n"         // 25
-    "<ECCENTRICITY>0.001</ECCENTRICITY>\n"                            // 26
-    "<INCLINATION units=\"deg\">2</INCLINATION>\n"                    // 27
-    "<RA_OF_ASC_NODE units=\"deg\">235</RA_OF_ASC_NODE>\n"            // 28
-    "<ARG_OF_PERICENTER units=\"deg\">0</ARG_OF_PERICENTER>\n"        // 29
-    "<TRUE_ANOMALY units=\"deg\">0</TRUE_ANOMALY>\n"                  // 30
+    "<SEMI_MAJOR_AXIS units=\"km\">42162.182142</SEMI_MAJOR_AXIS>\n"  // 25  the state's orbit
+    "<ECCENTRICITY>0.0000431158422</ECCENTRICITY>\n"                  // 26
+    "<INCLINATION units=\"deg\">0</INCLINATION>\n"                    // 27
+    "<RA_OF_ASC_NODE units=\"deg\">0</RA_OF_ASC_NODE>\n"              // 28
+    "<ARG_OF_PERICENTER units=\"deg\">180</ARG_OF_PERICENTER>\n"      // 29
+    "<TRUE_ANOMALY units=\"deg\">180</TRUE_ANOMALY>\n"                // 30
     "<GM units=\"km**3/s**2\">398600.4418</GM>\n"                    // 31
     "</keplerianElements>\n"                                          // 32
     "</data></segment></body>\n"                                      // 33
@@ -110,7 +110,7 @@ TEST(OpmXml, MalformedMessagesAreRefusedWithTheElementAndLine) {
       {"another centre", "<CENTER_NAME>EARTH", "<CENTER_NAME>MOON", 11, "CENTER_NAME"},
       {"empty value", "<OBJECT_NAME>S</OBJECT_NAME>", "<OBJECT_NAME></OBJECT_NAME>", 9, "OBJECT_NAME"},
       {"duplicate keyword", "<OBJECT_ID>1</OBJECT_ID>", "<OBJECT_ID>1</OBJECT_ID><OBJECT_ID>2</OBJECT_ID>", 10, "OBJECT_ID"},
-      {"hyperbolic Keplerian", "<ECCENTRICITY>0.001", "<ECCENTRICITY>1.2", 26, "ECCENTRICITY"},
+      {"hyperbolic Keplerian", "<ECCENTRICITY>0.0000431158422", "<ECCENTRICITY>1.2", 26, "ECCENTRICITY"},
       {"content after the root", "</opm>\n", "</opm>\n<opm/>\n", 35, "<opm>"},
       {"a DOCTYPE", "<?xml version=\"1.0\"?>\n", "<!DOCTYPE opm>\n", 1, "<!DOCTYPE>"},
       {"unclosed comment", "</header>\n", "</header><!-- \n", 6, "<!-- comment"},

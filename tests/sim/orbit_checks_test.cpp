@@ -111,8 +111,9 @@ TEST(OrbitChecks, EveryBadOrbitIsRefusedByEveryRouteWithTheSameWords) {
     for (const std::string& m : CheckOrbit(p)) all += m + "\n";
     EXPECT_THAT(all, HasSubstr(b.words));
     // An OPM: run --opm, orbit = { opm = ... }, orbit update, orbit.update().
-    EXPECT_THAT(ErrorOf([&] { OpmToOrbitParams(ParseOpm(OpmOf(b.el), "bad.opm")); }),
-                HasSubstr("bad.opm: " + std::string(b.words)));
+    const std::string opm = ErrorOf([&] { OpmToOrbitParams(ParseOpm(OpmOf(b.el), "bad.opm")); });
+    EXPECT_THAT(opm, HasSubstr(b.words));
+    EXPECT_THAT(opm, ::testing::StartsWith("bad.opm: "));
     // An OEM: orbit = { oem = ... }.
     Oem oem;
     oem.states.push_back({kEpoch, ElementsToState(b.el)});

@@ -46,7 +46,7 @@ TEST(ParseNumber, WhatIsNotADecimalIsRefusedWithTheFieldAndTheRange) {
   }
   EXPECT_THAT(ErrorOf([] { ParseNumber("12abc", kDays); }), HasSubstr("got \"12abc\": \"abc\" after the number"));
   EXPECT_THAT(ErrorOf([] { ParseNumber("", kDays); }), HasSubstr(": empty"));
-  EXPECT_THAT(ErrorOf([] { ParseNumber("1e400", kDays); }), HasSubstr("beyond the range of a double"));
+  EXPECT_THAT(ErrorOf([] { ParseNumber("1e400", kDays); }), HasSubstr("out of range for a double"));
 }
 
 TEST(ParseNumber, BoundsAndOneUlpBeyondThem) {
