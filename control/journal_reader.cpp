@@ -61,7 +61,9 @@ bool ReadingPragma(const char* name, const char* arg) {
                       "compile_options", "function_list", "pragma_list", "collation_list", "module_list"});
 }
 
-const char* ActionName(int action) {
+const char* ActionName(int action, const char* table) {
+  const bool schema = OneOf(table, {"sqlite_master", "sqlite_schema", "sqlite_temp_master", "sqlite_temp_schema"});
+  if (schema && (action == SQLITE_INSERT || action == SQLITE_DELETE)) return "a change of the schema (CREATE, DROP)";
   switch (action) {
     case SQLITE_ATTACH: return "ATTACH (and VACUUM INTO, which attaches its target)";
     case SQLITE_DETACH: return "DETACH";
@@ -77,8 +79,15 @@ const char* ActionName(int action) {
     case SQLITE_DROP_VTABLE: return "DROP VIRTUAL TABLE";
     default: break;
   }
-  if (action >= SQLITE_CREATE_INDEX && action <= SQLITE_DROP_VIEW) return "CREATE or DROP";
+  if (action >= SQLITE_CREATE_INDEX && action <= SQLITE_DROP_VIEW) return "a change of the schema (CREATE, DROP)";
   return "this statement";
+}
+
+// The first refusal of a statement is its message (a DROP TABLE is asked as DROP, then as
+// the DELETE from sqlite_master that it would do).
+int Deny(JournalReader* reader, std::string why) {
+  if (reader->refused_.empty()) reader->refused_ = std::move(why);
+  return SQLITE_DENY;
 }
 
 int Authorize(void* self, int action, const char* a1, const char* a2, const char* /*db*/, const char* /*trigger*/) {
@@ -88,26 +97,30 @@ int Authorize(void* self, int action, const char* a1, const char* a2, const char
     case SQLITE_READ:
     case SQLITE_RECURSIVE:
       return SQLITE_OK;
+    case SQLITE_UPDATE:
+      // A table-valued PRAGMA (pragma_table_info) asks to update sqlite_master's columns when
+      // it reads the schema; nothing can write it here (read-only connection, defensive mode,
+      // sqlite3_stmt_readonly checked), and a user's UPDATE of it is refused by all three.
+      if (OneOf(a1, {"sqlite_master", "sqlite_schema", "sqlite_temp_master"})) return SQLITE_OK;
+      return Deny(reader, "UPDATE is refused: the query is read-only (SELECT, and PRAGMAs that read)");
     case SQLITE_FUNCTION:
       if (PureFunction(a2)) return SQLITE_OK;
-      reader->refused_ = fmt::format("the function {}() is refused (only pure functions: the query is read-only)",
-                                     a2 ? util::QuoteForMessage(a2) : "?");
-      return SQLITE_DENY;
+      return Deny(reader, fmt::format("the function {}() is refused (only pure functions: the query is read-only)",
+                                     a2 ? util::QuoteForMessage(a2) : "?"));
     case SQLITE_PRAGMA:
       if (ReadingPragma(a1, a2)) return SQLITE_OK;
-      reader->refused_ = fmt::format("PRAGMA {}{} is refused (only PRAGMAs that read: the query is read-only)",
-                                     a1 ? a1 : "?", a2 ? " = " + util::QuoteForMessage(a2) : std::string());
-      return SQLITE_DENY;
+      return Deny(reader, fmt::format("PRAGMA {}{} is refused (only PRAGMAs that read: the query is read-only)",
+                                      a1 ? a1 : "?", a2 ? " = " + util::QuoteForMessage(a2) : std::string()));
     default:
-      reader->refused_ = fmt::format("{} is refused: the query is read-only (SELECT, and PRAGMAs that read)",
-                                     ActionName(action));
-      return SQLITE_DENY;
+      return Deny(reader, fmt::format("{} is refused: the query is read-only (SELECT, and PRAGMAs that read)",
+                                      ActionName(action, a1)));
   }
 }
 
 int Progress(void* self) {
   auto* reader = static_cast<JournalReader*>(self);
   if (NowSeconds() <= reader->deadline_) return 0;
+  reader->refused_.clear();
   reader->refused_ = fmt::format("the query ran longer than {:g} s (the limit of a journal query) and was stopped",
                                  reader->budget_s_);
   return 1;
@@ -173,7 +186,7 @@ JournalReader::Stmt JournalReader::Prepare(std::string_view sql, std::string_vie
   if (rc != SQLITE_OK) Fail(refused_.empty() ? std::string(sqlite3_errmsg(db_)) : refused_);
   if (tail != nullptr) *tail = sql.substr(static_cast<std::size_t>(rest - sql.data()));
   if (stmt && !sqlite3_stmt_readonly(stmt.get())) {
-    Fail("this statement writes (VACUUM, ...) and is refused: the query is read-only");
+    Fail("this statement would write (VACUUM, VACUUM INTO, ...) and is refused: the query is read-only");
   }
   return stmt;
 }

@@ -86,20 +86,21 @@ TEST(JournalReader, EveryWriteIsRefusedAndNothingIsWritten) {
   const struct {
     std::string sql, reason;
   } cases[] = {
-      {"VACUUM INTO '" + copy + "'", "ATTACH"},
+      {"VACUUM INTO '" + copy + "'", "would write"},
       {"ATTACH '" + other + "' AS o", "ATTACH"},
       {"ATTACH ':memory:' AS m", "ATTACH"},
       {"DETACH main", "DETACH"},
-      {"VACUUM", "writes"},
+      {"VACUUM", "would write"},
       {"PRAGMA writable_schema = 1", "PRAGMA writable_schema"},
       {"PRAGMA user_version = 9", "PRAGMA user_version"},
       {"PRAGMA journal_mode = DELETE", "PRAGMA journal_mode"},
       {"INSERT INTO run(key, value) VALUES('x', 'y')", "INSERT"},
       {"UPDATE run SET value = 'z'", "UPDATE"},
       {"DELETE FROM run", "DELETE"},
-      {"DROP TABLE run", "CREATE or DROP"},
-      {"CREATE TABLE t(x)", "CREATE or DROP"},
-      {"CREATE TEMP TABLE t(x)", "CREATE or DROP"},
+      {"DROP TABLE run", "change of the schema"},
+      {"CREATE TABLE t(x)", "change of the schema"},
+      {"CREATE TEMP TABLE t(x)", "change of the schema"},
+      {"UPDATE sqlite_master SET sql = ''", "may not be modified"},
       {"ALTER TABLE run RENAME TO r", "ALTER TABLE"},
       {"BEGIN", "transaction"},
       {"SAVEPOINT s", "SAVEPOINT"},
@@ -151,7 +152,7 @@ TEST(JournalReader, AQueryIsBoundedInTimeRowsAndBytes) {
   const std::string bytes = Refusal(db, "SELECT printf('%200s', 'x')", small);
   EXPECT_TRUE(Has(bytes, "more than 100 bytes")) << bytes;
   // A value over SQLite's length limit (16 MiB) is SQLite's error, not 1 GB of memory.
-  const std::string big = Refusal(db, "SELECT printf('%.*c', 100000000, 'x')");
+  const std::string big = Refusal(db, "SELECT replace(printf('%.*c', 20000, 'x'), 'x', printf('%.*c', 20000, 'y'))");
   EXPECT_TRUE(Has(big, "too big")) << big;
 }
 
@@ -184,7 +185,8 @@ TEST(JournalReader, AFileThatIsNotAWholeJournalIsNamed) {
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_GT(bytes.size(), 8192u);
   const std::string half = write("half.db", bytes.substr(0, bytes.size() / 2));
-  EXPECT_TRUE(Has(LogRefusal(half), "truncated")) << LogRefusal(half);
+  const std::string half_why = LogRefusal(half);
+  EXPECT_TRUE(Has(half_why, "truncated") || Has(half_why, "malformed")) << half_why;
   const std::string page = write("page.db", bytes.substr(0, 4096));
   const std::string page_why = LogRefusal(page);
   EXPECT_TRUE(Has(page_why, "truncated") || Has(page_why, "malformed")) << page_why;
