@@ -143,18 +143,22 @@ class Builder {
       while (e < text_.size() && NameChar(text_[e])) ++e;
       return Cut(text_.substr(from, e - from));
     };
+    // The markup expat stopped in: the last '<' at or before the place, unless a '>' closed it.
+    const std::size_t open = at < text_.size() && text_[at] == '<' ? at : text_.rfind('<', at);
+    const bool in_markup = open != std::string_view::npos && (open == at || text_.find('>', open) >= at);
+    const std::string_view markup = in_markup ? text_.substr(open) : std::string_view();
     std::string what;
     if (code == XML_ERROR_NO_ELEMENTS && !stack_.empty()) {
       what = Top() + " is never closed (the file ends first; opened on line " + std::to_string(stack_.back()->line) +
              ")";
     } else if (code == XML_ERROR_NO_ELEMENTS) {
       what = "(document) has no root element";
-    } else if (here.substr(0, 4) == "<!--") {
-      what = "<!-- comment is never closed or holds \"--\" (" + why + ")";
-    } else if (here.substr(0, 9) == "<![CDATA[") {
+    } else if (code == XML_ERROR_UNCLOSED_CDATA_SECTION || here.substr(0, 9) == "<![CDATA[") {
       what = "<![CDATA[ is never closed (" + why + ")";
-    } else if (here.substr(0, 2) == "</") {
-      what = "</" + name_at(at + 2) + ">";
+    } else if (here.substr(0, 4) == "<!--" || markup.substr(0, 4) == "<!--") {
+      what = "<!-- comment is never closed or holds \"--\" (" + why + ")";
+    } else if (markup.substr(0, 2) == "</") {
+      what = "</" + name_at(open + 2) + ">";
       if (code == XML_ERROR_TAG_MISMATCH && !stack_.empty()) {
         what += " closes " + Top() + " (opened on line " + std::to_string(stack_.back()->line) + ")";
       } else {
@@ -164,17 +168,13 @@ class Builder {
       const std::size_t semi = here.find(';');
       what = Top() + " has the unknown entity " +
              Cut(here.substr(0, semi == std::string_view::npos ? 1 : semi + 1)) + " (" + why + ")";
-    } else {
+    } else if (markup.size() > 1 && NameChar(markup[1])) {
       // Inside a start tag (an attribute's fault), or at one (after the root): name the tag.
-      const std::size_t open = text_.rfind('<', at);
-      const bool in_tag = open != std::string_view::npos && text_.find('>', open) >= at;
-      if (in_tag && open + 1 < text_.size() && NameChar(text_[open + 1])) {
-        what = "<" + name_at(open + 1) + "> " + why;
-      } else if (code == XML_ERROR_JUNK_AFTER_DOC_ELEMENT) {
-        what = "(document) has more content after its root element (" + why + ")";
-      } else {
-        what = Top() + " " + why;
-      }
+      what = "<" + name_at(open + 1) + "> " + why;
+    } else if (code == XML_ERROR_JUNK_AFTER_DOC_ELEMENT) {
+      what = "(document) has more content after its root element (" + why + ")";
+    } else {
+      what = Top() + " " + why;
     }
     if (code == XML_ERROR_JUNK_AFTER_DOC_ELEMENT) what += ": a document has one root element";
     throw std::invalid_argument(Where(line) + what);
