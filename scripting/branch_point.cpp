@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -65,6 +66,17 @@ double ParseStoredNumber(const std::string& text, const std::string& what, const
                                           util::QuoteForMessage(text)));
 }
 
+// A seed as the journal writes it (std::to_string of a 64-bit unsigned): all its digits, not
+// a double's 53 bits, and nothing out of range cast (a fuzzed journal's "1e300").
+std::uint64_t ParseStoredSeed(const std::string& text, const std::string& what, const std::string& dir) {
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec == std::errc() && end == text.data() + text.size() && !text.empty()) return v;
+  throw std::invalid_argument(fmt::format("{} {}: the journal's run.seed must be a whole number from 0 to {}, got {}",
+                                          what, dir, std::numeric_limits<std::uint64_t>::max(),
+                                          util::QuoteForMessage(text)));
+}
+
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
@@ -115,7 +127,7 @@ ParentRun ReadParentRun(const std::string& dir, const std::string& what) {
       if (k == "scenario") p.scenario_name = v;
       else if (k == "scenario_path") p.scenario_path = v;
       else if (k == "scenario_hash") p.scenario_hash = v, have_hash = true;
-      else if (k == "seed") p.seed = static_cast<std::uint64_t>(ParseStoredNumber(v, what, dir, k));
+      else if (k == "seed") p.seed = ParseStoredSeed(v, what, dir);
       else if (k == "procedure") p.procedure = v;
       else if (k == "mode") p.mode = v;
       else if (k == "flushed_t_s") p.end_t_s = ParseStoredNumber(v, what, dir, k), have_end = true;
