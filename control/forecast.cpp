@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "control/reference.hpp"
+#include "sim/earth.hpp"
 #include "sim/ephemeris.hpp"
 #include "sim/orbit.hpp"
 #include "sim/units.hpp"

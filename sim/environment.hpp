@@ -1,17 +1,23 @@
 // Space environment acting on the spacecraft: the geomagnetic field the torquer works
 // against (Eqs. 15–18) and optional disturbance torques.
 //   kConstantPitchField (the paper, Eq. 16): B = Bz b3 in body axes.
-//   kTiltedDipole: a dipole of strength Bz at the station, its axis tilted from the
-//     Earth's axis (the orbit's inclination makes it wobble in the orbit frame once a
-//     day), rotated into body axes by the attitude.
+//   kTiltedDipole: a dipole of strength Bz at the station, its axis fixed in the Earth
+//     (ITRS), tilted from the Earth's axis by dipole_tilt toward the slot's meridian; the
+//     satellite's two-body orbit and the Earth's orientation (sim/earth_orientation) put it
+//     in the orbit frame (the inclination makes it wobble there once a day), the attitude
+//     in body axes.
 //   Gravity gradient: T = 3 ω0² (ô1 × I ô1), ô1 the zenith in body axes.
-//   Solar pressure: a fixed centre-of-pressure offset under a Sun that turns once a day
-//     in the orbit frame, modelled as a torque of fixed size rotating at −ω0.
+//   Solar pressure: a fixed centre-of-pressure offset under the Sun (sim/sun_moon, EME2000,
+//     TT from sim/earth_orientation), modelled as a torque of fixed size along the Sun's
+//     azimuth in the orbit plane (it turns once a day in the orbit frame).
 #pragma once
+
+#include <optional>
 
 #include <Eigen/Dense>
 
 #include "sim/dynamics.hpp"
+#include "sim/ephemeris.hpp"
 #include "sim/scenario.hpp"
 
 namespace tiltops::sim {
@@ -28,10 +34,13 @@ class Environment {
   bool body_fixed() const { return body_fixed_; }
 
  private:
+  // The orbit frame's axes (columns: zenith, along track, normal) in the inertial frame.
+  Eigen::Matrix3d OrbitAxes(double t) const;
+
   RigidBodyModel model_;
   EnvironmentParams params_;
-  double inclination_ = 0.0;
-  double u0_ = 0.0;  // argument of latitude at the epoch
+  std::optional<Ephemeris> ephemeris_;  // only for the models that need the orbit
+  Eigen::Vector3d dipole_itrs_ = -Eigen::Vector3d::UnitZ();  // m̂, south pointing
   bool body_fixed_ = true;
 };
 

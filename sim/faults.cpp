@@ -173,7 +173,9 @@ Eigen::Vector2d FaultModel::EarthSensorOffset(double t) const {
 IntrusionGeometry FaultModel::Intrusion(FaultBody body, double t) const {
   const CartesianState sc = ElementsToState(PropagateElements(elements_, t));
   const double t_tt = TtSecondsSinceJ2000(epoch_unix_s_ + t);
-  const Eigen::Vector3d body_pos = body == FaultBody::kSun ? SunPositionEme2000(t_tt) : MoonPositionEme2000(t_tt);
+  // The Sun and Moon series are EME2000; the orbit is in the mean equator of its epoch.
+  const Eigen::Vector3d body_pos = MeanOfDateFromEme2000(TtSecondsSinceJ2000(epoch_unix_s_)) *
+                                   (body == FaultBody::kSun ? SunPositionEme2000(t_tt) : MoonPositionEme2000(t_tt));
   const Eigen::Matrix3d o = OrbitFrame(sc);  // columns o1 (zenith), o2, o3
   const Eigen::Vector3d d = (body_pos - sc.r_m).normalized();
   const Eigen::Vector3d nadir = -o.col(0);

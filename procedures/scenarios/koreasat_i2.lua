@@ -34,9 +34,13 @@ return {
   },
 
   orbit = {
-    -- The paper gives elements but no epoch. This one (found with GMST IAU 1982, UTC as UT1)
-    -- puts their mean longitude Ω + ω + M − GMST at 116.0003° E, KOREASAT F1's slot; the
-    -- attitude results do not depend on it (only the tilted-dipole and solar models would).
+    -- The paper gives elements but no epoch. This one puts their mean longitude at 116.0° E,
+    -- KOREASAT F1's slot (found with GMST IAU 1982; IAU 2006/2000A moves the fitted IESS-412
+    -- LM0 from 116.00034° to 116.00032° E); the attitude results do not depend on it
+    -- (only the tilted-dipole and solar models would). The elements are to the mean equator
+    -- and equinox of the epoch (i = 2° to the Earth's equator, what Eqs. 1–8 need);
+    -- procedures/orbits/koreasat_116e.opm is the same orbit in EME2000.
+    frame = "mean_of_date",
     epoch_utc = "2026-03-19T22:59:41Z",
     slot_lon_deg = 116.0,
     a_km = 42166.9, e = 0.00007, i_deg = 2.0,

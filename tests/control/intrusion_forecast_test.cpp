@@ -25,7 +25,9 @@ TEST(IntrusionForecast, TwoSunWindowsANightAtTheEquinoxAtTheLimbHourAngles) {
   // The Sun's declination from the orbit plane (the orbit is inclined: not the equator's).
   const double t_mid = 0.5 * (w[0].peak_s + w[1].peak_s);
   const sim::CartesianState sc = sim::ElementsToState(sim::PropagateElements(s.orbit.elements, t_mid));
-  const Eigen::Vector3d sun = sim::SunPositionEme2000(sim::TtSecondsSinceJ2000(s.orbit.epoch_unix_s + t_mid));
+  // (The orbit is in the mean equator of its epoch: the EME2000 Sun precessed to it.)
+  const Eigen::Vector3d sun = sim::MeanOfDateFromEme2000(sim::TtSecondsSinceJ2000(s.orbit.epoch_unix_s)) *
+                              sim::SunPositionEme2000(sim::TtSecondsSinceJ2000(s.orbit.epoch_unix_s + t_mid));
   const double delta = std::asin(sun.normalized().dot(sc.r_m.cross(sc.v_m_s).normalized()));
   const double rho = std::asin(kEarthRadius_m / s.orbit.elements.a_m);
   const double H = std::acos(std::cos(rho) / std::cos(delta));

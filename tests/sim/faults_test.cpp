@@ -267,10 +267,12 @@ TEST(Faults, SunIntrusionPeaksAtTheEquinoxLocalTimes) {
   const std::vector<Peak> peaks = IntrusionPeaks(m, FaultBody::kSun, 10.0);
   ASSERT_EQ(peaks.size(), 2u);
   // Local midnight: the spacecraft's right ascension 180° from the Sun's (found by bisection
-  // on the angle, independently of the model's nadir geometry).
+  // on the angle, independently of the model's nadir geometry), both in the orbit's frame
+  // (the mean equator of the epoch: the EME2000 Sun precessed, P0).
+  const Eigen::Matrix3d P0 = MeanOfDateFromEme2000(TtSecondsSinceJ2000(s.orbit.epoch_unix_s));
   const auto ra_offset = [&](double t) {
     const Eigen::Vector3d r = ElementsToState(PropagateElements(s.orbit.elements, t)).r_m;
-    const Eigen::Vector3d sun = SunPositionEme2000(TtSecondsSinceJ2000(s.orbit.epoch_unix_s + t));
+    const Eigen::Vector3d sun = P0 * SunPositionEme2000(TtSecondsSinceJ2000(s.orbit.epoch_unix_s + t));
     return std::remainder(std::atan2(r.y(), r.x()) - std::atan2(sun.y(), sun.x()) - kPi, 2.0 * kPi);
   };
   double lo = peaks[0].t_s, hi = peaks[1].t_s;
@@ -278,7 +280,7 @@ TEST(Faults, SunIntrusionPeaksAtTheEquinoxLocalTimes) {
   ASSERT_GT(ra_offset(hi), 0.0);
   for (int i = 0; i < 60; ++i) (ra_offset(0.5 * (lo + hi)) < 0.0 ? lo : hi) = 0.5 * (lo + hi);
   const double midnight = 0.5 * (lo + hi);
-  const Eigen::Vector3d sun = SunPositionEme2000(TtSecondsSinceJ2000(s.orbit.epoch_unix_s + midnight));
+  const Eigen::Vector3d sun = P0 * SunPositionEme2000(TtSecondsSinceJ2000(s.orbit.epoch_unix_s + midnight));
   const double dec = std::asin(sun.z() / sun.norm());
   const double rho = std::asin(kEarthRadius_m / s.orbit.elements.a_m);
   const double H = std::acos(std::cos(rho) / std::cos(dec));

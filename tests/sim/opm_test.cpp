@@ -49,9 +49,15 @@ TEST(Opm, ShippedMessagesLoadAndBothFormsAgree) {
   }
   const Opm k = LoadOpmFile(kDir + "koreasat_116e.opm");
   EXPECT_EQ(k.object_name, "KOREASAT 1");
+  // EME2000: the default scenario's orbit (i = 2°, Ω = 235.28° to the mean equator and
+  // equinox of its epoch) rotated back to J2000; precessed to the epoch, those again.
   const OrbitElements el = OpmElementsFromState(k);
-  EXPECT_NEAR(deg(el.i_rad), 2.0, 1e-9);
-  EXPECT_NEAR(deg(el.raan_rad), 235.28, 1e-8);
+  EXPECT_NEAR(deg(el.i_rad), 1.882149813, 1e-8);
+  EXPECT_NEAR(deg(el.raan_rad), 232.403498496, 1e-8);
+  const OrbitElements of_date = OpmToOrbitParams(k).elements;
+  EXPECT_NEAR(deg(of_date.i_rad), 2.0, 1e-6);
+  EXPECT_NEAR(deg(of_date.raan_rad), 235.28, 1e-6);
+  EXPECT_NEAR(deg(of_date.argp_rad), 23.05, 1e-3);  // e = 7e-5: ω is soft
   // The slot: sub-satellite longitude at the epoch, ≈ 116° E (ITRS, IAU 2006/2000A).
   const Eigen::Vector3d r =
       ItrsFromGcrsAtUtc(k.epoch_unix_s, {}) * Eme2000FromGcrs().transpose() * OpmStateEme2000(k).r_m;
