@@ -34,8 +34,8 @@ TEST(Environment, TiltedDipoleReducesToThePaperFieldWithoutTiltOrInclination) {
   const Environment env(s, m);
   Vector8<double> x = Vector8<double>::Zero();
   // To the Earth's axis of date (the CIP) vs the epoch's mean pole the orbit is given about:
-  // nutation, ≤ 10″ = 5e-5 rad.
-  EXPECT_EIGEN_NEAR(env.FieldBody(1234.0, x), Eigen::Vector3d(0, 0, 104.52e-9), 104.52e-9 * 5e-5);
+  // nutation, ≤ 20″ = 1e-4 rad (17″ here).
+  EXPECT_EIGEN_NEAR(env.FieldBody(1234.0, x), Eigen::Vector3d(0, 0, 104.52e-9), 104.52e-9 * 1e-4);
   // With inclination the station moves to latitude ±i once a day: the dipole field then
   // has a radial part 2 B0 sin(lat) and an along-track part B0 sin i cos u.
   s.orbit.elements.i_rad = rad(2.0);

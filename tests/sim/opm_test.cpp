@@ -55,8 +55,10 @@ TEST(Opm, ShippedMessagesLoadAndBothFormsAgree) {
   EXPECT_NEAR(deg(el.i_rad), 1.882149813, 1e-8);
   EXPECT_NEAR(deg(el.raan_rad), 232.403498496, 1e-8);
   const OrbitElements of_date = OpmToOrbitParams(k).elements;
+  // (The mean equator of 23:58:43, not of 22:59:41: an hour of precession, 0.002″ of the
+  // pole, moves the node of a 2° orbit by 0.002″ / sin 2° = 0.06″.)
   EXPECT_NEAR(deg(of_date.i_rad), 2.0, 1e-6);
-  EXPECT_NEAR(deg(of_date.raan_rad), 235.28, 1e-6);
+  EXPECT_NEAR(deg(of_date.raan_rad), 235.28, 5e-5);
   EXPECT_NEAR(deg(of_date.argp_rad), 23.05, 1e-3);  // e = 7e-5: ω is soft
   // The slot: sub-satellite longitude at the epoch, ≈ 116° E (ITRS, IAU 2006/2000A).
   const Eigen::Vector3d r =
