@@ -3,6 +3,7 @@
 #include "console/console_controller.hpp"
 
 #include <algorithm>
+#include <csignal>
 #include <cmath>
 
 #include "console/chart_view.hpp"
@@ -103,6 +104,7 @@ void ConsoleController::Message(const std::string& text, bool error) {
 int ConsoleController::Finish(double wall_s, int signal) {
   if (finished_) return finished_code_;
   finished_ = true;
+  if (signal == 0 && quit_now_) signal = SIGINT;
   nlohmann::ordered_json extra = engine_ != nullptr ? engine_->Summary() : nlohmann::ordered_json::object();
   extra["console"] = {{"operator_inputs", session_->operator_inputs().size()}, {"warp_at_exit", ui_.warp}};
   if (options_.branch != nullptr) extra["branch"] = scripting::BranchSummary(*options_.branch);  // issue 11
@@ -217,6 +219,7 @@ HandlerResult ConsoleController::HandleKey(int k) {
   if (ActionFor(k, false) == Action::kRepaint) return kResize;
   if (ActionFor(k, false) == Action::kQuitNow) {
     quit_ = true;
+    quit_now_ = true;  // Ctrl-C as a key (raw mode): the same verdict as SIGINT
     return kQuit;
   }
   if (dialog_ != DialogKind::kNone) return HandleDialogKey(k);

@@ -155,6 +155,7 @@ class ConsoleController {
   bool dirty_ = true;
   bool finished_ = false;
   int finished_code_ = 0;  // the verdict's exit code (Finish)
+  bool quit_now_ = false;  // Ctrl-C read as a key: "interrupted" by SIGINT, as the signal would
   Clock::time_point last_advance_{}, next_frame_{};
   Clock::time_point session_wall0_{};  // when this session (or branch) started
   size_t events_seen_ = 0;

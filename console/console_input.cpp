@@ -159,7 +159,13 @@ void ConsoleController::SubmitLine(const std::string& line, bool from_line) {
 
 void ConsoleController::RunOperatorLine(const std::string& line, bool from_line) {
   if (ui_.instructor && control::IsInstructorLine(line)) return RunInstructorLine(line, from_line);  // issue 11
+  const size_t inputs = session_->operator_inputs().size();
   const control::OperatorResult r = control::ExecuteOperatorLine(*session_, line, engine_.get());
+  // Issue 28: every input the operator typed is in operator.txt and the journal's inputs; one
+  // that did not run (it did not parse) as a comment, which a replay reads and skips.
+  if (!r.ok && session_->operator_inputs().size() == inputs) {
+    session_->RecordOperatorInput(control::NotRunComment(line, r.message));
+  }
   if (r.ok) {
     if (from_line) {
       line_.AddHistory(line);

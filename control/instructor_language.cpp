@@ -137,7 +137,7 @@ OperatorResult ExecuteInstructorLine(Session& session, const std::string& line) 
       return {true, fmt::format("fault #{} cleared", static_cast<int>(id))};
     }
     const sim::FaultSpec f = ParseFaultLine(line, session.time());
-    if (const std::string conflict = session.FaultConflict(f); !conflict.empty()) return {false, conflict};  // issue 28
+    if (const std::string conflict = FaultConflict(session, f); !conflict.empty()) return {false, conflict};  // issue 28
     session.RecordInstructorInput(line);  // first: InjectFault flushes the journal
     const int id = session.InjectFault(f, "instructor");
     const sim::FaultStatus& st = session.faults()[static_cast<std::size_t>(id - 1)];

@@ -31,6 +31,9 @@ bool IsInstructorLine(const std::string& line);
 // The spec of a `fault KIND ...` line at `now`. Throws std::invalid_argument naming what
 // is wrong ("fault pivot drift: rate must be a number in deg/s, got 'x'").
 sim::FaultSpec ParseFaultLine(const std::string& line, double now);
+// Why `spec` would be refused by Session::InjectFault (issue 28: it repeats a fault not
+// cleared over the same time, which would be one fault logged as two); empty when it would not.
+std::string FaultConflict(const Session& session, const sim::FaultSpec& spec);
 // Runs a `fault ...` line on the session (inject, clear, list).
 OperatorResult ExecuteInstructorLine(Session& session, const std::string& line);
 std::string InstructorLanguageHelp();

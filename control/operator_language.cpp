@@ -336,9 +336,6 @@ OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, Pr
       throw std::invalid_argument("no procedure is running");
     }
   } catch (const std::invalid_argument& e) {
-    // Issue 28: every input is in operator.txt and the journal's inputs, a line that did not
-    // run as a comment (a replay reads it and does nothing, as the session did).
-    session.RecordOperatorInput(NotRunComment(line, e.what()));
     return {false, e.what()};
   }
   session.RecordOperatorInput(line);

@@ -45,12 +45,12 @@ struct OperatorResult {
   std::string message;
 };
 
-// Issue 28: how an input that did not run is recorded (operator.txt, the journal's inputs):
-// "# not run: LINE  (REASON)", a comment the operator language reads and does nothing with.
+// Issue 28: how the console records an input that did not run (operator.txt, the journal's
+// inputs): "# not run: LINE  (REASON)", a comment the operator language reads (a line whose
+// first non-blank is '#') and does nothing with, so a replay runs what the session ran.
 std::string NotRunComment(const std::string& line, const std::string& reason);
 // Runs one line at the session's current time. Parse errors change nothing and return
-// ok = false with the reason (the line is recorded as its NotRunComment); lines that reach
-// the session are recorded for replay as typed.
+// ok = false with the reason; lines that reach the session are recorded for replay.
 OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, ProcedureControl* procedures);
 // Throws std::invalid_argument with the reason if the line does not parse (no effect).
 void ValidateOperatorLine(const std::string& line);

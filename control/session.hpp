@@ -153,9 +153,6 @@ class Session {
   // Schedules a fault (spec.at_s before now: now). Throws std::invalid_argument. Recorded in
   // the instructor's record (journal, summary "instructor"), never in the operator's log.
   int InjectFault(const sim::FaultSpec& spec, const std::string& origin);
-  // Why `spec` would be refused (issue 28: it repeats a fault not cleared over the same
-  // time); empty when it would not.
-  std::string FaultConflict(const sim::FaultSpec& spec) const;
   bool ClearFault(int id);
   const std::vector<sim::FaultStatus>& faults() const { return sim_.faults().statuses(); }
   const std::vector<sim::FaultEvent>& fault_events() const { return sim_.faults().events(); }

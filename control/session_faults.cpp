@@ -8,19 +8,20 @@
 
 #include <fmt/format.h>
 
+#include "control/instructor_language.hpp"
 #include "control/journal.hpp"
 #include "control/session.hpp"
 #include "util/time_grammar.hpp"
 
 namespace tiltops::control {
 
-std::string Session::FaultConflict(const sim::FaultSpec& spec) const {
+std::string FaultConflict(const Session& session, const sim::FaultSpec& spec) {
   // Issue 28: the same fault twice over the same time would be one fault logged as two (and
   // clearing one would not end it): refused, naming the one already there.
-  const double start = std::max(spec.at_s, t_);
+  const double start = std::max(spec.at_s, session.time());
   const double end = spec.open_ended() ? std::numeric_limits<double>::infinity() : start + spec.duration_s;
   const std::string text = sim::DescribeFault(spec);
-  for (const sim::FaultStatus& f : faults()) {
+  for (const sim::FaultStatus& f : session.faults()) {
     if (f.cleared || f.text != text || !(start < f.end && f.start < end)) continue;
     const auto clock = [](double t) { return std::isfinite(t) ? util::FormatClock(t) : std::string("open end"); };
     return fmt::format("fault {} from {} to {} repeats fault #{} ({} to {}), which covers that time already (fault "
@@ -31,7 +32,7 @@ std::string Session::FaultConflict(const sim::FaultSpec& spec) const {
 }
 
 int Session::InjectFault(const sim::FaultSpec& spec, const std::string& origin) {
-  if (const std::string conflict = FaultConflict(spec); !conflict.empty()) throw std::invalid_argument(conflict);
+  if (const std::string conflict = FaultConflict(*this, spec); !conflict.empty()) throw std::invalid_argument(conflict);
   const int id = sim_.InjectFault(spec, origin);
   // The instructor's record only (the journal's faults tables, summary "instructor"): the
   // operator's event log never hears of a fault.

@@ -121,7 +121,9 @@ TEST(ConsoleConsistency, AMistypedLineClosesWithTheErrorAndUpBringsItBack) {
   c.HandleKey(':');
   c.HandleKey(key::kUp);
   EXPECT_EQ(c.line().text(), "pivto step 1");
-  EXPECT_TRUE(c.session().operator_inputs().empty());
+  // Issue 28: recorded as the input it was, a comment that runs nothing.
+  ASSERT_EQ(c.session().operator_inputs().size(), 1u);
+  EXPECT_EQ(c.session().operator_inputs()[0].second.rfind("# not run: pivto step 1  (unknown command 'pivto'", 0), 0u);
   // A console word with a bad argument too.
   c.HandleKey(key::kEscape);
   Type(c, ":warp fast\n");

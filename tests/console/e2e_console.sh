@@ -325,6 +325,14 @@ for f in telemetry.csv events.csv commands.csv operator.txt summary.json; do
 done
 grep -qE '^[0-9]+,pivot_step,operator,operator,executed,' "$RUN/commands.csv" || fail "commands.csv lacks the operator's step"
 pass "quit: asked first, terminal restored, run folder written"
+# Issue 28: the journal's inputs hold what operator.txt holds, the mistyped line included.
+if command -v sqlite3 >/dev/null; then
+  [[ $(sqlite3 "$RUN/session.db" "SELECT count(*) FROM inputs") == $(grep -cvE '^#|^$' "$RUN/operator.txt") ]] ||
+    fail "the journal's inputs and operator.txt differ"
+  [[ $(sqlite3 "$RUN/session.db" "SELECT count(*) FROM inputs WHERE line LIKE '# not run: pivto step 1%'") == 1 ]] ||
+    fail "the journal's inputs lack the mistyped line"
+  pass "operator.txt and the journal's inputs both hold every input, the mistyped one as a comment"
+fi
 
 # --- 6. replay headless from operator.txt: byte-identical telemetry ---------------------------
 DUR=$(json_number "$RUN/summary.json" duration_s)
@@ -350,6 +358,8 @@ wait_for 'STTY:' 15
 capture | grep -q 'TILTOPS_EXIT=130' || fail "Ctrl-C: exit status is not 130"
 capture | grep -qE 'STTY: icanon echo' || fail "Ctrl-C: the terminal is not restored"
 [[ -s $RUN2/summary.json && -s $RUN2/commands.csv ]] || fail "Ctrl-C: the run folder is incomplete"
+grep -qE '"result": "interrupted"' "$RUN2/summary.json" && grep -qE '"exit_code": 130' "$RUN2/summary.json" &&
+  grep -qE '"interrupted": "SIGINT"' "$RUN2/summary.json" || fail "Ctrl-C: summary.json does not say interrupted, 130"
 [[ $(lines_of "$RUN2/operator.txt") -eq 4 ]] || fail "Ctrl-C: operator.txt should hold 4 inputs"
 DUR2=$(json_number "$RUN2/summary.json" duration_s)
 "$BIN" run --scenario koreasat_i2 --operator "$RUN2/operator.txt" --duration "$DUR2" --out "$WORK/replay2" --quiet ||

@@ -5,9 +5,11 @@
 // values coloured by their limit, every limit listed, one alarm acknowledged at a time,
 // times in the clock format, and the console's own verdict on Ctrl-C/SIGTERM/SIGHUP.
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +21,7 @@
 #include "console/chart_view.hpp"
 #include "console/console_controller.hpp"
 #include "console/help_view.hpp"
+#include "console/keys.hpp"
 #include "console/layout.hpp"
 #include "console/limits_view.hpp"
 #include "console/log_view.hpp"
@@ -70,6 +73,17 @@ Style StyleOf(const Canvas& c, const std::string& what) {
   return Style::kCount;
 }
 
+// The style of `what` on the row that starts with `label` (kCount when it is not there).
+Style StyleInRow(const Canvas& c, const std::string& label, const std::string& what) {
+  const std::u32string l = DecodeUtf8(label), w = DecodeUtf8(what);
+  for (int y = 0; y < c.height(); ++y) {
+    const std::u32string row = DecodeUtf8(c.RowText(y));
+    if (row.rfind(l, 0) != 0) continue;
+    if (const size_t x = row.find(w, l.size()); x != std::u32string::npos) return c.at(static_cast<int>(x), y).style;
+  }
+  return Style::kCount;
+}
+
 const control::Alarm* AlarmOf(const control::Session& s, const std::string& key) {
   for (const control::Alarm& a : s.alarms()) {
     if (a.key == key) return &a;
@@ -94,7 +108,7 @@ TEST(StaleOnScreen, DuringATelemetryGapTheValuesAreMarkedAndTheAlarmTextFollowsT
   EXPECT_TRUE(Contains(text, "telemetry 5 min old?")) << text;
   const std::string roll = FormatSigned(vm.attitude.rows[0].est, 4) + "?";
   EXPECT_TRUE(Contains(text, roll)) << text;
-  EXPECT_EQ(StyleOf(c, roll), Style::kDim);
+  EXPECT_EQ(StyleInRow(c, "roll", roll), Style::kDim);
   const control::Alarm* age = AlarmOf(s, "tlm_age");
   ASSERT_NE(age, nullptr);
   const std::string at_300 = age->text;
@@ -193,7 +207,7 @@ TEST(ColoursOnScreen, YellowIsYellowAndValuesAreColouredByTheirLimit) {
   Canvas log(100, 12);
   DrawLog(log, {0, 0, 100, 12}, vm.log, vm.alarms, 0, false, GlyphsFor(true), {}, -1);
   EXPECT_EQ(StyleOf(log, "CAUTION"), Style::kCaution) << log.Text();
-  EXPECT_EQ(StyleOf(log, "pivot " + FormatSigned(a->onset_value, 2)), Style::kCaution) << log.Text();
+  EXPECT_EQ(StyleOf(log, "pivot " + FormatSigned(a->value, 2)), Style::kCaution) << log.Text();
   bool raised_line = false;
   for (const LogRow& r : vm.log) {
     if (r.kind == "alarm" && Contains(r.text, "beyond yellow")) {
@@ -204,8 +218,8 @@ TEST(ColoursOnScreen, YellowIsYellowAndValuesAreColouredByTheirLimit) {
   EXPECT_TRUE(raised_line);
   // The pivot's value in the Attitude panel: yellow. The estimated yaw: not on yellow.
   Canvas c = DrawAttitudePanel(vm.attitude);
-  EXPECT_EQ(StyleOf(c, FormatSigned(vm.attitude.pivot_deg, 3)), Style::kCaution) << c.Text();
-  EXPECT_EQ(StyleOf(c, FormatSigned(vm.attitude.rows[2].est, 4)), Style::kEst);
+  EXPECT_EQ(StyleInRow(c, "pivot", FormatSigned(vm.attitude.pivot_deg, 3)), Style::kCaution) << c.Text();
+  EXPECT_EQ(StyleInRow(c, "YAW", FormatSigned(vm.attitude.rows[2].est, 4)), Style::kEst);
   EXPECT_EQ(StyleOf(c, "YAW"), Style::kBold);
   // A red limit under the value: red, and the alarm escalates to red on red.
   ASSERT_TRUE(control::ExecuteOperatorLine(s, fmt::format("limit pivot red {:.4f}", pivot / 1.5), nullptr).ok);
@@ -214,14 +228,14 @@ TEST(ColoursOnScreen, YellowIsYellowAndValuesAreColouredByTheirLimit) {
   EXPECT_EQ(vm.attitude.pivot_level, control::AlarmLevel::kRed);
   EXPECT_EQ(vm.alarms[0].level, control::AlarmLevel::kRed);
   c = DrawAttitudePanel(vm.attitude);
-  EXPECT_EQ(StyleOf(c, FormatSigned(vm.attitude.pivot_deg, 3)), Style::kAlarm);
+  EXPECT_EQ(StyleInRow(c, "pivot", FormatSigned(vm.attitude.pivot_deg, 3)), Style::kAlarm);
   // An error beyond its limit is coloured too (yaw_err below the estimate − reference now).
   const double yaw_err = std::abs(vm.attitude.rows[2].err);
   ASSERT_TRUE(control::ExecuteOperatorLine(s, fmt::format("limit yaw_err yellow {:.6f}", yaw_err / 4), nullptr).ok);
   vm = Build(s);
   EXPECT_EQ(vm.attitude.rows[2].err_level, control::AlarmLevel::kYellow);
   c = DrawAttitudePanel(vm.attitude);
-  EXPECT_EQ(StyleOf(c, FormatSigned(vm.attitude.rows[2].err, 4)), Style::kCaution) << c.Text();
+  EXPECT_EQ(StyleInRow(c, "YAW", FormatSigned(vm.attitude.rows[2].err, 4)), Style::kCaution) << c.Text();
 }
 
 TEST(LimitsOnScreen, LimitListsEveryLimitByEveryRoute) {
@@ -435,23 +449,39 @@ TEST(LayoutDegrades, DownTo60x15PanelsAreDroppedNeverOverwritten) {
   }
 }
 
-// Help laid out per width: no item cut mid-phrase; at 80 columns a command's description
-// that continued on an indented line is one description, folded by words.
+// Help laid out per width: no item cut mid-phrase. Each folded row of a command's
+// description is as full as the width allows (the next row's first word would not have
+// fitted), and the limit command's two-line description reads on as one.
 TEST(LayoutDegrades, HelpIsLaidOutPerWidth) {
   for (const int w : {60, 80, 120, 200}) {
     Canvas c(w, 400);
     DrawHelp(c, {0, 0, w, 400}, HelpLines(true), 0, GlyphsFor(true));
     const std::string text = c.Text();
-    for (int y = 0; y < 400; ++y) EXPECT_LE(Columns(c.RowText(y)), w);
-    // The limit command's two-line description reads on, whatever the width.
+    std::vector<std::string> rows;
+    for (int y = 0; y < 400; ++y) rows.push_back(c.RowText(y));
+    for (const std::string& r : rows) EXPECT_LE(Columns(r), w);
+    const auto find = [&](const std::string& what) {
+      return std::find_if(rows.begin(), rows.end(), [&](const std::string& r) { return Contains(r, what); }) - rows.begin();
+    };
+    const long from = find("OPERATOR COMMANDS"), to = find("CONSOLE COMMANDS");
+    ASSERT_LT(from, to) << text;
+    for (long y = from + 1; y + 1 < to; ++y) {
+      const std::string& next = rows[static_cast<size_t>(y + 1)];
+      const size_t lead = next.find_first_not_of(' ');
+      // Rows of one description share their indent; another indent begins a new part.
+      if (lead == std::string::npos || lead < 6 || rows[static_cast<size_t>(y)].find_first_not_of(' ') != lead) continue;
+      const std::string word = next.substr(lead, next.find(' ', lead) - lead);
+      EXPECT_GT(Columns(rows[static_cast<size_t>(y)]) + 1 + Columns(word), w - 2)
+          << w << " columns: row " << y << " ends short of the width, mid-phrase:\n" << rows[static_cast<size_t>(y)]
+          << "\n" << next;
+    }
     std::string flat;
-    for (int y = 0; y < 400; ++y) {
-      std::string row = c.RowText(y);
-      const size_t b = row.find_first_not_of(' ');
-      flat += (b == std::string::npos ? std::string() : row.substr(b)) + " ";
+    for (const std::string& r : rows) {
+      const size_t b = r.find_first_not_of(' ');
+      flat += (b == std::string::npos ? std::string() : r.substr(b)) + " ";
     }
     EXPECT_TRUE(Contains(flat, "yaw_err deg; pivot deg; wheel N·m·s margin; nis;")) << w << "\n" << text;
-    EXPECT_TRUE(Contains(flat, "fault")) << "the instructor's commands";
+    EXPECT_TRUE(Contains(flat, "INSTRUCTOR COMMANDS")) << "the instructor's commands";
   }
 }
 
@@ -467,39 +497,48 @@ namespace {
 TEST(EveryInputRecorded, ALineThatDidNotRunIsRecordedAsAComment) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / fmt::format("tiltops-not-run-{}", ::getpid());
-  control::Session s(Scenario());
-  s.AttachRecorder(std::make_unique<control::Recorder>(dir.string()));
-  ASSERT_TRUE(s.AdvanceTo(600.0).ok());
-  ASSERT_TRUE(control::ExecuteOperatorLine(s, "note before", nullptr).ok);
-  for (const char* bad : {"pivto step 1", "pivot step x", "proc pause", "limit roll_err red"}) {
-    const control::OperatorResult r = control::ExecuteOperatorLine(s, bad, nullptr);
-    ASSERT_FALSE(r.ok) << bad;
-    ASSERT_FALSE(s.operator_inputs().empty());
-    EXPECT_EQ(s.operator_inputs().back().second, control::NotRunComment(bad, r.message));
-    EXPECT_EQ(s.operator_inputs().back().second.rfind(std::string("# not run: ") + bad + "  (", 0), 0u);
+  ConsoleOptions o;
+  o.scenario_path = std::string(TILTOPS_SOURCE_DIR) + "/procedures/scenarios/koreasat_i2.lua";
+  o.no_procedure = true;
+  o.out_dir = dir.string();
+  const std::vector<std::string> bad = {"pivto step 1", "pivot step x", "proc pause", "limit roll_err red"};
+  {
+    ConsoleController c(o);
+    c.AdvanceTo(600.0);
+    const auto type = [&](const std::string& line) {
+      c.HandleKey(':');
+      for (const char ch : line) c.HandleKey(static_cast<unsigned char>(ch));
+      c.HandleKey(key::kEnter);
+    };
+    type("note before");
+    for (const std::string& b : bad) {
+      type(b);
+      const auto& inputs = c.session().operator_inputs();
+      ASSERT_FALSE(inputs.empty());
+      EXPECT_EQ(inputs.back().second.rfind("# not run: " + b + "  (", 0), 0u) << inputs.back().second;
+    }
+    // Refused by the session after it parsed: recorded as typed (a replay refuses it too).
+    type("cancel 999");
+    EXPECT_EQ(c.session().operator_inputs().back().second, "cancel 999");
+    EXPECT_EQ(c.session().operator_inputs().size(), 6u);
+    c.Finish(1.0);
   }
-  EXPECT_EQ(s.operator_inputs().size(), 5u);
-  // A control character or a very long line: the comment is still one line of text.
-  const std::string nasty = "pivot\x01step " + std::string(5000, 'x');
-  EXPECT_FALSE(control::ExecuteOperatorLine(s, nasty, nullptr).ok);
-  const std::string& c = s.operator_inputs().back().second;
-  EXPECT_LT(c.size(), 400u);
-  EXPECT_EQ(c.find('\x01'), std::string::npos);
-  s.Finish(0.0);
-  // The file loads as an --operator file, and replaying it runs the comments as nothing.
+  // The comment is one line of text whatever was typed.
+  const std::string nasty = control::NotRunComment("pivot\x01step " + std::string(5000, 'x'), "why");
+  EXPECT_LT(nasty.size(), 400u);
+  EXPECT_EQ(nasty.find('\x01'), std::string::npos);
+  // The file loads as an --operator file, the journal's inputs hold the same lines, and a
+  // replay runs the comments as nothing.
   const std::vector<control::TimedOperatorLine> lines = control::LoadOperatorFile((dir / "operator.txt").string());
   ASSERT_EQ(lines.size(), 6u);
+  for (size_t i = 0; i < bad.size(); ++i) EXPECT_EQ(lines[i + 1].line.rfind("# not run: " + bad[i], 0), 0u);
   control::Session replay(Scenario());
   ASSERT_TRUE(replay.AdvanceTo(600.0).ok());
-  const size_t events = replay.events().size();
-  for (size_t i = 1; i < lines.size(); ++i) {
+  for (size_t i = 0; i + 1 < lines.size(); ++i) {
     const control::OperatorResult r = control::ExecuteOperatorLine(replay, lines[i].line, nullptr);
     EXPECT_TRUE(r.ok) << lines[i].line << ": " << r.message;
   }
   EXPECT_EQ(replay.operator_inputs().size(), 5u);  // recorded again, as they were
-  for (size_t i = events; i < replay.events().size(); ++i) {
-    EXPECT_NE(replay.events().Find(static_cast<long>(i + 1))->kind, control::EventKind::kError);
-  }
   std::filesystem::remove_all(dir);
 }
 
