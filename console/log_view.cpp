@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <fmt/format.h>
+
 #include "console/panel_view.hpp"
 #include "console/schedule_view.hpp"
 

@@ -68,7 +68,9 @@ PanelMetrics DrawScreen(Canvas& c, const Layout& L, const ViewModel& vm, const U
         DrawProcedure(c, r, vm.procedure, scroll, focused, g, tabs);
         m.visible[idx(p)] = std::max(1, r.h - 2);
         break;
-      case Panel::kService: DrawService(c, r, vm.service, focused, g, tabs); break;  // issue 14
+      case Panel::kService:  // issue 14; issue 28: stale with the attitude's frame
+        DrawService(c, r, vm.service, focused, g, tabs, vm.attitude.stale ? vm.attitude.frame_age_s : 0.0);
+        break;
       case Panel::kSchedule: break;
     }
   };

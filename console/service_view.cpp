@@ -134,13 +134,22 @@ std::vector<Line> WideLines(const ServicePanelModel& m, int width, const Glyphs&
 }  // namespace
 
 void DrawService(Canvas& canvas, const Rect& r, const ServicePanelModel& m, bool focused, const Glyphs& g,
-                 const std::string& tabs) {
+                 const std::string& tabs, double stale_age_s) {
   if (r.empty()) return;
-  const std::string extra = m.show_truth ? "TRUTH (instructor)" : "from the estimate";
+  const bool stale = stale_age_s > 0.0 && m.have_frame;
+  std::string extra = m.show_truth ? "TRUTH (instructor)" : "from the estimate";
+  if (stale) extra = "telemetry " + FormatAge(stale_age_s) + " old?";
   DrawPanelTitle(canvas, r, tabs.empty() ? "Service" : tabs, focused, g, extra,
-                 m.show_truth ? Style::kTruth : Style::kDim);
+                 stale ? Style::kCaution : m.show_truth ? Style::kTruth : Style::kDim);
   const bool wide = r.w >= 70;
-  const std::vector<Line> lines = wide ? WideLines(m, r.w, g) : ColumnLines(m, r.w, g);
+  std::vector<Line> lines = wide ? WideLines(m, r.w, g) : ColumnLines(m, r.w, g);
+  if (stale) {  // older than its frame: every value dim (the title says how old)
+    for (Line& l : lines) {
+      for (Piece& p : l) {
+        if (p.style != Style::kBold) p.style = Style::kDim;
+      }
+    }
+  }
   for (size_t i = 0; i < lines.size() && r.y + 1 + static_cast<int>(i) < r.bottom(); ++i) {
     DrawLine(canvas, r.x + 1, r.y + 1 + static_cast<int>(i), r.right(), lines[i]);
   }

@@ -19,8 +19,10 @@ namespace tiltops::console {
 
 // tabs: the narrow layout's tab line ("History Log Procedure [Service]"), empty for a panel
 // of its own.
+// stale_age_s > 0: the values are that old (a telemetry gap): dim, "?" and the age in the
+// title (issue 28).
 void DrawService(Canvas& canvas, const Rect& r, const ServicePanelModel& m, bool focused, const Glyphs& g,
-                 const std::string& tabs = {});
+                 const std::string& tabs = {}, double stale_age_s = 0.0);
 // Everything the panel knows, one fact a line (the Enter key's record dialog).
 std::string ServiceRecordText(const ServicePanelModel& m);
 

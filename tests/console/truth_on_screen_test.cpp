@@ -26,6 +26,7 @@
 #include "console/limits_view.hpp"
 #include "console/log_view.hpp"
 #include "console/screen_view.hpp"
+#include "console/service_view.hpp"
 #include "console/view_model.hpp"
 #include "control/instructor_language.hpp"
 #include "control/limits_table.hpp"
@@ -109,6 +110,14 @@ TEST(StaleOnScreen, DuringATelemetryGapTheValuesAreMarkedAndTheAlarmTextFollowsT
   const std::string roll = FormatSigned(vm.attitude.rows[0].est, 4) + "?";
   EXPECT_TRUE(Contains(text, roll)) << text;
   EXPECT_EQ(StyleInRow(c, "roll", roll), Style::kDim);
+  // The Service panel's values are the same frame's: marked the same way on the screen.
+  Canvas screen(200, 60);
+  {
+    const Layout l = ComputeLayout(200, 60, false);
+    DrawScreen(screen, l, vm, UiState{}, {});
+  }
+  EXPECT_TRUE(Contains(screen.Text(), "Service ─ telemetry 5 min old?")) << screen.Text();
+  EXPECT_EQ(StyleOf(screen, fmt::format("{:.1f} km", vm.service.est.beam_error_km)), Style::kDim);
   const control::Alarm* age = AlarmOf(s, "tlm_age");
   ASSERT_NE(age, nullptr);
   const std::string at_300 = age->text;
@@ -204,10 +213,10 @@ TEST(ColoursOnScreen, YellowIsYellowAndValuesAreColouredByTheirLimit) {
   EXPECT_EQ(vm.alarms[0].level, control::AlarmLevel::kYellow);
   EXPECT_EQ(vm.attitude.pivot_level, control::AlarmLevel::kYellow);
   // The board: yellow on yellow, and so is the log's line of its raising.
-  Canvas log(100, 12);
-  DrawLog(log, {0, 0, 100, 12}, vm.log, vm.alarms, 0, false, GlyphsFor(true), {}, -1);
-  EXPECT_EQ(StyleOf(log, "CAUTION"), Style::kCaution) << log.Text();
-  EXPECT_EQ(StyleOf(log, "pivot " + FormatSigned(a->value, 2)), Style::kCaution) << log.Text();
+  Canvas log_canvas(100, 12);
+  DrawLog(log_canvas, {0, 0, 100, 12}, vm.log, vm.alarms, 0, false, GlyphsFor(true), {}, -1);
+  EXPECT_EQ(StyleOf(log_canvas, "CAUTION"), Style::kCaution) << log_canvas.Text();
+  EXPECT_EQ(StyleOf(log_canvas, "pivot " + FormatSigned(a->value, 2)), Style::kCaution) << log_canvas.Text();
   bool raised_line = false;
   for (const LogRow& r : vm.log) {
     if (r.kind == "alarm" && Contains(r.text, "beyond yellow")) {

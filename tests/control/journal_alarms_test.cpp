@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 #include <fmt/format.h>
 
+#include <unistd.h>
+
+#include <cmath>
 #include <filesystem>
 #include <string>
 
