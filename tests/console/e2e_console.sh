@@ -204,7 +204,7 @@ check_overwrites() {
     grep -qE ' 2[0-9]{3}-[0-9]{2}-[0-9]{2} [0-9]{2}:[0-9]{2}:[0-9]{2}Z  T\+' <<<"$first" || fail "${w}x${h}: the UTC clock is cut: $first"
   fi
   if grep -q 'rows 1-0' <<<"$a"; then fail "${w}x${h}: the schedule says rows 1-0"; fi
-  grep -qE '(─ Log|Log\]|\[Log)' <<<"$a" || fail "${w}x${h}: no log panel or tab"
+  grep -qE '(─ Log ─|\[Log\]|─ .*\]? Log( |\[))' <<<"$a" || fail "${w}x${h}: no log panel or tab"
   # The lower panels' title lines run to the right edge and end in the rule's last dash
   # (console/panel_view.cpp keeps it): text drawn over one would not.
   local l n=0
