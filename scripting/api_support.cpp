@@ -55,9 +55,10 @@ double TimeArg(lua_State* L, int idx, const char* what) {
   const int type = lua_type(L, idx);
   if (type == LUA_TNUMBER) {
     const double t = lua_tonumber(L, idx);
-    // The time grammar's range, as for the text form (no C++ object lives here: luaL_error jumps).
-    if (!std::isfinite(t) || t < 0.0 || t > util::kMaxDuration_s) {
-      luaL_error(L, "%s: time must be in [0, 3650 d] (seconds since the run start), got %f", what, t);
+    // Within the time grammar's span of the run start (before it too: ref(t) of a past time
+    // has a meaning). No C++ object lives here: luaL_error jumps.
+    if (!std::isfinite(t) || std::abs(t) > util::kMaxDuration_s) {
+      luaL_error(L, "%s: time must be finite and within ±3650 d (±315360000 s) of the run start, got %f", what, t);
     }
     return t;
   }
