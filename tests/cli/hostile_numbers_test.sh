@@ -141,6 +141,10 @@ for c in "leo|orbit.a_km must be in \[41164, 43164\] km" "below|orbit.a_km must 
 done
 printf 'return {\n  extends = "%s",\n  orbit = { opm = "%s", i_deg = 2 },\n}\n' "$src/procedures/scenarios/koreasat_i2.lua" "$src/procedures/orbits/koreasat_116e.opm" >"$work/both.lua"
 refused "orbit = { opm = ..., i_deg = ... }" "orbit\.i_deg must be absent when orbit\.opm is given" "$bin" run --scenario "$work/both.lua" --duration 60 --out "$work/run"
+# Another satellite's orbit (a GEO at another longitude): the scenario's slot holds on --opm and orbit update.
+refused "run --opm of an orbit off the slot" "the orbit must keep the slot orbit\.slot_lon_deg = 116\.0000" "$bin" run --duration 60 --opm "$src/procedures/orbits/example_geo.opm" --out "$work/run"
+printf '00:00:10 orbit update %s\n' "$src/procedures/orbits/example_geo.opm" >"$work/upd_slot.txt"
+refused "orbit update of an orbit off the slot" "the orbit must keep the slot" "$bin" run --duration 60 --strict-operator --operator "$work/upd_slot.txt" --out "$work/upd_slot"
 # --opm keeps the scenario's orbit model: a secular scenario's run still has the drifting orbit's columns.
 accepted "run --opm on a secular scenario" "$bin" run --scenario koreasat_secular --opm "$src/procedures/orbits/koreasat_116e.opm" --duration 60 --quiet --no-journal --out "$work/sec"
 head -1 "$work/sec/telemetry.csv" 2>/dev/null | grep -q "i_deg" && ok "--opm keeps orbit.model = secular" || bad "--opm keeps orbit.model = secular" "$(head -1 "$work/sec/telemetry.csv" 2>&1)"
