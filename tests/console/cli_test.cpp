@@ -49,7 +49,7 @@ TEST(Cli, HelpAndVersion) {
 TEST(Cli, DurationsUseTheOneGrammar) {
   const Result absurd = Cli({"run", "--duration", "1e300d", "--out", "unused"});
   EXPECT_EQ(absurd.code, 2);
-  EXPECT_EQ(absurd.err, "tiltops run: " + util::DurationError("1e300d", "it is longer than 3650 days") + "\n");
+  EXPECT_EQ(absurd.err, "tiltops run: --duration: " + util::DurationError("1e300d", "it is longer than 3650 days") + "\n");
   const Result negative = Cli({"run", "--duration=-1h"});
   EXPECT_EQ(negative.code, 2);
   EXPECT_THAT(negative.err, HasSubstr("it is negative"));
