@@ -42,8 +42,6 @@ std::vector<std::string> Keywords(const std::vector<std::string>& before, bool i
     std::vector<std::string> all = control::OperatorCommandWords();
     for (const std::string& w : ConsoleCommandWords()) all.push_back(w);
     if (instructor) all.emplace_back("fault");  // the instructor language (control/instructor_language.hpp)
-    std::sort(all.begin(), all.end());
-    all.erase(std::unique(all.begin(), all.end()), all.end());
     return all;
   }
   if (instructor && before[0] == "fault") {

@@ -130,7 +130,9 @@ std::map<Action, Expectation> Expectations() {
                             case key::kDown: EXPECT_EQ(s, 3); break;
                             case key::kPageUp: EXPECT_EQ(s, 0); break;
                             case key::kPageDown: EXPECT_GT(s, 3); break;
+                            case 'g':
                             case key::kHome: EXPECT_EQ(s, 0); break;
+                            case 'G':
                             case key::kEnd: EXPECT_EQ(s, c.metrics().rows[0] - c.metrics().visible[0]); break;
                             default: ADD_FAILURE() << "unexpected scroll key " << key;
                           }
@@ -181,6 +183,8 @@ std::map<Action, Expectation> Expectations() {
                                   [](ConsoleController& c, int, HandlerResult) {
                                     EXPECT_FALSE(c.ui().show_instructor) << "shown by default, the key hides it";
                                   }};
+  e[Action::kLimits] = {{"Limits view", "every limit"}, false, false, nullptr,  // issue 28
+                        [](ConsoleController& c, int, HandlerResult) { EXPECT_TRUE(c.limits_open()); }};
   e[Action::kHelp] = {{"this help"}, false, false, nullptr, [](ConsoleController& c, int, HandlerResult) {
                         EXPECT_TRUE(c.help_open());
                       }};

@@ -146,8 +146,7 @@ TEST(ServiceFileTest, ThePanelsLossesAndXpdAreTheFramesTelemetryCsvColumns) {
   EXPECT_NEAR(m.est.xpd_dB, std::min(99.0, -20.0 * std::log10(std::abs(std::tan(m.est.pol_error_deg * std::numbers::pi / 180.0)))),
               1e-6);
   // And the screen shows them, the truth's beside the estimate's for the instructor.
-  ui.lower_tab = Panel::kService;
-  const std::string text = Render(s, ui, 80, 24);
+  const std::string text = Render(s, ui, 200, 60);  // the Service column, with the truth's losses
   EXPECT_TRUE(Contains(text, fmt::format("XPD {:.1f} dB", m.est.xpd_dB))) << text;
   EXPECT_TRUE(Contains(text, fmt::format("truth {:.3f} dB  XPD {:.1f} dB", m.truth.pol_loss_dB, m.truth.xpd_dB)))
       << text;
@@ -298,7 +297,7 @@ TEST(ServiceLimitTest, AValueBeyondItsLimitIsColouredAsTheAttitudeLimitsAre) {
   const std::string text = Render(s, ui, 200, 50, &c);
   const auto [x, y] = Find(c, fmt::format("{:.3f} dB", m.est.eirp_loss_dB));
   ASSERT_GE(x, 0) << text;
-  EXPECT_EQ(c.at(x, y).style, Style::kWarn);
+  EXPECT_EQ(c.at(x, y).style, Style::kCaution);  // yellow as the alarm board draws yellow (issue 28)
   const auto [bx, by] = Find(c, fmt::format("{:.1f} km", m.est.beam_error_km));
   ASSERT_GE(bx, 0);
   EXPECT_EQ(c.at(bx, by).style, Style::kNormal);
@@ -320,7 +319,7 @@ TEST_F(ServiceViewTest, TheRecordHasEveryNumber) {
   EXPECT_TRUE(Contains(r, fmt::format("beam error {:.3f} km", m.est.beam_error_km))) << r;
   EXPECT_TRUE(Contains(r, fmt::format("range {:.1f} km", m.stations[0].range_km))) << r;
   EXPECT_TRUE(Contains(r, "seoul_9m: program tracking, 9.00 m at 12.00 GHz")) << r;
-  EXPECT_TRUE(Contains(r, "limits (watched from 172800 s)")) << r;
+  EXPECT_TRUE(Contains(r, "limits (watched from 2d00:00:00)")) << r;
   EXPECT_FALSE(Contains(r, "truth"));
 }
 

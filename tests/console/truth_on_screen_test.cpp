@@ -240,6 +240,7 @@ TEST(ColoursOnScreen, YellowIsYellowAndValuesAreColouredByTheirLimit) {
   EXPECT_EQ(StyleInRow(c, "pivot", FormatSigned(vm.attitude.pivot_deg, 3)), Style::kAlarm);
   // An error beyond its limit is coloured too (yaw_err below the estimate − reference now).
   const double yaw_err = std::abs(vm.attitude.rows[2].err);
+  ASSERT_TRUE(control::ExecuteOperatorLine(s, fmt::format("limit yaw_err red {:.6f}", 2 * yaw_err + 10), nullptr).ok);
   ASSERT_TRUE(control::ExecuteOperatorLine(s, fmt::format("limit yaw_err yellow {:.6f}", yaw_err / 4), nullptr).ok);
   vm = Build(s);
   EXPECT_EQ(vm.attitude.rows[2].err_level, control::AlarmLevel::kYellow);
@@ -441,8 +442,10 @@ TEST(LayoutDegrades, DownTo60x15PanelsAreDroppedNeverOverwritten) {
     const std::string header = c.RowText(0);
     EXPECT_TRUE(Contains(header, vm.header.elapsed)) << w << "x" << h << ": " << header;
     EXPECT_TRUE(Contains(header, "ALARMS 2")) << w << "x" << h << ": " << header;
-    if (w >= 80) EXPECT_TRUE(Contains(header, vm.header.utc + "  " + vm.header.elapsed)) << header;
-    if (w >= 80) EXPECT_TRUE(Contains(header, "ALARMS 2 (a: ack)")) << header;
+    if (w >= 80) {
+      EXPECT_TRUE(Contains(header, vm.header.utc + "  " + vm.header.elapsed)) << header;
+      EXPECT_TRUE(Contains(header, "ALARMS 2 (a: ack)")) << header;
+    }
     const std::string text = c.Text();
     EXPECT_FALSE(Contains(text, "rows 1-0")) << text;
     EXPECT_TRUE(Contains(text, "─ Schedule ─")) << text;

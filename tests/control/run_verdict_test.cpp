@@ -124,5 +124,49 @@ TEST(Summary, IsJsonWithTheVerdictAndTheAlarmCounts) {
   EXPECT_EQ(nlohmann::json::parse(session.SummaryJson(1.0))["result"], "pass");
 }
 
+// Issue 28: the operational record beside the checks, and fail_on.
+TEST(RunVerdict, TheRecordIsReportedAndFailsOnlyWhereFailOnAsks) {
+  RunFacts f;
+  f.requested_s = 86400.0;
+  f.simulated_s = 86400.0;
+  f.record.red_alarms = 2;
+  f.record.yellow_alarms = 3;
+  f.record.commands_unverified = 4;
+  f.record.limits_violated = {"pivot", "pivot_disagree"};
+  RunVerdict v = DecideVerdict(f);
+  EXPECT_EQ(v.result, "pass");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_EQ(v.line, "PASS with 2 red alarms, 4 commands failed verification, limits violated: pivot, pivot_disagree");
+  f.fail_on = ParseFailOn("red", "test");
+  v = DecideVerdict(f);
+  EXPECT_EQ(v.result, "fail");
+  EXPECT_EQ(v.exit_code, 1);
+  EXPECT_EQ(v.reasons, std::vector<std::string>{"2 red alarm(s) raised (fail_on red)"});
+  EXPECT_EQ(v.line.rfind("FAIL with 2 red alarms", 0), 0u);
+  f.fail_on = ParseFailOn(" red , unverified,limits ", "test");
+  v = DecideVerdict(f);
+  EXPECT_EQ(v.reasons.size(), 3u);
+  f.fail_on = ParseFailOn("unverified", "test");
+  f.record.commands_unverified = 0;
+  EXPECT_EQ(DecideVerdict(f).result, "pass");  // nothing of what it names happened
+  EXPECT_EQ(FailOnText(ParseFailOn("limits,red", "x")), "red,limits");
+  EXPECT_EQ(FailOnText(ParseFailOn("none", "x")), "none");
+  EXPECT_EQ(FailOnText(ParseFailOn("", "x")), "none");
+  try {
+    ParseFailOn("red,sometimes", "run: --fail-on");
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "run: --fail-on: 'sometimes' is not one of red, unverified, limits, none");
+  }
+  EXPECT_EQ(RecordText({}), "");
+  EXPECT_EQ(RecordText({1, 0, 1, {}}), "1 red alarm, 1 command failed verification");
+  // A signal still decides first; the record is on its line.
+  f.signal = SIGTERM;
+  v = DecideVerdict(f);
+  EXPECT_EQ(v.result, "interrupted");
+  EXPECT_EQ(v.exit_code, 128 + SIGTERM);
+  EXPECT_EQ(v.reason, "interrupted by SIGTERM at 1d00:00:00 of the 1d00:00:00 requested");
+}
+
 }  // namespace
 }  // namespace tiltops::control
