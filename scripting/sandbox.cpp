@@ -18,6 +18,39 @@ const char kLimitsKey = 0;
 // Registry key of the weak-keyed set of read-only tables (RegisterReadOnly).
 const char kReadOnlyKey = 0;
 
+RunLimits* LimitsOf(lua_State* L) {
+  lua_rawgetp(L, LUA_REGISTRYINDEX, &kLimitsKey);
+  auto* limits = static_cast<RunLimits*>(lua_touserdata(L, -1));
+  lua_pop(L, 1);
+  return limits;
+}
+
+// The message handler xpcall really gets: upvalue 1 the handler the code gave. Lua calls the
+// handler of an error before it unwinds, and an error raised by a hook reaches it with hooks
+// still off (ldo.c's luaD_hook restores them only when the hook returns): a handler in Lua
+// would then run beyond every limit. Once the limits tripped, the message passes unhandled.
+int GuardedHandler(lua_State* L) {
+  const RunLimits* limits = LimitsOf(L);
+  if (limits != nullptr && limits->exceeded) return lua_gettop(L);  // the limit's message, as it is
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_insert(L, 1);
+  lua_call(L, lua_gettop(L) - 1, 1);
+  return 1;
+}
+
+// xpcall(f, handler, ...) with the handler wrapped by GuardedHandler; upvalue 1 the
+// original xpcall.
+int XpcallGuarded(lua_State* L) {
+  luaL_checktype(L, 2, LUA_TFUNCTION);
+  lua_pushvalue(L, 2);
+  lua_pushcclosure(L, GuardedHandler, 1);
+  lua_replace(L, 2);                       // stack: [f, guarded, args...]
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_insert(L, 1);                        // stack: [xpcall, f, guarded, args...]
+  lua_call(L, lua_gettop(L) - 1, LUA_MULTRET);
+  return lua_gettop(L);
+}
+
 // setmetatable(t, mt) without finalizers: Lua runs __gc with hooks off (lgc.c's GCTM), at any
 // allocation and all of them at lua_close, so no budget could stop an endless loop there.
 // Lua marks a table for finalization in setmetatable, by a raw look at mt.__gc; a __gc added
@@ -134,12 +167,6 @@ int GuardedNewIndex(lua_State* L) {
   return 0;
 }
 
-RunLimits* LimitsOf(lua_State* L) {
-  lua_rawgetp(L, LUA_REGISTRYINDEX, &kLimitsKey);
-  auto* limits = static_cast<RunLimits*>(lua_touserdata(L, -1));
-  lua_pop(L, 1);
-  return limits;
-}
 
 // The level whose "file:line:" names the offending code: 0, or the innermost frame with a
 // line that is not in limits.skip_chunk.
@@ -173,7 +200,7 @@ void LimitHook(lua_State* L, lua_Debug* /*ar*/) {
       std::snprintf(what, sizeof what, "ran for more than %g s of wall time", limits->max_wall_s);
     } else if (limits->memory_is_fatal && TakeRefusedAllocation(L)) {
       std::snprintf(what, sizeof what, "exceeded its memory limit of %zu MiB", limits->memory_limit_bytes >> 20);
-    } else if (const int sig = SignalGuard::received(); sig != 0) {
+    } else if (const int sig = SignalGuard::pending(); sig != 0) {
       limits->interrupted = sig;
       std::snprintf(what, sizeof what, "was interrupted by %s", SignalGuard::Name(sig));
     } else {
@@ -230,6 +257,9 @@ void OpenSandboxLibs(lua_State* L) {
   lua_getfield(L, -1, "rawset");
   lua_pushcclosure(L, RawsetGuarded, 1);
   lua_setfield(L, -2, "rawset");
+  lua_getfield(L, -1, "xpcall");
+  lua_pushcclosure(L, XpcallGuarded, 1);
+  lua_setfield(L, -2, "xpcall");
   lua_getfield(L, -1, "string");             // stack: [_G, string]
   for (const char* name : {"find", "match", "gmatch", "gsub"}) {
     lua_getfield(L, -1, name);               // stack: [_G, string, f]

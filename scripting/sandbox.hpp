@@ -15,6 +15,8 @@
 //     code within a hook period;
 //   - no finalizers: setmetatable refuses a metatable with __gc (Lua runs finalizers with
 //     hooks off, so no limit could stop them);
+//   - xpcall's message handler is skipped once the limits tripped (Lua calls it for the
+//     hook's error with hooks still off);
 //   - RegisterReadOnly: tables (API proxies) that the sandbox's rawset refuses to change.
 // Lua errors longjmp through C++ frames: code between a Lua API call that can raise and the
 // protected call that catches it must not own C++ objects with destructors.

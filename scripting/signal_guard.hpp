@@ -20,8 +20,11 @@ class SignalGuard {
   SignalGuard(const SignalGuard&) = delete;
   SignalGuard& operator=(const SignalGuard&) = delete;
 
-  // The signal received since the guard was made, 0 if none (or no guard).
+  // The signal received since the (last) guard was made, 0 if none.
   static int received();
+  // The signal received while a guard is alive, 0 if none or no guard is: what the sandbox's
+  // hook and ThrowIfInterrupted look at (after the guard the default handlers act again).
+  static int pending();
   // "SIGTERM", "SIGINT", "SIGHUP", "signal N" (a static string).
   static const char* Name(int sig);
 

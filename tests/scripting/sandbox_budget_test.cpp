@@ -119,10 +119,14 @@ TEST(SandboxBudget, FinalizersCannotBeSet) {
   // never called, not even when the state closes.
   RunLimits limits = TestLimits();
   double seconds = 0.0;
-  EXPECT_EQ(RunBudgeted("local mt = {} keep = setmetatable({}, mt) mt.__gc = function() while true do end end\n"
-                        "for i = 1, 1000 do setmetatable({}, mt) end",
+  EXPECT_EQ(RunBudgeted("local mt = {} keep = setmetatable({}, mt) for i = 1, 1000 do setmetatable({}, mt) end\n"
+                        "mt.__gc = function() while true do end end\n"
+                        "for i = 1, 100000 do local t = {i} end",
                         limits, &seconds),
             "");
+  // ... and from then on that metatable is refused.
+  EXPECT_THAT(RunBudgeted("local mt = {} mt.__gc = nil setmetatable({}, mt) mt.__gc = print setmetatable({}, mt)", limits),
+              HasSubstr("__gc finalizers are not allowed"));
   EXPECT_LT(seconds, 2.0);
   // Metatables without __gc are fine.
   EXPECT_EQ(RunBudgeted("assert(getmetatable(setmetatable({}, {__index = {a = 1}})).__index.a == 1)", limits), "");
@@ -211,7 +215,7 @@ TEST(SandboxBudget, ASignalInterruptsAScenarioOrCampaignFile) {
     const SignalGuard guard;
     std::thread sender = SignalLater(SIGTERM, std::chrono::milliseconds(100));
     const auto start = Clock::now();
-    EXPECT_THROW(LoadCampaignString("while true do end", "slow_campaign.lua"), Interrupted);
+    EXPECT_THROW(LoadCampaignString("while true do local s = string.rep('x', 100) end", "slow_campaign.lua"), Interrupted);
     sender.join();
     EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 1.1);
   }
