@@ -79,6 +79,7 @@ int P_step_begin(lua_State* L) {
       if (it != e->steps.end() && std::find(e->open_steps.begin(), e->open_steps.end(), it - e->steps.begin()) == e->open_steps.end()) {
         *it = StepStatus{name, StepStatus::State::kRunning, t, 0.0, {}};  // a step run again
       } else {
+        e->CountCreated(Created::kStep);
         e->steps.push_back(StepStatus{name, StepStatus::State::kRunning, t, 0.0, {}});
         it = e->steps.end() - 1;
       }

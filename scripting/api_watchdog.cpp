@@ -1,6 +1,7 @@
 // The procedure API: watchdogs (watchdog(fn [, opts]), watchdog.stop(id)).
 #include "scripting/api_support.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -26,7 +27,10 @@ int L_watchdog_call(lua_State* L) {
   if (!(period >= 0.0) || !std::isfinite(period)) return luaL_error(L, "watchdog: period_s must be >= 0");
   EngineState* e = EngineOf(L);
   if (!e->active()) return luaL_error(L, "watchdog: no procedure is running");
-  if (e->watchdogs.size() >= kMaxWatchdogs) {
+  // Stopped ones go now unless the watchdogs are running (RunWatchdogs removes them after).
+  if (!e->in_callback) std::erase_if(e->watchdogs, [](const Watchdog& w) { return w.fn_ref == LUA_NOREF; });
+  if (std::count_if(e->watchdogs.begin(), e->watchdogs.end(), [](const Watchdog& w) { return w.fn_ref != LUA_NOREF; }) >=
+      static_cast<std::ptrdiff_t>(kMaxWatchdogs)) {
     return luaL_error(L, "watchdog: at most %d watchdogs at a time", static_cast<int>(kMaxWatchdogs));
   }
   lua_pushvalue(L, 2);

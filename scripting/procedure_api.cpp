@@ -151,6 +151,12 @@ void EngineState::CountCreated(Created kind) {
       }
       ++events_created;
       break;
+    case Created::kStep:
+      if (steps.size() >= kMaxSteps) {
+        refuse("the procedure has " + std::to_string(steps.size()) + " steps of different names, at most " +
+               std::to_string(kMaxSteps));
+      }
+      break;
     case Created::kOutputFile:
       if (output_files.size() >= kMaxOutputFiles) {
         refuse("the procedure has written " + std::to_string(output_files.size()) + " files, at most " +

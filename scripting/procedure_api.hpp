@@ -59,7 +59,9 @@ enum class Created {
   kCommand,      // cmd.*, schedule.at: kMaxPendingCommands open at once, kMaxCommandsPerRun in all
   kEvent,        // log, print, check, require_that, step, ask/confirm, watchdog: kMaxEventsPerRun
   kOutputFile,   // output.write/append of a new name: kMaxOutputFiles
+  kStep,         // a step of a new name (a record of the summary): kMaxSteps
 };
+inline constexpr size_t kMaxSteps = 1'000;
 inline constexpr int kMaxPendingCommands = 1'000;
 inline constexpr int kMaxCommandsPerRun = 100'000;
 inline constexpr int kMaxEventsPerRun = 200'000;

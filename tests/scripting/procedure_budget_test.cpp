@@ -148,7 +148,8 @@ TEST(ProcedureBudget, CreationIsBoundedWithTheLimitNamed) {
       {"for i = 1, 1e6 do log('line %d', i) end", "at most 200000"},
       {"for i = 1, 1e6 do print(i) end", "at most 200000"},
       {"for i = 1, 1e6 do check(true, 'x') end", "at most 200000"},
-      {"for i = 1, 1e6 do step('s' .. i, function() end) end", "at most 200000"},
+      {"for i = 1, 1e6 do step('s' .. i, function() end) end", "steps of different names, at most 1000"},
+      {"for i = 1, 1e6 do step('same', function() end) end", "at most 200000"},
       {"for i = 1, 1e6 do watchdog.stop(watchdog(function() end)) end", "at most 200000"},
       {"for i = 1, 1e4 do output.write('f' .. i .. '.txt', '') end", "files, at most 256"},
   };
