@@ -101,7 +101,7 @@ finishes() {  # NAME WANT_RC TEXT CMD...: ends within 30 s with WANT_RC and TEXT
   local rc=$?
   [ $rc -ne 124 ] || { bad "$name: hung (30 s)"; return; }
   [ $rc -eq "$want" ] || { bad "$name: exit $rc, expected $want: $(tail -3 "$T/$name.out")"; return; }
-  grep -qF -- "$text" "$T/$name.out" || { bad "$name: output does not say '$text': $(tail -3 "$T/$name.out")"; return; }
+  [ -z "$text" ] || grep -qF -- "$text" "$T/$name.out" || { bad "$name: output does not say '$text': $(tail -3 "$T/$name.out")"; return; }
   ok "$name"
 }
 printf 'setmetatable({}, {__gc = function() while true do end end})\nreturn {}\n' > "$T/gc_scenario.lua"
