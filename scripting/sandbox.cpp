@@ -38,8 +38,10 @@ int GuardedHandler(lua_State* L) {
   return 1;
 }
 
+int XpcallCont(lua_State* L, int /*status*/, lua_KContext /*ctx*/) { return lua_gettop(L); }
+
 // xpcall(f, handler, ...) with the handler wrapped by GuardedHandler; upvalue 1 the
-// original xpcall.
+// original xpcall. A continuation: f may yield (a procedure's step() waits inside one).
 int XpcallGuarded(lua_State* L) {
   luaL_checktype(L, 2, LUA_TFUNCTION);
   lua_pushvalue(L, 2);
@@ -47,8 +49,8 @@ int XpcallGuarded(lua_State* L) {
   lua_replace(L, 2);                       // stack: [f, guarded, args...]
   lua_pushvalue(L, lua_upvalueindex(1));
   lua_insert(L, 1);                        // stack: [xpcall, f, guarded, args...]
-  lua_call(L, lua_gettop(L) - 1, LUA_MULTRET);
-  return lua_gettop(L);
+  lua_callk(L, lua_gettop(L) - 1, LUA_MULTRET, 0, XpcallCont);
+  return XpcallCont(L, LUA_OK, 0);
 }
 
 // setmetatable(t, mt) without finalizers: Lua runs __gc with hooks off (lgc.c's GCTM), at any
