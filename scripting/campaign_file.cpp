@@ -35,6 +35,14 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
+// A value as a message shows it: JSON text with bytes that are not UTF-8 replaced (dump()
+// throws a type_error on them, which named neither file nor field), at most ~100 characters.
+std::string Shown(const Json& v) {
+  const std::string text = v.dump(-1, ' ', false, Json::error_handler_t::replace);
+  if (text.size() <= 100) return text;
+  return text.substr(0, 100) + "… (" + std::to_string(text.size()) + " characters)";
+}
+
 constexpr int kMaxInstructions = 10'000'000;
 constexpr std::size_t kMemoryLimitBytes = std::size_t{64} << 20;
 constexpr int kMaxDepth = 16;
@@ -201,7 +209,7 @@ class Fields {
       if (required) throw Error(key, "is missing (expected " + expected + ")");
       return {};
     }
-    if (!v->is_string() || v->get<std::string>().empty()) throw Error(key, "must be " + expected + ", got " + v->dump());
+    if (!v->is_string() || v->get<std::string>().empty()) throw Error(key, "must be " + expected + ", got " + Shown(*v));
     return v->get<std::string>();
   }
   void Finish() const {
@@ -252,18 +260,18 @@ void CheckPath(const std::string& path, const std::string& file, const std::stri
 std::vector<std::vector<std::pair<std::string, ParamValue>>> ReadCases(const Json& cases, const std::string& file) {
   const auto fail = [&](const std::string& what) { return std::invalid_argument("campaign " + file + ": " + what); };
   if (!cases.is_array() || cases.empty()) {
-    throw fail("cases must be a non-empty list of tables { [\"path\"] = value, ... }, got " + cases.dump());
+    throw fail("cases must be a non-empty list of tables { [\"path\"] = value, ... }, got " + Shown(cases));
   }
   if (cases.size() > static_cast<std::size_t>(kMaxRuns)) throw fail("cases has more than " + std::to_string(kMaxRuns) + " runs");
   std::vector<std::vector<std::pair<std::string, ParamValue>>> out;
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const std::string entry = "cases[" + std::to_string(k + 1) + "]";
     const Json& one = cases[k];
-    if (!one.is_object() || one.empty()) throw fail(entry + " must be a non-empty table { [\"path\"] = value }, got " + one.dump());
+    if (!one.is_object() || one.empty()) throw fail(entry + " must be a non-empty table { [\"path\"] = value }, got " + Shown(one));
     std::vector<std::pair<std::string, ParamValue>> params;
     for (auto it = one.begin(); it != one.end(); ++it) {  // sorted by path
       CheckPath(it.key(), file, entry + "[\"" + it.key() + "\"]");
-      params.emplace_back(it.key(), ToParam(*it, fail(entry + "[\"" + it.key() + "\"] must be a number, string or boolean, got " + it->dump())));
+      params.emplace_back(it.key(), ToParam(*it, fail(entry + "[\"" + it.key() + "\"] must be a number, string or boolean, got " + Shown(*it))));
     }
     out.push_back(std::move(params));
   }
@@ -273,7 +281,7 @@ std::vector<std::vector<std::pair<std::string, ParamValue>>> ReadCases(const Jso
 Distribution ToDistribution(const Json& v, const std::string& file, const std::string& entry) {
   const auto fail = [&](const std::string& what) { return std::invalid_argument("campaign " + file + ": " + entry + " " + what); };
   if (!v.is_object() || !v.contains("distribution")) {
-    throw fail("must be normal(mu, sigma), uniform(a, b) or choice{...}, got " + v.dump());
+    throw fail("must be normal(mu, sigma), uniform(a, b) or choice{...}, got " + Shown(v));
   }
   Distribution d;
   const std::string kind = v.at("distribution").is_string() ? v.at("distribution").get<std::string>() : "";
@@ -284,7 +292,7 @@ Distribution ToDistribution(const Json& v, const std::string& file, const std::s
     for (const Json& c : values) d.choices.push_back(ToParam(c, fail("choice values must be numbers, strings or booleans")));
     return d;
   }
-  if (kind != "normal" && kind != "uniform") throw fail("has an unknown distribution " + v.at("distribution").dump());
+  if (kind != "normal" && kind != "uniform") throw fail("has an unknown distribution " + Shown(v.at("distribution")));
   d.kind = kind == "normal" ? Distribution::Kind::kNormal : Distribution::Kind::kUniform;
   const Json& args = v.contains("args") ? v.at("args") : Json();
   if (!args.is_array() || args.size() != 2 || !args[0].is_number() || !args[1].is_number()) {
@@ -383,7 +391,7 @@ Campaign Parse(const Json& root, const std::string& file, const fs::path& dir) {
     }
     if (!m->is_array() || (required && m->empty())) throw top.Error(key, "must be a non-empty list of strings");
     for (const Json& s : *m) {
-      if (!s.is_string() || s.get<std::string>().empty()) throw top.Error(key, "must list strings, got " + s.dump());
+      if (!s.is_string() || s.get<std::string>().empty()) throw top.Error(key, "must list strings, got " + Shown(s));
       out.push_back(s.get<std::string>());
     }
     return out;
@@ -394,7 +402,7 @@ Campaign Parse(const Json& root, const std::string& file, const fs::path& dir) {
     if (!cons->is_array()) throw top.Error("consistency", "must be a list of { error = PATH, sigma = PATH }");
     for (const Json& e : *cons) {
       if (!e.is_object() || !e.contains("error") || !e.contains("sigma") || !e["error"].is_string() || !e["sigma"].is_string() || e.size() != 2) {
-        throw top.Error("consistency", "entries must be { error = PATH, sigma = PATH }, got " + e.dump());
+        throw top.Error("consistency", "entries must be { error = PATH, sigma = PATH }, got " + Shown(e));
       }
       c.consistency.push_back({e["error"].get<std::string>(), e["sigma"].get<std::string>()});
     }
@@ -408,7 +416,7 @@ Campaign Parse(const Json& root, const std::string& file, const fs::path& dir) {
     if (const Json* o = f.Get("options")) {
       if (!o->is_array()) throw f.Error("options", "must be a list of sbatch options");
       for (const Json& x : *o) {
-        if (!x.is_string()) throw f.Error("options", "must list strings, got " + x.dump());
+        if (!x.is_string()) throw f.Error("options", "must list strings, got " + Shown(x));
         c.slurm.extra.push_back(x.get<std::string>());
       }
     }
@@ -423,7 +431,7 @@ Campaign Parse(const Json& root, const std::string& file, const fs::path& dir) {
   }
   if (const Json* seed = top.Get("seed")) {
     c.has_seed = true;
-    c.seed = WholeNumber(*seed, top.Error("seed", "must be an integer >= 0, got " + seed->dump()));
+    c.seed = WholeNumber(*seed, top.Error("seed", "must be an integer >= 0, got " + Shown(*seed)));
   }
   if (cases != nullptr) {
     c.cases = ReadCases(*cases, file);
@@ -433,9 +441,9 @@ Campaign Parse(const Json& root, const std::string& file, const fs::path& dir) {
     for (auto it = sweep->begin(); it != sweep->end(); ++it) {  // nlohmann objects iterate sorted
       const std::string entry = "sweep[\"" + it.key() + "\"]";
       CheckPath(it.key(), file, entry);
-      if (!it->is_array() || it->empty()) throw error(entry + " must be a non-empty list of values, got " + it->dump());
+      if (!it->is_array() || it->empty()) throw error(entry + " must be a non-empty list of values, got " + Shown(*it));
       std::vector<ParamValue> values;
-      for (const Json& v : *it) values.push_back(ToParam(v, error(entry + " values must be numbers, strings or booleans, got " + v.dump())));
+      for (const Json& v : *it) values.push_back(ToParam(v, error(entry + " values must be numbers, strings or booleans, got " + Shown(v))));
       total *= static_cast<long>(values.size());
       if (total > kMaxRuns) throw error("sweep has more than " + std::to_string(kMaxRuns) + " runs");
       c.sweep.emplace_back(it.key(), std::move(values));
@@ -447,10 +455,10 @@ Campaign Parse(const Json& root, const std::string& file, const fs::path& dir) {
     Fields f(*mc, file, "monte_carlo");
     const Json* runs = f.Get("runs");
     if (runs == nullptr) throw f.Error("runs", "is missing (expected the number of runs)");
-    const std::uint64_t n = WholeNumber(*runs, f.Error("runs", "must be an integer >= 1, got " + runs->dump()));
-    if (n < 1 || n > static_cast<std::uint64_t>(kMaxRuns)) throw f.Error("runs", "must be in [1, " + std::to_string(kMaxRuns) + "], got " + runs->dump());
+    const std::uint64_t n = WholeNumber(*runs, f.Error("runs", "must be an integer >= 1, got " + Shown(*runs)));
+    if (n < 1 || n > static_cast<std::uint64_t>(kMaxRuns)) throw f.Error("runs", "must be in [1, " + std::to_string(kMaxRuns) + "], got " + Shown(*runs));
     c.runs = static_cast<int>(n);
-    if (const Json* s0 = f.Get("seed0")) c.seed0 = WholeNumber(*s0, f.Error("seed0", "must be an integer >= 0, got " + s0->dump()));
+    if (const Json* s0 = f.Get("seed0")) c.seed0 = WholeNumber(*s0, f.Error("seed0", "must be an integer >= 0, got " + Shown(*s0)));
     if (const Json* vary = f.Get("vary")) {
       if (!(vary->is_object() || (vary->is_array() && vary->empty()))) throw f.Error("vary", "must be a table { [\"path\"] = normal(mu, sigma), ... }");
       for (auto it = vary->begin(); vary->is_object() && it != vary->end(); ++it) {
