@@ -89,11 +89,12 @@ TEST(EphemerisIau2006, ProgramTrackTableMatchesAnIndependentC2t06aComputation) {
     const double lon = std::atan2(r_t[1], r_t[0]) * kDegHere;
     const double lat = std::atan2(r_t[2], std::hypot(r_t[0], r_t[1])) * kDegHere;
     const double rho[3] = {r_t[0] - st[0], r_t[1] - st[1], r_t[2] - st[2]};
-    const double E = eraPdp(rho, east), Nn = eraPdp(rho, north), U = eraPdp(rho, up);
+    const auto dot = [](const double* x, const double* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+    const double E = dot(rho, east), Nn = dot(rho, north), U = dot(rho, up);
     double az = std::atan2(E, Nn) * kDegHere;
     if (az < 0.0) az += 360.0;
     const double el = std::atan2(U, std::hypot(E, Nn)) * kDegHere;
-    const double range_m = std::sqrt(eraPdp(rho, rho));
+    const double range_m = std::sqrt(dot(rho, rho));
     EXPECT_NEAR(row.az, az, 1e-3) << row.t_s;
     EXPECT_NEAR(row.el, el, 1e-3) << row.t_s;
     EXPECT_NEAR(row.lon, lon, 1e-4) << row.t_s;
