@@ -119,7 +119,7 @@ TEST(SecularRun, ATargetIsFollowedOnTheSecularOrbitAndThroughAnUpdate) {
   sc.service.target_lon_rad = rad(127.0);
   Session s(sc);
   ASSERT_TRUE(s.reference().follows_target());
-  const TargetReference seoul(sc.orbit.epoch_unix_s, sc.service.target_lat_rad, sc.service.target_lon_rad);
+  const TargetReference seoul(sc.orbit, sc.service.target_lat_rad, sc.service.target_lon_rad);
   const double t = 60 * kDay + 5000.0;
   const Attitude321 followed = s.reference().PaperAt(t);
   const Attitude321 secular = seoul.At(t, s.reference().StateAt(t));

@@ -95,7 +95,7 @@ TEST(Service, AnIdealSatelliteDeliversBeamAndPolarizationExactlyAllDay) {
       sc.service.target_lon_rad = rad(127.0);
     }
     const ServiceModel model(sc);
-    const TargetReference ideal(sc.orbit.epoch_unix_s, model.target_lat_rad(), model.target_lon_rad());
+    const TargetReference ideal(sc.orbit, model.target_lat_rad(), model.target_lon_rad());
     for (double t = 0.0; t <= 86400.0; t += 3600.0) {
       const BeamSample b = model.Beam(t, model.ephemeris().EciAt(t), ideal.At(t, model.ephemeris().EciAt(t)));
       EXPECT_NEAR(b.beam_error_km, 0.0, 1e-3) << t;
@@ -109,7 +109,7 @@ TEST(Service, AnIdealSatelliteDeliversBeamAndPolarizationExactlyAllDay) {
 TEST(Service, RollOrPitchErrorMovesTheBeamByAltitudeTimesTanYawDoesNot) {
   const sim::Scenario sc = IdealGeo();
   const ServiceModel model(sc);
-  const TargetReference ideal(sc.orbit.epoch_unix_s, model.target_lat_rad(), model.target_lon_rad());
+  const TargetReference ideal(sc.orbit, model.target_lat_rad(), model.target_lon_rad());
   const double t = 7200.0;
   const sim::CartesianState s = model.ephemeris().EciAt(t);
   const double altitude = kSyncRadius_m - sim::kWgs84A_m;

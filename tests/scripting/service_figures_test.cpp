@@ -35,7 +35,7 @@ TEST(ServiceFigures, Fig9BeamErrorIsTheBoresightErrorTimesAltitudeAndYawDoesNotM
   const ServiceRun run("paper_fig9");
   const control::ServiceModel& model = run.session.service().model();
   const sim::OrbitParams& orbit = run.session.scenario().orbit;
-  const control::TargetReference exact(orbit.epoch_unix_s, model.target_lat_rad(), model.target_lon_rad());
+  const control::TargetReference exact(orbit, model.target_lat_rad(), model.target_lon_rad());
   const control::TelemetryHistory& h = run.session.history();
   double sum_ratio = 0.0, worst_ratio = 0.0, max_km = 0.0;
   long n = 0;
