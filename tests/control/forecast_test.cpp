@@ -54,8 +54,10 @@ TEST(Forecast, TheJ2000EquatorMovesTheDateByAboutTwoMonths) {
   j2000.of_date = false;
   const ForecastResult a = ComputeForecast(sc, date);
   const ForecastResult b = ComputeForecast(sc, j2000);
-  EXPECT_NEAR(b.days[0].i_deg, 2.0, 1e-9);     // the scenario's elements are EME2000
-  EXPECT_NEAR(a.days[0].i_deg, 2.12, 0.01);    // 26 years of precession of the pole
+  // The scenario's elements are to the mean equator of the epoch (issue 27): 2° of date,
+  // 1.882° to the J2000 equator (26 years of precession of the pole).
+  EXPECT_NEAR(a.days[0].i_deg, 2.0, 1e-9);
+  EXPECT_NEAR(b.days[0].i_deg, 1.882, 0.001);
   ASSERT_GE(a.first_refusal, 0);
   ASSERT_GE(b.first_refusal, 0);
   const double shift = a.days[static_cast<std::size_t>(a.first_refusal)].t_days -
@@ -71,7 +73,7 @@ TEST(Forecast, TwoBodyTermsOffKeepsTheInclination) {
   o.of_date = false;
   o.terms = {false, false, false};
   const ForecastResult r = ComputeForecast(sc, o);
-  EXPECT_NEAR(r.days.back().i_deg, 2.0, 1e-9);
+  EXPECT_NEAR(r.days.back().i_deg, r.days.front().i_deg, 1e-9);  // (J2000 equator: 1.882°)
   EXPECT_LT(r.first_refusal, 0);
 }
 
