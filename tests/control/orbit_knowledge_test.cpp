@@ -173,7 +173,8 @@ TEST(OrbitKnowledge, OperatorOrbitUpdateReadsAnOpm) {
   const OperatorResult ok = ExecuteOperatorLine(s, "orbit update " + dir + "koreasat_116e.opm", nullptr);
   ASSERT_TRUE(ok.ok) << ok.message;
   EXPECT_EQ(s.orbit_updates(), 1);
-  EXPECT_NEAR(deg(s.reference().ElementsAt(0.0).i_rad), 2.0, 1e-9);
+  // (The OPM's EME2000 state precessed to its own epoch, an hour after the scenario's: 0.002″.)
+  EXPECT_NEAR(deg(s.reference().ElementsAt(0.0).i_rad), 2.0, 1e-6);
   // The truth never changes.
   EXPECT_NEAR(deg(s.truth_reference().ElementsAt(0.0).i_rad), 2.02, 1e-12);
 }

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/earth_orientation.hpp"
+
 #include "control/orbit_knowledge.hpp"
 #include "control/orbit_log.hpp"
 #include "control/session.hpp"
@@ -34,7 +36,9 @@ sim::Scenario Secular() {
 std::vector<std::pair<double, double>> Independent(const sim::OrbitParams& o, double days) {
   std::vector<std::pair<double, double>> out;
   for (const sim::SecularSample& s :
-       sim::PropagateOrbitNormal(sim::OrbitNormal(o.elements.i_rad, o.elements.raan_rad), o.epoch_unix_s,
+       // The elements are of the epoch's mean equator; the model integrates in EME2000.
+       sim::PropagateOrbitNormal(sim::MeanOfDateFromEme2000(sim::TtSecondsSinceJ2000(o.epoch_unix_s)).transpose() *
+                                     sim::OrbitNormal(o.elements.i_rad, o.elements.raan_rad), o.epoch_unix_s,
                                  o.epoch_unix_s + days * kDay, o.elements.a_m, kDay)) {
     double i = 0.0, raan = 0.0;
     sim::InclinationAndNode(sim::NormalOfDate(s.w, s.t_unix_s), i, raan);
@@ -146,12 +150,13 @@ TEST(SecularRun, AnUpdateIsPropagatedFromItsOwnEpochAndCommandsSayWhichKnowledge
   r.rate = rad(0.001);
   ASSERT_TRUE(s.Submit(r).ok);
   EXPECT_EQ(s.orbit_knowledge_id(), "K0 scenario " + sc.orbit.epoch_utc);
-  // An orbit-determination product 10 days on: the truth's secular elements then, as EME2000.
+  // An orbit-determination product 10 days on: the truth's secular elements then, of date.
   sim::OrbitParams od = sc.orbit;
   od.epoch_unix_s += 10 * kDay;
   od.epoch_utc = "2026-03-30T00:00:00Z";
   double i = 0.0, raan = 0.0;
-  sim::InclinationAndNode(s.truth_reference().secular()->NormalEme2000At(od.epoch_unix_s), i, raan);
+  sim::InclinationAndNode(sim::NormalOfDate(s.truth_reference().secular()->NormalEme2000At(od.epoch_unix_s), od.epoch_unix_s),
+                          i, raan);
   od.elements.i_rad = i;
   od.elements.raan_rad = raan;
   s.UpdateOrbitKnowledge(od, "test");

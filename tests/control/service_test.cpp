@@ -100,7 +100,9 @@ TEST(Service, AnIdealSatelliteDeliversBeamAndPolarizationExactlyAllDay) {
       const BeamSample b = model.Beam(t, model.ephemeris().EciAt(t), ideal.At(t, model.ephemeris().EciAt(t)));
       EXPECT_NEAR(b.beam_error_km, 0.0, 1e-3) << t;
       EXPECT_NEAR(b.eirp_loss_dB, 0.0, 1e-9);
-      EXPECT_NEAR(b.pol_error_deg, 0.0, 1e-6) << t;
+      // (i = 0 to the epoch's mean equator: nutation tilts the Earth's equator of date by up to
+      // 20″ from it, and the polarization at the target turns by a fraction of that.)
+      EXPECT_NEAR(b.pol_error_deg, 0.0, 1e-3) << t;
       EXPECT_DOUBLE_EQ(b.xpd_dB, 99.0);
     }
   }
