@@ -95,12 +95,14 @@ TEST(Service, AnIdealSatelliteDeliversBeamAndPolarizationExactlyAllDay) {
       sc.service.target_lon_rad = rad(127.0);
     }
     const ServiceModel model(sc);
-    const TargetReference ideal(sc.orbit.epoch_unix_s, model.target_lat_rad(), model.target_lon_rad());
+    const TargetReference ideal(sc.orbit, model.target_lat_rad(), model.target_lon_rad());
     for (double t = 0.0; t <= 86400.0; t += 3600.0) {
       const BeamSample b = model.Beam(t, model.ephemeris().EciAt(t), ideal.At(t, model.ephemeris().EciAt(t)));
       EXPECT_NEAR(b.beam_error_km, 0.0, 1e-3) << t;
       EXPECT_NEAR(b.eirp_loss_dB, 0.0, 1e-9);
-      EXPECT_NEAR(b.pol_error_deg, 0.0, 1e-6) << t;
+      // (i = 0 to the epoch's mean equator: nutation tilts the Earth's equator of date by up to
+      // 20″ from it, and the polarization at the target turns by a fraction of that.)
+      EXPECT_NEAR(b.pol_error_deg, 0.0, 1e-3) << t;
       EXPECT_DOUBLE_EQ(b.xpd_dB, 99.0);
     }
   }
@@ -109,7 +111,7 @@ TEST(Service, AnIdealSatelliteDeliversBeamAndPolarizationExactlyAllDay) {
 TEST(Service, RollOrPitchErrorMovesTheBeamByAltitudeTimesTanYawDoesNot) {
   const sim::Scenario sc = IdealGeo();
   const ServiceModel model(sc);
-  const TargetReference ideal(sc.orbit.epoch_unix_s, model.target_lat_rad(), model.target_lon_rad());
+  const TargetReference ideal(sc.orbit, model.target_lat_rad(), model.target_lon_rad());
   const double t = 7200.0;
   const sim::CartesianState s = model.ephemeris().EciAt(t);
   const double altitude = kSyncRadius_m - sim::kWgs84A_m;
