@@ -1,6 +1,6 @@
 // `tiltops journal DIR [--sql "SELECT ..."]`: a run's session journal (session.db) read
 // back as an operator's log (time, who, what), or a query over it (docs/design.md,
-// "Operations concepts"; the schema is in the README).
+// "Operations concepts"; the schema is in docs/operators.md).
 #pragma once
 
 namespace tiltops::console {

@@ -17,7 +17,8 @@
 // never leaves the database unreadable (SQLite's atomic commit). A power cut may lose more
 // (synchronous = NORMAL): this journal protects against crashes, not against the disk.
 //
-// The schema is stable and versioned (PRAGMA user_version = kSchemaVersion); see README.
+// The schema is stable and versioned (PRAGMA user_version = kSchemaVersion); the tables
+// are in docs/operators.md, "The session journal".
 #pragma once
 
 #include <chrono>

@@ -1,6 +1,6 @@
 // Time scales and Earth orientation: the ONE place that turns a UTC time into TT and UT1 and
 // an inertial vector into the Earth-fixed frame (ITRS). Built on ERFA (the IAU SOFA routines
-// in C, Debian liberfa-dev), not hand-written. docs/frames_and_time.md says which frame and
+// in C, Debian liberfa-dev), not hand-written. docs/design.md "Frames and time" says which frame and
 // time scale every input and output is in.
 //
 // Time scales (ERFA eraDat's table of leap seconds):

@@ -9,7 +9,7 @@
 // the state vector (1 km, 0.1 m/s) is refused. Units in brackets, where given, must be
 // the standard's.
 //
-// Frames (sim/earth_orientation, IAU 2006/2000A on ERFA; docs/frames_and_time.md):
+// Frames (sim/earth_orientation, IAU 2006/2000A on ERFA; docs/design.md "Frames and time"):
 //   * EME2000: as given.
 //   * GCRF / ICRF: to EME2000 by the frame bias B (≈ 23 mas, ≈ 4 m at GEO).
 //   * ITRF (ITRF, ITRF-93, ITRF-97, ITRF2000, ITRF2008, ITRF2014, ITRF2020): to the GCRS by

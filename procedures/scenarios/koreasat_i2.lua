@@ -111,7 +111,7 @@ return {
       -- need never change sign (measured: 0.23–0.56° yaw error for days).
       -- "momentum": polarity from the momentum-direction error projected on the torque
       -- direction (the roll channel φ̂ + γ − ψ̇_ref/ω0 is measured directly), which the
-      -- torque always reduces. See README, "Physics notes".
+      -- torque always reduces. See docs/physics.md, "Physics notes".
       law = "momentum",
     },
   },

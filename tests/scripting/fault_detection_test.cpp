@@ -1,7 +1,7 @@
 // Detection of every fault kind (issue 11): the default scenario with one fault, the ground
 // loop alone, and the first alarm the operator
 // sees after the onset — which alarm, how soon, and the procedure it suggests. The table is
-// the README's "what detects what"; each bound is the detection time it states. A clean
+// docs/operators.md's "what detects what"; each bound is the detection time it states. A clean
 // day raises nothing, so none of these detections is a false alarm that happened to come.
 #include <gtest/gtest.h>
 
