@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "control/journal.hpp"
+#include "util/input_file.hpp"
 #include "util/time_grammar.hpp"
 
 namespace tiltops::control {
@@ -150,8 +151,10 @@ JournalReader::JournalReader(const std::string& path, std::string prefix, double
   std::error_code ec;
   const auto status = std::filesystem::symlink_status(path, ec);
   if (ec || !std::filesystem::exists(status)) Fail("no such file (a run folder holds session.db)");
-  if (std::filesystem::is_symlink(status)) Fail("is a symbolic link: a journal is read only from a regular file");
-  if (!std::filesystem::is_regular_file(status)) Fail("is not a regular file");
+  if (std::filesystem::is_symlink(status)) {
+    Fail("is a symbolic link (to " + util::DescribeFileType(path) + "): a journal is read only from a regular file");
+  }
+  if (!std::filesystem::is_regular_file(status)) Fail("is " + util::DescribeFileType(path) + ", not a regular file");
   const int rc = sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOFOLLOW, nullptr);
   if (rc != SQLITE_OK) {
     const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";

@@ -26,7 +26,7 @@ std::string Got(const Json* v) {
 
 Json ReadJsonObject(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw std::invalid_argument(path + ": unreadable: no such file");
+  if (!std::filesystem::exists(path, ec)) throw std::invalid_argument(path + ": unreadable: cannot open: no such file");
   std::string text;
   try {
     text = util::ReadInputFile(path, util::input::kRunRecord);  // issue 26: the one reader of input files

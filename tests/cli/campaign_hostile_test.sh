@@ -76,7 +76,7 @@ if [ $have_gnuplot = 1 ]; then
   nl_dir="$T/run
 nl"
   cp -r "$rdir" "$nl_dir"
-  expect_exit 2 "control characters" "$T/plot_nl.log" -- "$bin" plot "$nl_dir"
+  expect_exit 2 "control character" "$T/plot_nl.log" -- "$bin" plot "$nl_dir"
 fi
 echo "plot: ok"
 

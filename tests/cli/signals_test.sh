@@ -83,8 +83,9 @@ printf 'while true do local s = string.rep("x", 1 << 16) end\n' > "$T/slow_campa
 interrupt campaign_file TERM 1 143 "$bin" campaign "$T/slow_campaign.lua" --out "$T/camp_slow"
 
 # --- long C++ work: an ephemeris, a forecast
-interrupt ephemeris TERM 1 143 "$bin" ephemeris --days 100000 --step 60 --out "$T/eph.csv"
-interrupt forecast TERM 1 143 "$bin" forecast --years 50 --step 0.001 --out "$T/fc.csv" --no-plot
+# (within the row limit: 950,400 rows, ≈ 3 s for the IESS-412 fit over them)
+interrupt ephemeris TERM 0.3 143 "$bin" ephemeris --format i11 --days 11 --step 1 --out "$T/eph.txt"
+interrupt forecast TERM 1 143 "$bin" forecast --years 27 --step 0.01 --out "$T/fc.csv" --no-plot
 
 # --- a campaign waiting for its runs
 cat > "$T/camp.lua" <<EOF

@@ -333,7 +333,7 @@ TEST_F(PlotTest, HostileFolderNamesRunNothingAndNewlinesAreRefused) {
     (void)MakePlots(bad.string());
     ADD_FAILURE() << "a folder with a newline was plotted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("control characters"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("control character"), std::string::npos) << e.what();
   }
 }
 

@@ -87,7 +87,7 @@ TEST(NumberError, EchoesAtMostAHundredCharactersOfAHostileValue) {
   const std::string huge(10 << 20, '7');
   const std::string e = ErrorOf([&] { ParseNumber(huge + "x", kDays); });
   EXPECT_LT(e.size(), 300u);
-  EXPECT_THAT(e, HasSubstr("10485761 characters"));
+  EXPECT_THAT(e, HasSubstr("10485761 bytes"));
 }
 
 TEST(ParseInteger, WholeNumbersOnly) {
