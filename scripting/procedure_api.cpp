@@ -120,14 +120,23 @@ void EngineState::ArmInstructionBudget(lua_State* thread) {
 }
 
 void EngineState::CountCreated(Created kind) {
+  const double t = session.time();
+  // "at most N" (and, past the first day, how the limit grew), for the message.
+  const auto limit_text = [t](const CreationLimit& l) {
+    const auto n = static_cast<long long>(l.At(t));
+    std::string s = "at most " + std::to_string(n);
+    if (t >= 86400.0) s += " (" + std::to_string(static_cast<long long>(l.base)) + " + " +
+                           std::to_string(static_cast<long long>(l.per_day)) + " per simulated day)";
+    return s;
+  };
   const auto refuse = [](const std::string& what) {
     throw std::length_error(what + " (the limit of one procedure run: a loop?)");
   };
   switch (kind) {
     case Created::kCommand: {
-      if (commands_submitted >= kMaxCommandsPerRun) {
-        refuse("the procedure has submitted " + std::to_string(commands_submitted) + " commands, at most " +
-               std::to_string(kMaxCommandsPerRun));
+      if (static_cast<double>(commands_submitted) >= kCommandsPerRun.At(t)) {
+        refuse("the procedure has submitted " + std::to_string(commands_submitted) + " commands, " +
+               limit_text(kCommandsPerRun));
       }
       int open = 0;
       for (const int id : session.queue().open_ids()) {
@@ -145,22 +154,22 @@ void EngineState::CountCreated(Created kind) {
       break;
     }
     case Created::kEvent:
-      if (events_created >= kMaxEventsPerRun) {
+      if (static_cast<double>(events_created) >= kEventsPerRun.At(t)) {
         refuse("the procedure has logged " + std::to_string(events_created) + " events (log lines, checks, steps, "
-               "prompts, watchdogs), at most " + std::to_string(kMaxEventsPerRun));
+               "prompts, watchdogs), " + limit_text(kEventsPerRun));
       }
       ++events_created;
       break;
     case Created::kStep:
-      if (steps.size() >= kMaxSteps) {
-        refuse("the procedure has " + std::to_string(steps.size()) + " steps of different names, at most " +
-               std::to_string(kMaxSteps));
+      if (static_cast<double>(steps.size()) >= kStepsPerRun.At(t)) {
+        refuse("the procedure has " + std::to_string(steps.size()) + " steps of different names, " +
+               limit_text(kStepsPerRun));
       }
       break;
     case Created::kOutputFile:
-      if (output_files.size() >= kMaxOutputFiles) {
-        refuse("the procedure has written " + std::to_string(output_files.size()) + " files, at most " +
-               std::to_string(kMaxOutputFiles));
+      if (static_cast<double>(output_files.size()) >= kOutputFilesPerRun.At(t)) {
+        refuse("the procedure has written " + std::to_string(output_files.size()) + " files, " +
+               limit_text(kOutputFilesPerRun));
       }
       break;
   }

@@ -54,18 +54,25 @@ inline constexpr size_t kMaxLogLine = 4096;
 
 // What one run of a procedure may create (CountCreated): past a limit the call that would
 // create one more is an error naming the limit, so that a loop cannot fill the session's
-// memory, the queue or the run folder.
+// memory, the queue or the run folder. The totals grow with the simulated time since the run
+// started (a base plus an allowance per simulated day): a ten-year daily plan creates far
+// more than a loop should in its first instant, and far less per day than a loop would.
 enum class Created {
-  kCommand,      // cmd.*, schedule.at: kMaxPendingCommands open at once, kMaxCommandsPerRun in all
-  kEvent,        // log, print, check, require_that, step, ask/confirm, watchdog: kMaxEventsPerRun
-  kOutputFile,   // output.write/append of a new name: kMaxOutputFiles
-  kStep,         // a step of a new name (a record of the summary): kMaxSteps
+  kCommand,      // cmd.*, schedule.at: kMaxPendingCommands open at once, kCommandsPerRun in all
+  kEvent,        // log, print, check, require_that, step, ask/confirm, watchdog: kEventsPerRun
+  kOutputFile,   // output.write/append of a new name: kOutputFilesPerRun
+  kStep,         // a step of a new name (a record of the summary): kStepsPerRun
 };
-inline constexpr size_t kMaxSteps = 1'000;
+struct CreationLimit {
+  double base, per_day;
+  // The limit at simulated time t_s (seconds since the run started).
+  double At(double t_s) const { return base + per_day * (t_s > 0.0 ? t_s : 0.0) / 86400.0; }
+};
 inline constexpr int kMaxPendingCommands = 1'000;
-inline constexpr int kMaxCommandsPerRun = 100'000;
-inline constexpr int kMaxEventsPerRun = 200'000;
-inline constexpr size_t kMaxOutputFiles = 256;
+inline constexpr CreationLimit kCommandsPerRun{100'000, 20'000};  // the daily plan: ~50 a day
+inline constexpr CreationLimit kEventsPerRun{200'000, 50'000};    // the daily plan: ~300 a day
+inline constexpr CreationLimit kStepsPerRun{1'000, 100};          // the daily plan: ~3 a day
+inline constexpr CreationLimit kOutputFilesPerRun{256, 10};       // the daily plan: 1 a day
 
 // What one run of a procedure (Start to its end) changes; Start resets it by assignment
 // (EngineState::ResetRun), so that no field can be missed.

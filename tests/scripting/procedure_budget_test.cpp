@@ -168,6 +168,27 @@ TEST(ProcedureBudget, CreationIsBoundedWithTheLimitNamed) {
   EXPECT_EQ(ok.state, ProcedureState::kFinished) << ok.error;
 }
 
+// The totals grow with simulated time: a long daily plan names a few steps and writes a file
+// a day (a year of it is ~1,100 step names and 365 files), a loop does it in one instant.
+TEST(ProcedureBudget, CreationLimitsGrowWithSimulatedTime) {
+  EXPECT_DOUBLE_EQ(kStepsPerRun.At(0.0), 1000.0);
+  EXPECT_DOUBLE_EQ(kStepsPerRun.At(-5.0), 1000.0);
+  EXPECT_DOUBLE_EQ(kStepsPerRun.At(10 * 86400.0), 2000.0);
+  EXPECT_DOUBLE_EQ(kOutputFilesPerRun.At(365 * 86400.0), 256.0 + 3650.0);
+  // A day in, 1,050 step names and 260 files are within the limits (1,100 and 266) ...
+  const Outcome later = RunProcedure("later.lua",
+                                     "wait(86400)\n"
+                                     "for i = 1, 1050 do step('day ' .. i, function() end) end\n"
+                                     "for i = 1, 260 do output.write('f' .. i .. '.txt', '') end\n",
+                                     86400.0 + 10.0);
+  EXPECT_EQ(later.state, ProcedureState::kFinished) << later.error;
+  // ... and the limit's message says how it grew.
+  const Outcome flood = RunProcedure("flood.lua", "wait(86400)\nfor i = 1, 1e6 do step('s' .. i, function() end) end\n",
+                                     86400.0 + 10.0);
+  EXPECT_EQ(flood.state, ProcedureState::kFailed);
+  EXPECT_THAT(flood.error, HasSubstr("at most 1100 (1000 + 100 per simulated day)"));
+}
+
 TEST(ProcedureBudget, ApiTablesCannotBeChanged) {
   std::string names = "'string', 'table', 'math', 'utf8', 'coroutine', 'scenario'";
   for (const ApiTable& t : ApiTables()) names += std::string(", '") + t.name + "'";
