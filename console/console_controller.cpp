@@ -198,6 +198,29 @@ void ConsoleController::AdvanceTo(double t) {
   dirty_ = true;
 }
 
+// A schedule scrolled down stays on the commands the operator left it at (as the log and the
+// history do): as the earlier ones execute and leave it, the scroll moves up by as many rows,
+// until End or G (scroll 0) follows the next command again.
+void ConsoleController::KeepScheduleRows() {
+  int& scroll = ui_.scroll[static_cast<size_t>(Panel::kSchedule)];
+  const std::vector<ScheduleRow>& rows = last_vm_.schedule;
+  if (scroll > 0 && scroll == schedule_top_scroll_) {
+    for (const int id : schedule_top_ids_) {
+      const auto at = std::find_if(rows.begin(), rows.end(),
+                                   [&](const ScheduleRow& r) { return r.kind == ScheduleRow::Kind::kCommand && r.id == id; });
+      if (at != rows.end()) {
+        scroll = std::max(1, static_cast<int>(at - rows.begin()));
+        break;
+      }
+    }
+  }
+  schedule_top_ids_.clear();
+  schedule_top_scroll_ = scroll;
+  for (size_t i = static_cast<size_t>(std::max(scroll, 0)); i < rows.size() && schedule_top_ids_.size() < 64; ++i) {
+    if (rows[i].kind == ScheduleRow::Kind::kCommand) schedule_top_ids_.push_back(rows[i].id);
+  }
+}
+
 void ConsoleController::WatchEvents() {
   // What happens later to an operator's command (rejected when armed) and every new alarm
   // reaches the status line, not only the log.
@@ -499,6 +522,7 @@ void ConsoleController::Render(Canvas& canvas) {
     }
   }
   last_vm_.history = history_cache_;
+  KeepScheduleRows();
   ScreenOverlay overlay;
   overlay.line = search_line_.open() ? &search_line_ : &line_;
   overlay.help = help_open_;

@@ -164,6 +164,11 @@ class ConsoleController {
   ViewModel last_vm_;
   std::vector<HistoryRow> history_cache_;
   std::pair<size_t, size_t> history_key_{SIZE_MAX, 0};  // events logged, rows
+  // A scrolled schedule stays on its commands as earlier ones execute: the ids shown from
+  // its top row down at the last frame (KeepScheduleRows).
+  std::vector<int> schedule_top_ids_;
+  int schedule_top_scroll_ = 0;  // the scroll they were taken at (a key that scrolls changes it)
+  void KeepScheduleRows();
 };
 
 }  // namespace tiltops::console
