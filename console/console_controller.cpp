@@ -200,7 +200,7 @@ void ConsoleController::AdvanceTo(double t) {
 
 // A schedule scrolled down stays on the commands the operator left it at (as the log and the
 // history do): as the earlier ones execute and leave it, the scroll moves up by as many rows,
-// until End or G (scroll 0) follows the next command again.
+// until Home (scroll 0) follows the next command again.
 void ConsoleController::KeepScheduleRows() {
   int& scroll = ui_.scroll[static_cast<size_t>(Panel::kSchedule)];
   const std::vector<ScheduleRow>& rows = last_vm_.schedule;

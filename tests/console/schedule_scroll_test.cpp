@@ -1,6 +1,6 @@
 // A scrolled schedule stays where the operator left it (issue 28, "reading back"): as the
 // commands above its first row execute and leave the schedule, the rows shown stay the same
-// commands, as the log and the history do, until End goes back to the next command.
+// commands, as the log and the history do, until Home goes back to the next command.
 #include <gtest/gtest.h>
 
 #include <regex>
@@ -34,7 +34,7 @@ int TopScheduleId(ConsoleController& c) {
   return 0;
 }
 
-TEST(ScheduleScroll, AScrolledScheduleStaysOnItsCommandsUntilEnd) {
+TEST(ScheduleScroll, AScrolledScheduleStaysOnItsCommandsUntilHome) {
   ConsoleOptions o;
   o.scenario_path = std::string(TILTOPS_SOURCE_DIR) + "/procedures/scenarios/koreasat_i2.lua";
   o.procedure_path = std::string(TILTOPS_SOURCE_DIR) + "/procedures/daily_plan.lua";
@@ -51,7 +51,7 @@ TEST(ScheduleScroll, AScrolledScheduleStaysOnItsCommandsUntilEnd) {
   c.AdvanceTo(600.0 + 1.8 * 3600.0);  // and a third
   EXPECT_EQ(TopScheduleId(c), left_at);
 
-  c.HandleKey(key::kEnd);  // back to following the next command
+  c.HandleKey(key::kHome);  // back to following the next command (End goes to the last row)
   const int now_next = TopScheduleId(c);
   EXPECT_LT(now_next, left_at);
   EXPECT_GT(now_next, next);
