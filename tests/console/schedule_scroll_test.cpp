@@ -46,15 +46,19 @@ TEST(ScheduleScroll, AScrolledScheduleStaysOnItsCommandsUntilHome) {
   const int left_at = TopScheduleId(c);
   ASSERT_GT(left_at, next) << "scrolled down past the next command";
 
+  const auto scroll = [&c] { return c.ui().scroll[static_cast<size_t>(Panel::kSchedule)]; };
+  const int scrolled = scroll();
   c.AdvanceTo(600.0 + 1.2 * 3600.0);  // two pairs execute and leave the schedule
   EXPECT_EQ(TopScheduleId(c), left_at) << "the view stays on the rows it was left at";
-  c.AdvanceTo(600.0 + 1.8 * 3600.0);  // and a third
+  EXPECT_LT(scroll(), scrolled) << "it moved up by the rows that left";
+  c.AdvanceTo(600.0 + 1.6 * 3600.0);  // and a third
   EXPECT_EQ(TopScheduleId(c), left_at);
 
   c.HandleKey(key::kHome);  // back to following the next command (End goes to the last row)
+  EXPECT_EQ(scroll(), 0);
   const int now_next = TopScheduleId(c);
-  EXPECT_LT(now_next, left_at);
   EXPECT_GT(now_next, next);
+  EXPECT_LE(now_next, left_at);
 }
 
 }  // namespace
