@@ -52,7 +52,8 @@ case "$mode" in
     # the code they run is run by the shorter tests, and under ASan they would take half the
     # pass), neither built nor run; and the journal's 3-day inline-against-threaded replay
     # and its 2.6-day burst of retired commands (built, not run: 134 s and 38 s under ASan at
-    # -O0; the journal's short tests run both ways), so
+    # -O0; the journal's short tests run both ways), and the ephemeris against ERFA (it runs
+    # the tiltops executable, which the sanitized build does not build), so
     # that the whole suite stays inside CI's 30 minutes on 2 cores. The sanitized build runs beside the main suite, at a lower priority: the
     # suite's longest tests (the console in tmux, the Slurm cluster) mostly wait.
     sanitize_log=build-sanitize.log
@@ -86,7 +87,7 @@ case "$mode" in
     echo "bootstrap: sanitized build done (log: $sanitize_log); its tests:"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir build-sanitize --output-on-failure -j"$jobs" --timeout 1200 \
-            -L '^(sim|control|scripting)$' -E 'OrbitKnowledge.InclinationError|Journal.ThreadedAndInlineHoldTheSameRows|Journal.ABurstOfRetiredCommands' ||
+            -L '^(sim|control|scripting)$' -E 'OrbitKnowledge.InclinationError|Journal.ThreadedAndInlineHoldTheSameRows|Journal.ABurstOfRetiredCommands|EphemerisIau2006' ||
       exit $?
     # Each parser's fuzz target for 20 s from a copy of its seed corpus: a crash, a leak,
     # an input slower than 5 s or over 1 GiB fails the suite (longer: scripts/fuzz.sh SECONDS).
