@@ -1,16 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end tests of the tiltops command line: what a user types, what comes back.
 # usage: cli_test.sh TILTOPS_BINARY SOURCE_DIR
-set -u
-bin=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-pass=0
-fail=0
-
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1"; [ -n "${2:-}" ] && printf '     %s\n' "$2"; }
+. "$(cd "$(dirname "$0")/.." && pwd)/cli/lib.sh" "$@"
 
 # expect NAME EXIT_CODE STDERR_PATTERN -- command...
 expect() {

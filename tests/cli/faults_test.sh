@@ -5,15 +5,7 @@
 # journal's faults tables) and the operator's never does (events, `tiltops journal`);
 # a `fault` line in an --operator file is refused; two runs are byte-identical.
 # usage: faults_test.sh TILTOPS_BINARY SOURCE_DIR
-set -u
-bin=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1"; [ -n "${2:-}" ] && printf '     %s\n' "$2"; }
+. "$(cd "$(dirname "$0")/.." && pwd)/cli/lib.sh" "$@"
 
 base="$(cd "$src" && pwd)/procedures/scenarios/koreasat_i2.lua"
 cat >"$work/faulty.lua" <<LUA

@@ -8,16 +8,7 @@
 # operator file, a NUL in a path from a scenario, a campaign run id that is a path, and
 # messages bounded however long the value.
 # usage: hostile_files_test.sh TILTOPS_BINARY SOURCE_DIR
-set -u
-bin=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-pass=0
-fail=0
-
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1"; [ -n "${2:-}" ] && printf '     %s\n' "$2"; }
+. "$(cd "$(dirname "$0")/.." && pwd)/cli/lib.sh" "$@"
 
 # expect NAME EXIT_CODE PATTERN -- command...: the exit code, and PATTERN (ERE) in the output.
 expect() {

@@ -3,15 +3,7 @@
 # oem` of koreasat_i2, read back by a scenario `orbit = { oem = ... }`, gives the same
 # reference attitudes (tiltops reference) to 1e-6 deg; bad OEMs are refused with file:line.
 # usage: oem_test.sh TILTOPS_BINARY SOURCE_DIR
-set -u
-bin=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1"; [ -n "${2:-}" ] && printf '     %s\n' "$2"; }
+. "$(cd "$(dirname "$0")/.." && pwd)/cli/lib.sh" "$@"
 
 base="$(cd "$src" && pwd)/procedures/scenarios/koreasat_i2.lua"
 scenario() {  # scenario FILE OEM_PATH

@@ -4,15 +4,7 @@
 # alarms, commands that failed verification, limits violated); --fail-on red,unverified (or
 # the scenario's fail_on) makes the same run fail for CI; a bad --fail-on word is refused.
 # usage: verdict_e2e.sh TILTOPS_BINARY SOURCE_DIR
-set -u
-bin=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); echo "ok   $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL $1"; [ -n "${2:-}" ] && printf '     %s\n' "$2"; }
+. "$(cd "$(dirname "$0")/.." && pwd)/cli/lib.sh" "$@"
 
 base="$(cd "$src" && pwd)/procedures/scenarios/koreasat_i2.lua"
 cat >"$work/stuck.lua" <<LUA
