@@ -8,21 +8,13 @@
 #include <system_error>
 
 #include "util/time_grammar.hpp"
+#include "util/text_scan.hpp"
 
 namespace tiltops::util {
 namespace {
 
 constexpr double kLowest = -std::numeric_limits<double>::max();
 constexpr double kHighest = std::numeric_limits<double>::max();
-
-bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
-bool IsDigit(char c) { return c >= '0' && c <= '9'; }
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && IsBlank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && IsBlank(s.back())) s.remove_suffix(1);
-  return s;
-}
 
 std::string Shortest(double v) { return fmt::format("{}", v); }
 
@@ -92,7 +84,7 @@ double CheckNumber(double value, const Field& f) {
 }
 
 std::optional<double> TryParseDecimal(std::string_view text, std::string& why) {
-  const std::string_view s = Trim(text);
+  const std::string_view s = TrimBlanks(text);
   if (s.empty()) {
     why = "empty";
     return std::nullopt;
@@ -124,13 +116,13 @@ std::optional<double> TryParseDecimal(std::string_view text, std::string& why) {
 double ParseNumber(std::string_view text, const Field& f) {
   std::string why;
   const auto v = TryParseDecimal(text, why);
-  if (!v) throw std::invalid_argument(NumberError(f, QuoteForMessage(Trim(text)), why));
+  if (!v) throw std::invalid_argument(NumberError(f, QuoteForMessage(TrimBlanks(text)), why));
   if (const auto checked = TryCheckNumber(*v, f, why)) return *checked;
-  throw std::invalid_argument(NumberError(f, QuoteForMessage(Trim(text)), why));
+  throw std::invalid_argument(NumberError(f, QuoteForMessage(TrimBlanks(text)), why));
 }
 
 long long ParseInteger(std::string_view text, const Field& f) {
-  const std::string_view s = Trim(text);
+  const std::string_view s = TrimBlanks(text);
   const auto fail = [&](std::string_view why) {
     return std::invalid_argument(NumberError(f, QuoteForMessage(s), why));
   };
@@ -149,7 +141,7 @@ long long ParseInteger(std::string_view text, const Field& f) {
 }
 
 std::uint64_t ParseUnsigned64(std::string_view text, std::string_view name, std::string_view where) {
-  const std::string_view s = Trim(text);
+  const std::string_view s = TrimBlanks(text);
   std::uint64_t v = 0;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (s.empty() || ec != std::errc() || ptr != s.data() + s.size()) {

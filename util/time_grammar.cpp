@@ -2,6 +2,7 @@
 
 #include "util/echo_value.hpp"
 #include "util/number.hpp"
+#include "util/text_scan.hpp"
 #include <erfa.h>
 #include <fmt/format.h>
 
@@ -12,15 +13,6 @@
 
 namespace tiltops::util {
 namespace {
-
-bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
-bool IsDigit(char c) { return c >= '0' && c <= '9'; }
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && IsBlank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && IsBlank(s.back())) s.remove_suffix(1);
-  return s;
-}
 
 // A run of digits at `s` from `i` on as an integer (at most 9 digits); advances `i`.
 std::optional<long long> Digits(std::string_view s, std::size_t& i, std::size_t max_digits) {
@@ -71,7 +63,7 @@ std::string QuoteForMessage(std::string_view text) {
 }
 
 std::optional<double> TryParseDuration(std::string_view text, std::string& why) {
-  text = Trim(text);
+  text = TrimBlanks(text);
   if (text.empty()) {
     why = "it is empty";
     return std::nullopt;
@@ -103,7 +95,7 @@ std::optional<double> TryParseDuration(std::string_view text, std::string& why) 
   const char* const end = text.data() + text.size();
   const char* const ptr = text.data() + n;
   std::string_view unit(ptr, static_cast<std::size_t>(end - ptr));
-  unit = Trim(unit);  // "90 s" is fine too
+  unit = TrimBlanks(unit);  // "90 s" is fine too
   double scale = 0.0;
   if (unit.empty() || unit == "s") {
     scale = 1.0;
@@ -154,11 +146,11 @@ double ParseDuration(std::string_view text, const Field& field) {
   }
   const double seconds = *parsed;
   if (const auto v = TryCheckNumber(seconds, field, why)) return *v;
-  throw std::invalid_argument(NumberError(field, fmt::format("{} ({} s)", QuoteForMessage(Trim(text)), seconds), why));
+  throw std::invalid_argument(NumberError(field, fmt::format("{} ({} s)", QuoteForMessage(TrimBlanks(text)), seconds), why));
 }
 
 double ParseTimeTag(std::string_view text, double now_s) {
-  const std::string_view t = Trim(text);
+  const std::string_view t = TrimBlanks(text);
   if (!t.empty() && t.front() == '-') {
     throw std::invalid_argument("negative time " + QuoteForMessage(t) +
                                 " (time tags count from the run start; \"+00:30:00\" is from now)");
@@ -230,7 +222,7 @@ bool EndsWithLeapSecond(long long y, long long mo, long long d) {
 }  // namespace
 
 std::optional<double> TryParseUtc(std::string_view text, std::string& why) {
-  const std::string_view s = Trim(text);
+  const std::string_view s = TrimBlanks(text);
   constexpr const char* kForm = "it is not of the ISO 8601 form YYYY-MM-DDTHH:MM:SSZ";
   std::size_t i = 0;
   bool form_ok = true;
@@ -291,7 +283,7 @@ std::optional<double> TryParseUtc(std::string_view text, std::string& why) {
 double ParseUtc(std::string_view text) {
   std::string why;
   if (const auto t = TryParseUtc(text, why)) return *t;
-  throw std::invalid_argument("UTC time " + QuoteForMessage(Trim(text)) + ": " + why +
+  throw std::invalid_argument("UTC time " + QuoteForMessage(TrimBlanks(text)) + ": " + why +
                               " (expected YYYY-MM-DDTHH:MM:SSZ, e.g. 2026-03-20T12:00:00Z)");
 }
 
