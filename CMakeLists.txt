@@ -121,16 +121,21 @@ set(TILTOPS_SOURCE_PROCEDURES "${CMAKE_CURRENT_SOURCE_DIR}/procedures")
 file(RELATIVE_PATH TILTOPS_PROCEDURES_FROM_BINDIR "/prefix/${CMAKE_INSTALL_BINDIR}"
      "/prefix/${CMAKE_INSTALL_DATADIR}/tiltops/procedures")
 
+# The rooms, bottom floor first (docs/design.md, "Floor plan"): each includes only those below.
 add_subdirectory(util)
 add_subdirectory(sim)
+add_subdirectory(service)
 add_subdirectory(control)
+add_subdirectory(persistence)
 add_subdirectory(scripting)
+add_subdirectory(plot)
+add_subdirectory(campaign)
 if(TILTOPS_FUZZ)
   add_subdirectory(tests/fuzz)
   return()
 endif()
-add_subdirectory(plot)
 add_subdirectory(console)
+add_subdirectory(cli)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

@@ -1,10 +1,6 @@
-# tiltops::console — the ncurses operator console and the command-line front end.
+# tiltops::console — the ncurses operator console: the views (drawn into a Canvas), the
+# terminal, the operator's and instructor's input, rewind. The command line starts it (cli/).
 file(GLOB TILTOPS_CONSOLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM TILTOPS_CONSOLE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(tiltops_console STATIC ${TILTOPS_CONSOLE_SOURCES})
 add_library(tiltops::console ALIAS tiltops_console)
 target_link_libraries(tiltops_console PUBLIC tiltops::scripting tiltops::plot PkgConfig::NCURSESW PRIVATE tiltops_warnings)
-
-add_executable(tiltops main.cpp)
-target_link_libraries(tiltops PRIVATE tiltops::console tiltops_warnings)
-set_target_properties(tiltops PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

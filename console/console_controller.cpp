@@ -11,8 +11,8 @@
 #include "console/limits_view.hpp"
 #include "console/panel_view.hpp"
 #include "control/operator_language.hpp"
-#include "control/journal.hpp"
-#include "control/recorder.hpp"
+#include "persistence/journal.hpp"
+#include "persistence/recorder.hpp"
 #include "control/run_verdict.hpp"
 #include "scripting/branch_point.hpp"
 #include "scripting/scenario_loader.hpp"
@@ -41,7 +41,7 @@ void ConsoleController::StartSession() {
   sim::Scenario scenario = scripting::LoadScenarioFile(options.scenario_path);
   // A branch runs with what else decided its parent (issue 11): its seed, and a headless
   // parent's --opm orbit, --answer values and --instructor (for its procedure).
-  control::RunInputs inputs;
+  persistence::RunInputs inputs;
   inputs.instructor = options.instructor;
   if (branch != nullptr) {
     scenario.seed = branch->parent.seed;
@@ -55,8 +55,8 @@ void ConsoleController::StartSession() {
   }
   session_ = std::make_unique<control::Session>(std::move(scenario));
   if (!options.out_dir.empty()) {
-    session_->AttachRecorder(std::make_unique<control::Recorder>(options.out_dir));
-    session_->AttachJournal(control::MakeRunJournal(*session_, options.out_dir, "console",
+    session_->AttachRecorder(std::make_unique<persistence::Recorder>(options.out_dir));
+    session_->AttachJournal(persistence::MakeRunJournal(*session_, options.out_dir, "console",
                                                     options.no_procedure ? std::string() : options.procedure_path,
                                                     branch != nullptr ? branch->parent.dir : std::string(),
                                                     branch != nullptr ? branch->t_s : -1.0, inputs));

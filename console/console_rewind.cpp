@@ -12,7 +12,7 @@
 
 #include "console/console_controller.hpp"
 #include "control/instructor_language.hpp"
-#include "control/journal.hpp"
+#include "persistence/journal.hpp"
 #include "control/operator_language.hpp"
 #include "util/time_grammar.hpp"
 
@@ -64,7 +64,7 @@ void ConsoleController::ReplayBranch(const scripting::BranchPoint& branch) {
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   session_->Log(control::EventKind::kInfo, "console", scripting::BranchEventText(branch));
   std::string diverged;
-  if (control::Journal* j = session_->journal()) {
+  if (control::SessionJournal* j = session_->journal()) {
     j->Flush(*session_);
     diverged = scripting::CheckReplay(branch, j->path());
     if (!diverged.empty()) session_->Log(control::EventKind::kError, "console", diverged);

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "control/command.hpp"
-#include "control/journal.hpp"
+#include "persistence/journal.hpp"
 #include "sim/units.hpp"
 
 namespace tiltops::console {
@@ -18,7 +18,7 @@ std::string At(double t) { return std::isfinite(t) ? FormatClock(t) : std::strin
 std::string CommandRecordText(const control::Session& session, int id) {
   const control::Command* c = session.queue().Find(id);
   std::string args;
-  std::vector<control::Journal::RetiredCommand> retired;
+  std::vector<persistence::Journal::RetiredCommand> retired;
   if (c == nullptr && id < session.queue().first_retained_id() && session.journal() != nullptr) {
     // Left memory two days after it closed: its record is in the journal.
     try {

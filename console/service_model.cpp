@@ -2,13 +2,13 @@
 
 #include <cmath>
 
-#include "control/service.hpp"
+#include "service/service.hpp"
 #include "sim/units.hpp"
 
 namespace tiltops::console {
 namespace {
 
-ServiceBeamValues From(const control::BeamSample& b) {
+ServiceBeamValues From(const service::BeamSample& b) {
   ServiceBeamValues v;
   v.beam_error_km = b.beam_error_km;
   v.eirp_loss_dB = b.eirp_loss_dB;
@@ -46,8 +46,8 @@ ServiceLimitState LimitState(const control::Session& s, control::LimitId id) {
 
 ServicePanelModel BuildServicePanel(const control::Session& s, bool show_truth) {
   ServicePanelModel m;
-  const control::ServiceMonitor& mon = s.service();
-  const control::ServiceModel& model = mon.model();
+  const service::ServiceMonitor& mon = s.service();
+  const service::ServiceModel& model = mon.model();
   const sim::ServiceParams& p = model.params();
   m.show_truth = show_truth;
   m.settle_s = s.limits().settle_s();
@@ -69,10 +69,10 @@ ServicePanelModel BuildServicePanel(const control::Session& s, bool show_truth) 
     row.tracking = TrackingName(st.tracking);
     row.diameter_m = st.antenna_diameter_m;
     row.frequency_GHz = st.frequency_GHz;
-    row.beamwidth_deg = deg(control::DishBeamwidthRad(st.antenna_diameter_m, st.frequency_GHz));
+    row.beamwidth_deg = deg(service::DishBeamwidthRad(st.antenna_diameter_m, st.frequency_GHz));
     row.loss_limit_dB = st.loss_limit_dB;
     if (m.have_frame && i < mon.stations().size()) {
-      const control::StationSample& x = mon.stations()[i];
+      const service::StationSample& x = mon.stations()[i];
       row.az_deg = x.az_deg;
       row.el_deg = x.el_deg;
       row.range_km = x.range_km;

@@ -1,5 +1,5 @@
 // What the Service panel shows (issue 14): the customer's side of the attitude, as plain data
-// built once per frame from the session's ServiceMonitor (control/service.hpp). The operator
+// built once per frame from the session's ServiceMonitor (service/service.hpp). The operator
 // sees the estimate's view — the beam on the target, the EIRP loss, the polarization error and
 // what it costs — computed from the EKF attitude; the truth's view is filled only for an
 // instructor who toggled the truth on. Earth stations are the ground's own measurement (their

@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "control/command.hpp"
-#include "control/journal.hpp"
+#include "persistence/journal.hpp"
 #include "sim/units.hpp"
 
 namespace tiltops::console {

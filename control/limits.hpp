@@ -30,7 +30,7 @@
 //   nis: 12 / 30 (a consistent filter gives 3); tlm_age: 3 / 10 telemetry periods;
 //   schedule: yellow when it is dry (0 s left), red after 10 min dry; watched only while
 //   a plan schedules the pivot (the ground loop's own schedule never runs dry).
-//   service (issue 14, the estimate channels of control/service.hpp, watched from settle_s
+//   service (issue 14, the estimate channels of service/service.hpp, watched from settle_s
 //   on like the pointing): eirp_loss: yellow = tolerances.eirp_loss_max_dB; pol_err:
 //   yellow = tolerances.pol_error_max_deg; beam_err: yellow = the ground distance at which
 //   the beam centre's miss alone costs eirp_loss_max_dB at the sub-satellite point,

@@ -17,15 +17,17 @@
 #include <optional>
 #include <utility>
 
+#include "sim/attitude321.hpp"
 #include "sim/orbit.hpp"
 #include "sim/scenario.hpp"
 #include "sim/secular_orbit.hpp"
 
 namespace tiltops::control {
 
-struct Attitude321 {
-  double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
-};
+// The 3-2-1 attitude angles and their direction-cosine matrices (sim/attitude321.hpp).
+using sim::Attitude321;
+using sim::DcmFromEuler;
+using sim::EulerFromDcm;
 
 // The small-angle and exact building blocks, as free functions of ω0t (the argument of
 // latitude measured from the ascending node) so that tests can compare them directly.
@@ -37,10 +39,6 @@ double DeltaRollEq5(double dlat_rad, double a_m, double re_m = kEarthRadius_m);
 double DeltaPitchEq6(double dlon_rad, double a_m, double re_m = kEarthRadius_m);
 double DeltaYawEq7(double i_rad, double u_rad);
 
-// 3-2-1 angles (θ about z, then φ about y, then ψ about x) of a body frame given by the
-// matrix whose rows are the body axes in orbit-frame components (C_bo).
-Attitude321 EulerFromDcm(const Eigen::Matrix3d& C_body_from_orbit);
-Eigen::Matrix3d DcmFromEuler(const Attitude321& a);
 
 struct ReferenceSample {
   double t_s = 0.0;        // since the scenario epoch

@@ -109,7 +109,7 @@ std::string WriteFailureOf(const Writer* w) {
                          { r.failed() } -> std::convertible_to<bool>;
                          { r.error() } -> std::convertible_to<std::string>;
                        }) {
-    if (w != nullptr && w->failed()) return std::string(w->error());  // control::Recorder
+    if (w != nullptr && w->failed()) return std::string(w->error());  // persistence::Recorder
   }
   return {};
 }

@@ -7,9 +7,7 @@
 #include <fmt/format.h>
 #include <stdexcept>
 
-#include "control/journal.hpp"
 #include "control/frame_record.hpp"
-#include "control/recorder.hpp"
 #include "control/target_reference.hpp"
 #include "sim/units.hpp"
 #include "util/cores.hpp"
@@ -64,7 +62,7 @@ Session::Session(sim::Scenario scenario)
   orbit_knowledge_id_ = "K0 scenario " + scenario_.orbit.epoch_utc;
   ApplyOrbitModel(truth_reference_, ApplyTruthOffset(scenario_.orbit, scenario_.truth_orbit), scenario_.orbit);
   if (!scenario_.estimator.enabled) scenario_.control.feedback = sim::FeedbackSource::kTruth;
-  // The service's time-only geometry on a second core (control/service_lookahead.hpp), with
+  // The service's time-only geometry on a second core (service/service_lookahead.hpp), with
   // the two-body truth orbit (a secular one is computed with each frame).
   if (truth_reference_.secular() == nullptr && util::SecondCoreFree()) {
     service_.StartLookahead(scenario_.sensors.telemetry_period_s);
@@ -78,7 +76,7 @@ Session::Session(sim::Scenario scenario)
 
 Session::~Session() = default;
 
-void Session::AttachJournal(std::unique_ptr<Journal> journal) {
+void Session::AttachJournal(std::unique_ptr<SessionJournal> journal) {
   journal_ = std::move(journal);
   journal_->Flush(*this);
 }
@@ -97,7 +95,7 @@ void Session::UpdateOrbitKnowledge(const sim::OrbitParams& message, const std::s
       DescribeKnowledge(message, k, ApplyTruthOffset(scenario_.orbit, scenario_.truth_orbit)));
 }
 
-void Session::AttachRecorder(std::unique_ptr<Recorder> recorder) {
+void Session::AttachRecorder(std::unique_ptr<SessionRecorder> recorder) {
   recorder_ = std::move(recorder);
   std::vector<std::string> columns = service_.Columns();  // issue 14: per-station columns
   if (reference_.secular() != nullptr) {  // issue 13: the drifting orbit (ground knowledge)
@@ -109,7 +107,7 @@ void Session::AttachRecorder(std::unique_ptr<Recorder> recorder) {
   // every event so far.
   for (const Event& e : events_.retained()) recorder_->WriteEvent(e);
   for (size_t i = 0; i < history_.size(); ++i) {
-    if (history_.retained(i)) recorder_->WriteFrame(history_[i]);
+    if (history_.retained(i)) recorder_->WriteFrame(history_[i], {});
   }
 }
 
@@ -283,7 +281,7 @@ Attitude321 Session::ReferenceAtFrame(double* t_node_s) {
     // (A target's reference is not cached: nothing to solve ahead for the cycles.)
     const sim::ControlParams& cp = scenario_.control;
     const bool cached = !reference_.follows_target();
-    reference_lookahead_ = std::make_unique<FrameLookahead<FrameReference>>(
+    reference_lookahead_ = std::make_unique<util::FrameLookahead<FrameReference>>(
         scenario_.sensors.telemetry_period_s, t_,
         [model = reference_, pitch_law = pitch_, pitch = cp.pitch.enabled && cached,
          torquer = cp.torquer.enabled && cached, pitch_dt = cp.pitch.update_s, torquer_dt = cp.torquer.update_s,

@@ -23,25 +23,23 @@
 #include "control/detection.hpp"
 #include "control/ekf.hpp"
 #include "control/event_log.hpp"
-#include "control/frame_lookahead.hpp"
+#include "util/frame_lookahead.hpp"
 #include "control/innovation_window.hpp"
 #include "control/limits.hpp"
 #include "control/orbit_log.hpp"
 #include "control/pitch_control.hpp"
 #include "control/pivot_control.hpp"
 #include "control/reference.hpp"
-#include "control/service.hpp"
+#include "service/service.hpp"
 #include "control/space_link.hpp"
 #include "control/run_verdict.hpp"
+#include "control/session_record.hpp"
 #include "control/telemetry_history.hpp"
 #include "control/torquer_control.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulator.hpp"
 
 namespace tiltops::control {
-
-class Recorder;
-class Journal;
 
 // summary.json's text: one top-level key a line, each value compact.
 std::string SummaryText(const nlohmann::ordered_json& summary);
@@ -126,7 +124,7 @@ class Session {
   // --- what the ground sees ---
   const sim::Scenario& scenario() const { return scenario_; }
   const ReferenceModel& reference() const { return reference_; }  // the ground's knowledge
-  const ServiceMonitor& service() const { return service_; }  // issue 14
+  const service::ServiceMonitor& service() const { return service_; }  // issue 14
   // --- orbit knowledge (issue 13, control/orbit_knowledge.hpp) ---
   // The reference from the truth orbit (pointing errors are measured against it).
   const ReferenceModel& truth_reference() const { return truth_reference_; }
@@ -231,12 +229,12 @@ class Session {
 
   void SetProcedureHost(ProcedureHost* host) { host_ = host; }
   // Stream the run folder (telemetry.csv, events.csv; the rest at Finish).
-  void AttachRecorder(std::unique_ptr<Recorder> recorder);
-  Recorder* recorder() { return recorder_.get(); }
+  void AttachRecorder(std::unique_ptr<SessionRecorder> recorder);
+  SessionRecorder* recorder() { return recorder_.get(); }
   // The session journal (session.db): fed at every frame, flushed at Finish.
-  void AttachJournal(std::unique_ptr<Journal> journal);
-  Journal* journal() { return journal_.get(); }
-  const Journal* journal() const { return journal_.get(); }
+  void AttachJournal(std::unique_ptr<SessionJournal> journal);
+  SessionJournal* journal() { return journal_.get(); }
+  const SessionJournal* journal() const { return journal_.get(); }
   // Write commands.csv, operator.txt and summary.json. Safe to call more than once. Without
   // a verdict the checks decide the result (the console); a headless run passes its own.
   // `extra`: an object whose members are added to the summary (the procedure's, the console's).
@@ -285,7 +283,7 @@ class Session {
   SpaceLink link_{sim_};            // issue 11: the ground's record of its commands; uplink/downlink faults
   ReferenceModel reference_;        // ground knowledge
   // The reference at each frame computed ahead on a second core, from a copy of reference_
-  // (control/frame_lookahead.hpp); started at the first frame, stopped when the knowledge
+  // (util/frame_lookahead.hpp); started at the first frame, stopped when the knowledge
   // changes. Not with a secular orbit (its node cache is not shared between threads).
   // At a pitch or torquer cycle's frame it also carries the other instants that cycle's
   // PaperAndRateAt asks for (their Kepler solves off the session's thread too).
@@ -298,7 +296,7 @@ class Session {
     std::array<double, 5> extra_t{}, extra_node_s{};
     std::array<Attitude321, 5> extra{};
   };
-  std::unique_ptr<FrameLookahead<FrameReference>> reference_lookahead_;
+  std::unique_ptr<util::FrameLookahead<FrameReference>> reference_lookahead_;
   bool reference_lookahead_wanted_ = false;
   Attitude321 ReferenceAtFrame(double* t_node_s);
   ReferenceModel truth_reference_;  // truth orbit (issue 13)
@@ -306,7 +304,7 @@ class Session {
   int orbit_updates_ = 0;
   std::string orbit_knowledge_id_;
   OrbitLog orbit_log_;
-  ServiceMonitor service_;  // issue 14: beam, EIRP, polarization, stations
+  service::ServiceMonitor service_;  // issue 14: beam, EIRP, polarization, stations
   sim::Environment ekf_environment_;  // the filter's model of the environment
   Ekf ekf_;
   double half_nutation_s_;
@@ -326,8 +324,8 @@ class Session {
   std::vector<CheckRecord> checks_;
   std::vector<std::pair<double, std::string>> operator_inputs_;
   std::vector<InstructorInput> instructor_inputs_;
-  std::unique_ptr<Recorder> recorder_;
-  std::unique_ptr<Journal> journal_;
+  std::unique_ptr<SessionRecorder> recorder_;
+  std::unique_ptr<SessionJournal> journal_;
   ProcedureHost* host_ = nullptr;
 
   double t_ = 0.0;

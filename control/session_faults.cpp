@@ -9,7 +9,6 @@
 #include <fmt/format.h>
 
 #include "control/instructor_language.hpp"
-#include "control/journal.hpp"
 #include "control/session.hpp"
 #include "util/time_grammar.hpp"
 

@@ -12,9 +12,7 @@
 #include <cmath>
 #include <map>
 
-#include "control/journal.hpp"
 #include "control/peak_rss.hpp"
-#include "control/recorder.hpp"
 #include "control/run_verdict.hpp"
 #include "control/session.hpp"
 #include "sim/units.hpp"
@@ -164,7 +162,7 @@ nlohmann::ordered_json Session::SummaryObject(double wall_s, const Json& extra) 
     for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
   }
 
-  j["service"] = service_.Summary();  // issue 14 (control/service.hpp)
+  j["service"] = service_.Summary();  // issue 14 (service/service.hpp)
   j["orbit"] = orbit_log_.ToJson(scenario_.orbit.model == sim::OrbitModel::kSecular ? "secular" : "two_body");  // issue 13
   if (sim_.faults().any()) j["instructor"] = InstructorSummary();  // issue 11 (session_faults.cpp)
   const sim::IntegratorStats st = sim_.stats();

@@ -5,7 +5,7 @@
 //   - running whole-run statistics of every channel (min, max, mean, rms, max |x|, the
 //     number of non-zero frames and of changes), accumulated in frame order so that they
 //     equal a loop over every frame to the last bit.
-// telemetry.csv (control/recorder.hpp) is the full-rate record; nothing needs it in memory.
+// telemetry.csv (persistence/recorder.hpp) is the full-rate record; nothing needs it in memory.
 // Channels marked `truth` come from the simulator's truth and are never shown to an
 // operator (the instructor view and tests may read them).
 #pragma once
@@ -37,7 +37,7 @@ enum Channel : int {
   kChPivot, kChPivotRate,                          // deg, deg/s (telemetry / commanded)
   kChTorquer,                                      // −1/0/+1
   kChNis,                                          // EKF normalized innovation squared
-  // Service at the target (issue 14, control/service.hpp): truth, then the estimate's view.
+  // Service at the target (issue 14, service/service.hpp): truth, then the estimate's view.
   kChBeamErr, kChEirpLoss, kChPolErr,              // truth: km, dB, deg
   kChBeamErrEst, kChEirpLossEst, kChPolErrEst,     // estimate: km, dB, deg
   kChannelCount

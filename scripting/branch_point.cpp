@@ -17,8 +17,8 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
-#include "control/journal.hpp"
-#include "control/journal_reader.hpp"
+#include "persistence/journal.hpp"
+#include "persistence/journal_reader.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "util/input_file.hpp"
 #include "util/time_grammar.hpp"
@@ -28,21 +28,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using Stmt = control::JournalReader::Stmt;
+using Stmt = persistence::JournalReader::Stmt;
 
 std::string Text(sqlite3_stmt* s, int i) {
   const unsigned char* t = sqlite3_column_text(s, i);
   return t ? reinterpret_cast<const char*>(t) : "";
 }
 
-// One query over the parent's journal, opened read-only (control/journal_reader.hpp); an
+// One query over the parent's journal, opened read-only (persistence/journal_reader.hpp); an
 // SQLite failure is bad input (not a journal).
 class Reader {
  public:
   Reader(const std::string& what, const std::string& dir, const std::string& path)
       : db_(path, fmt::format("{} {}: session.db is not a readable tiltops journal", what, dir)) {}
-  control::JournalReader::Stmt Prepare(const char* sql) {
-    control::JournalReader::Stmt s = db_.Prepare(sql);
+  persistence::JournalReader::Stmt Prepare(const char* sql) {
+    persistence::JournalReader::Stmt s = db_.Prepare(sql);
     if (!s) db_.Fail("empty statement");
     return s;
   }
@@ -52,7 +52,7 @@ class Reader {
   [[noreturn]] void Fail(const std::string& why) const { db_.Fail(why); }
 
  private:
-  control::JournalReader db_;
+  persistence::JournalReader db_;
 };
 
 double ParseStoredNumber(const std::string& text, const std::string& what, const std::string& dir,
@@ -114,9 +114,9 @@ ParentRun ReadParentRun(const std::string& dir, const std::string& what) {
   Reader r(what, dir, p.db_path);
   {
     const int version = r.SchemaVersion();
-    if (version != control::kJournalSchemaVersion) {
+    if (version != persistence::kJournalSchemaVersion) {
       throw std::invalid_argument(fmt::format("{} {}: journal schema version {}, this tiltops replays version {}", what,
-                                              dir, version, control::kJournalSchemaVersion));
+                                              dir, version, persistence::kJournalSchemaVersion));
     }
   }
   bool have_hash = false, have_end = false;
@@ -185,7 +185,7 @@ void CheckSameFile(const std::string& where, const char* gone_noun, const char* 
         "key = '{}_text'\")",
         where, gone_noun, file, suffix, parent.dir, key));
   }
-  const std::string hash = control::HashText(ReadFile(file));
+  const std::string hash = persistence::HashText(ReadFile(file));
   if (hash != journal_hash) {
     throw std::invalid_argument(fmt::format(
         "{}: {} {}{} has changed since that run (journal {}_hash {}, the file now {}): a replay would not be the "
@@ -316,7 +316,7 @@ std::string CheckReplay(const BranchPoint& branch, const std::string& branch_db)
   const char* kSql = "SELECT * FROM telemetry WHERE t_s < ? ORDER BY t_s";
   auto rows = [&](const std::string& path, std::vector<std::vector<double>>& out) -> std::string {
     try {
-      control::JournalReader db(path, path);
+      persistence::JournalReader db(path, path);
       Stmt stmt = db.Prepare(kSql);
       sqlite3_stmt* s = stmt.get();
       sqlite3_bind_double(s, 1, branch.t_s);

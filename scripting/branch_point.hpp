@@ -38,7 +38,7 @@ struct ParentRun {
   std::string db_path;          // DIR/session.db
   std::string scenario_name;
   std::string scenario_path;    // as recorded
-  std::string scenario_hash;    // FNV-1a 64 of the scenario file (control::HashText)
+  std::string scenario_hash;    // FNV-1a 64 of the scenario file (persistence::HashText)
   std::uint64_t seed = 0;
   std::string procedure;        // empty: the ground loop alone
   std::string mode;             // "console", "headless"

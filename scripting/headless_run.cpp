@@ -13,9 +13,9 @@
 #include <stdexcept>
 
 #include "control/instructor_language.hpp"
-#include "control/journal.hpp"
+#include "persistence/journal.hpp"
 #include "control/operator_language.hpp"
-#include "control/recorder.hpp"
+#include "persistence/recorder.hpp"
 #include "control/session.hpp"
 #include "scripting/procedure_engine.hpp"
 #include "scripting/scenario_loader.hpp"
@@ -85,14 +85,14 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
     session = std::make_unique<control::Session>(std::move(scenario));
     if (o.on_event) session->ObserveEvents(o.on_event);
     if (!o.out_dir.empty()) {
-      auto recorder = std::make_unique<control::Recorder>(o.out_dir);
+      auto recorder = std::make_unique<persistence::Recorder>(o.out_dir);
       recorder->SetTelemetryEvery(o.telemetry_every_s);
       session->AttachRecorder(std::move(recorder));
       if (o.journal) {
-        session->AttachJournal(control::MakeRunJournal(*session, o.out_dir, "headless", o.procedure_path,
+        session->AttachJournal(persistence::MakeRunJournal(*session, o.out_dir, "headless", o.procedure_path,
                                                        o.branch ? o.branch->parent.dir : std::string(),
                                                        o.branch ? o.branch->t_s : -1.0,  // issue 11
-                                                       control::RunInputs{o.answers, o.opm_path, o.instructor}));
+                                                       persistence::RunInputs{o.answers, o.opm_path, o.instructor}));
       }
     }
     if (!o.procedure_path.empty()) {
@@ -162,7 +162,7 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
       branched = true;
       if (engine) engine->set_interactive(false);
       session->Log(control::EventKind::kInfo, "session", BranchEventText(*o.branch));
-      if (control::Journal* j = session->journal()) {
+      if (control::SessionJournal* j = session->journal()) {
         j->Flush(*session);
         if (const std::string diverged = CheckReplay(*o.branch, j->path()); !diverged.empty()) {
           session->Log(control::EventKind::kError, "session", diverged);

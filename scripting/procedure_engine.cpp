@@ -21,7 +21,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "control/recorder.hpp"
+#include "persistence/recorder.hpp"
 #include "scripting/procedure_api.hpp"
 #include "scripting/procedure_summary.hpp"
 #include "util/input_file.hpp"

@@ -27,7 +27,7 @@
 #include <vector>
 
 #include "control/event_log.hpp"
-#include "control/recorder.hpp"
+#include "persistence/recorder.hpp"
 #include "control/session.hpp"
 #include "control/telemetry_history.hpp"
 #include "scripting/headless_run.hpp"

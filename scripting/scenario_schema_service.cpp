@@ -1,6 +1,6 @@
 // The scenario's service section (issue 14): orbit.slot_lon_deg, tolerances.eirp_loss_max_dB
 // and pol_error_max_deg, service = {target, beam, polarization}, stations = { {...}, ... }.
-// The model they feed is control/service.hpp; the fields are documented in
+// The model they feed is service/service.hpp; the fields are documented in
 // procedures/scenarios/README.md.
 #include "scripting/scenario_schema.hpp"
 
@@ -88,7 +88,7 @@ void ReadStation(Checker& checker, const Value& item, const std::string& path, s
 
 // The beam's aim point must see the satellite: seen from the target, the slot (on the
 // equator at the slot's longitude, at the orbit's radius: where a fixed antenna points, as in
-// control/service.hpp) must be above the geodetic horizon. Beyond it the boresight would have
+// service/service.hpp) must be above the geodetic horizon. Beyond it the boresight would have
 // to look past the Earth's limb to reach the target; the beam geometry has no answer there.
 void CheckTargetVisible(Reader& target, Num& lat_deg, Num& lon_deg, const sim::OrbitParams& orbit) {
   const sim::OrbitElements& el = orbit.elements;

@@ -64,7 +64,8 @@ case "$mode" in
         cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_WERROR=ON -DTILTOPS_SANITIZE=ON \
               -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O0 -g1 -DNDEBUG" \
               -DTILTOPS_TEST_EXCLUDE="(long_run_memory|paper_figures|service_figures|plan_service|disturbed_filter|fault_detection)_test" &&
-        nice -n 10 cmake --build build-sanitize -j"$jobs" --target tiltops_sim_tests tiltops_control_tests tiltops_scripting_tests
+        nice -n 10 cmake --build build-sanitize -j"$jobs" --target tiltops_sim_tests tiltops_service_tests tiltops_control_tests \
+          tiltops_persistence_tests tiltops_scripting_tests tiltops_campaign_tests
       ) > "$sanitize_log" 2>&1 || exit 1
       SUNDIALS_DIR=$sundials_dir nice -n 10 bash scripts/fuzz.sh 0 > build-fuzz.log 2>&1 || exit 3
     ) &
@@ -87,7 +88,7 @@ case "$mode" in
     echo "bootstrap: sanitized build done (log: $sanitize_log); its tests:"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir build-sanitize --output-on-failure -j"$jobs" --timeout 1200 \
-            -L '^(sim|control|scripting)$' -E 'OrbitKnowledge.InclinationError|Journal.ThreadedAndInlineHoldTheSameRows|Journal.ABurstOfRetiredCommands|EphemerisIau2006' ||
+            -L '^(sim|service|control|persistence|scripting|campaign)$' -E 'OrbitKnowledge.InclinationError|Journal.ThreadedAndInlineHoldTheSameRows|Journal.ABurstOfRetiredCommands|EphemerisIau2006' ||
       exit $?
     # Each parser's fuzz target for 20 s from a copy of its seed corpus: a crash, a leak,
     # an input slower than 5 s or over 1 GiB fails the suite (longer: scripts/fuzz.sh SECONDS).

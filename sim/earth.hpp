@@ -21,7 +21,7 @@ Eigen::Vector3d GeodeticToEcef(double lat_rad, double lon_rad, double alt_m);
 void EcefToGeodetic(const Eigen::Vector3d& r, double& lat_rad, double& lon_rad, double& alt_m);
 // The same latitude and longitude for a point on the ellipsoid (h = 0), in closed form:
 // there p = N cos φ and z = N (1 − e²) sin φ, so tan φ = z / ((1 − e²) p). For a beam's
-// intercept with the ellipsoid (control/service.hpp), which is on it to rounding.
+// intercept with the ellipsoid (service/service.hpp), which is on it to rounding.
 void SurfaceLatLon(const Eigen::Vector3d& r, double& lat_rad, double& lon_rad);
 
 // The satellite seen from a station: azimuth from geodetic north through east in [0, 2π),

@@ -177,7 +177,7 @@ struct Tolerances {
 };
 
 // ----- Service (issue 14): what the customer on the ground sees. Documented in
-// procedures/scenarios/README.md ("Service"); the model is control/service.hpp.
+// procedures/scenarios/README.md ("Service"); the model is service/service.hpp.
 enum class TrackingMode { kFixed, kStep, kProgram };
 
 struct StationParams {

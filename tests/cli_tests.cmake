@@ -42,3 +42,8 @@ set_tests_properties(hostile_numbers PROPERTIES LABELS cli TIMEOUT 600)
 # hostile Lua (finalizers, sub-frame waits, command floods) ends by itself (issue 26).
 add_test(NAME signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/signals_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
 set_tests_properties(signals PROPERTIES LABELS cli TIMEOUT 600)
+
+# The floor plan (docs/design.md): no room includes one above it, every folder of C++ is a
+# room with its tests in tests/<room>/, and the design's table is the one the includes draw.
+add_test(NAME floor_plan COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/floor-plan.py --check)
+set_tests_properties(floor_plan PROPERTIES LABELS cli TIMEOUT 60)

@@ -146,7 +146,7 @@ BENCHMARK(DailyPlanThreeDays)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-// As `tiltops` does first (console/main.cpp): the headless benchmarks run on the same heap.
+// As `tiltops` does first (cli/main.cpp): the headless benchmarks run on the same heap.
 int main(int argc, char** argv) {
   tiltops::util::PrepareMainHeap();
   benchmark::Initialize(&argc, argv);

@@ -1,7 +1,7 @@
 // Facts about the console's history past what the session keeps in memory (issue 11): a
 // command leaves memory two days after it closed (control/command_queue.hpp); the History
 // panel, its `/` search and Enter's record then read it back from the session journal
-// (control/journal_read.cpp). Three days of the ground loop: the history shows every
+// (persistence/journal_read.cpp). Three days of the ground loop: the history shows every
 // closed command of the run that is not a routine pitch update, once, newest first.
 #include <unistd.h>
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "console/view_model.hpp"
-#include "control/journal.hpp"
+#include "persistence/journal.hpp"
 #include "control/session.hpp"
 #include "sim/koreasat_model.hpp"
 
@@ -34,10 +34,10 @@ TEST(LogPaging, EventsThatLeftMemoryComeBackFromTheJournalInOrder) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   control::Session s(testing::KoreasatScenario());
-  control::JournalRunInfo info;
+  persistence::JournalRunInfo info;
   info.scenario_name = "koreasat";
   info.mode = "test";
-  s.AttachJournal(std::make_unique<control::Journal>((dir / "session.db").string(), info));
+  s.AttachJournal(std::make_unique<persistence::Journal>((dir / "session.db").string(), info));
   const size_t before = s.events().size();  // the session's own opening events
   const int n = 3 * static_cast<int>(EventLog::kRetained) + 17;
   LogNotes(s, n);

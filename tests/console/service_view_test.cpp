@@ -24,7 +24,7 @@
 #include "console/service_view.hpp"
 #include "console/view_model.hpp"
 #include "control/operator_language.hpp"
-#include "control/recorder.hpp"
+#include "persistence/recorder.hpp"
 #include "control/session.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "scratch_dir.hpp"
@@ -69,7 +69,7 @@ class ServiceViewTest : public ::testing::Test {
 };
 
 TEST_F(ServiceViewTest, TheModelIsTheEstimatesServiceAndTruthOnlyForAnInstructorWhoAsked) {
-  const control::ServiceMonitor& mon = session.service();
+  const service::ServiceMonitor& mon = session.service();
   const control::FrameRecord& f = *session.latest();
   ServicePanelModel m = BuildViewModel(session, nullptr, ui).service;
   ASSERT_TRUE(m.have_frame);
@@ -111,11 +111,12 @@ TEST_F(ServiceViewTest, TheModelIsTheEstimatesServiceAndTruthOnlyForAnInstructor
 TEST(ServiceFileTest, ThePanelsLossesAndXpdAreTheFramesTelemetryCsvColumns) {
   const std::filesystem::path dir = testing::ProcessScratch("service-file") / "run";
   control::Session s{scripting::LoadScenarioFile(scripting::DefaultScenarioPath())};
-  auto recorder = std::make_unique<control::Recorder>(dir.string());
+  auto recorder = std::make_unique<persistence::Recorder>(dir.string());
   recorder->SetThreadedWriter(false);
+  persistence::Recorder& files = *recorder;
   s.AttachRecorder(std::move(recorder));
   ASSERT_TRUE(s.AdvanceTo(2 * 3600.0).ok());
-  s.recorder()->Flush();
+  files.Flush();
   std::ifstream in(dir / "telemetry.csv");
   std::string header, line, last;
   ASSERT_TRUE(std::getline(in, header));

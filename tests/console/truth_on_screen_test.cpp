@@ -31,7 +31,7 @@
 #include "control/instructor_language.hpp"
 #include "control/limits_table.hpp"
 #include "control/operator_language.hpp"
-#include "control/recorder.hpp"
+#include "persistence/recorder.hpp"
 #include "control/run_verdict.hpp"
 #include "control/session.hpp"
 #include "scripting/scenario_loader.hpp"

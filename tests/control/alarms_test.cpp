@@ -9,7 +9,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "control/service.hpp"
+#include "service/service.hpp"
 #include "control/session.hpp"
 #include "sim/koreasat_model.hpp"
 #include "sim/units.hpp"
@@ -181,7 +181,7 @@ TEST_F(AlarmsTest, ServiceLimitDefaultsFollowTheTolerancesAndTheBeamwidth) {
     EXPECT_NEAR(limits.at(kLimBeamErr).yellow, 541.0, 2.0);
   }
   // S.672 at that angle gives the tolerance back.
-  EXPECT_NEAR(S672LossDb(theta, scenario.service.beamwidth_3dB_rad), tol.eirp_loss_max_dB, 1e-9);
+  EXPECT_NEAR(service::S672LossDb(theta, scenario.service.beamwidth_3dB_rad), tol.eirp_loss_max_dB, 1e-9);
   EXPECT_EQ(FindLimit("beam_err"), kLimBeamErr);
   EXPECT_EQ(FindLimit("eirp_loss"), kLimEirpLoss);
   EXPECT_EQ(FindLimit("pol_err"), kLimPolErr);

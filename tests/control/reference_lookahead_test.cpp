@@ -1,4 +1,4 @@
-// The reference at each frame computed ahead on a second core (Session, control/frame_lookahead.hpp):
+// The reference at each frame computed ahead on a second core (Session, util/frame_lookahead.hpp):
 // every frame's record is the same bits as a session that computes it inline, also across an
 // orbit-knowledge update (the lookahead, computed from the old knowledge, starts again).
 #include <gtest/gtest.h>

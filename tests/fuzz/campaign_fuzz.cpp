@@ -2,13 +2,13 @@
 #include <stdexcept>
 
 #include "fuzz_input.hpp"
-#include "scripting/campaign_file.hpp"
+#include "campaign/campaign_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text = tiltops::fuzz::Text(data, size);
   tiltops::fuzz::Refusable([&] {
-    const tiltops::scripting::Campaign c = tiltops::scripting::LoadCampaignString(text, "fuzz.lua");
-    (void)tiltops::scripting::ExpandRuns(c);
+    const tiltops::campaign::Campaign c = tiltops::campaign::LoadCampaignString(text, "fuzz.lua");
+    (void)tiltops::campaign::ExpandRuns(c);
   });
   return 0;
 }

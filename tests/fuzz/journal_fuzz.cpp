@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "control/journal_reader.hpp"
+#include "persistence/journal_reader.hpp"
 #include "fuzz_input.hpp"
 #include "scripting/branch_point.hpp"
 
@@ -26,11 +26,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::fclose(f);
   }
   std::ostringstream out;
-  tiltops::control::JournalQueryLimits limits;
+  tiltops::persistence::JournalQueryLimits limits;
   limits.max_seconds = 2.0;
-  tiltops::fuzz::Refusable([&] { tiltops::control::PrintJournal(path, out); });
+  tiltops::fuzz::Refusable([&] { tiltops::persistence::PrintJournal(path, out); });
   tiltops::fuzz::Refusable([&] {
-    tiltops::control::QueryJournal(path,
+    tiltops::persistence::QueryJournal(path,
                                    "SELECT * FROM run; SELECT * FROM inputs; SELECT * FROM commands; "
                                    "SELECT * FROM telemetry LIMIT 50",
                                    out, limits);

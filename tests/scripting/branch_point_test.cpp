@@ -20,7 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "control/journal.hpp"
+#include "persistence/journal.hpp"
 #include "scripting/headless_run.hpp"
 #include "scratch_dir.hpp"
 
@@ -162,7 +162,7 @@ TEST(BranchPoint, AScenarioChangedSinceTheRunIsRefusedNamingBothHashes) {
   Write(copy, Slurp(copy) + "\n-- edited after the run\n");
   const std::string why = Message([&] { PlanBranch(parent, "1h"); });
   EXPECT_TRUE(Contains(why, "has changed since that run") && Contains(why, parent.scenario_hash) &&
-              Contains(why, control::HashText(Slurp(copy))))
+              Contains(why, persistence::HashText(Slurp(copy))))
       << why;
 }
 
@@ -251,7 +251,7 @@ TEST(BranchPoint, AParentsOpmOrbitIsTheBranchsAndAJournalWithoutItDivergesAndSay
   ASSERT_EQ(RunHeadless(po, plog).exit_code, 0) << plog.str();
   const ParentRun parent = ReadParentRun(dir.string());
   EXPECT_EQ(parent.opm_path, kOpm);
-  EXPECT_EQ(parent.opm_hash, control::HashText(Slurp(kOpm)));
+  EXPECT_EQ(parent.opm_hash, persistence::HashText(Slurp(kOpm)));
   int rc = -1;
   const std::string faithful = Branch(dir, "00:30:00", 2400.0, "opm-b1", &rc);
   EXPECT_EQ(rc, 0) << faithful;

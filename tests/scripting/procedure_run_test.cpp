@@ -13,7 +13,7 @@
 #include <string>
 
 #include "control/operator_language.hpp"
-#include "control/recorder.hpp"
+#include "persistence/recorder.hpp"
 #include "control/session.hpp"
 #include "scripting/headless_run.hpp"
 #include "scripting/procedure_engine.hpp"
@@ -173,7 +173,7 @@ TEST(HeadlessRun, ReplayOfAConsoleSessionWithAnAnsweredPromptIsByteIdentical) {
   const double t1 = 1234.5, t_end = 3000.0;
   {
     control::Session session(LoadScenarioFile(DefaultScenarioPath()));
-    session.AttachRecorder(std::make_unique<control::Recorder>((dir / "console").string()));
+    session.AttachRecorder(std::make_unique<persistence::Recorder>((dir / "console").string()));
     EngineOptions eo;
     eo.interactive = true;
     eo.out_dir = (dir / "console").string();

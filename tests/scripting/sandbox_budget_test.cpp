@@ -17,7 +17,6 @@
 #include <thread>
 #include <vector>
 
-#include "scripting/campaign_file.hpp"
 #include "scripting/lua_util.hpp"
 #include "scripting/scenario_loader.hpp"
 #include "scripting/signal_guard.hpp"
@@ -196,7 +195,7 @@ TEST(SandboxBudget, ScenarioFilesRunUnderTheBudget) {
   }
 }
 
-TEST(SandboxBudget, ASignalInterruptsAScenarioOrCampaignFile) {
+TEST(SandboxBudget, ASignalInterruptsAScenarioFile) {
   {
     const SignalGuard guard;
     std::thread sender = SignalLater(SIGINT, std::chrono::milliseconds(100));
@@ -210,23 +209,6 @@ TEST(SandboxBudget, ASignalInterruptsAScenarioOrCampaignFile) {
     }
     sender.join();
     EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 1.1);
-  }
-  {
-    const SignalGuard guard;
-    std::thread sender = SignalLater(SIGTERM, std::chrono::milliseconds(100));
-    const auto start = Clock::now();
-    EXPECT_THROW(LoadCampaignString("while true do local s = string.rep('x', 100) end", "slow_campaign.lua"), Interrupted);
-    sender.join();
-    EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 1.1);
-  }
-}
-
-TEST(SandboxBudget, CampaignFilesRefuseFinalizers) {
-  try {
-    LoadCampaignString("setmetatable({}, {__gc = function() while true do end end}) return {}", "gc_campaign.lua");
-    ADD_FAILURE() << "accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("__gc finalizers are not allowed"));
   }
 }
 

@@ -33,7 +33,7 @@ struct ServiceRun {
 
 TEST(ServiceFigures, Fig9BeamErrorIsTheBoresightErrorTimesAltitudeAndYawDoesNotMoveIt) {
   const ServiceRun run("paper_fig9");
-  const control::ServiceModel& model = run.session.service().model();
+  const service::ServiceModel& model = run.session.service().model();
   const sim::OrbitParams& orbit = run.session.scenario().orbit;
   const control::TargetReference exact(orbit, model.target_lat_rad(), model.target_lon_rad());
   const control::TelemetryHistory& h = run.session.history();
@@ -52,7 +52,7 @@ TEST(ServiceFigures, Fig9BeamErrorIsTheBoresightErrorTimesAltitudeAndYawDoesNotM
     const Eigen::Vector3d sat = model.ephemeris().ItrsFromInertial(t) * s.r_m;
     const double altitude = (sat - model.target_ecef()).norm();
     const double expected_km = altitude * std::tan(eps) / 1e3;
-    const control::BeamSample b = model.Beam(t, s, truth);
+    const service::BeamSample b = model.Beam(t, s, truth);
     EXPECT_NEAR(b.beam_error_km, r[control::kChBeamErr], 1e-3);  // what the run recorded
     control::Attitude321 no_yaw = truth;
     no_yaw.yaw_rad = 0.0;

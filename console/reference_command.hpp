@@ -1,9 +1,0 @@
-// `tiltops reference`: the reference attitudes of the inclined orbit as CSV (paper Fig. 2).
-#pragma once
-
-namespace tiltops::console {
-
-// argv[1] is "reference". Returns the process exit code; throws std::invalid_argument on bad input.
-int RunReferenceCommand(int argc, char** argv);
-
-}  // namespace tiltops::console
