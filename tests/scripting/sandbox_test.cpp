@@ -90,7 +90,9 @@ TEST(SandboxLib, RefusedMemoryStopsAPcallLoop) {
       "while true do pcall(function() local t = {} while true do t[#t + 1] = string.rep('x', 1 << 20) end end) end",
       &limits, limits.memory_limit_bytes);
   EXPECT_THAT(err, HasSubstr("exceeded its memory limit of 32 MiB"));
-  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  // It ends (an endless loop would meet CTest's timeout instead); the bound is generous so
+  // that a loaded machine does not fail it: this is not a speed test.
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
 }
 
 TEST(PatternCost, CountsStartsAndQuantifierChoices) {
