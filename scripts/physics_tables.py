@@ -27,7 +27,7 @@ def fmt(x, digits):
 
 def deg(x):
     """An angle in degrees: 4 decimals, or 2 significant digits below 0.001°."""
-    return (fmt(x, 4) if abs(x) >= 1e-3 or x == 0.0 else f"{x:.1e}".replace("-", "−")) + "°"
+    return (fmt(x, 4) if abs(x) >= 1e-3 or x == 0.0 else f"{x:.1e}") + "°"
 
 
 def pct(x, digits=1):
@@ -90,6 +90,50 @@ def settled_after(t, xs, bound):
         if abs(x) >= bound:
             last = ti
     return last
+
+
+# ---------------------------------------------------------------------------------------
+# Constants that follow from the scenario's inputs (no run).
+
+OMEGA0 = 7.292115e-5  # rad/s, the orbit-frame rate (the Earth's)
+
+
+def scenario_values(src, names):
+    """name = expression pairs of procedures/scenarios/koreasat_i2.lua (numbers and IN_LBF),
+    comments left out; a name "R.x" is x inside the file's `R = { ... }`."""
+    with open(os.path.join(src, "procedures", "scenarios", "koreasat_i2.lua")) as f:
+        full = re.sub(r"--[^\n]*", "", f.read())
+    v = {}
+    for name in names:
+        text, n = full, name
+        if "." in name:
+            block, n = name.split(".")
+            text = re.search(r"\b" + block + r"\s*=\s*\{[^}]*\}", full).group(0)
+        m = re.search(r"\b" + n + r"\s*=\s*([-0-9.e* ]+(?:IN_LBF[ *]*)*)[,}\n]", text)
+        if not m:
+            sys.exit(f"procedures/scenarios/koreasat_i2.lua: no {n} = <number>")
+        v[name] = eval(m.group(1), {"__builtins__": {}}, {"IN_LBF": 0.112984829})
+    return v
+
+
+def t_constants(out):
+    src = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    v = scenario_values(src, ["Ix", "Iy", "Iz", "h_nominal_Nms", "dipole_Am2", "skew_deg", "field_Bz_nT", "R.h_Nms2"])
+    ix, iy, iz, h = v["Ix"], v["Iy"], v["Iz"], v["h_nominal_Nms"]
+    hg = (-ix - iy + iz) * OMEGA0 + h
+    sigma = hg / math.sqrt(ix * iy)
+    mb = v["dipole_Am2"] * v["field_Bz_nT"] * 1e-9
+    tx = mb * math.cos(math.radians(v["skew_deg"]))
+    rh = v["R.h_Nms2"]
+    return table(["from the scenario's inputs (`koreasat_i2.lua`)", "value"], [
+        ["h (475 in·lbf·s)", fmt(h, 2) + " N·m·s"],
+        ["h_g = (−Ix − Iy + Iz) ω0 + h", fmt(hg, 2) + " N·m·s"],
+        ["nutation period 2π √(Ix Iy)/h_g (Eq. 14)", fmt(2 * math.pi / sigma, 1) + " s"],
+        ["torquer torque M·Bz; its yaw part T_x = M cos β·Bz", f"{mb:.1e} N·m; {tx:.2e} N·m"],
+        ["yaw offset T_x/(h ω0) of a torquer held on", fmt(math.degrees(tx / (h * OMEGA0)), 2) + "°"],
+        ["2° of h", fmt(math.radians(2.0) * h, 1) + " N·m·s"],
+        ["R_h = 0.1 (in·lbf·s)²; its σ", f"{rh:.2e} (N·m·s)²; " + fmt(math.sqrt(rh), 3) + " N·m·s"],
+    ])
 
 
 # ---------------------------------------------------------------------------------------
@@ -368,7 +412,7 @@ def t_year(out):
         ["red / yellow alarms; commands failed verification",
          f"{ops['red_alarms']} / {ops['yellow_alarms']}; {ops['commands_failed_verification']}"],
         ["inclination of date", fmt(s["orbit"]["i_start_deg"], 3) + "° → " + fmt(s["orbit"]["i_end_deg"], 3) + "°"],
-        ["beam error max / EIRP loss max (estimate, last 2 days)",
+        ["beam error max / EIRP loss max (estimate, from day " + fmt(s["service"]["window_start_s"] / DAY + 1, 0) + " on)",
          fmt(est["beam_error_km"]["max"], 0) + " km / " + fmt(est["eirp_loss_dB"]["max"], 3) + " dB"],
         ["commands", fmt(s["commands"]["total"] / 1e6, 2) + " M"],
         ["`telemetry.csv` / `commands.csv` / `session.db`",

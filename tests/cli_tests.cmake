@@ -42,3 +42,8 @@ set_tests_properties(hostile_numbers PROPERTIES LABELS cli TIMEOUT 600)
 # hostile Lua (finalizers, sub-frame waits, command floods) ends by itself (issue 26).
 add_test(NAME signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/signals_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
 set_tests_properties(signals PROPERTIES LABELS cli TIMEOUT 600)
+
+# Issue 30: every table of docs/physics.md is what scripts/physics-tables.sh measures; the
+# short ones are measured again here and compared (a difference fails, with the diff).
+add_test(NAME physics_tables COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/physics_tables_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(physics_tables PROPERTIES LABELS cli TIMEOUT 300)
