@@ -92,9 +92,9 @@ if [ $reuse -eq 0 ]; then
   # Quick: the paper's figures, the default scenario, the disturbed filter, the products.
   run fig5 paper_fig5 4d
   run fig9 paper_fig9 4d
-  run fig9_eq32 paper_fig9_eq32 4d
+  run fig9_eq32 paper_fig9_eq32 4d --telemetry-every 1h  # the summary sees every frame
   variant fig9_lead0 '{ extends = "paper_fig9", control = { pivot = { lead_s = 0 } } }'
-  run fig9_lead0 "$runs/fig9_lead0.lua" 4d
+  run fig9_lead0 "$runs/fig9_lead0.lua" 4d --telemetry-every 1h
   run fig8 paper_fig8 2h
   run default koreasat_i2 4d
   run orbit_error koreasat_orbit_error 4d

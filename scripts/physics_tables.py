@@ -246,13 +246,16 @@ def t_seoul(out):
 # ---------------------------------------------------------------------------------------
 # The filter outside the paper's environment.
 
+CHI2_3_3SIGMA = 14.156  # χ²₃ quantile at 99.73 % (the 3σ probability): P(NIS > it) = 0.27 %
+
+
 def consistency(out, run, t0, t1):
     axes = ("roll", "pitch", "yaw")
     cols = ["nis"] + [f"{a}_ekf_err_deg" for a in axes] + [f"{a}_sigma_deg" for a in axes]
     tel = Telemetry(run_path(out, run), cols)
     w = dict(zip(cols, tel.window(t0, t1, *cols)))
     n = len(w["nis"])
-    res = {"n": n, "nis": sum(w["nis"]) / n}
+    res = {"n": n, "nis": sum(w["nis"]) / n, "nis_out": sum(1 for x in w["nis"] if x > CHI2_3_3SIGMA)}
     anyout = [False] * n
     for a in axes:
         e, s = w[f"{a}_ekf_err_deg"], w[f"{a}_sigma_deg"]
@@ -269,14 +272,14 @@ def t_disturbed(out):
                                ("disturbed", "the scenario's Q, 12–24 h", DAY / 2, DAY),
                                ("disturbed", "the scenario's Q, 24–48 h", DAY, 2 * DAY)):
         c = consistency(out, run, t0, t1)
-        row = [label, fmt(c["nis"], 2)]
+        row = [label, fmt(c["nis"], 2) + " / " + pct(c["nis_out"] / c["n"], 2)]
         for a in ("roll", "pitch", "yaw"):
             e, s, _ = c[a]
             row.append(deg(e) + " / " + deg(s))
         row.append(" / ".join(fmt(c[a][2], 0) for a in ("roll", "pitch", "yaw")) +
                    " of " + fmt(c["n"], 0) + " (" + pct(c["any"] / c["n"], 2) + ")")
         rows.append(row)
-    return table(["`koreasat_i2_disturbed`", "mean NIS", "roll error RMS / mean σ", "pitch", "yaw",
+    return table(["`koreasat_i2_disturbed`", "mean NIS / NIS > 14.16", "roll error RMS / mean σ", "pitch", "yaw",
                   "frames outside 3σ: roll / pitch / yaw"], rows)
 
 

@@ -15,9 +15,10 @@ return {
     solar_torque_Nm = 5e-6,
   },
   -- The filter does not model the disturbance torques (≈ 5e-6 N·m): with the paper's rate
-  -- process noise (1e-18 (rad/s)² per step) it is inconsistent here (mean NIS 23, roll
-  -- error 0.072° RMS against σ 0.0003°). A rate noise that covers what the unmodelled
-  -- torques do over a step keeps it consistent (mean NIS 2.9, every estimate error inside
-  -- 3σ over the second half of day 1; tests/scripting/disturbed_filter_test.cpp).
+  -- process noise (1e-18 (rad/s)² per step) it is inconsistent here (mean NIS ≈ 20, its σ a
+  -- hundredth of its error). A rate noise that covers what the unmodelled torques do over a
+  -- step keeps it consistent (mean NIS ≈ 3; a few roll frames a day just outside 3σ). The
+  -- measured figures: docs/physics.md, "Beyond the paper's simplifications"
+  -- (scripts/physics-tables.sh); tests/scripting/disturbed_filter_test.cpp.
   estimator = { Q = { rate = 1e-13 } },
 }
