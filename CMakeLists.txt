@@ -130,6 +130,7 @@ if(TILTOPS_FUZZ)
   return()
 endif()
 add_subdirectory(plot)
+add_subdirectory(debrief)  # issue 29
 add_subdirectory(console)
 
 if(BUILD_TESTING)

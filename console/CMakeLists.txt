@@ -3,7 +3,7 @@ file(GLOB TILTOPS_CONSOLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 list(REMOVE_ITEM TILTOPS_CONSOLE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(tiltops_console STATIC ${TILTOPS_CONSOLE_SOURCES})
 add_library(tiltops::console ALIAS tiltops_console)
-target_link_libraries(tiltops_console PUBLIC tiltops::scripting tiltops::plot PkgConfig::NCURSESW PRIVATE tiltops_warnings)
+target_link_libraries(tiltops_console PUBLIC tiltops::scripting tiltops::plot tiltops::debrief PkgConfig::NCURSESW PRIVATE tiltops_warnings)
 
 add_executable(tiltops main.cpp)
 target_link_libraries(tiltops PRIVATE tiltops::console tiltops_warnings)

@@ -11,6 +11,7 @@
 #include "console/campaign_command.hpp"
 #include "console/check_command.hpp"
 #include "console/console_command.hpp"
+#include "console/debrief_command.hpp"
 #include "console/ephemeris_command.hpp"
 #include "console/forecast_command.hpp"
 #include "console/journal_command.hpp"
@@ -42,6 +43,7 @@ constexpr Subcommand kSubcommands[] = {
     {"ephemeris", RunEphemerisCommand, "the satellite's ephemeris: program-track CSV or the IESS-412 11-parameter set"},
     {"forecast", RunForecastCommand, "years of inclination drift against the daily plan's limits (end of inclined-orbit life)"},
     {"journal", RunJournalCommand, "a run's session journal (session.db) as an operator's log, or an SQL query"},
+    {"debrief", RunDebriefCommand, "a rehearsal's report from a run's journal: faults, detection, response, impact"},
     {"campaign", RunCampaignCommand, "sweeps and Monte Carlo of runs, locally or on Slurm; status, report"},
     {"campaign-run", RunCampaignCommand, "one run of a campaign (what a Slurm array task executes)"},
 };

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "console/console_controller.hpp"
+#include "console/replay_line.hpp"
 #include "console/terminal.hpp"
 #include "control/run_verdict.hpp"
 #include "scripting/signal_guard.hpp"
@@ -60,10 +61,6 @@ void Loop(ConsoleController& console, Terminal& term) {
   }
 }
 
-// The replay's duration: the session's time rounded up to the millisecond printed, so
-// that an input typed at the very instant of quitting is inside the replay too.
-double ReplayDuration(double t) { return std::ceil(t * 1000.0 + 1.0) / 1000.0; }
-
 }  // namespace
 
 int RunConsole(const ConsoleOptions& options) {
@@ -98,12 +95,10 @@ int RunConsole(const ConsoleOptions& options) {
   const ConsoleOptions& now = console.options();
   if (!now.out_dir.empty()) {
     const control::Session& s = console.session();
-    const bool proc = !options.procedure_path.empty() && !options.no_procedure;
-    std::printf("run folder: %s  (%.0f s simulated, %zu operator input(s))\n", now.out_dir.c_str(), s.time(),
-                s.operator_inputs().size());
-    std::printf("replay: tiltops run%s%s --scenario %s --operator %s/operator.txt --duration %.3f\n", proc ? " " : "",
-                proc ? options.procedure_path.c_str() : "", options.scenario_path.c_str(), now.out_dir.c_str(),
-                ReplayDuration(s.time()));
+    std::printf("run folder: %s  (%.0f s simulated, %zu operator input(s), %zu instructor line(s))\n",
+                now.out_dir.c_str(), s.time(), s.operator_inputs().size(), s.instructor_inputs().size());
+    // Issue 29: the whole session, the instructor's faults and every station's lines included.
+    std::printf("replay: %s\n", ShellLine(ReplayArguments(now, s)).c_str());
   }
   return code;
 }

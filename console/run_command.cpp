@@ -36,6 +36,11 @@ int RunRunCommand(int argc, char** argv) {
   app.add_option("--duration", duration, "how long to simulate: 90, 90s, 15m, 1.5h, 3d, 01:30:00, 1d01:00:00")->type_name("DURATION");
   app.add_option("--seed", seed, "the noise seed, a whole number (default: the scenario's)")->type_name("N");
   app.add_option("--operator", operator_path, "operator lines to replay: 'TIME COMMAND' per line (an operator.txt)")->type_name("FILE");
+  std::string inputs_path;  // issue 29
+  app.add_option("--inputs", inputs_path,
+                 "every station's lines to replay: 'TIME operator|instructor LINE' per line (a run folder's "
+                 "inputs.txt: the whole session, the instructor's faults included); not with --operator")
+      ->type_name("FILE");
   app.add_option("--answer", answers, "KEY=VALUE: the answer to the procedure's prompt KEY (repeatable)")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
@@ -77,6 +82,7 @@ int RunRunCommand(int argc, char** argv) {
   }
   if (app.count("--seed")) o.seed = util::ParseUnsigned64(seed, "--seed", "run");
   o.operator_path = operator_path;
+  o.inputs_path = inputs_path;
   o.out_dir = out.empty() ? "runs/run-" + std::to_string(static_cast<long>(std::time(nullptr))) : out;
   for (const std::string& kv : answers) {
     const auto eq = kv.find('=');

@@ -26,7 +26,8 @@ namespace {
 // operator's errors, actuators, filter consistency), never truth.
 constexpr Channel kJournalChannels[] = {
     kChRollEst, kChPitchEst, kChYawEst, kChRollRef, kChPitchRef, kChYawRef,
-    kChRollEstErr, kChPitchEstErr, kChYawEstErr, kChHEst, kChPivot, kChTorquer, kChNis};
+    kChRollEstErr, kChPitchEstErr, kChYawEstErr, kChHEst, kChPivot, kChTorquer, kChNis,
+    kChEirpLossEst};  // issue 29: the service at the target as the ground sees it (then stations_down)
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE run(key TEXT PRIMARY KEY, value TEXT);
@@ -46,7 +47,7 @@ CREATE TABLE telemetry(t_s REAL PRIMARY KEY, roll_est_deg REAL, pitch_est_deg RE
                        yaw_est_deg REAL, roll_ref_deg REAL, pitch_ref_deg REAL,
                        yaw_ref_deg REAL, roll_err_deg REAL, pitch_err_deg REAL,
                        yaw_err_deg REAL, h_est_Nms REAL, pivot_deg REAL, torquer REAL,
-                       nis REAL);
+                       nis REAL, eirp_loss_est_dB REAL, stations_down INTEGER);
 CREATE TABLE faults(id INTEGER PRIMARY KEY, kind TEXT NOT NULL, text TEXT NOT NULL,
                     origin TEXT NOT NULL, start_t_s REAL, end_t_s REAL, cleared INTEGER);
 CREATE TABLE fault_events(seq INTEGER PRIMARY KEY, t_s REAL NOT NULL, fault_id INTEGER,
@@ -152,7 +153,7 @@ Journal::Journal(const std::string& path, const JournalRunInfo& info, bool threa
         "INSERT INTO checks(seq, t_s, procedure, text, passed, fatal) VALUES(?, ?, ?, ?, ?, ?)");
     update_flushed_ = Prepare("UPDATE run SET value = ? WHERE key = 'flushed_t_s'");
     insert_tlm_ = Prepare(
-        "INSERT OR REPLACE INTO telemetry VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        "INSERT OR REPLACE INTO telemetry VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   } catch (const std::exception& e) {
     for (auto* s : statements_) sqlite3_finalize(s);
     sqlite3_close(db_);
@@ -192,6 +193,9 @@ void Journal::OnFrame(const Session& session) {
   if (f && (*f)[kChT] >= next_tlm_t_) {
     std::vector<double> row{(*f)[kChT]};
     for (Channel c : kJournalChannels) row.push_back((*f)[c]);
+    double down = 0.0;  // issue 29: the stations without link at this frame (the debrief's station losses)
+    for (const StationSample& st : session.service().stations()) down += st.link ? 0.0 : 1.0;
+    row.push_back(down);
     tlm_pending_.push_back(std::move(row));
     next_tlm_t_ = (std::floor((*f)[kChT] / kTelemetryEvery_s) + 1.0) * kTelemetryEvery_s;
   }

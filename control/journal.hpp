@@ -45,7 +45,8 @@ class Session;
 
 // 2: commands.verification, t_verified, verification_reason (issue 11).
 // 3: instructor_inputs, the instructor's lines, so that a rewind replays live faults.
-inline constexpr int kJournalSchemaVersion = 3;
+// 4: telemetry.eirp_loss_est_dB and stations_down, the service a debrief reports (issue 29).
+inline constexpr int kJournalSchemaVersion = 4;
 
 struct RunInputs {
   std::vector<std::pair<std::string, std::string>> answers;

@@ -1,6 +1,7 @@
 #include "control/operator_language.hpp"
 
 #include <fmt/format.h>
+#include "control/instructor_language.hpp"  // issue 29: inputs.txt
 #include "control/limits_table.hpp"  // issue 28
 #include "control/orbit_knowledge.hpp"  // issue 13
 
@@ -497,7 +498,13 @@ std::string OperatorLanguageHelp() {
          "                                 wheel N·m·s margin; nis; tlm_age s; schedule s left)\n";
 }
 
-std::vector<TimedOperatorLine> LoadOperatorFile(const std::string& path) {
+namespace {
+
+// The one grammar of a file of timed lines: "TIME [ROLE] LINE" per line, '#' comments and
+// blank lines ignored, times never going backwards. `role_tagged`: an inputs.txt (ROLE is
+// operator or instructor); else an operator file (every line the operator's).
+std::vector<TimedOperatorLine> LoadTimedLines(const std::string& path, bool role_tagged) {
+  const char* what = role_tagged ? "inputs" : "operator";
   std::istringstream in(util::ReadInputFile(path, util::input::kOperatorFile));  // issue 26
   std::vector<TimedOperatorLine> lines;
   std::string text;
@@ -511,15 +518,33 @@ std::vector<TimedOperatorLine> LoadOperatorFile(const std::string& path) {
       if (b == std::string::npos || text[b] == '#') continue;
       text = text.substr(b, text.find_last_not_of(kFileBlanks) + 1 - b);
       CheckLineText(text);
-      const size_t sp = text.find_first_of(kFileBlanks);
-      if (sp == std::string::npos) throw std::invalid_argument("expected 'TIME COMMAND'");
+      size_t sp = text.find_first_of(kFileBlanks);
+      if (sp == std::string::npos) {
+        throw std::invalid_argument(role_tagged ? "expected 'TIME operator|instructor LINE'" : "expected 'TIME COMMAND'");
+      }
       TimedOperatorLine l;
       l.line_no = n;
       const std::string tag = text.substr(0, sp);
-      l.line = text.substr(text.find_first_not_of(kFileBlanks, sp));  // text ends in a non-blank
+      std::string rest = text.substr(text.find_first_not_of(kFileBlanks, sp));  // ends in a non-blank
       if (tag[0] == '+') throw std::invalid_argument("relative time tags are not allowed in a file");
       l.t_s = ParseTimeTag(tag, 0.0);
-      ValidateOperatorLine(l.line);
+      if (role_tagged) {
+        sp = rest.find_first_of(kFileBlanks);
+        const std::string role = rest.substr(0, sp);
+        if (role != kOperatorRole && role != kInstructorRole) {
+          throw std::invalid_argument(fmt::format("the role after the time must be {} or {}, got {}", kOperatorRole,
+                                                  kInstructorRole, util::EchoValue(role)));
+        }
+        if (sp == std::string::npos) throw std::invalid_argument(fmt::format("expected a line after the role {}", role));
+        l.instructor = role == kInstructorRole;
+        rest = rest.substr(rest.find_first_not_of(kFileBlanks, sp));
+      }
+      l.line = std::move(rest);
+      if (l.instructor) {
+        if (!IsInstructorLine(l.line)) throw std::invalid_argument("an instructor line is a `fault ...` line");
+      } else {
+        ValidateOperatorLine(l.line);
+      }
       if (l.t_s < last) {
         throw std::invalid_argument(fmt::format("time tags must not go backwards ({} after {})", util::FormatClock(l.t_s),
                                                 util::FormatClock(last)));
@@ -527,10 +552,16 @@ std::vector<TimedOperatorLine> LoadOperatorFile(const std::string& path) {
       last = l.t_s;
       lines.push_back(l);
     } catch (const std::exception& e) {
-      throw std::invalid_argument(fmt::format("operator {}:{}: {}", path, n, e.what()));
+      throw std::invalid_argument(fmt::format("{} {}:{}: {}", what, path, n, e.what()));
     }
   }
   return lines;
 }
+
+}  // namespace
+
+std::vector<TimedOperatorLine> LoadOperatorFile(const std::string& path) { return LoadTimedLines(path, false); }
+
+std::vector<TimedOperatorLine> LoadInputsFile(const std::string& path) { return LoadTimedLines(path, true); }
 
 }  // namespace tiltops::control

@@ -84,4 +84,17 @@ struct TimedOperatorLine {
 // std::invalid_argument "operator FILE:LINE: ..." on a bad time or command.
 std::vector<TimedOperatorLine> LoadOperatorFile(const std::string& path);
 
+// Issue 29: a run folder's inputs.txt, every station's lines in the order they were entered,
+// "TIME ROLE LINE" with ROLE operator or instructor (TIME exact: 17 significant digits).
+// The same grammar otherwise (an instructor line is a `fault ...` line, checked when it
+// runs). Throws std::invalid_argument "inputs FILE:LINE: ...". `tiltops run --inputs FILE`
+// replays it: operator and instructor lines at their times, in their order.
+inline constexpr const char* kOperatorRole = "operator";
+inline constexpr const char* kInstructorRole = "instructor";
+inline constexpr const char* kInputsFileHeader =
+    "# tiltops session inputs: simulated time (s since the run start), who entered the line (operator or\n"
+    "# instructor) and the line as typed, in the order entered. Replay the whole session:\n"
+    "#   tiltops run PROCEDURE --scenario S --seed N --inputs inputs.txt --duration T\n";
+std::vector<TimedOperatorLine> LoadInputsFile(const std::string& path);
+
 }  // namespace tiltops::control

@@ -1,5 +1,7 @@
 #include "control/recorder.hpp"
 
+#include "control/operator_language.hpp"
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -186,6 +188,8 @@ Recorder::Recorder(const std::string& dir) : dir_(dir) {
   events_.Flush();
   operator_.Append("# tiltops operator inputs: simulated time (s since the run start) and the line as typed.\n"
                    "# Replay: tiltops run PROCEDURE --scenario S --seed N --operator operator.txt\n");
+  inputs_ = RowFile(dir + "/inputs.txt", 0);
+  inputs_.Append(kInputsFileHeader);
   // commands.csv exists from the start: retired commands' rows as they retire, the others
   // at Finish.
   commands_ = RowFile(dir + "/commands.csv", kEventsFlushBytes);
@@ -202,7 +206,7 @@ void Recorder::CheckFiles() {
     error_ = telemetry_->error();
     return;
   }
-  for (const RowFile* f : {&telemetry_file_, &events_, &operator_, &commands_}) {
+  for (const RowFile* f : {&telemetry_file_, &events_, &operator_, &commands_, &inputs_}) {
     if (f->failed()) {
       error_ = f->error();
       return;
@@ -267,18 +271,39 @@ void Recorder::WriteEvent(const Event& e) {
   if (events_.failed()) CheckFiles();
 }
 
-void Recorder::WriteOperatorInput(double t, const std::string& line) {
+namespace {
+
+// "T LINE" with T exact (17 significant digits read back to the same double) and the line on
+// one row (a newline inside would split it).
+std::string InputRow(double t, std::string_view role, const std::string& line) {
   char buf[32];
   const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, t, std::chars_format::general, 17);
   (void)ec;
   std::string row(buf, end);
   row += ' ';
-  // One line a record: a newline inside would split it.
+  if (!role.empty()) {
+    row += role;
+    row += ' ';
+  }
   for (char c : line) row += c == '\n' ? ' ' : c;
   row += '\n';
-  operator_.Append(row);
+  return row;
+}
+
+}  // namespace
+
+void Recorder::WriteOperatorInput(double t, const std::string& line) {
+  operator_.Append(InputRow(t, {}, line));
   operator_.Flush();
-  if (operator_.failed()) CheckFiles();
+  inputs_.Append(InputRow(t, kOperatorRole, line));
+  inputs_.Flush();
+  if (operator_.failed() || inputs_.failed()) CheckFiles();
+}
+
+void Recorder::WriteInstructorInput(double t, const std::string& line) {
+  inputs_.Append(InputRow(t, kInstructorRole, line));
+  inputs_.Flush();
+  if (inputs_.failed()) CheckFiles();
 }
 
 void Recorder::Flush() {

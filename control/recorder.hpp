@@ -5,6 +5,9 @@
 //                  written through at every event that is not a routine command transition)
 //   operator.txt   every operator input with its simulated time tag: an --operator file
 //                  (written through at every line)
+//   inputs.txt     every station's input in the order entered, role-tagged ("TIME operator
+//                  LINE", "TIME instructor LINE"): an --inputs file, the whole session's replay
+//                  (control/inputs_file.hpp; written through at every line)
 //   commands.csv   every command with its times, source, state and arguments, in id order
 //                  (the header from the start; a command's row when it leaves memory, two
 //                  days after it closed; the rest at every Finish)
@@ -47,7 +50,8 @@ class Recorder {
   bool WantsFrame(double t);
   void WriteFrame(const FrameRecord& r, const std::vector<double>& extra = {});
   void WriteEvent(const Event& e);
-  void WriteOperatorInput(double t, const std::string& line);
+  void WriteOperatorInput(double t, const std::string& line);  // operator.txt and inputs.txt
+  void WriteInstructorInput(double t, const std::string& line);  // inputs.txt
   // A command leaving the session's memory (CommandQueue::Retire), in id order.
   void WriteCommand(const Command& c);
   // Writes the commands still in memory after the retired ones in commands.csv, replaces
@@ -69,6 +73,7 @@ class Recorder {
   std::vector<double> row_;
   bool threaded_writer_ = TelemetryWriter::SecondCoreFree();
   RowFile events_, operator_, commands_;
+  RowFile inputs_;  // inputs.txt
   std::string error_;
   void WriteHeaderOnce();
   std::vector<std::string> extra_columns_;

@@ -133,6 +133,11 @@ void Session::RecordOperatorInput(const std::string& line) {
   if (recorder_) recorder_->WriteOperatorInput(t_, line);
 }
 
+void Session::RecordInstructorInput(const std::string& line) {
+  instructor_inputs_.push_back({t_, line, operator_inputs_.size()});
+  if (recorder_) recorder_->WriteInstructorInput(t_, line);
+}
+
 void Session::RecordCheck(const std::string& procedure, bool passed, const std::string& text, bool fatal) {
   checks_.push_back({t_, procedure, text, passed, fatal});
   Log(EventKind::kCheck, procedure, std::string(passed ? "PASS " : "FAIL ") + text);

@@ -201,9 +201,7 @@ class Session {
     std::string line;
     std::size_t after_inputs = 0;  // operator_inputs().size() when it was entered
   };
-  void RecordInstructorInput(const std::string& line) {
-    instructor_inputs_.push_back({t_, line, operator_inputs_.size()});
-  }
+  void RecordInstructorInput(const std::string& line);  // and into the run folder's inputs.txt
   const std::vector<InstructorInput>& instructor_inputs() const { return instructor_inputs_; }
   void RecordCheck(const std::string& procedure, bool passed, const std::string& text, bool fatal);
   const std::vector<CheckRecord>& checks() const { return checks_; }

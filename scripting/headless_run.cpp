@@ -44,15 +44,17 @@ RunOptions WithParentInputs(const RunOptions& given) {
 
 const std::vector<std::string>& RunFolderFiles() {
   static const std::vector<std::string> files = {"telemetry.csv", "events.csv",    "operator.txt",   "commands.csv",
-                                                 "summary.json",  "session.db",    "session.db-wal", "session.db-shm"};
+                                                 "summary.json",  "session.db",    "session.db-wal", "session.db-shm",
+                                                 "inputs.txt"};
   return files;
 }
 
 void CheckRunFolder(const std::string& out, const std::string& scenario, const std::string& procedure,
-                    const std::string& operator_file, const std::string& opm, const std::string& parent_run) {
+                    const std::string& operator_file, const std::string& opm, const std::string& parent_run,
+                    const std::string& inputs_file) {
   util::CheckOutputFolder(out, "--out",
                           {{"scenario", scenario}, {"procedure", procedure}, {"--operator file", operator_file},
-                           {"--opm file", opm}},
+                           {"--opm file", opm}, {"--inputs file", inputs_file}},
                           RunFolderFiles(), parent_run);
 }
 
@@ -65,10 +67,15 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
   std::unique_ptr<ProcedureEngine> engine;
   std::vector<control::TimedOperatorLine> operator_lines;
   double duration = 0.0;
+  // Issue 29: the lines replayed come from one file, an operator file or an inputs.txt.
+  const std::string& lines_path = o.inputs_path.empty() ? o.operator_path : o.inputs_path;
   try {
+    if (!o.operator_path.empty() && !o.inputs_path.empty()) {
+      throw std::invalid_argument("--operator and --inputs: give one (an inputs.txt holds the operator's lines too)");
+    }
     if (!o.out_dir.empty()) {
       CheckRunFolder(o.out_dir, o.scenario_path, o.procedure_path, o.operator_path, o.opm_path,
-                     o.branch ? o.branch->parent.dir : std::string());  // issue 26
+                     o.branch ? o.branch->parent.dir : std::string(), o.inputs_path);  // issue 26
     }
     sim::Scenario scenario =
         !o.scenario_source.empty()
@@ -81,7 +88,8 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
     duration = std::isnan(o.duration_s) ? scenario.default_duration_s : o.duration_s;
     if (!(duration > 0.0)) throw std::invalid_argument("duration must be > 0");
     if (!o.operator_path.empty()) operator_lines = control::LoadOperatorFile(o.operator_path);
-    if (o.branch) operator_lines = BranchOperatorLines(*o.branch, o.operator_path, std::move(operator_lines));  // issue 11
+    if (!o.inputs_path.empty()) operator_lines = control::LoadInputsFile(o.inputs_path);  // issue 29
+    if (o.branch) operator_lines = BranchOperatorLines(*o.branch, lines_path, std::move(operator_lines));  // issue 11
     session = std::make_unique<control::Session>(std::move(scenario));
     if (o.on_event) session->ObserveEvents(o.on_event);
     if (!o.out_dir.empty()) {
@@ -103,6 +111,7 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
       eo.interactive = false;  // headless prompts never block, except for the operator file's answers:
       for (const control::TimedOperatorLine& l : operator_lines) {
         // a prompt the file answers later waits for its line, as it did in the console
+        if (l.instructor) continue;  // a `fault ...` line answers nothing
         if (auto a = control::ParseAnswerLine(l.line)) eo.scheduled_answers.emplace_back(l.t_s, a->first);
       }
       if (o.branch) {  // issue 11: up to the branch point, prompts wait as the parent's did
@@ -183,9 +192,10 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
       const control::OperatorResult r = line.instructor ? control::ExecuteInstructorLine(*session, line.line)
                                                         : control::ExecuteOperatorLine(*session, line.line, engine.get());
       if (r.ok) continue;
-      session->Log(control::EventKind::kError, "operator", line.line + ": " + r.message);
+      // An instructor's refused line stays out of the operator's log, as in the console.
+      if (!line.instructor) session->Log(control::EventKind::kError, "operator", line.line + ": " + r.message);
       const bool replayed = o.branch && next_line <= o.branch->replay.size();  // issue 11: the parent's input
-      const std::string where = (replayed ? o.branch->parent.db_path + " input " : o.operator_path + ":") +
+      const std::string where = (replayed ? o.branch->parent.db_path + " input " : lines_path + ":") +
                                 std::to_string(line.line_no) + ": " + line.line + ": " + r.message;
       log << where << "\n";
       if (facts.rejections.empty()) facts.first_rejection = where;

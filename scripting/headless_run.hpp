@@ -34,6 +34,10 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;
   std::string operator_path;    // time-tagged operator lines; a prompt that one of its
                                 // `answer KEY` lines answers waits for it (console replay)
+  // Issue 29: every station's time-tagged lines, role-tagged (a run folder's inputs.txt,
+  // control::LoadInputsFile): operator and instructor lines replayed in the order entered.
+  // One of operator_path and inputs_path at most.
+  std::string inputs_path;
   std::string out_dir;          // empty: no files
   double telemetry_every_s = 0.0;  // telemetry.csv: one row per frame (0) or per this period
   bool journal = true;          // with out_dir: the session journal session.db (campaign runs go without)
@@ -83,6 +87,7 @@ const std::vector<std::string>& RunFolderFiles();
 // never holds one of them under a name it writes, and never is (or is inside) `parent_run`,
 // the folder a branch replays (its journal would be rewritten). Throws std::invalid_argument.
 void CheckRunFolder(const std::string& out, const std::string& scenario, const std::string& procedure,
-                    const std::string& operator_file, const std::string& opm, const std::string& parent_run);
+                    const std::string& operator_file, const std::string& opm, const std::string& parent_run,
+                    const std::string& inputs_file = {});
 
 }  // namespace tiltops::scripting

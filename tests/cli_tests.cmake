@@ -27,6 +27,10 @@ set_tests_properties(secular PROPERTIES LABELS cli TIMEOUT 600)
 add_test(NAME faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
 set_tests_properties(faults PROPERTIES LABELS cli TIMEOUT 300)
 
+# Issue 29: `tiltops debrief RUN_DIR` on a drill's run folder; hostile folders exit 2.
+add_test(NAME debrief COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/debrief_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(debrief PROPERTIES LABELS "cli;debrief" TIMEOUT 120)
+
 # Issue 26: a FIFO, a directory, /dev/zero, an over-size file and a NUL byte through every
 # entry point that reads a file; output folders that are inputs; run ids that are paths.
 add_test(NAME hostile_files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_files_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})

@@ -289,5 +289,42 @@ TEST(OperatorLanguage, AMarkIsARecordedNameAndNothingElse) {
   EXPECT_NE(OperatorLanguageHelp().find("\nmark NAME"), std::string::npos);
 }
 
+// Issue 29: inputs.txt, every station's lines role-tagged in the order entered; its times
+// read back to the same doubles; a bad role, a line the role does not take, a time going
+// backwards refused with "inputs FILE:LINE:".
+TEST(InputsFile, RoleTaggedLinesInTheirOrderWithExactTimes) {
+  const OperatorFile ok(std::string(kInputsFileHeader) +
+                        "1800 operator hold pivot\n"
+                        "1800 instructor fault earth_sensor bias roll 0.1\n"
+                        "1800.0000000000002 operator   # not run: pivto  (unknown command)\n"
+                        "2400.25\tinstructor\tfault clear 1\n");
+  const std::vector<TimedOperatorLine> lines = LoadInputsFile(ok.path());
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_FALSE(lines[0].instructor);
+  EXPECT_EQ(lines[0].line, "hold pivot");
+  EXPECT_TRUE(lines[1].instructor);
+  EXPECT_EQ(lines[1].line, "fault earth_sensor bias roll 0.1");
+  EXPECT_EQ(lines[2].t_s, 1800.0000000000002);
+  EXPECT_NE(lines[2].t_s, 1800.0);
+  EXPECT_EQ(lines[2].line, "# not run: pivto  (unknown command)");
+  EXPECT_TRUE(lines[3].instructor);
+  EXPECT_EQ(lines[3].t_s, 2400.25);
+  EXPECT_EQ(lines[3].line_no, 7);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"100 pilot hold pivot\n", ":1: the role after the time must be operator or instructor, got 'pilot'"},
+      {"100 hold pivot\n", ":1: the role after the time must be operator or instructor, got 'hold'"},
+      {"100 operator\n", ":1: expected a line after the role operator"},
+      {"100 instructor hold pivot\n", ":1: an instructor line is a `fault ...` line"},
+      {"100 operator fault pivot stuck\n", ":1: fault is an instructor command"},
+      {"100 operator hold pivot\n50 instructor fault pivot stuck\n", ":2: time tags must not go backwards"},
+      {"100\n", ":1: expected 'TIME operator|instructor LINE'"},
+  };
+  for (const auto& [text, why] : bad) {
+    const OperatorFile f(text);
+    const std::string e = ErrorOf([&] { LoadInputsFile(f.path()); });
+    EXPECT_THAT(e, HasSubstr("inputs " + f.path() + why)) << text;
+  }
+}
+
 }  // namespace
 }  // namespace tiltops::control
