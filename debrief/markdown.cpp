@@ -34,7 +34,7 @@ std::string Clock(double t_s) { return std::isfinite(t_s) ? util::FormatClock(t_
 
 std::string Span(double s) {
   if (!std::isfinite(s)) return "—";
-  if (std::abs(s) < 120.0) return fmt::format("{:.0f} s", s);
+  if (std::abs(s) < 600.0) return fmt::format("{:.0f} s", s);
   if (std::abs(s) < 7200.0) return fmt::format("{:.1f} min", s / 60.0);
   return fmt::format("{:.2f} h", s / 3600.0);
 }

@@ -14,7 +14,7 @@ namespace tiltops::debrief {
 std::string Md(std::string_view text, std::size_t max_chars = 400);
 // A simulated time: "06:00:06" (util::FormatClock; "—" for NaN).
 std::string Clock(double t_s);
-// A length of time: "6 s", "12.5 min", "3.25 h" ("—" for NaN).
+// A length of time: "6 s", "120 s", "12.5 min", "3.25 h" (seconds below 10 min) ("—" for NaN).
 std::string Span(double s);
 // A number with `decimals`, "—" for NaN.
 std::string Num(double v, int decimals);
