@@ -48,7 +48,7 @@ std::string Query(const fs::path& db, const std::string& sql) {
   return out.str();
 }
 
-util::ChildResult Run(std::vector<std::string> args, const fs::path& out) {
+util::ChildResult RunTiltops(std::vector<std::string> args, const fs::path& out) {
   args[0] = TILTOPS_BINARY;
   args.insert(args.end(), {"--out", out.string(), "--quiet"});
   return util::RunCaptured(args);
@@ -88,7 +88,7 @@ TEST(ConsoleReplay, ThePrintedReplayGivesTheWholeSessionTheInstructorsFaultsIncl
                                              "3000 instructor fault clear 1", "3000 operator release pivot"}));
 
   const fs::path replay = Dir("replay");
-  const util::ChildResult r = Run(args, replay);
+  const util::ChildResult r = RunTiltops(args, replay);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::vector<std::string> a = Lines(dir / "telemetry.csv"), b = Lines(replay / "telemetry.csv");
   ASSERT_GT(a.size(), 1900u);
@@ -110,7 +110,7 @@ TEST(ConsoleReplay, ThePrintedReplayGivesTheWholeSessionTheInstructorsFaultsIncl
 
   // The replay printed before issue 29 (the operator's lines alone) is another session.
   const fs::path old = Dir("operator-only");
-  const util::ChildResult r_old = Run({"tiltops", "run", "--scenario", o.scenario_path, "--operator",
+  const util::ChildResult r_old = RunTiltops({"tiltops", "run", "--scenario", o.scenario_path, "--operator",
                                        (dir / "operator.txt").string(), "--duration", "3900.501"},
                                       old);
   ASSERT_EQ(r_old.exit_code, 0) << r_old.output;
