@@ -25,7 +25,7 @@ namespace tiltops::console {
 
 int RunRunCommand(int argc, char** argv) {
   CLI::App app(
-      "Headless run: DIR/telemetry.csv, commands.csv, events.csv, operator.txt, summary.json.\n"
+      "Headless run: DIR/telemetry.csv, commands.csv, events.csv, operator.txt, inputs.txt, summary.json, session.db.\n"
       "Exit 0 every check passed, 1 a check failed (or what --fail-on names happened), 2 bad input or error.",
       "tiltops run");
   std::string procedure, scenario, duration, seed, operator_path, out, opm, telemetry_every;
