@@ -187,7 +187,8 @@ Recorder::Recorder(const std::string& dir) : dir_(dir) {
   events_.Append("seq,t_s,kind,source,command_id,text\n");
   events_.Flush();
   operator_.Append("# tiltops operator inputs: simulated time (s since the run start) and the line as typed.\n"
-                   "# Replay: tiltops run PROCEDURE --scenario S --seed N --operator operator.txt\n");
+                   "# Replay: tiltops run PROCEDURE --scenario S --seed N --operator operator.txt (the operator's\n"
+                   "# lines alone; inputs.txt beside it has the instructor's too: --inputs inputs.txt)\n");
   inputs_ = RowFile(dir + "/inputs.txt", 0);
   inputs_.Append(kInputsFileHeader);
   // commands.csv exists from the start: retired commands' rows as they retire, the others

@@ -11,6 +11,8 @@
 namespace tiltops::debrief {
 namespace {
 
+constexpr std::size_t kMaxFaultFigures = 100;  // the first faults' figures (gnuplot's time)
+
 // Lanes of the timeline, bottom to top.
 enum Lane { kChecks = 1, kProcedures, kInstructor, kOperator, kAlarms, kFaults };
 
@@ -100,7 +102,7 @@ FigureFiles BuildFigures(const SessionRecord& record, const std::vector<FaultDeb
     const std::string png = fmt::format("{}_fault{}.png", stem, d.fault.id);
     f.fault_pngs.push_back(png);
     const double t0 = d.fault.start_s, t1 = d.end_s;
-    if (!std::isfinite(t0) || !std::isfinite(t1)) {
+    if (!std::isfinite(t0) || !std::isfinite(t1) || f.fault_pngs.size() > kMaxFaultFigures) {
       f.fault_pngs.back().clear();
       continue;
     }

@@ -13,11 +13,13 @@ std::string Md(std::string_view text, std::size_t max_chars) {
   std::size_t taken = 0;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
-    if (taken >= max_chars && (c & 0xC0) != 0x80) {  // a character's first byte past the limit
-      out += "…";
-      break;
+    if ((c & 0xC0) != 0x80) {  // a character's first byte: count it, or cut before it
+      if (taken == max_chars) {
+        out += "…";
+        break;
+      }
+      ++taken;
     }
-    ++taken;
     if (c < 0x20 || c == 0x7F) {
       out += ' ';
     } else if (std::string_view("\\`*_{}[]<>#!|~$").find(static_cast<char>(c)) != std::string_view::npos) {
@@ -26,6 +28,23 @@ std::string Md(std::string_view text, std::size_t max_chars) {
     } else {
       out += static_cast<char>(c);
     }
+  }
+  return out;
+}
+
+std::string MdCode(std::string_view text, std::size_t max_chars) {
+  std::string out;
+  std::size_t taken = 0;
+  for (const char ch : text) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if ((c & 0xC0) != 0x80) {  // a character's first byte: count it, or cut before it
+      if (taken == max_chars) {
+        out += "…";
+        break;
+      }
+      ++taken;
+    }
+    out += c < 0x20 || c == 0x7F ? ' ' : ch == '`' ? '\'' : ch;
   }
   return out;
 }

@@ -39,7 +39,7 @@ void WriteFault(std::ostream& md, const FaultDebrief& d, const SessionRecord& r,
   md << "\n### Fault #" << f.id << ": " << Md(f.text) << "\n\n";
   const std::string origin = f.origin == "scenario" ? "scheduled by the scenario" : "injected by the " + Md(f.origin);
   md << "- **Injected** " << Clock(d.injected_s) << " (" << origin << ")";
-  if (!d.injected_line.empty()) md << ": `" << Md(d.injected_line, 200) << "`";
+  if (!d.injected_line.empty()) md << ": `" << MdCode(d.injected_line) << "`";
   md << "\n- **Active** " << Clock(f.start_s) << " to " << Clock(d.end_s) << " ("
      << Span(d.end_s - f.start_s) << (f.cleared ? ", cleared by the instructor" : "")
      << (d.open ? ", still active when the journal ends" : "") << ")\n";
@@ -51,7 +51,7 @@ void WriteFault(std::ostream& md, const FaultDebrief& d, const SessionRecord& r,
     md << "- **Detection** no alarm after the onset\n";
   }
   if (d.response != nullptr) {
-    md << "- **Operator response** `" << Md(d.response->text, 200) << "` at " << Clock(d.response->t_s) << ", **"
+    md << "- **Operator response** `" << MdCode(d.response->text) << "` at " << Clock(d.response->t_s) << ", **"
        << Span(d.response_s) << "** after the onset"
        << (std::isfinite(d.response_after_alarm_s) ? ", " + Span(d.response_after_alarm_s) + " after the alarm" : "")
        << "\n";
@@ -90,7 +90,9 @@ void WriteFault(std::ostream& md, const FaultDebrief& d, const SessionRecord& r,
   }
   md << "\nErrors are the estimate's (estimate − reference), as the operator saw them.\n";
   if (figures && !png.empty()) md << "\n![Attitude through fault #" << f.id << "](" << png << ")\n";
-  if (figures && png.empty()) md << "\nNo figure: the journal has no attitude row through this fault.\n";
+  if (figures && png.empty()) {
+    md << "\nNo figure: the journal has no attitude row through this fault (or it is past the 100th).\n";
+  }
 }
 
 template <typename T, typename F>

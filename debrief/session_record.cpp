@@ -92,6 +92,9 @@ SessionRecord ReadSessionRecord(const std::string& run_dir) {
                             r.faults.push_back({Int(s, 0), Text(s, 1), Text(s, 2), Text(s, 3), Real(s, 4), Real(s, 5),
                                                 Int(s, 6) != 0});
                           });
+  if (static_cast<long>(r.faults.size()) > kMaxFaults) {
+    db.Fail(fmt::format("the faults table has {} faults, more than a debrief reads ({})", r.faults.size(), kMaxFaults));
+  }
   Rows(db, "fault_events").Each("SELECT t_s, fault_id, text FROM fault_events ORDER BY seq", [&](sqlite3_stmt* s) {
     r.fault_events.push_back({Real(s, 0), Int(s, 1), Text(s, 2)});
   });

@@ -72,9 +72,11 @@ struct SessionRecord {
 
 // Reads RUN_DIR/session.db. Throws std::invalid_argument "debrief RUN_DIR: ..." for a missing
 // folder, one without session.db, a session.db that is not a readable tiltops journal (not
-// SQLite, truncated, another schema, a table missing, more rows than kMaxRows).
+// SQLite, truncated, another schema, a table missing, more rows than kMaxRows or faults than
+// kMaxFaults).
 SessionRecord ReadSessionRecord(const std::string& run_dir);
 
 inline constexpr long kMaxRows = 5000000;  // a table's rows at most (ten years of minute telemetry)
+inline constexpr long kMaxFaults = 1000;   // faults at most (each is looked up in every list)
 
 }  // namespace tiltops::debrief

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "debrief/fault_debrief.hpp"
+#include "debrief/markdown.hpp"
 #include "debrief/report.hpp"
 #include "debrief/session_record.hpp"
 #include "scratch_dir.hpp"
@@ -224,6 +225,18 @@ TEST(Debrief, RefusesAFolderThatIsNotARunWithAJournal) {
   refused(Scratch() / "link-run", "session.db");
   EXPECT_THROW(WriteDebrief(DrillRun().string(), (Scratch() / "report.txt").string()), std::invalid_argument)
       << "--out must be a .md file";
+}
+
+// A journal's text is hostile: markup, a table's '|', HTML, a newline and an escape sequence
+// come out as literal text on one line, cut at a character boundary.
+TEST(Debrief, JournalTextIsLiteralMarkdown) {
+  EXPECT_EQ(Md("a|b <script> *x* [l](u) #1 `c`\n\x1b[31m"),
+            "a\\|b \\<script\\> \\*x\\* \\[l\\](u) \\#1 \\`c\\`  \\[31m");
+  EXPECT_EQ(Md("ééé", 2), "éé…") << "characters, never half of one";
+  EXPECT_EQ(MdCode("hold `pivot`\n"), "hold 'pivot' ");
+  EXPECT_EQ(Span(64.0), "64 s");
+  EXPECT_EQ(Span(900.0), "15.0 min");
+  EXPECT_EQ(Span(NAN), "—");
 }
 
 }  // namespace
