@@ -8,8 +8,8 @@
 
 #include <fmt/format.h>
 
-#include "control/journal.hpp"
-#include "control/journal_reader.hpp"
+#include "persistence/journal.hpp"
+#include "persistence/journal_reader.hpp"
 #include "util/time_grammar.hpp"
 #include "util/input_file.hpp"
 
@@ -39,10 +39,10 @@ int Int(sqlite3_stmt* s, int i) {
 
 class Rows {
  public:
-  Rows(control::JournalReader& db, std::string table) : db_(db), table_(std::move(table)) {}
+  Rows(persistence::JournalReader& db, std::string table) : db_(db), table_(std::move(table)) {}
   // Runs `sql`, calling `row` for each result row; at most kMaxRows.
   void Each(const char* sql, const std::function<void(sqlite3_stmt*)>& row) {
-    control::JournalReader::Stmt s = db_.Prepare(sql);
+    persistence::JournalReader::Stmt s = db_.Prepare(sql);
     if (!s) db_.Fail("empty statement");
     long n = 0;
     while (db_.Step(s.get())) {
@@ -52,7 +52,7 @@ class Rows {
   }
 
  private:
-  control::JournalReader& db_;
+  persistence::JournalReader& db_;
   std::string table_;
 };
 
@@ -71,11 +71,11 @@ SessionRecord ReadSessionRecord(const std::string& run_dir) {
     throw std::invalid_argument(what + ": no session.db: not a run folder with a session journal (a run made "
                                        "with --no-journal has none)");
   }
-  control::JournalReader db(r.db_path, what + ": session.db is not a readable tiltops journal");
+  persistence::JournalReader db(r.db_path, what + ": session.db is not a readable tiltops journal");
   r.schema_version = db.SchemaVersion();
-  if (r.schema_version < kOldestSchema || r.schema_version > control::kJournalSchemaVersion) {
+  if (r.schema_version < kOldestSchema || r.schema_version > persistence::kJournalSchemaVersion) {
     db.Fail(fmt::format("journal schema version {}, this tiltops debriefs versions {} to {}", r.schema_version,
-                        kOldestSchema, control::kJournalSchemaVersion));
+                        kOldestSchema, persistence::kJournalSchemaVersion));
   }
   r.has_service = r.schema_version >= 4;
   Rows(db, "run").Each("SELECT key, value FROM run", [&](sqlite3_stmt* s) { r.run[Text(s, 0)] = Text(s, 1); });

@@ -1,5 +1,5 @@
 // What a debrief reads of a run (issue 29): the rows of its session journal, session.db,
-// opened read-only through control::JournalReader (the folder is hostile input: a symbolic
+// opened read-only through persistence::JournalReader (the folder is hostile input: a symbolic
 // link, a FIFO, a file that is not SQLite, a database without the journal's tables or with
 // values of the wrong type are refused or read as what they are, never crash). Nothing else
 // of the run folder is read.

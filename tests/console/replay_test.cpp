@@ -14,7 +14,7 @@
 #include "console/console_controller.hpp"
 #include "console/keys.hpp"
 #include "console/replay_line.hpp"
-#include "control/journal_reader.hpp"
+#include "persistence/journal_reader.hpp"
 #include "scratch_dir.hpp"
 #include "scripting/branch_point.hpp"
 #include "util/child_process.hpp"
@@ -44,7 +44,7 @@ std::vector<std::string> Lines(const fs::path& p) {
 
 std::string Query(const fs::path& db, const std::string& sql) {
   std::ostringstream out;
-  control::QueryJournal(db.string(), sql, out);
+  persistence::QueryJournal(db.string(), sql, out);
   return out.str();
 }
 
