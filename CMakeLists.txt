@@ -130,6 +130,7 @@ add_subdirectory(persistence)
 add_subdirectory(scripting)
 add_subdirectory(plot)
 add_subdirectory(campaign)
+add_subdirectory(debrief)  # issue 29
 if(TILTOPS_FUZZ)
   add_subdirectory(tests/fuzz)
   return()

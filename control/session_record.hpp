@@ -1,6 +1,6 @@
 // What the session writes down, as the two interfaces it owns (docs/design.md, "Floor plan"):
 // the run folder's frame-rate files (telemetry.csv, events.csv, commands.csv, operator.txt,
-// summary.json) and the session journal (session.db). persistence/recorder.hpp and
+// inputs.txt, summary.json) and the session journal (session.db). persistence/recorder.hpp and
 // persistence/journal.hpp implement them; the session calls only these, so control/ never
 // includes the room above it. Whoever builds a session (a headless run, the console, a test)
 // makes the persistence objects and attaches them.
@@ -29,6 +29,8 @@ class SessionRecorder {
   virtual void WriteFrame(const FrameRecord& r, const std::vector<double>& extra) = 0;
   virtual void WriteEvent(const Event& e) = 0;
   virtual void WriteOperatorInput(double t, const std::string& line) = 0;
+  // Issue 29: an instructor's line (inputs.txt holds every station's lines in their order).
+  virtual void WriteInstructorInput(double t, const std::string& line) = 0;
   virtual void WriteCommand(const Command& c) = 0;
   // The rest of the folder (commands still in memory, summary.json) at the session's end.
   virtual void Finish(const Session& session, const std::string& summary_json) = 0;

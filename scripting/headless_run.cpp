@@ -71,12 +71,18 @@ RunOptions PrepareBranch(const RunOptions& given) {
   return o;
 }
 
+// Issue 29: the lines replayed come from one file, an operator file or an inputs.txt.
+const std::string& LinesPath(const RunOptions& o) { return o.inputs_path.empty() ? o.operator_path : o.inputs_path; }
+
 // 2. The run folder checked against the inputs (issue 26), then every input read. Throws
 // std::invalid_argument naming what and where.
 Inputs LoadInputs(const RunOptions& o) {
+  if (!o.operator_path.empty() && !o.inputs_path.empty()) {
+    throw std::invalid_argument("--operator and --inputs: give one (an inputs.txt holds the operator's lines too)");
+  }
   if (!o.out_dir.empty()) {
     CheckRunFolder(o.out_dir, o.scenario_path, o.procedure_path, o.operator_path, o.opm_path,
-                   o.branch ? o.branch->parent.dir : std::string());
+                   o.branch ? o.branch->parent.dir : std::string(), o.inputs_path);
   }
   Inputs in;
   in.scenario = !o.scenario_source.empty()
@@ -90,7 +96,8 @@ Inputs LoadInputs(const RunOptions& o) {
   in.duration_s = std::isnan(o.duration_s) ? in.scenario.default_duration_s : o.duration_s;
   if (!(in.duration_s > 0.0)) throw std::invalid_argument("duration must be > 0");
   if (!o.operator_path.empty()) in.operator_lines = control::LoadOperatorFile(o.operator_path);
-  if (o.branch) in.operator_lines = BranchOperatorLines(*o.branch, o.operator_path, std::move(in.operator_lines));
+  if (!o.inputs_path.empty()) in.operator_lines = control::LoadInputsFile(o.inputs_path);  // issue 29
+  if (o.branch) in.operator_lines = BranchOperatorLines(*o.branch, LinesPath(o), std::move(in.operator_lines));
   return in;
 }
 
@@ -103,6 +110,7 @@ EngineOptions EngineOptionsFor(const RunOptions& o, const Flight& f) {
   eo.answers = o.answers;
   eo.interactive = false;
   for (const control::TimedOperatorLine& l : f.operator_lines) {
+    if (l.instructor) continue;  // a `fault ...` line answers nothing
     if (auto a = control::ParseAnswerLine(l.line)) eo.scheduled_answers.emplace_back(l.t_s, a->first);
   }
   if (o.branch) {  // issue 11: up to the branch point, prompts wait as the parent's did
@@ -186,9 +194,10 @@ void RunDueLines(const RunOptions& o, Flight& f, size_t& next_line, std::ostream
     const control::OperatorResult r = line.instructor ? control::ExecuteInstructorLine(*f.session, line.line)
                                                       : control::ExecuteOperatorLine(*f.session, line.line, f.engine.get());
     if (r.ok) continue;
-    f.session->Log(control::EventKind::kError, "operator", line.line + ": " + r.message);
+    // An instructor's refused line stays out of the operator's log, as in the console.
+    if (!line.instructor) f.session->Log(control::EventKind::kError, "operator", line.line + ": " + r.message);
     const bool replayed = o.branch && next_line <= o.branch->replay.size();  // issue 11: the parent's input
-    const std::string where = (replayed ? o.branch->parent.db_path + " input " : o.operator_path + ":") +
+    const std::string where = (replayed ? o.branch->parent.db_path + " input " : LinesPath(o) + ":") +
                               std::to_string(line.line_no) + ": " + line.line + ": " + r.message;
     log << where << "\n";
     if (f.facts.rejections.empty()) f.facts.first_rejection = where;
@@ -313,15 +322,17 @@ RunOutcome Report(const RunOptions& o, Flight& f, std::ostream& log, double wall
 
 const std::vector<std::string>& RunFolderFiles() {
   static const std::vector<std::string> files = {"telemetry.csv", "events.csv",    "operator.txt",   "commands.csv",
-                                                 "summary.json",  "session.db",    "session.db-wal", "session.db-shm"};
+                                                 "summary.json",  "session.db",    "session.db-wal", "session.db-shm",
+                                                 "inputs.txt"};
   return files;
 }
 
 void CheckRunFolder(const std::string& out, const std::string& scenario, const std::string& procedure,
-                    const std::string& operator_file, const std::string& opm, const std::string& parent_run) {
+                    const std::string& operator_file, const std::string& opm, const std::string& parent_run,
+                    const std::string& inputs_file) {
   util::CheckOutputFolder(out, "--out",
                           {{"scenario", scenario}, {"procedure", procedure}, {"--operator file", operator_file},
-                           {"--opm file", opm}},
+                           {"--opm file", opm}, {"--inputs file", inputs_file}},
                           RunFolderFiles(), parent_run);
 }
 
