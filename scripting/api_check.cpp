@@ -112,13 +112,24 @@ int L_print(lua_State* L) {
 }
 
 
-const luaL_Reg kCheckGlobals[] = {{"check", L_check}, {"require_that", L_require_that}, {"abort", L_abort},
-                                  {"log", LogText},   {"print", L_print},               {nullptr, nullptr}};
+const ApiFunction kCheckGlobals[] = {
+    {"check", L_check, "(cond, text, ...)",
+     "Records a check, passed when `cond` is true (the summary, events.csv, the exit code), and returns "
+     "`cond`; the procedure goes on. `text` is formatted with string.format when arguments follow it."},
+    {"require_that", L_require_that, "(cond, text, ...)",
+     "As `check`; when `cond` is false the procedure stops, `failed` (exit 1). A pcall cannot catch it."},
+    {"abort", L_abort, "(fmt, ...)", "Stops the procedure, `aborted` (exit 1), with the formatted reason."},
+    {"log", LogText, "(fmt, ...)", "An event of the procedure (events.csv, the console's log), formatted with "
+     "string.format when arguments follow `fmt`."},
+    {"print", L_print, "(...)", "As `log`: its arguments converted with tostring, separated by tabs."},
+};
 
 }  // namespace
 
 const ApiLibrary& CheckGlobals() {
-  static const ApiLibrary lib{nullptr, kCheckGlobals};
+  static const ApiLibrary lib{nullptr, kCheckGlobals, "Checks and the log",
+                              "A stopped procedure stays stopped: `pcall` cannot catch `require_that`, `abort` "
+                              "or the endless-loop stop."};
   return lib;
 }
 

@@ -62,46 +62,81 @@ void PushTimeOrNil(lua_State* L, double t) {
 int L_command_cancel(lua_State* L);
 int L_command_wait(lua_State* L);
 
+void PushValueOrNil(lua_State* L, const control::Command& c, double v) {
+  PushTimeOrNil(L, std::isnan(v) ? v : UserValue(c, v));
+}
+
+// A handle's fields: what `c.NAME` reads and what `tiltops help api` says of it, one row each.
+struct HandleField {
+  const char* name;
+  const char* doc;
+  void (*push)(lua_State* L, const control::Command& c);
+};
+using C = control::Command;
+const HandleField kHandleFields[] = {
+    {"id", "the command's number (`cancel ID` at the console)", [](lua_State* L, const C& c) { lua_pushinteger(L, c.id); }},
+    {"kind", "`pivot_pair`, `pivot_step`, `torquer`, `pitch_bias`, `pitch_ref`, ...",
+     [](lua_State* L, const C& c) { PushView(L, control::ToString(c.kind)); }},
+    {"source", "`plan`, `procedure`, `operator` or `ground_loop`",
+     [](lua_State* L, const C& c) { PushView(L, control::ToString(c.source)); }},
+    {"origin", "who sent it (the procedure's name, `operator`, ...)", [](lua_State* L, const C& c) { PushView(L, c.origin); }},
+    {"state", "`planned`, `armed`, `sent`, `executed`, `cancelled` or `rejected`",
+     [](lua_State* L, const C& c) { PushView(L, control::ToString(c.state)); }},
+    {"open", "true until it is executed, cancelled or rejected", [](lua_State* L, const C& c) { lua_pushboolean(L, c.is_open()); }},
+    {"reason", "why it is in its state (a rejection, a suspension)", [](lua_State* L, const C& c) { PushView(L, c.reason); }},
+    {"why", "the sender's `why`", [](lua_State* L, const C& c) { PushView(L, c.why); }},
+    {"t_tag", "when it is due, s", [](lua_State* L, const C& c) { lua_pushnumber(L, c.t_tag); }},
+    {"t_created", "when it was submitted, s", [](lua_State* L, const C& c) { lua_pushnumber(L, c.t_created); }},
+    {"t_armed", "when its value was finalised, s (nil: not yet)", [](lua_State* L, const C& c) { PushTimeOrNil(L, c.t_armed); }},
+    {"t_sent", "when it was uplinked, s (nil: not yet)", [](lua_State* L, const C& c) { PushTimeOrNil(L, c.t_sent); }},
+    {"t_executed", "when it was executed on board, s (nil: not yet)",
+     [](lua_State* L, const C& c) { PushTimeOrNil(L, c.t_executed); }},
+    {"t_closed", "when it was closed, s (nil: open)", [](lua_State* L, const C& c) { PushTimeOrNil(L, c.t_closed); }},
+    {"planned", "the value planned: rate deg/s for pairs, deg for steps and the pitch, the polarity",
+     [](lua_State* L, const C& c) { PushValueOrNil(L, c, c.planned); }},
+    {"final", "the value sent (a closed-loop pair's rate is finalised when armed)",
+     [](lua_State* L, const C& c) { PushValueOrNil(L, c, c.final_value); }},
+    {"rate_deg_s", "a pair's rate, deg/s", [](lua_State* L, const C& c) { lua_pushnumber(L, deg(c.rate)); }},
+    {"tau_s", "a pair's pulse length, s", [](lua_State* L, const C& c) { lua_pushnumber(L, c.tau); }},
+    {"deg", "the pivot motion of a pair or step, or the pitch bias, deg",
+     [](lua_State* L, const C& c) {
+       lua_pushnumber(L, c.kind == CommandKind::kPivotPair ? deg(c.pivot_delta()) : deg(c.value));
+     }},
+    {"polarity", "a torquer command's polarity (-1, 0, +1)", [](lua_State* L, const C& c) { lua_pushinteger(L, c.polarity); }},
+    {"closed_loop", "a pair whose rate comes from the estimated roll (Eq. 37)",
+     [](lua_State* L, const C& c) { lua_pushboolean(L, c.closed_loop); }},
+    {"verification", "`-` (no check), `pending`, `verified` or `failed`: the command against telemetry",
+     [](lua_State* L, const C& c) { PushView(L, control::ToString(c.verification)); }},  // issue 11
+    {"verification_reason", "what telemetry showed", [](lua_State* L, const C& c) { PushView(L, c.verification_reason); }},
+    {"t_verified", "when it was verified or failed, s (nil: not yet)",
+     [](lua_State* L, const C& c) { PushTimeOrNil(L, c.t_verified); }},
+};
+
+const ApiFunction kHandleMethods[] = {
+    {"wait", L_command_wait, "([timeout_s])",
+     "Waits until the command is closed (executed, cancelled or rejected) or the timeout passed; returns "
+     "`state, reason`."},
+    {"cancel", L_command_cancel, "([why])", "Cancels an open command: `true, message` or `nil, message`."},
+};
+
 int L_command_index(lua_State* L) {
   auto* h = static_cast<CommandHandle*>(luaL_checkudata(L, 1, kCommandMeta));
   const char* key = luaL_checkstring(L, 2);
-  if (std::strcmp(key, "cancel") == 0) {
-    lua_pushcfunction(L, L_command_cancel);
-    return 1;
-  }
-  if (std::strcmp(key, "wait") == 0) {
-    lua_pushcfunction(L, L_command_wait);
-    return 1;
+  for (const ApiFunction& m : kHandleMethods) {
+    if (std::strcmp(key, m.name) == 0) {
+      lua_pushcfunction(L, m.fn);
+      return 1;
+    }
   }
   const control::Command* c = EngineOf(L)->session.queue().Find(h->id);
   if (c == nullptr) return luaL_error(L, "command #%d does not exist", h->id);
-  const std::string_view k = key;
-  if (k == "id") lua_pushinteger(L, c->id);
-  else if (k == "kind") PushView(L, control::ToString(c->kind));
-  else if (k == "source") PushView(L, control::ToString(c->source));
-  else if (k == "origin") PushView(L, c->origin);
-  else if (k == "state") PushView(L, control::ToString(c->state));
-  else if (k == "open") lua_pushboolean(L, c->is_open());
-  else if (k == "reason") PushView(L, c->reason);
-  else if (k == "why") PushView(L, c->why);
-  else if (k == "t_tag") lua_pushnumber(L, c->t_tag);
-  else if (k == "t_created") lua_pushnumber(L, c->t_created);
-  else if (k == "t_armed") PushTimeOrNil(L, c->t_armed);
-  else if (k == "t_sent") PushTimeOrNil(L, c->t_sent);
-  else if (k == "t_executed") PushTimeOrNil(L, c->t_executed);
-  else if (k == "t_closed") PushTimeOrNil(L, c->t_closed);
-  else if (k == "planned") PushTimeOrNil(L, std::isnan(c->planned) ? c->planned : UserValue(*c, c->planned));
-  else if (k == "final") PushTimeOrNil(L, std::isnan(c->final_value) ? c->final_value : UserValue(*c, c->final_value));
-  else if (k == "rate_deg_s") lua_pushnumber(L, deg(c->rate));
-  else if (k == "tau_s") lua_pushnumber(L, c->tau);
-  else if (k == "deg") lua_pushnumber(L, c->kind == CommandKind::kPivotPair ? deg(c->pivot_delta()) : deg(c->value));
-  else if (k == "polarity") lua_pushinteger(L, c->polarity);
-  else if (k == "closed_loop") lua_pushboolean(L, c->closed_loop);
-  else if (k == "verification") PushView(L, control::ToString(c->verification));  // issue 11
-  else if (k == "verification_reason") PushView(L, c->verification_reason);
-  else if (k == "t_verified") PushTimeOrNil(L, c->t_verified);
-  else return luaL_error(L, "command #%d has no field '%s'", h->id, key);
-  return 1;
+  for (const HandleField& f : kHandleFields) {
+    if (std::strcmp(key, f.name) == 0) {
+      f.push(L, *c);
+      return 1;
+    }
+  }
+  return luaL_error(L, "command #%d has no field '%s'", h->id, key);
 }
 
 int L_command_tostring(lua_State* L) {
@@ -444,17 +479,36 @@ int L_held(lua_State* L) {
 }
 
 
-const luaL_Reg kCmd[] = {{"pivot_pair", L_cmd_pivot_pair},
-                         {"pivot_step", L_cmd_pivot_step},
-                         {"torquer", L_cmd_torquer},
-                         {"pitch_bias", L_cmd_pitch_bias},
-                         {"torquer_mode", L_cmd_torquer_mode},
-                         {"pivot_schedule", L_cmd_pivot_schedule},
-                         {"hold", L_hold},
-                         {"release", L_release},
-                         {nullptr, nullptr}};
+constexpr const char* kHoldDoc =
+    "`axis` is `\"pivot\"`, `\"pitch\"`, `\"torquer\"` or `\"all\"`: automatic commanding of the axis suspended "
+    "(hold) or resumed (release). Only operator commands pass a held axis: a procedure's own commands on it are "
+    "suspended too.";
 
-const luaL_Reg kCommandGlobals[] = {{"hold", L_hold}, {"release", L_release}, {"held", L_held}, {nullptr, nullptr}};
+// The arguments of cmd.pivot_pair etc. are CommandSpecs() (below): `tiltops check` validates them and the
+// tests hold each `args` here to name every one of them.
+const ApiFunction kCmd[] = {
+    {"pivot_pair", L_cmd_pivot_pair, "{[rate_deg_s = R] [, tau_s = S] [, closed_loop = true] [, at = T] [, why = W]}",
+     "A pivot pulse pair: open loop at `rate_deg_s`, or (none, or `closed_loop = true`) closed loop, the rate "
+     "from the estimated roll when it is armed (Eq. 37); `tau_s` the pulse length. Returns a command handle, or "
+     "`nil, message, handle` when the session rejects it at once (so `assert(cmd.x{...})` stops on it)."},
+    {"pivot_step", L_cmd_pivot_step, "{deg = D [, at = T] [, why = W]}",
+     "One pivot pulse of `deg` at the rate limit. Returns a handle (as `cmd.pivot_pair`)."},
+    {"torquer", L_cmd_torquer, "{polarity = P [, at = T] [, why = W]}",
+     "Forces the torquer polarity -1, 0 or +1; forcing one now sets the torquer manual (as at the console). "
+     "Returns a handle."},
+    {"pitch_bias", L_cmd_pitch_bias, "{deg = D [, at = T] [, why = W]}", "Biases the pitch reference by `deg`. Returns a handle."},
+    {"torquer_mode", L_cmd_torquer_mode, "(\"auto\"|\"manual\")", "The Eq. 32 yaw logic on or off."},
+    {"pivot_schedule", L_cmd_pivot_schedule, "(\"auto\"|\"off\")",
+     "The ground loop's own pivot pairs on or off (off when a plan schedules them)."},
+    {"hold", L_hold, "(axis)", "As the global `hold`."},
+    {"release", L_release, "(axis)", "As the global `release`."},
+};
+
+const ApiFunction kCommandGlobals[] = {
+    {"hold", L_hold, "(axis)", kHoldDoc},
+    {"release", L_release, "(axis)", "Resumes automatic commanding of `axis` (as `hold`)."},
+    {"held", L_held, "(axis)", "Whether `axis` (every axis, for `\"all\"`) is held."},
+};
 
 }  // namespace
 
@@ -509,13 +563,26 @@ std::string ArgNames(const CommandSpec& spec) {
 }
 
 const ApiLibrary& CmdLibrary() {
-  static const ApiLibrary lib{"cmd", kCmd};
+  static const ApiLibrary lib{
+      "cmd", kCmd, "Commands",
+      "Every command goes through the session's one command path: validated like any other, logged with its "
+      "source (`procedure` for `cmd.*`, `plan` for `schedule.at`), suspended when its axis is held by the "
+      "operator. `at` is a time or time tag (default now), `why` a text for the log. A command rejected when it "
+      "is sent (the pivot would pass its limit) shows it in its handle's state."};
   return lib;
 }
 
 const ApiLibrary& CommandGlobals() {
-  static const ApiLibrary lib{nullptr, kCommandGlobals};
+  static const ApiLibrary lib{nullptr, kCommandGlobals, "Holding an axis", ""};
   return lib;
+}
+
+std::span<const ApiFunction> CommandHandleMethods() { return kHandleMethods; }
+
+std::vector<ApiField> CommandHandleFields() {
+  std::vector<ApiField> out;
+  for (const HandleField& f : kHandleFields) out.push_back({f.name, f.doc});
+  return out;
 }
 
 }  // namespace tiltops::scripting

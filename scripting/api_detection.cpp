@@ -141,26 +141,37 @@ int L_detection_verification(lua_State* L) {
   return 1;
 }
 
-const luaL_Reg kEkf[] = {{"mask_earth_sensor", L_ekf_mask_earth_sensor},
-                         {"earth_sensor_masked", L_ekf_earth_sensor_masked},
-                         {nullptr, nullptr}};
+const ApiFunction kEkf[] = {
+    {"mask_earth_sensor", L_ekf_mask_earth_sensor, "(from, to)",
+     "Frames in [from, to) update the filter with the wheel momentum only; returns the log line."},
+    {"earth_sensor_masked", L_ekf_earth_sensor_masked, "([t])", "Whether the Earth sensor is masked at `t` (now)."},
+};
 
-const luaL_Reg kDetection[] = {{"alarm", L_detection_alarm},
-                               {"realign_pivot", L_detection_realign_pivot},
-                               {"expected_pivot_deg", L_detection_expected_pivot_deg},
-                               {"verification", L_detection_verification},
-                               {"intrusion_windows", L_detection_intrusion_windows},
-                               {nullptr, nullptr}};
+const ApiFunction kDetection[] = {
+    {"alarm", L_detection_alarm, "(key)",
+     "The latest alarm with that key (`\"command_unverified\"` matches every `#ID`): `{key, text, procedure, "
+     "level, t_s, value, active, acknowledged}`, or nil."},
+    {"realign_pivot", L_detection_realign_pivot, "()", "The next frame's telemetered pivot becomes the expected one."},
+    {"expected_pivot_deg", L_detection_expected_pivot_deg, "()",
+     "The pivot the ground's own command record expects now, deg (nil: none yet)."},
+    {"verification", L_detection_verification, "()", "`{verified, failed, pending, unchecked}` command counts."},
+    {"intrusion_windows", L_detection_intrusion_windows, "(body, from, to)",
+     "`{from, to, peak_s}` per window in which `\"sun\"` or `\"moon\"` is in the Earth sensor's view (the "
+     "ground's orbit, the ephemeris)."},
+};
 
 }  // namespace
 
 const ApiLibrary& EkfLibrary() {
-  static const ApiLibrary lib{"ekf", kEkf};
+  static const ApiLibrary lib{"ekf", kEkf, "The filter's Earth-sensor mask", ""};
   return lib;
 }
 
 const ApiLibrary& DetectionLibrary() {
-  static const ApiLibrary lib{"detection", kDetection};
+  static const ApiLibrary lib{"detection", kDetection, "Verification and detection",
+                              "Every executed command is verified against telemetry "
+                              "(control/command_verification.hpp): a handle's `verification`; a failed one raises "
+                              "the alarm `command_unverified#ID`."};
   return lib;
 }
 

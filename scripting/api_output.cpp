@@ -70,12 +70,17 @@ int OutputWrite(lua_State* L, bool append) {
 int L_output_write(lua_State* L) { return OutputWrite(L, false); }
 int L_output_append(lua_State* L) { return OutputWrite(L, true); }
 
-const luaL_Reg kOutput[] = {{"write", L_output_write}, {"append", L_output_append}, {nullptr, nullptr}};
+const ApiFunction kOutput[] = {
+    {"write", L_output_write, "(name, text)",
+     "Writes the file `name` in the run folder (a plain name, no path; never the session's own files); at most "
+     "64 MiB per procedure."},
+    {"append", L_output_append, "(name, text)", "As `output.write`, appending."},
+};
 
 }  // namespace
 
 const ApiLibrary& OutputLibrary() {
-  static const ApiLibrary lib{"output", kOutput};
+  static const ApiLibrary lib{"output", kOutput, "Files in the run folder", ""};
   return lib;
 }
 

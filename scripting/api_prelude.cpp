@@ -171,12 +171,13 @@ const luaL_Reg kPrimitives[] = {{"rethrow", P_rethrow},
 
 }  // namespace
 
-void RunPrelude(lua_State* L, int api_index) {
+int RunPrelude(lua_State* L, int api_index, bool keep_docs) {
   const int api = lua_absindex(L, api_index);
   if (LoadText(L, kPreludeSource, kPreludeName) != LUA_OK) lua_error(L);  // stack: [..., prelude]
   lua_pushvalue(L, api);
-  luaL_newlib(L, kPrimitives);  // stack: [..., prelude, api, P]
-  lua_call(L, 2, 0);            // stack: [...]
+  luaL_newlib(L, kPrimitives);        // stack: [..., prelude, api, P]
+  lua_call(L, 2, keep_docs ? 1 : 0);  // stack: [...] or [..., docs]
+  return keep_docs ? 1 : 0;
 }
 
 }  // namespace tiltops::scripting

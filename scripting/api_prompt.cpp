@@ -147,12 +147,22 @@ int L_param(lua_State* L) {
 }
 
 
-const luaL_Reg kPromptGlobals[] = {{"ask", L_ask}, {"confirm", L_confirm}, {"param", L_param}, {nullptr, nullptr}};
+const ApiFunction kPromptGlobals[] = {
+    {"ask", L_ask, "(key, text, default [, {choices = {...}, timeout_s = N}])",
+     "Asks the operator; returns the answer string. Headless it never blocks: the `--answer KEY=VALUE`, else "
+     "the default (\"no answer given: took default\"); a replayed operator file that answers `key` later is "
+     "waited for, as the console waits for the operator (the clock runs on; the default after `timeout_s`)."},
+    {"confirm", L_confirm, "(key, text, default_bool [, {timeout_s = N}])", "As `ask`, a yes/no answer: a boolean."},
+    {"param", L_param, "(name, default)",
+     "A procedure parameter from `--answer NAME=VALUE`, typed like `default`; never prompts."},
+};
 
 }  // namespace
 
 const ApiLibrary& PromptGlobals() {
-  static const ApiLibrary lib{nullptr, kPromptGlobals};
+  static const ApiLibrary lib{nullptr, kPromptGlobals, "Operator prompts and parameters",
+                              "In the console the dialog (`r` brings it back; Tab cycles through `choices`) sends "
+                              "the answer as the operator line `answer KEY VALUE`, recorded in `operator.txt`."};
   return lib;
 }
 

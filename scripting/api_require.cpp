@@ -75,12 +75,17 @@ int L_require(lua_State* L) {
 
 int L_test(lua_State* /*L*/) { return 0; }  // the test header: read by `tiltops test`
 
-const luaL_Reg kRequireGlobals[] = {{"require", L_require}, {"test", L_test}, {nullptr, nullptr}};
+const ApiFunction kRequireGlobals[] = {
+    {"require", L_require, "(name)",
+     "`procedures/lib/NAME.lua` (`a.b` is `lib/a/b.lua`), run once per session in its own strict environment; "
+     "returns its result (true if none)."},
+    {"test", L_test, "{...}", "A test header, read by `tiltops test` (procedures/README.md); does nothing in a run."},
+};
 
 }  // namespace
 
 const ApiLibrary& RequireGlobals() {
-  static const ApiLibrary lib{nullptr, kRequireGlobals};
+  static const ApiLibrary lib{nullptr, kRequireGlobals, "Libraries and tests", ""};
   return lib;
 }
 

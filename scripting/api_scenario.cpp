@@ -6,6 +6,16 @@
 
 namespace tiltops::scripting {
 
+// What `tiltops help api` says of `scenario`; a test holds it to name every field built below.
+const char* const kScenarioTableDoc =
+    "The session's scenario, read-only, in the scenario file's units (`tiltops help scenario`): `name`, "
+    "`description`, `seed`, `telemetry_period_s`, `half_nutation_s`, `omega0_rad_s`, `feedback`, "
+    "`uplink_delay_s`, `tolerances{roll_max_deg, pitch_rms_deg, yaw_max_deg, settle_s, eirp_loss_max_dB, "
+    "pol_error_max_deg}`, `pivot{enabled, interval_s, first_s, tau_s, lead_s, mode, update_s, max_deg, "
+    "rate_max_deg_s}`, `torquer{enabled, update_s, threshold_deg, delay_s, law, dipole_Am2, skew_deg}`, "
+    "`pitch{enabled, update_s, profile}`, `wheel{h_nominal_Nms, h_min_Nms, h_max_Nms, torque_max_Nm}`, "
+    "`inertia_kgm2{Ix, Iy, Iz}`, `orbit{epoch_utc, a_km, e, i_deg, raan_deg, argp_deg, nu_deg}`.";
+
 void BuildScenarioTable(lua_State* L, const control::Session& s) {
   const sim::Scenario& sc = s.scenario();
   lua_newtable(L);  // stack: [api, scenario]

@@ -122,15 +122,22 @@ int L_schedule_next(lua_State* L) {
 }
 
 
-const luaL_Reg kSchedule[] = {{"at", L_schedule_at},         {"list", L_schedule_list},
-                              {"get", L_schedule_get},       {"state", L_schedule_state},
-                              {"cancel", L_schedule_cancel}, {"next", L_schedule_next},
-                              {nullptr, nullptr}};
+const ApiFunction kSchedule[] = {
+    {"at", L_schedule_at, "(t, command, args)",
+     "A plan command (source `plan`) at time or time tag `t`: `command` is a `cmd.*` command name "
+     "(`\"pivot_pair\"`, ...), `args` its table without `at`. Returns a handle (as `cmd.*`)."},
+    {"list", L_schedule_list, "([{kind, source, state, origin, open, from, to}])",
+     "Handles in time order, filtered (routine pitch-reference updates only with `kind = \"pitch_ref\"`)."},
+    {"get", L_schedule_get, "(id)", "The handle of command `id`, or nil."},
+    {"state", L_schedule_state, "(id or handle)", "`state, reason` of the command."},
+    {"cancel", L_schedule_cancel, "(id or handle [, why])", "`true, message` or `nil, message`."},
+    {"next", L_schedule_next, "([kind])", "The soonest open command (not a pitch-reference update), or nil."},
+};
 
 }  // namespace
 
 const ApiLibrary& ScheduleLibrary() {
-  static const ApiLibrary lib{"schedule", kSchedule};
+  static const ApiLibrary lib{"schedule", kSchedule, "The schedule", ""};
   return lib;
 }
 

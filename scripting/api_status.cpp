@@ -70,21 +70,24 @@ int L_status_procedure(lua_State* L) {
 }
 
 
-const luaL_Reg kStatus[] = {{"held", HeldStatus},
-                            {"torquer_auto", L_status_torquer_auto},
-                            {"pivot_schedule", L_status_pivot_schedule},
-                            {"pivot_projected_deg", L_status_pivot_projected},
-                            {"torquer_polarity", L_status_torquer_polarity},
-                            {"pitch_bias_deg", L_status_pitch_bias},
-                            {"alarms", L_status_alarms},
-                            {"operator_inputs", L_status_operator_inputs},
-                            {"procedure", L_status_procedure},
-                            {nullptr, nullptr}};
+const ApiFunction kStatus[] = {
+    {"held", HeldStatus, "(axis)", "As `held`."},
+    {"torquer_auto", L_status_torquer_auto, "()", "Whether the Eq. 32 torquer logic is automatic."},
+    {"pivot_schedule", L_status_pivot_schedule, "()", "Whether the ground loop schedules its own pivot pairs."},
+    {"pivot_projected_deg", L_status_pivot_projected, "()", "The pivot angle once every open pivot command is executed, deg."},
+    {"torquer_polarity", L_status_torquer_polarity, "()", "The commanded torquer polarity (-1, 0, +1)."},
+    {"pitch_bias_deg", L_status_pitch_bias, "()", "The pitch reference's bias, deg."},
+    {"alarms", L_status_alarms, "()",
+     "`{key, text, t_s, active, acknowledged, procedure}` per alarm (`procedure`: the recovery procedure it "
+     "suggests, or empty)."},
+    {"operator_inputs", L_status_operator_inputs, "([since])", "`{t_s, line}` per operator input: a procedure sees the overrides."},
+    {"procedure", L_status_procedure, "()", "`{name, path, state, step}` of the running procedure."},
+};
 
 }  // namespace
 
 const ApiLibrary& StatusLibrary() {
-  static const ApiLibrary lib{"status", kStatus};
+  static const ApiLibrary lib{"status", kStatus, "The session's status", ""};
   return lib;
 }
 

@@ -7,26 +7,42 @@
 //   - Functions that suspend the procedure (wait, wait_for, ask, ...) record what they wait
 //     for in the EngineState and lua_yield(k); a continuation pushes what the wait produced.
 //   - Every table a procedure can reach is a read-only proxy (__newindex raises).
-//   - Each library is one ApiLibrary: its name and its luaL_Reg table. OpenProcedureApi
-//     opens them, and `tiltops check` reads the same tables (ApiTables()).
+//   - Each library is one ApiLibrary: its name and its table of ApiFunctions (name, C
+//     function, arguments, doc string). OpenProcedureApi binds them, `tiltops check` reads the
+//     same tables (ApiTables()) and `tiltops help api` prints them (api_docs.cpp): a function
+//     cannot be bound without being documented.
 #pragma once
 
 #include <lua.hpp>
 
 #include <cstdio>
 #include <exception>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "scripting/procedure_api.hpp"
 
 namespace tiltops::scripting {
 
+// One function of the procedure API: what binds it and what documents it, in one row.
+struct ApiFunction {
+  const char* name;   // "max_abs"
+  lua_CFunction fn;
+  const char* args;   // how it is called, after the name: "(name, window_s)", "{deg = D [, at, why]}"
+  const char* doc;    // what it does and returns (one paragraph; `code` in backquotes)
+};
+
 // One library of the procedure API.
 struct ApiLibrary {
-  const char* name;              // the table ("tlm"); nullptr: the functions are globals
-  const luaL_Reg* functions;     // {nullptr, nullptr}-terminated
-  lua_CFunction call = nullptr;  // the table's __call (tlm(name), watchdog(fn)), if any
+  const char* name;                      // the table ("tlm"); nullptr: the functions are globals
+  std::span<const ApiFunction> functions;
+  const char* title;                     // the section of `tiltops help api` ("Telemetry")
+  const char* doc;                       // the section's introduction ("" for none)
+  lua_CFunction call = nullptr;          // the table's __call (tlm(name), watchdog(fn)), if any
+  const char* call_args = nullptr;       // with call: "(name)"
+  const char* call_doc = nullptr;        // with call: what the call does
 };
 
 // The libraries, one per binding file.
@@ -47,6 +63,14 @@ const ApiLibrary& RequireGlobals();    // api_require.cpp: require, test
 const ApiLibrary& StatusLibrary();     // api_status.cpp: status.*
 const ApiLibrary& EkfLibrary();        // api_detection.cpp: ekf.* (Earth-sensor mask, issue 11)
 const ApiLibrary& DetectionLibrary();  // api_detection.cpp: detection.* (issue 11)
+
+// A command handle's methods (c:wait, c:cancel) and fields (c.state, ...), for the docs.
+struct ApiField {
+  const char* name;
+  const char* doc;
+};
+std::span<const ApiFunction> CommandHandleMethods();
+std::vector<ApiField> CommandHandleFields();
 
 // The Command userdata's metatable (api_command.cpp). stack: unchanged.
 void RegisterCommandMeta(lua_State* L);
@@ -69,8 +93,9 @@ int HeldStatus(lua_State* L);
 void BuildScenarioTable(lua_State* L, const control::Session& s);
 
 // The prelude (api_prelude.cpp, procedure_prelude.lua): step, precondition, wait_check and
-// the pcall wrappers, run over the API table at api_index.
-void RunPrelude(lua_State* L, int api_index);
+// the pcall wrappers, run over the API table at api_index. keep_docs: leaves the prelude's
+// list of docs ({name, args, doc} per function) on the stack and returns 1; else 0.
+int RunPrelude(lua_State* L, int api_index, bool keep_docs = false);
 inline constexpr const char* kPreludeName = "=[procedure api]";
 
 // Records a check; raises on an internal error (api_check.cpp).
@@ -79,6 +104,22 @@ void RecordCheck(lua_State* L, bool passed, const char* text, bool fatal);
 // level: which caller the location names. Never returns.
 int RaiseFatal(lua_State* L, StopKind kind, int level, const char* fmt, const char* text);
 int LogText(lua_State* L);  // log(fmt, ...) (api_check.cpp)
+
+// --- what `tiltops help api` prints (api_docs.cpp), read from the tables that bind ---
+
+// Every library, in the order they are opened (procedure_api.cpp).
+const std::vector<const ApiLibrary*>& ApiLibraries();
+// Lua's own base functions a procedure has ({name, arguments}) and its standard libraries
+// ({name, doc}) (procedure_api.cpp).
+std::span<const ApiField> BaseFunctions();
+std::span<const ApiField> StandardLibraries();
+// What the prelude defines, from the docs it returns (procedure_prelude.lua).
+struct PreludeDoc {
+  std::string name, args, doc;
+};
+const std::vector<PreludeDoc>& PreludeDocs();
+// `scenario`'s doc (api_scenario.cpp, beside BuildScenarioTable): it names every field.
+extern const char* const kScenarioTableDoc;
 
 // --- helpers (api_support.cpp) ---
 

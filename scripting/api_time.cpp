@@ -184,38 +184,56 @@ int L_pivot_predict(lua_State* L) {
 }
 
 
-const luaL_Reg kTimeGlobals[] = {{"now", L_now},
-                                 {"utc", L_utc},
-                                 {"fmt_time", L_fmt_time},
-                                 {"run_end", L_run_end},
-                                 {"time_since_node", L_time_since_node},
-                                 {"ref", L_ref},
-                                 {nullptr, nullptr}};
+const ApiFunction kTimeGlobals[] = {
+    {"now", L_now, "()", "Simulated seconds since the run started."},
+    {"utc", L_utc, "([t])", "ISO 8601 UTC of `t` (default now) from the scenario epoch."},
+    {"fmt_time", L_fmt_time, "([t])", "`\"1d02:03:04\"` / `\"02:03:04\"`: a time tag the operator language reads."},
+    {"run_end", L_run_end, "()", "When a headless run ends, s; nil in the console."},
+    {"time_since_node", L_time_since_node, "([t])", "Seconds since the last ascending node (Eq. 8)."},
+    {"ref", L_ref, "([t])",
+     "The reference attitudes at `t`: `roll_deg`, `pitch_deg`, `yaw_deg` (paper, -Eqs. 5-7), their rates "
+     "`roll_rate_deg_s`, `pitch_rate_deg_s`, `yaw_rate_deg_s`, the exact geometric `roll_geo_deg`, "
+     "`pitch_geo_deg`, `yaw_geo_deg`, `dlat_deg`, `dlon_deg`, `t_node_s`, and `pivot_deg`, the ideal pivot."},
+};
 
-const luaL_Reg kPivot[] = {{"ideal_deg", L_pivot_ideal}, {"predict", L_pivot_predict}, {nullptr, nullptr}};
+const ApiFunction kPivot[] = {
+    {"ideal_deg", L_pivot_ideal, "([t])",
+     "γ*(t) = ψ̇_ref(t)/ω0 - φ_ref(t), deg: the pivot that holds the roll on its reference with the momentum "
+     "on the Earth's axis (the yaw tracking)."},
+    {"predict", L_pivot_predict, "{t = T [, interval_s = I, tau_s = τ]}",
+     "The ground loop's open-loop prediction of the pivot pair at `T`: `{rate_deg_s, tau_s, gap_s, delta_deg, "
+     "roll_now_deg, roll_target_deg}`; it moves the pivot by γ*(T + L) - γ*(T + L - I) (L the scenario's "
+     "`lead_s`; I, τ default to the scenario's)."},
+};
 
-const luaL_Reg kOrbit[] = {{"elements", L_orbit_elements},
-                           {"next_ascending_node", L_next_ascending_node},
-                           {"next_descending_node", L_next_descending_node},
-                           {"time_since_node", L_time_since_node},
-                           {"update", L_orbit_update},  // issue 13
-                           {nullptr, nullptr}};
+const ApiFunction kOrbit[] = {
+    {"elements", L_orbit_elements, "([t])", "`{a_km, e, i_deg, raan_deg, argp_deg, nu_deg, t_s}` osculating at `t`."},
+    {"next_ascending_node", L_next_ascending_node, "([t])", "The next ascending node crossing after `t`, s."},
+    {"next_descending_node", L_next_descending_node, "([t])", "The next descending node crossing after `t`, s."},
+    {"time_since_node", L_time_since_node, "([t])", "As `time_since_node`."},
+    {"update", L_orbit_update, "(path)",  // issue 13
+     "Replaces the ground's orbit knowledge from a CCSDS OPM; a relative path is looked up in the working "
+     "directory, then in the procedures folder."},
+};
 
 }  // namespace
 
 const ApiLibrary& TimeGlobals() {
-  static const ApiLibrary lib{nullptr, kTimeGlobals};
+  static const ApiLibrary lib{nullptr, kTimeGlobals, "Time and the reference",
+                              "Times are seconds since the run started; wherever a time is taken, a time tag "
+                              "string works too: `\"5400\"`, `\"90m\"`, `\"1.5h\"`, `\"1d06:00:00\"`, "
+                              "`\"+00:30:00\"` (relative to now)."};
   return lib;
 }
 
 const ApiLibrary& OrbitLibrary() {
-  static const ApiLibrary lib{"orbit", kOrbit};
+  static const ApiLibrary lib{"orbit", kOrbit, "The orbit", ""};
   return lib;
 }
 
 
 const ApiLibrary& PivotLibrary() {
-  static const ApiLibrary lib{"pivot", kPivot};
+  static const ApiLibrary lib{"pivot", kPivot, "The ideal pivot", ""};
   return lib;
 }
 

@@ -124,22 +124,38 @@ int L_tlm_mean(lua_State* L) { return TlmStat(L, 3); }
 int L_tlm_min(lua_State* L) { return TlmStat(L, 4); }
 int L_tlm_max(lua_State* L) { return TlmStat(L, 5); }
 
-const luaL_Reg kTlm[] = {{"get", L_tlm_get},         {"at", L_tlm_at},       {"stats", L_tlm_stats},
-                         {"max_abs", L_tlm_max_abs}, {"rms", L_tlm_rms},     {"mean", L_tlm_mean},
-                         {"min", L_tlm_min},         {"max", L_tlm_max},     {"channels", L_tlm_channels},
-                         {"time", L_tlm_time},       {nullptr, nullptr}};
+const ApiFunction kTlm[] = {
+    {"get", L_tlm_get, "(name)", "The latest frame's value of channel `name`."},
+    {"at", L_tlm_at, "(name, t)", "The value of the frame at or before `t`."},
+    {"stats", L_tlm_stats, "(name, window_s)",
+     "`{min, max, mean, rms, max_abs, count}` over the frames of the last `window_s` seconds."},
+    {"max_abs", L_tlm_max_abs, "(name, window_s)", "The largest |value| over the last `window_s` seconds."},
+    {"rms", L_tlm_rms, "(name, window_s)", "The RMS over the last `window_s` seconds."},
+    {"mean", L_tlm_mean, "(name, window_s)", "The mean over the last `window_s` seconds."},
+    {"min", L_tlm_min, "(name, window_s)", "The minimum over the last `window_s` seconds."},
+    {"max", L_tlm_max, "(name, window_s)", "The maximum over the last `window_s` seconds."},
+    {"channels", L_tlm_channels, "()", "The channel names readable (no truth unless instructor)."},
+    {"time", L_tlm_time, "()", "The latest frame's time, s."},
+};
 
-const luaL_Reg kTlmGlobals[] = {{"truth", L_truth}, {nullptr, nullptr}};
+const ApiFunction kTlmGlobals[] = {
+    {"truth", L_truth, "(name)", "The latest value of any channel, truth too: the instructor view only "
+     "(`tiltops run --instructor`, tests with `instructor = true`)."},
+};
 
 }  // namespace
 
 const ApiLibrary& TlmLibrary() {
-  static const ApiLibrary lib{"tlm", kTlm, L_tlm_call};
+  static const ApiLibrary lib{"tlm", kTlm, "Telemetry",
+                              "Channel names are the columns of `telemetry.csv`. Operators never see truth: "
+                              "operational procedures work on estimated errors (`roll_est_err_deg` = estimate "
+                              "- reference).",
+                              L_tlm_call, "(name)", "As `tlm.get(name)`."};
   return lib;
 }
 
 const ApiLibrary& TlmGlobals() {
-  static const ApiLibrary lib{nullptr, kTlmGlobals};
+  static const ApiLibrary lib{nullptr, kTlmGlobals, "Truth", ""};
   return lib;
 }
 

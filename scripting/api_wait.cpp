@@ -80,12 +80,23 @@ int L_wait_for(lua_State* L) {
 }
 
 
-const luaL_Reg kWaitGlobals[] = {{"wait", L_wait}, {"wait_until", L_wait_until}, {"wait_for", L_wait_for}, {nullptr, nullptr}};
+const ApiFunction kWaitGlobals[] = {
+    {"wait", L_wait, "(s)",
+     "Waits `s` simulated seconds (`wait(0)`: lets the session run what is due now; less than a telemetry "
+     "period lasts one period). NaN, negative and infinite waits are refused."},
+    {"wait_until", L_wait_until, "(t)", "Waits until a time or time tag; returns at once if it has passed."},
+    {"wait_for", L_wait_for, "(pred, timeout_s [, text])",
+     "Evaluates `pred()` now and at every telemetry frame; returns true when it holds, false at the timeout "
+     "(`math.huge`: none). `text` is what the console shows."},
+};
 
 }  // namespace
 
 const ApiLibrary& WaitGlobals() {
-  static const ApiLibrary lib{nullptr, kWaitGlobals};
+  static const ApiLibrary lib{nullptr, kWaitGlobals, "Waiting",
+                              "A procedure is a coroutine: a wait records what it waits for and yields; the "
+                              "session resumes it at that simulated time. Only the procedure body waits: a "
+                              "watchdog or a `wait_for` predicate that calls `wait` is an error."};
   return lib;
 }
 

@@ -73,12 +73,18 @@ int L_watchdog_stop(lua_State* L) {
 }
 
 
-const luaL_Reg kWatchdog[] = {{"stop", L_watchdog_stop}, {nullptr, nullptr}};
+const ApiFunction kWatchdog[] = {
+    {"stop", L_watchdog_stop, "(id)", "Stops watchdog `id`."},
+};
 
 }  // namespace
 
 const ApiLibrary& WatchdogLibrary() {
-  static const ApiLibrary lib{"watchdog", kWatchdog, L_watchdog_call};
+  static const ApiLibrary lib{"watchdog", kWatchdog, "Watchdogs", "",
+                              L_watchdog_call, "(fn [, {period_s = 0, name = \"...\"}])",
+                              "Runs `fn()` every telemetry frame (or every `period_s`) while the procedure is "
+                              "active, also while it waits or is paused; returns its id. It may hold or release "
+                              "commanding, send commands, check, log or `abort`; it may not wait."};
   return lib;
 }
 

@@ -1,7 +1,8 @@
 // The procedure API: opens the libraries of the binding files (api_*.cpp, one per library,
-// each with its luaL_Reg table) into the API table, runs the prelude, and makes everything
-// read-only and the globals strict. What `tiltops check` knows of the API (ApiTables,
-// ApiGlobals) is read from the same tables. procedures/README.md documents every function.
+// each with its table of ApiFunctions) into the API table, runs the prelude, and makes
+// everything read-only and the globals strict. What `tiltops check` knows of the API
+// (ApiTables, ApiGlobals) and what `tiltops help api` prints (api_docs.cpp) are read from the
+// same tables.
 #include "scripting/procedure_api.hpp"
 
 #include <algorithm>
@@ -18,19 +19,27 @@ namespace {
 
 // The standard functions and libraries a procedure may use (no load, dofile,
 // collectgarbage, ...). The libraries become read-only proxies.
-constexpr const char* kBaseNames[] = {"assert", "error",        "ipairs",       "next",     "pairs",
-                                      "rawequal", "rawget",     "rawlen",       "rawset",   "select",
-                                      "setmetatable", "getmetatable", "tonumber", "tostring", "type",
-                                      "_VERSION"};
-constexpr const char* kStandardLibraries[] = {"string", "table", "math", "utf8"};
+constexpr ApiField kBaseNames[] = {
+    {"assert", "(v [, message])"},  {"error", "(message [, level])"}, {"ipairs", "(t)"},
+    {"next", "(t [, k])"},          {"pairs", "(t)"},                 {"rawequal", "(a, b)"},
+    {"rawget", "(t, k)"},           {"rawlen", "(v)"},                {"rawset", "(t, k, v)"},
+    {"select", "(n, ...)"},         {"setmetatable", "(t, mt)"},      {"getmetatable", "(v)"},
+    {"tonumber", "(v [, base])"},   {"tostring", "(v)"},              {"type", "(v)"},
+    {"_VERSION", ""}};
+constexpr ApiField kStandardLibraries[] = {
+    {"string", "Lua's string library, read-only. A pattern whose backtracking could take more than 1e9 steps "
+               "on its subject is refused before it runs (`plain` finds are always allowed)."},
+    {"table", "Lua's table library, read-only."},
+    {"math", "Lua's math library, read-only; `math.random` is seeded from the scenario's seed."},
+    {"utf8", "Lua's utf8 library, read-only."}};
 
-// Every library of the API, in the order they are opened.
+// Every library of the API, in the order they are opened (and documented).
 const std::vector<const ApiLibrary*>& Libraries() {
   static const std::vector<const ApiLibrary*> libs = {
-      &TimeGlobals(),     &TlmGlobals(),     &TlmLibrary(),      &WaitGlobals(),    &CheckGlobals(),
-      &PromptGlobals(),   &CommandGlobals(), &RequireGlobals(),  &OrbitLibrary(),   &PivotLibrary(),
-      &CmdLibrary(),      &ScheduleLibrary(), &WatchdogLibrary(), &OutputLibrary(), &StatusLibrary(),
-      &EkfLibrary(),      &DetectionLibrary()};
+      &TimeGlobals(),   &OrbitLibrary(),    &PivotLibrary(),    &TlmLibrary(),    &TlmGlobals(),
+      &CmdLibrary(),    &CommandGlobals(),  &ScheduleLibrary(), &WaitGlobals(),   &CheckGlobals(),
+      &PromptGlobals(), &WatchdogLibrary(), &OutputLibrary(),   &RequireGlobals(), &StatusLibrary(),
+      &EkfLibrary(),    &DetectionLibrary()};
   return libs;
 }
 
@@ -64,39 +73,62 @@ void OnLimitExceeded(void* ctx, const std::string& message) {
 // stack: [..., api] -> opens lib into api (a read-only table, or globals).
 void OpenLibrary(lua_State* L, int api, const ApiLibrary& lib) {
   if (lib.name == nullptr) {
-    lua_pushvalue(L, api);
-    luaL_setfuncs(L, lib.functions, 0);
-    lua_pop(L, 1);
+    for (const ApiFunction& f : lib.functions) {
+      lua_pushcfunction(L, f.fn);
+      lua_setfield(L, api, f.name);
+    }
     return;
   }
-  lua_newtable(L);
-  luaL_setfuncs(L, lib.functions, 0);  // stack: [..., t]
+  lua_createtable(L, 0, static_cast<int>(lib.functions.size()));
+  for (const ApiFunction& f : lib.functions) {
+    lua_pushcfunction(L, f.fn);
+    lua_setfield(L, -2, f.name);
+  }                                    // stack: [..., t]
   MakeReadOnly(L, lib.name, lib.call); // stack: [..., proxy]
   lua_setfield(L, api, lib.name);
 }
 
-// The names the prelude adds to the API: read by running it over an empty table.
-std::vector<std::string> ReadPreludeNames() {
+// The names the prelude adds to the API and the docs it returns: read by running it over an
+// empty table.
+struct PreludeRead {
+  std::vector<std::string> names;
+  std::vector<PreludeDoc> docs;
+};
+PreludeRead ReadPrelude() {
   const LuaStatePtr state = NewLuaState(std::size_t{16} << 20);
   lua_State* L = state.get();
   OpenSandboxLibs(L);
   lua_newtable(L);  // stack: [api]
-  lua_pushcfunction(L, [](lua_State* Ls) {
-    RunPrelude(Ls, 1);
-    return 0;
-  });
+  lua_pushcfunction(L, [](lua_State* Ls) { return RunPrelude(Ls, 1, /*keep_docs=*/true); });
   lua_pushvalue(L, 1);  // stack: [api, f, api]
-  if (ProtectedCall(L, 1, 0) != LUA_OK) {
+  if (ProtectedCall(L, 1, 1) != LUA_OK) {
     throw std::logic_error("procedure prelude: " + ToMessage(L, -1));
   }
-  std::vector<std::string> names;
+  PreludeRead out;       // stack: [api, docs]
   lua_pushnil(L);
-  while (lua_next(L, 1) != 0) {  // stack: [api, key, value]
-    if (lua_type(L, -2) == LUA_TSTRING) names.emplace_back(lua_tostring(L, -2));
+  while (lua_next(L, 1) != 0) {  // stack: [api, docs, key, value]
+    if (lua_type(L, -2) == LUA_TSTRING) out.names.emplace_back(lua_tostring(L, -2));
     lua_pop(L, 1);
   }
-  std::sort(names.begin(), names.end());
-  return names;
+  std::sort(out.names.begin(), out.names.end());
+  const auto n = static_cast<lua_Integer>(luaL_len(L, 2));
+  for (lua_Integer i = 1; i <= n; ++i) {
+    lua_geti(L, 2, i);  // stack: [api, docs, entry]
+    PreludeDoc d;
+    for (auto [key, field] : {std::pair{"name", &d.name}, std::pair{"args", &d.args}, std::pair{"doc", &d.doc}}) {
+      lua_getfield(L, -1, key);
+      if (const char* v = lua_tostring(L, -1)) *field = v;
+      lua_pop(L, 1);
+    }
+    out.docs.push_back(std::move(d));
+    lua_pop(L, 1);
+  }
+  return out;
+}
+
+const PreludeRead& Prelude() {
+  static const PreludeRead read = ReadPrelude();
+  return read;
 }
 
 }  // namespace
@@ -217,14 +249,14 @@ int OpenProcedureApi(lua_State* L) {
 
   lua_newtable(L);  // stack: [api]
   const int api = lua_gettop(L);
-  for (const char* name : kBaseNames) {
-    lua_getglobal(L, name);
-    lua_setfield(L, api, name);
+  for (const ApiField& base : kBaseNames) {
+    lua_getglobal(L, base.name);
+    lua_setfield(L, api, base.name);
   }
-  for (const char* lib : kStandardLibraries) {
-    lua_getglobal(L, lib);
-    MakeReadOnly(L, lib);
-    lua_setfield(L, api, lib);
+  for (const ApiField& lib : kStandardLibraries) {
+    lua_getglobal(L, lib.name);
+    MakeReadOnly(L, lib.name);
+    lua_setfield(L, api, lib.name);
   }
   for (const ApiLibrary* lib : Libraries()) OpenLibrary(L, api, *lib);
   BuildScenarioTable(L, e->session);
@@ -251,7 +283,7 @@ const std::vector<ApiTable>& ApiTables() {
     for (const ApiLibrary* lib : Libraries()) {
       if (lib->name == nullptr) continue;
       ApiTable t{lib->name, {}};
-      for (const luaL_Reg* r = lib->functions; r->name != nullptr; ++r) t.members.emplace_back(r->name);
+      for (const ApiFunction& f : lib->functions) t.members.emplace_back(f.name);
       out.push_back(std::move(t));
     }
     return out;
@@ -261,16 +293,17 @@ const std::vector<ApiTable>& ApiTables() {
 
 const std::vector<std::string>& ApiGlobals() {
   static const std::vector<std::string> names = [] {
-    std::vector<std::string> out(std::begin(kBaseNames), std::end(kBaseNames));
-    out.insert(out.end(), std::begin(kStandardLibraries), std::end(kStandardLibraries));
+    std::vector<std::string> out;
+    for (const ApiField& f : kBaseNames) out.emplace_back(f.name);
+    for (const ApiField& f : kStandardLibraries) out.emplace_back(f.name);
     for (const ApiLibrary* lib : Libraries()) {
       if (lib->name != nullptr) {
         out.emplace_back(lib->name);
         continue;
       }
-      for (const luaL_Reg* r = lib->functions; r->name != nullptr; ++r) out.emplace_back(r->name);
+      for (const ApiFunction& f : lib->functions) out.emplace_back(f.name);
     }
-    for (std::string& n : ReadPreludeNames()) out.push_back(std::move(n));
+    for (const std::string& n : Prelude().names) out.push_back(n);
     out.emplace_back("scenario");
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -278,6 +311,13 @@ const std::vector<std::string>& ApiGlobals() {
   }();
   return names;
 }
+
+// --------------------------------------------------------------------------- what help prints
+
+const std::vector<const ApiLibrary*>& ApiLibraries() { return Libraries(); }
+std::span<const ApiField> BaseFunctions() { return kBaseNames; }
+std::span<const ApiField> StandardLibraries() { return kStandardLibraries; }
+const std::vector<PreludeDoc>& PreludeDocs() { return Prelude().docs; }
 
 const std::vector<std::string>& ForbiddenGlobals() {
   static const std::vector<std::string> names = {"os", "io", "package", "debug", "dofile", "loadfile", "load",
