@@ -143,10 +143,25 @@ OperatorResult ExecuteInstructorLine(Session& session, const std::string& line) 
   }
 }
 
+namespace {
+
+constexpr InstructorSyntax kInstructorSyntax[] = {
+    {"fault KIND [PARAMETER...] [at TIME] [for DURATION]", "inject a fault (instructor only; now, until cleared)",
+     "fault earth_sensor bias roll 0.1 at +00:10:00 for 2h"},
+    {"fault clear ID", "end fault ID now", "fault clear 1"},
+    {"fault list", "every fault and its state", "fault list"},
+};
+
+}  // namespace
+
+std::span<const InstructorSyntax> InstructorSyntaxTable() { return kInstructorSyntax; }
+
 std::string InstructorLanguageHelp() {
-  std::string text =
-      "fault KIND [PARAMETER...] [at TIME] [for DURATION]   inject a fault (instructor only; now, until cleared)\n"
-      "fault clear ID                   end fault ID now          fault list   every fault and its state\n";
+  std::string text;
+  for (const InstructorSyntax& s : kInstructorSyntax) {
+    const std::string syntax = s.syntax;
+    text += syntax.size() < 33 ? fmt::format("{:<33}{}\n", syntax, s.doc) : fmt::format("{}   {}\n", syntax, s.doc);
+  }
   for (const sim::FaultKindInfo& k : sim::FaultKinds()) text += fmt::format("  {:<26} {}\n", k.name, k.help);
   return text;
 }

@@ -17,6 +17,7 @@
 // `for`: until cleared.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,14 @@ sim::FaultSpec ParseFaultLine(const std::string& line, double now);
 std::string FaultConflict(const Session& session, const sim::FaultSpec& spec);
 // Runs a `fault ...` line on the session (inject, clear, list).
 OperatorResult ExecuteInstructorLine(Session& session, const std::string& line);
+// The language's forms (as OperatorSyntax, without a first word: every line starts `fault`);
+// the kinds and their parameters are sim::FaultKinds(). A test runs every example.
+struct InstructorSyntax {
+  const char* syntax;
+  const char* doc;
+  const char* example;
+};
+std::span<const InstructorSyntax> InstructorSyntaxTable();
 std::string InstructorLanguageHelp();
 // "fault #3 pivot_stuck  01:00:00 → 03:00:00  active (instructor)", one per fault.
 std::vector<std::string> DescribeFaults(const Session& session);

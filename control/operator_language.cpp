@@ -470,32 +470,7 @@ std::string AnswerLine(const std::string& key, const std::string& value) {
   return line;
 }
 
-std::vector<std::string> OperatorCommandWords() {
-  return {"hold", "release", "pivot", "torquer", "pitch", "cancel", "insert", "schedule", "ack", "proc", "answer", "note", "orbit", "limit", "mark"};
-}
-
-std::string OperatorLanguageHelp() {
-  return "hold pivot|pitch|torquer|all     suspend automatic commands on an axis\n"
-         "release pivot|pitch|torquer|all  resume them\n"
-         "pivot step DEG [at TIME]         one pivot pulse at the rate limit\n"
-         "pivot pair [rate DEG_S|auto] [tau S] [at TIME]   a pulse pair (auto: Eq. 37)\n"
-         "torquer +|-|0                    force the polarity (automatic logic off)\n"
-         "torquer auto|manual              the Eq. 32 yaw logic on or off\n"
-         "pitch bias DEG [at TIME]         bias the pitch reference\n"
-         "cancel ID                        cancel a planned command\n"
-         "insert TIME COMMAND              a time-tagged command (TIME: +HH:MM:SS, 5400, 1.5h)\n"
-         "schedule pivot auto|off          the ground loop's own pivot schedule\n"
-         "ack [ID]                         acknowledge every alarm, or alarm ID\n"
-         "proc pause|resume|step|abort     control the running procedure\n"
-         "answer KEY [VALUE...]            answer the procedure's ask/confirm prompt KEY (no VALUE: its default)\n"
-         "note TEXT                        write a note into the log\n"
-         "mark NAME                        a named point of the session (rewind NAME comes back to it)\n"
-         "orbit update FILE.opm            replace the ground's orbit knowledge (CCSDS OPM)\n"
-
-         "limit [list|NAME]                every limit: levels, watched from, state, value\n"
-         "limit NAME yellow|red VALUE|off  change an alarm limit (roll_err, pitch_err, yaw_err deg; pivot deg;\n"
-         "                                 wheel N·m·s margin; nis; tlm_age s; schedule s left)\n";
-}
+// OperatorCommandWords and OperatorLanguageHelp: operator_words.cpp, from the word table.
 
 std::vector<TimedOperatorLine> LoadOperatorFile(const std::string& path) {
   std::istringstream in(util::ReadInputFile(path, util::input::kOperatorFile));  // issue 26

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -68,8 +69,19 @@ std::optional<std::pair<std::string, std::string>> ParseAnswerLine(const std::st
 // ParseAnswerLine(AnswerLine(k, v)) == {k, trimmed v}.
 std::string AnswerLine(const std::string& key, const std::string& value);
 
-std::vector<std::string> OperatorCommandWords();  // first words, for completion
-std::string OperatorLanguageHelp();
+// The language's word table (operator_words.cpp): one row per form of a command, with its
+// syntax, what it does and an example line that parses (a test runs every example through
+// ValidateOperatorLine). The console's help, its completion, `tiltops help commands` and
+// docs/commands.md are made from it.
+struct OperatorSyntax {
+  const char* word;     // the first word: "pivot"
+  const char* syntax;   // "pivot step DEG [at TIME]"
+  const char* doc;      // what it does
+  const char* example;  // a line of this form: "pivot step -0.1 at +00:10:00"
+};
+std::span<const OperatorSyntax> OperatorSyntaxTable();
+std::vector<std::string> OperatorCommandWords();  // first words, for completion (the table's, in order)
+std::string OperatorLanguageHelp();               // "SYNTAX   what it does", one line a row
 
 // TIME as above; `now` for the "+" form (util::ParseTimeTag).
 double ParseTimeTag(const std::string& text, double now);
