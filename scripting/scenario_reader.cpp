@@ -40,3 +40,16 @@ std::optional<std::string> Suggest(std::string_view word, const std::vector<std:
 }
 
 }  // namespace tiltops::scripting::scenario
+
+namespace tiltops::scripting::scenario {
+
+FieldRecord& SchemaRecord::At(const std::string& path) {
+  for (FieldRecord& f : fields) {
+    if (f.path == path) return f;
+  }
+  fields.push_back(FieldRecord{});
+  fields.back().path = path;
+  return fields.back();
+}
+
+}  // namespace tiltops::scripting::scenario

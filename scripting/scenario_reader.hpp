@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstddef>
 #include <initializer_list>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -21,6 +22,26 @@
 namespace tiltops::scripting::scenario {
 
 inline constexpr std::size_t kMaxReportedErrors = 12;
+
+// What the schema reads, recorded as it reads (with a recording Checker): `tiltops help
+// scenario` and docs/scenarios.md print it (scenario_schema_docs.cpp), so the type, unit,
+// default and range a page shows are the ones the code checks. Paths of list items are
+// "stations[].name".
+struct FieldRecord {
+  std::string path;
+  std::string type;        // "number", "boolean", "string", "one of ...", "table", ... ("" : read by hand)
+  std::string unit;        // a number's unit, a string's expected form
+  std::string fallback;    // the default when absent ("" : none)
+  bool required = false;   // absent is an error
+  std::string range;       // "> 0", ">= 0", "[0, 1)", or the bounds' names ("" : any finite)
+  bool numeric_range = false;  // lo, hi below are the range's (a fixed interval)
+  double lo = 0.0, hi = 0.0;
+  bool lo_closed = false, hi_closed = false;
+};
+struct SchemaRecord {
+  std::vector<FieldRecord> fields;  // in the order first read
+  FieldRecord& At(const std::string& path);
+};
 
 // Optimal string alignment distance (Levenshtein plus adjacent transpositions).
 std::size_t EditDistance(std::string_view a, std::string_view b);
@@ -44,6 +65,21 @@ class Checker {
   void Unknown(std::string msg) { unknown_.push_back(std::move(msg)); }
 
   std::size_t count() const { return errors_.size() + unknown_.size(); }
+
+  // Records every field read into `record` (nullptr: none, the normal case).
+  void Record(SchemaRecord* record) { record_ = record; }
+  // The record of path ("a.b[2].c" is "a.b[].c"), or nullptr when not recording.
+  FieldRecord* RecordOf(const std::string& path) {
+    if (record_ == nullptr) return nullptr;
+    std::string normal;
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      normal += path[i];
+      if (path[i] == '[') {
+        while (i + 1 < path.size() && path[i + 1] != ']') ++i;
+      }
+    }
+    return &record_->At(normal);
+  }
 
   // The path of the file that set a value (origin 0 is the file loaded: `loaded`). A relative
   // path in a base scenario (an OPM, an OEM) is relative to the base scenario's own file.
@@ -74,6 +110,7 @@ class Checker {
   const Sources& sources_;
   std::vector<std::string> errors_;
   std::vector<std::string> unknown_;
+  SchemaRecord* record_ = nullptr;
 };
 
 // A number read from the scenario, with its checks. ok is false once anything is wrong
@@ -93,10 +130,24 @@ struct Num {
     }
     return *this;
   }
-  Num& Positive() { return Require(value > 0.0, "must be > 0"); }
-  Num& NonNegative() { return Require(value >= 0.0, "must be >= 0"); }
-  // Interval with "[" / "(" ends as in the message.
-  Num& In(double lo, double hi, bool lo_closed, bool hi_closed) {
+  Num& Positive() {
+    RecordRange("> 0", 0.0, std::numeric_limits<double>::infinity(), false, false);
+    return Require(value > 0.0, "must be > 0");
+  }
+  Num& NonNegative() {
+    RecordRange(">= 0", 0.0, std::numeric_limits<double>::infinity(), true, false);
+    return Require(value >= 0.0, "must be >= 0");
+  }
+  // Interval with "[" / "(" ends as in the message. bounds: what the bounds are when they
+  // come from other fields ("[spacecraft.wheel.h_min_Nms, h_max_Nms]"), for the docs.
+  Num& In(double lo, double hi, bool lo_closed, bool hi_closed, const char* bounds = nullptr) {
+    const std::string interval = std::string(lo_closed ? "[" : "(") + FormatNumber(lo) + ", " + FormatNumber(hi) +
+                                 (hi_closed ? "]" : ")");
+    if (bounds != nullptr) {
+      if (FieldRecord* f = checker->RecordOf(path)) f->range = bounds;
+    } else {
+      RecordRange(interval, lo, hi, lo_closed, hi_closed);
+    }
     const bool above = lo_closed ? value >= lo : value > lo;
     const bool below = hi_closed ? value <= hi : value < hi;
     return Require(above && below, "must be in " + std::string(lo_closed ? "[" : "(") +
@@ -104,6 +155,23 @@ struct Num {
                                        (hi_closed ? "]" : ")"));
   }
   double operator*() const { return value; }
+
+ private:
+  void RecordRange(const std::string& text, double lo, double hi, bool lo_closed, bool hi_closed) {
+    FieldRecord* f = checker->RecordOf(path);
+    if (f == nullptr) return;
+    if (!f->range.empty() && f->range != text) {  // a range that depends on another field (a fault's kind)
+      if (f->range.find(text) == std::string::npos) f->range += " or " + text;
+      f->numeric_range = false;
+      return;
+    }
+    f->range = text;
+    f->numeric_range = true;
+    f->lo = lo;
+    f->hi = hi;
+    f->lo_closed = lo_closed;
+    f->hi_closed = hi_closed;
+  }
 };
 
 inline bool AllOk(std::initializer_list<const Num*> nums) {
@@ -125,11 +193,21 @@ class Reader {
   // nullptr when absent; marks the key as known either way.
   const Value* Get(std::string_view key) {
     known_.emplace_back(key);
+    (void)checker_->RecordOf(PathOf(key));  // every field the schema knows is recorded
     if (table_ == nullptr) return nullptr;
     auto it = table_->fields.find(key);
     return it == table_->fields.end() ? nullptr : &it->second;
   }
-  void Known(std::string_view key) { known_.emplace_back(key); }
+  void Known(std::string_view key) {
+    known_.emplace_back(key);
+    (void)checker_->RecordOf(PathOf(key));
+  }
+  // What a field read by hand (Get) is, for the docs: its type, unit or form, whether it is
+  // required and its default.
+  void DescribeField(std::string_view key, std::string_view type, std::string_view unit, bool required,
+                const std::string& fallback = "") {
+    Note(key, type, unit, required, fallback);
+  }
 
   void Missing(std::string_view key, std::string_view expected) {
     if (table_ != nullptr) checker_->Error(PathOf(key) + " is missing (expected " + std::string(expected) + ")");
@@ -147,6 +225,7 @@ class Reader {
 
   // A required number; unit goes into the "missing" message.
   Num Number(std::string_view key, std::string_view unit) {
+    Note(key, "number", unit, true, "");
     Num n = Make(key);
     const Value* v = Get(key);
     if (v == nullptr) {
@@ -157,7 +236,11 @@ class Reader {
     return n;
   }
   // An optional number: fallback (ok) when absent.
-  Num NumberOr(std::string_view key, double fallback) {
+  // unit: for the docs, as Number's; fallback_text: what the docs say the default is when it
+  // comes from another field ("spacecraft.wheel.h_nominal_Nms").
+  Num NumberOr(std::string_view key, double fallback, std::string_view unit = "",
+               const char* fallback_text = nullptr) {
+    Note(key, "number", unit, false, fallback_text != nullptr ? std::string(fallback_text) : FormatNumber(fallback));
     Num n = Make(key);
     const Value* v = Get(key);
     if (v == nullptr) {
@@ -170,6 +253,7 @@ class Reader {
   }
 
   std::optional<bool> Bool(std::string_view key) {
+    Note(key, "boolean", "", true, "");
     const Value* v = Get(key);
     if (v == nullptr) {
       Missing(key, "true or false");
@@ -185,6 +269,7 @@ class Reader {
   // A required (or, with fallback, optional) string.
   std::optional<std::string> String(std::string_view key, std::string_view expected,
                                     std::optional<std::string> fallback = std::nullopt) {
+    Note(key, "string", expected, !fallback, fallback ? (fallback->empty() ? "\"\"" : Quote(*fallback)) : "");
     const Value* v = Get(key);
     if (v == nullptr) {
       if (!fallback) Missing(key, expected);
@@ -203,6 +288,10 @@ class Reader {
     std::string list;
     for (const std::string& c : choices) list += (list.empty() ? "" : ", ") + Quote(c);
     const std::optional<std::string> s = String(key, "one of " + list, fallback);
+    if (FieldRecord* f = checker_->RecordOf(PathOf(key))) {
+      f->type = "one of " + list;
+      f->unit.clear();
+    }
     if (!s) return s;
     if (std::find(choices.begin(), choices.end(), *s) != choices.end()) return s;
     std::string msg = PathOf(key) + " must be one of " + list + ", got " + Quote(*s);
@@ -213,6 +302,7 @@ class Reader {
 
   // A required sub-table of named fields; optional ones give an absent reader silently.
   Reader Sub(std::string_view key, bool required = true) {
+    Note(key, "table", "", required, "");
     const Value* v = Get(key);
     if (v == nullptr) {
       if (required) Missing(key, "a table");
@@ -230,6 +320,7 @@ class Reader {
     std::array<Num, 3> out{Make(key), Make(key), Make(key)};
     for (std::size_t i = 0; i < 3; ++i) out[i].path = PathOf(key) + "[" + std::to_string(i + 1) + "]";
     const std::string expected = "a list of 3 numbers, " + std::string(unit);
+    Note(key, "{x, y, z}", unit, true, "");
     const Value* v = Get(key);
     if (v == nullptr) {
       Missing(key, expected);
@@ -265,6 +356,17 @@ class Reader {
   }
 
  private:
+  // Records what kind of field key is (when recording). A field read as required in one
+  // configuration and with a default in another shows the default.
+  void Note(std::string_view key, std::string_view type, std::string_view unit, bool required,
+            const std::string& fallback) {
+    FieldRecord* f = checker_->RecordOf(PathOf(key));
+    if (f == nullptr) return;
+    if (f->type.empty()) f->type = type;
+    if (f->unit.empty()) f->unit = unit;
+    if (!fallback.empty()) f->fallback = fallback;
+    f->required = f->fallback.empty() && (required || f->required);
+  }
   Num Make(std::string_view key) const {
     Num n;
     n.checker = checker_;

@@ -69,6 +69,8 @@ void ReadSpacecraft(Reader& top, sim::SpacecraftParams& sc) {
 
 void ReadOrbit(Reader& top, sim::OrbitParams& orbit, const std::string& file) {
   Reader r = top.Sub("orbit");
+  r.DescribeField("opm", "string", "the path of a CCSDS OPM, relative to the scenario", false);
+  r.DescribeField("oem", "string", "the path of a CCSDS OEM, relative to the scenario", false);
   const Value* opm = r.Get("opm");  // issue 13: an OPM or an OEM instead of elements
   const Value* oem = r.Get("oem");
   ReadOrbitFrame(r, orbit, opm != nullptr || oem != nullptr);  // issue 27
@@ -136,13 +138,13 @@ void ReadEnvironment(Reader& top, sim::EnvironmentParams& env) {
   env.field_Bz_T = *r.Number("field_Bz_nT", "nT") * 1e-9;
   // The tilt matters only to the tilted dipole, the torque only with solar pressure on.
   Num tilt = model == "tilted_dipole" ? r.Number("dipole_tilt_deg", kDeg)
-                                      : r.NumberOr("dipole_tilt_deg", 0.0);
+                                      : r.NumberOr("dipole_tilt_deg", 0.0, kDeg);
   env.dipole_tilt_rad = rad(*tilt.In(-180.0, 180.0, true, true));
   env.gravity_gradient = r.Bool("gravity_gradient").value_or(false);
   const std::optional<bool> srp = r.Bool("solar_pressure");
   env.solar_pressure = srp.value_or(false);
   Num torque = srp.value_or(false) ? r.Number("solar_torque_Nm", "N·m")
-                                   : r.NumberOr("solar_torque_Nm", 0.0);
+                                   : r.NumberOr("solar_torque_Nm", 0.0, "N·m");
   env.solar_torque_Nm = *torque.NonNegative();
   r.Finish();
 }
@@ -166,9 +168,9 @@ void ReadInitial(Reader& top, const sim::SpacecraftParams& sc, bool sc_ok, sim::
   init.wx_rad_s = rad(*w[0]);
   init.wy_rad_s = rad(*w[1]);
   init.wz_rad_s = rad(*w[2]);
-  Num h = r.NumberOr("h_Nms", sc.h_nominal_Nms);
+  Num h = r.NumberOr("h_Nms", sc.h_nominal_Nms, "N·m·s", "spacecraft.wheel.h_nominal_Nms");
   if (sc_ok) {
-    h.In(sc.h_min_Nms, sc.h_max_Nms, true, true);  // the wheel's range
+    h.In(sc.h_min_Nms, sc.h_max_Nms, true, true, "[spacecraft.wheel.h_min_Nms, h_max_Nms]");  // the wheel's range
   }
   init.h_Nms = *h;
   Num pivot = r.Number("pivot_deg", kDeg);
@@ -263,10 +265,10 @@ void ReadControl(Reader& top, sim::ControlParams& control) {
 
 void ReadIntegrator(Reader& top, sim::IntegratorParams& integ) {
   Reader r = top.Sub("integrator", /*required=*/false);  // defaults: sim::IntegratorParams
-  integ.rtol = *r.NumberOr("rtol", integ.rtol).Positive();
-  integ.atol_angle_rad = *r.NumberOr("atol_angle_rad", integ.atol_angle_rad).Positive();
-  integ.atol_rate_rad_s = *r.NumberOr("atol_rate_rad_s", integ.atol_rate_rad_s).Positive();
-  integ.atol_h_Nms = *r.NumberOr("atol_h_Nms", integ.atol_h_Nms).Positive();
+  integ.rtol = *r.NumberOr("rtol", integ.rtol, "relative").Positive();
+  integ.atol_angle_rad = *r.NumberOr("atol_angle_rad", integ.atol_angle_rad, "rad").Positive();
+  integ.atol_rate_rad_s = *r.NumberOr("atol_rate_rad_s", integ.atol_rate_rad_s, "rad/s").Positive();
+  integ.atol_h_Nms = *r.NumberOr("atol_h_Nms", integ.atol_h_Nms, "N·m·s").Positive();
   r.Finish();
 }
 
@@ -282,6 +284,10 @@ void ReadTolerances(Reader& top, sim::Tolerances& tol) {
 
 void ReadTop(Reader& top, const std::string& default_name, sim::Scenario& s) {
   top.Known("extends");  // consumed by the loader; known so that a typo of it is suggested
+  top.DescribeField("extends", "string", "a scenario name or a path relative to the file", false);
+  top.DescribeField("seed", "integer", "", false, "1");
+  top.DescribeField("fail_on", "string", "red, unverified, limits or none, separated by commas", false);
+  top.DescribeField("duration", "duration", "s, or \"90\", \"15m\", \"6h\", \"1.5d\"", true);
   s.name = top.String("name", "a string", default_name).value_or(default_name);
   if (const Value* name = top.Get("name"); name != nullptr && s.name.empty()) {
     top.WrongType("name", *name, "a non-empty string");
@@ -336,8 +342,15 @@ void ReadTop(Reader& top, const std::string& default_name, sim::Scenario& s) {
 
 sim::Scenario BuildScenario(const Table& root, const std::string& file, const Sources& sources) {
   Checker checker(file, sources);
-  Reader top(checker, &root, "");
   sim::Scenario s;
+  ReadScenarioFields(checker, root, file, s);
+  checker.ThrowIfAny();
+  sim::ValidateScenario(s, file);  // the ranges the model is valid in (sim/scenario_validation.hpp)
+  return s;
+}
+
+void ReadScenarioFields(Checker& checker, const Table& root, const std::string& file, sim::Scenario& s) {
+  Reader top(checker, &root, "");
   s.source_path = file;
   ReadTop(top, fs::path(file).stem().string(), s);
   const std::size_t before = checker.count();
@@ -357,9 +370,6 @@ sim::Scenario BuildScenario(const Table& root, const std::string& file, const So
   ReadFaults(top, s.faults);             // issue 11
   top.Finish();
   if (checker.count() == 0) CheckLimits(checker, s);
-  checker.ThrowIfAny();
-  sim::ValidateScenario(s, file);  // the ranges the model is valid in (sim/scenario_validation.hpp)
-  return s;
 }
 
 }  // namespace tiltops::scripting::scenario

@@ -20,6 +20,10 @@ inline constexpr std::string_view kDeg = "deg";  // the unit of angles in messag
 // The merged table of a scenario -> sim::Scenario. Throws std::invalid_argument with every
 // problem found, one "scenario FILE: ..." line each.
 sim::Scenario BuildScenario(const Table& root, const std::string& file, const Sources& sources);
+// BuildScenario's reading: every section into s, every problem into checker (which it does
+// not throw); the ranges of the model are not checked. A recording checker
+// (Checker::Record) records every field read: the docs (scenario_schema_docs.cpp).
+void ReadScenarioFields(Checker& checker, const Table& root, const std::string& file, sim::Scenario& s);
 
 // Sections in files of their own.
 //   scenario_schema_service.cpp (issue 14)

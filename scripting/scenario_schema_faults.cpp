@@ -17,6 +17,7 @@ namespace {
 
 // A time in the one grammar ("6h", "1d06:00:00") or a number of seconds, >= 0.
 std::optional<double> ReadTime(Reader& r, std::string_view key, bool required) {
+  r.DescribeField(key, "time", "s, or \"90\", \"15m\", \"6h\", \"1d06:00:00\"", required);
   const Value* v = r.Get(key);
   if (v == nullptr) {
     if (required) r.Missing(key, "a time such as \"90\", \"15m\", \"6h\" or \"1d06:00:00\"");
@@ -67,7 +68,7 @@ void ReadFault(Checker& checker, const Value& item, const std::string& path, std
       case sim::FaultParam::kBody: {
         if (const auto body = r.Choice("body", {"sun", "moon"})) f.body = *body == "sun" ? sim::FaultBody::kSun : sim::FaultBody::kMoon;
         const double peak = f.body == sim::FaultBody::kSun ? sim::kSunIntrusionPeak_deg : sim::kMoonIntrusionPeak_deg;
-        f.value = rad(*r.NumberOr("value_deg", peak).In(0.0, 5.0, false, true));
+        f.value = rad(*r.NumberOr("value_deg", peak, kDeg, "0.3 (sun), 0.1 (moon)").In(0.0, 5.0, false, true));
         break;
       }
       case sim::FaultParam::kFactor: {
@@ -99,6 +100,7 @@ void ReadFault(Checker& checker, const Value& item, const std::string& path, std
 }  // namespace
 
 void ReadFaults(Reader& top, std::vector<sim::FaultSpec>& faults) {
+  top.DescribeField("faults", "list of tables", "", false);
   const Value* list = top.Get("faults");
   if (list == nullptr) return;
   if (list->kind != Value::Kind::kTable || !list->table->fields.empty()) {

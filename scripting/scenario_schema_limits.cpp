@@ -23,7 +23,7 @@ void ReadLimits(Reader& top, std::vector<sim::LimitSetting>& limits) {
     if ((v->kind == Value::Kind::kBoolean && !v->boolean) || (v->kind == Value::Kind::kString && v->string == "off")) {
       return std::numeric_limits<double>::quiet_NaN();
     }
-    const Num n = l.NumberOr(key, 0.0);  // reports anything else
+    const Num n = l.NumberOr(key, 0.0, "the limit's unit", "the limit's default");  // reports anything else
     return n.ok ? std::optional<double>(*n) : std::nullopt;
   };
   for (const control::LimitDef& d : control::LimitDefinitions()) {

@@ -64,9 +64,9 @@ void ReadOrbitFrame(Reader& r, sim::OrbitParams& orbit, bool from_message) {
     orbit.given_frame = *sim::ParseInertialFrame(*f);
   }
   constexpr double kArcsec = kPi / (180.0 * 3600.0);
-  orbit.eop.dut1_s = *r.NumberOr("dut1_s", 0.0).In(-sim::kMaxAbsDut1_s, sim::kMaxAbsDut1_s, false, false);
-  orbit.eop.xp_rad = *r.NumberOr("xp_arcsec", 0.0).In(-1.0, 1.0, true, true) * kArcsec;
-  orbit.eop.yp_rad = *r.NumberOr("yp_arcsec", 0.0).In(-1.0, 1.0, true, true) * kArcsec;
+  orbit.eop.dut1_s = *r.NumberOr("dut1_s", 0.0, "s").In(-sim::kMaxAbsDut1_s, sim::kMaxAbsDut1_s, false, false);
+  orbit.eop.xp_rad = *r.NumberOr("xp_arcsec", 0.0, "arcsec").In(-1.0, 1.0, true, true) * kArcsec;
+  orbit.eop.yp_rad = *r.NumberOr("yp_arcsec", 0.0, "arcsec").In(-1.0, 1.0, true, true) * kArcsec;
 }
 
 void ConvertOrbitFrame(sim::OrbitParams& orbit) {
@@ -83,6 +83,7 @@ void ConvertOrbitFrame(sim::OrbitParams& orbit) {
 }
 
 void ReadOrbitModel(Reader& r, sim::OrbitParams& orbit) {
+  r.DescribeField("model", "one of \"two_body\", \"secular\"", "", false, "\"two_body\"");
   if (r.Get("model") == nullptr) return;
   if (const auto m = r.Choice("model", {"two_body", "secular"})) {
     orbit.model = *m == "secular" ? sim::OrbitModel::kSecular : sim::OrbitModel::kTwoBody;
@@ -92,10 +93,10 @@ void ReadOrbitModel(Reader& r, sim::OrbitParams& orbit) {
 void ReadTruthOrbit(Reader& top, sim::OrbitOffset& offset) {
   Reader r = top.Sub("truth_orbit", false);
   if (!r.present()) return;
-  offset.i_rad = rad(*r.NumberOr("i_deg", 0.0).In(-10.0, 10.0, true, true));
-  offset.raan_rad = rad(*r.NumberOr("raan_deg", 0.0).In(-180.0, 180.0, true, true));
-  offset.a_m = *r.NumberOr("a_km", 0.0).In(-1000.0, 1000.0, true, true) * 1000.0;
-  offset.u_rad = rad(*r.NumberOr("u_deg", 0.0).In(-180.0, 180.0, true, true));
+  offset.i_rad = rad(*r.NumberOr("i_deg", 0.0, kDeg).In(-10.0, 10.0, true, true));
+  offset.raan_rad = rad(*r.NumberOr("raan_deg", 0.0, kDeg).In(-180.0, 180.0, true, true));
+  offset.a_m = *r.NumberOr("a_km", 0.0, "km").In(-1000.0, 1000.0, true, true) * 1000.0;
+  offset.u_rad = rad(*r.NumberOr("u_deg", 0.0, kDeg).In(-180.0, 180.0, true, true));
   r.Finish();
 }
 

@@ -7,11 +7,12 @@ namespace tiltops::scripting::scenario {
 
 void ReadPivotMode(Reader& p, sim::ControlParams& control) {
   sim::PivotControlParams& pivot = control.pivot;
+  p.DescribeField("mode", "one of \"pairs\", \"continuous\"", "", false, "\"pairs\"");
   if (p.Get("mode") != nullptr) {
     const std::optional<std::string> mode = p.Choice("mode", {"pairs", "continuous"});
     if (mode) pivot.mode = *mode == "continuous" ? sim::PivotMode::kContinuous : sim::PivotMode::kPairs;
   }
-  Num update = p.NumberOr("update_s", pivot.update_s).Positive();
+  Num update = p.NumberOr("update_s", pivot.update_s, "s").Positive();
   // Each pulse ends before the next update is sent, or the pivot would still be busy: the
   // pulse runs from the uplink's arrival to the next update.
   update.Require(pivot.mode != sim::PivotMode::kContinuous || *update > control.uplink_delay_s,

@@ -48,8 +48,8 @@ void ReadSlot(Reader& r, sim::OrbitParams& orbit) {
 }
 
 void ReadServiceTolerances(Reader& r, sim::Tolerances& tol) {
-  tol.eirp_loss_max_dB = *r.NumberOr("eirp_loss_max_dB", tol.eirp_loss_max_dB).Positive();
-  tol.pol_error_max_rad = rad(*r.NumberOr("pol_error_max_deg", deg(tol.pol_error_max_rad)).Positive());
+  tol.eirp_loss_max_dB = *r.NumberOr("eirp_loss_max_dB", tol.eirp_loss_max_dB, "dB").Positive();
+  tol.pol_error_max_rad = rad(*r.NumberOr("pol_error_max_deg", deg(tol.pol_error_max_rad), kDeg).Positive());
 }
 
 Num Latitude(Reader& r, std::string_view key) { return r.Number(key, kDeg).In(-90.0, 90.0, true, true); }
@@ -70,12 +70,12 @@ void ReadStation(Checker& checker, const Value& item, const std::string& path, s
   }
   st.lat_rad = rad(*Latitude(r, "lat_deg"));
   st.lon_rad = rad(*Longitude(r, "lon_deg"));
-  st.alt_m = *r.NumberOr("alt_m", 0.0).In(-500.0, 9000.0, true, true);
+  st.alt_m = *r.NumberOr("alt_m", 0.0, "m").In(-500.0, 9000.0, true, true);
   st.antenna_diameter_m = *r.Number("antenna_diameter_m", "m").Positive();
   st.frequency_GHz = *r.Number("frequency_GHz", "GHz").Positive();
-  st.loss_limit_dB = *r.NumberOr("loss_limit_dB", st.loss_limit_dB).Positive();
-  st.step_threshold_dB = *r.NumberOr("step_threshold_dB", st.step_threshold_dB).Positive();
-  st.program_step_s = *r.NumberOr("program_step_s", st.program_step_s).Positive();
+  st.loss_limit_dB = *r.NumberOr("loss_limit_dB", st.loss_limit_dB, "dB").Positive();
+  st.step_threshold_dB = *r.NumberOr("step_threshold_dB", st.step_threshold_dB, "dB").Positive();
+  st.program_step_s = *r.NumberOr("program_step_s", st.program_step_s, "s").Positive();
   if (const Value* t = r.Get("tracking"); t == nullptr) {
     st.tracking = sim::TrackingMode::kFixed;
   } else if (const auto mode = r.Choice("tracking", {"fixed", "step", "program"})) {
@@ -122,17 +122,18 @@ void ReadService(Reader& top, const sim::OrbitParams& orbit, sim::ServiceParams&
       target.Finish();
     }
     Reader beam = r.Sub("beam", false);
-    sv.peak_eirp_dBW = *beam.NumberOr("peak_eirp_dBW", sv.peak_eirp_dBW);
-    sv.beamwidth_3dB_rad = rad(*beam.NumberOr("beamwidth_3dB_deg", deg(sv.beamwidth_3dB_rad)).In(0.0, 90.0, false, true));
+    sv.peak_eirp_dBW = *beam.NumberOr("peak_eirp_dBW", sv.peak_eirp_dBW, "dBW");
+    sv.beamwidth_3dB_rad = rad(*beam.NumberOr("beamwidth_3dB_deg", deg(sv.beamwidth_3dB_rad), kDeg).In(0.0, 90.0, false, true));
     beam.Finish();
     Reader pol = r.Sub("polarization", false);
     if (pol.present()) {
       pol.Choice("kind", {"linear"});
-      sv.pol_angle_rad = rad(*pol.NumberOr("angle_deg", 0.0).In(-90.0, 90.0, true, true));
+      sv.pol_angle_rad = rad(*pol.NumberOr("angle_deg", 0.0, kDeg).In(-90.0, 90.0, true, true));
     }
     pol.Finish();
     r.Finish();
   }
+  top.DescribeField("stations", "list of tables", "", false);
   const Value* list = top.Get("stations");
   if (list == nullptr) return;
   if (list->kind != Value::Kind::kTable || !list->table->fields.empty()) {
