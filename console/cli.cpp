@@ -13,6 +13,7 @@
 #include "console/console_command.hpp"
 #include "console/ephemeris_command.hpp"
 #include "console/forecast_command.hpp"
+#include "console/help_command.hpp"
 #include "console/journal_command.hpp"
 #include "console/plot_command.hpp"
 #include "console/reference_command.hpp"
@@ -25,13 +26,7 @@
 namespace tiltops::console {
 namespace {
 
-struct Subcommand {
-  const char* name;
-  int (*run)(int argc, char** argv);  // argv[1] is `name`
-  const char* summary;                // one line for `tiltops --help`
-};
-
-// One row a sub-command: the dispatch and the top-level help are both made from it.
+// One row a sub-command (cli.hpp).
 constexpr Subcommand kSubcommands[] = {
     {"console", RunConsoleCommand, "the operator console (the default: `tiltops [OPTIONS]`)"},
     {"run", RunRunCommand, "headless run into a run folder; exit 0 pass, 1 a check failed, 2 bad input"},
@@ -44,6 +39,7 @@ constexpr Subcommand kSubcommands[] = {
     {"journal", RunJournalCommand, "a run's session journal (session.db) as an operator's log, or an SQL query"},
     {"campaign", RunCampaignCommand, "sweeps and Monte Carlo of runs, locally or on Slurm; status, report"},
     {"campaign-run", RunCampaignCommand, "one run of a campaign (what a Slurm array task executes)"},
+    {"help", RunHelpCommand, "reference pages from the code: api, scenario, commands, instructor"},
 };
 
 std::string Usage() {
@@ -61,10 +57,12 @@ std::string Usage() {
 
 }  // namespace
 
+std::span<const Subcommand> Subcommands() { return kSubcommands; }
+
 int RunCli(int argc, char** argv) {
   try {
     const std::string first = argc > 1 ? argv[1] : "";
-    if (first == "--help" || first == "-h" || first == "help") {
+    if (first == "--help" || first == "-h") {
       std::fputs(Usage().c_str(), stdout);
       return 0;
     }

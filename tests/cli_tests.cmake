@@ -42,3 +42,8 @@ set_tests_properties(hostile_numbers PROPERTIES LABELS cli TIMEOUT 600)
 # hostile Lua (finalizers, sub-frame waits, command floods) ends by itself (issue 26).
 add_test(NAME signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/signals_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
 set_tests_properties(signals PROPERTIES LABELS cli TIMEOUT 600)
+
+# Docs that cannot drift (issue 30): docs/procedures.md, scenarios.md, commands.md are
+# `tiltops help TOPIC --markdown` now (scripts/gen-docs.sh regenerates them).
+add_test(NAME docs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/docs_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs PROPERTIES LABELS cli TIMEOUT 120)
