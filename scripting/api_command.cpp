@@ -487,8 +487,8 @@ constexpr const char* kHoldDoc =
 // The arguments of cmd.pivot_pair etc. are CommandSpecs() (below): `tiltops check` validates them and the
 // tests hold each `args` here to name every one of them.
 const ApiFunction kCmd[] = {
-    {"pivot_pair", L_cmd_pivot_pair, "{[rate_deg_s = R] [, tau_s = S] [, closed_loop = true] [, at = T] [, why = W]}",
-     "A pivot pulse pair: open loop at `rate_deg_s`, or (none, or `closed_loop = true`) closed loop, the rate "
+    {"pivot_pair", L_cmd_pivot_pair, "{[rate_deg_s, tau_s, closed_loop, at, why]}",
+     "A pivot pulse pair (every argument optional): open loop at `rate_deg_s`, or (none, or `closed_loop = true`) closed loop, the rate "
      "from the estimated roll when it is armed (Eq. 37); `tau_s` the pulse length. Returns a command handle, or "
      "`nil, message, handle` when the session rejects it at once (so `assert(cmd.x{...})` stops on it)."},
     {"pivot_step", L_cmd_pivot_step, "{deg = D [, at = T] [, why = W]}",

@@ -71,7 +71,7 @@ int L_status_procedure(lua_State* L) {
 
 
 const ApiFunction kStatus[] = {
-    {"held", HeldStatus, "(axis)", "As `held`."},
+    {"held", HeldStatus, "(axis)", "Whether `axis` is held (as `held`)."},
     {"torquer_auto", L_status_torquer_auto, "()", "Whether the Eq. 32 torquer logic is automatic."},
     {"pivot_schedule", L_status_pivot_schedule, "()", "Whether the ground loop schedules its own pivot pairs."},
     {"pivot_projected_deg", L_status_pivot_projected, "()", "The pivot angle once every open pivot command is executed, deg."},

@@ -7,6 +7,8 @@
 #include "scripting/scenario_schema_docs.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -14,6 +16,7 @@
 
 #include "control/limits.hpp"
 #include "scripting/scenario_extends.hpp"
+#include "scripting/scenario_loader.hpp"
 #include "scripting/scenario_schema.hpp"
 #include "sim/fault_spec.hpp"
 #include "util/doc_text.hpp"
@@ -255,6 +258,13 @@ SchemaRecord WalkAll() {
   auto synthetic = std::make_shared<Table>(*base);
   synthetic->fields["faults"] = TableValue(faults);
   synthetic->fields["stations"] = TableValue(stations);
+  // The optional tables whose fields are read only when they are given.
+  auto service = std::make_shared<Table>();
+  if (const auto it = base->fields.find("service"); it != base->fields.end() && it->second.table) *service = *it->second.table;
+  service->fields["target"] = TableValue(std::make_shared<Table>());
+  service->fields["polarization"] = TableValue(std::make_shared<Table>());
+  synthetic->fields["service"] = TableValue(service);
+  synthetic->fields["truth_orbit"] = TableValue(std::make_shared<Table>());
   Walk(*synthetic, record);
   Walk(Table{}, record);
   return record;
@@ -354,12 +364,26 @@ std::string ScenarioSchemaReference(bool markdown) {
   w.Paragraph("`limits = { NAME = { yellow = V, red = V } }`: the level of one operator limit, in its unit; a "
               "level left out keeps its default, `false` or `\"off\"` switches it off. The operator changes "
               "them live with `limit NAME yellow|red VALUE|off`.");
-  std::vector<std::vector<std::string>> limits;
-  for (const control::LimitDef& l : control::LimitDefinitions()) {
-    limits.push_back({std::string(l.name), std::string(l.alarm_key), std::string(l.unit), l.below ? "below" : "above",
-                      std::string(l.what)});
+  // The defaults follow the scenario (its tolerances, the pivot's travel, ...): those of the
+  // default scenario, as control::Limits computes them.
+  std::optional<control::Limits> defaults;
+  try {
+    defaults.emplace(LoadScenarioFile(DefaultScenarioPath()));
+  } catch (const std::exception&) {
   }
-  w.Table({"limit", "alarm key", "unit", "alarm when", "value"}, limits);
+  std::vector<std::vector<std::string>> limits;
+  for (std::size_t i = 0; i < control::LimitDefinitions().size(); ++i) {
+    const control::LimitDef& l = control::LimitDefinitions()[i];
+    std::string levels;
+    if (defaults) {
+      const control::LimitValues& v = defaults->at(static_cast<control::LimitId>(i));
+      const auto level = [](double x) { return std::isnan(x) ? std::string("off") : scenario::FormatNumber(x); };
+      levels = level(v.yellow) + " / " + level(v.red);
+    }
+    limits.push_back({std::string(l.name), std::string(l.alarm_key), std::string(l.unit), l.below ? "below" : "above",
+                      levels, std::string(l.what)});
+  }
+  w.Table({"limit", "alarm key", "unit", "alarm when", "yellow / red on koreasat_i2", "value"}, limits);
   w.Heading(2, "Fault kinds (`faults[].kind`)");
   for (const sim::FaultKindInfo& k : sim::FaultKinds()) w.Entry(std::string(k.name), std::string(k.help));
   return w.str();

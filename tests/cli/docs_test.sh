@@ -26,11 +26,13 @@ fi
 
 for topic in api scenario commands instructor; do
   "$bin" help $topic > "$work/$topic.txt"; rc=$?
-  wide=$(awk '{ if (length($0) > 80) n++ } END { print n + 0 }' "$work/$topic.txt")
+  # Columns, not bytes: UTF-8 characters, combining marks none.
+  perl -CSD -ne 'chomp; s/\p{Mn}//g; print "$_\n" if length > 80' "$work/$topic.txt" > "$work/$topic.wide"
+  wide=$(wc -l < "$work/$topic.wide")
   if [ $rc = 0 ] && [ -s "$work/$topic.txt" ] && [ "$wide" = 0 ]; then
     ok "tiltops help $topic fits 80 columns"
   else
-    bad "tiltops help $topic (rc $rc, $wide lines over 80 columns)" "$(awk 'length($0) > 80' "$work/$topic.txt" | head -5)"
+    bad "tiltops help $topic (rc $rc, $wide lines over 80 columns)" "$(head -5 "$work/$topic.wide")"
   fi
 done
 
