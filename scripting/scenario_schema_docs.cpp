@@ -19,6 +19,7 @@
 #include "scripting/scenario_loader.hpp"
 #include "scripting/scenario_schema.hpp"
 #include "sim/fault_spec.hpp"
+#include "sim/scenario_validation.hpp"
 #include "util/doc_text.hpp"
 #include "util/input_file.hpp"
 
@@ -206,8 +207,55 @@ Value StringValue(std::string s) {
   return v;
 }
 
-// Reads root with a recording checker; the problems found do not matter.
-void Walk(const Table& root, SchemaRecord& record) {
+// "stations[1].x" -> "stations[].x", as the record's paths.
+std::string NormalPath(const std::string& path) {
+  std::string out;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    out += path[i];
+    if (path[i] == '[') {
+      while (i + 1 < path.size() && path[i + 1] != ']') ++i;
+    }
+  }
+  return out;
+}
+
+std::string Interval(double lo, double hi, bool lo_closed, bool hi_closed) {
+  if (!std::isfinite(hi)) return (lo_closed ? ">= " : "> ") + scenario::FormatNumber(lo);
+  return std::string(lo_closed ? "[" : "(") + scenario::FormatNumber(lo) + ", " + scenario::FormatNumber(hi) +
+         (hi_closed ? "]" : ")");
+}
+
+// The model's range (sim/scenario_validation.hpp), checked after the reader's, narrows it:
+// the page shows what the loader as a whole takes.
+void Narrow(FieldRecord& f, const sim::ModelBound& b) {
+  if (!b.hi_text.empty()) {
+    const std::string bound = "[" + scenario::FormatNumber(b.lo) + ", " + b.hi_text + "]";
+    if (f.range.find(bound) == std::string::npos) f.range += (f.range.empty() ? "" : " and ") + bound;
+    f.numeric_range = false;
+    return;
+  }
+  if (!f.numeric_range) {
+    if (!f.range.empty()) return;  // bounds from other fields: shown as they are
+    f.numeric_range = true;
+    f.lo = b.lo;
+    f.hi = b.hi;
+    f.lo_closed = f.hi_closed = true;
+  } else {
+    if (b.lo > f.lo) {
+      f.lo = b.lo;
+      f.lo_closed = true;
+    }
+    if (b.hi < f.hi) {
+      f.hi = b.hi;
+      f.hi_closed = true;
+    }
+  }
+  f.range = Interval(f.lo, f.hi, f.lo_closed, f.hi_closed);
+}
+
+// Reads root with a recording checker (the problems found do not matter), then the model's
+// bounds of what was read.
+void Walk(const Table& root, SchemaRecord& record, std::vector<sim::ModelBound>& bounds) {
   scenario::Sources sources;
   sources.files = {"FILE.lua"};
   scenario::Checker checker("FILE.lua", sources);
@@ -217,10 +265,12 @@ void Walk(const Table& root, SchemaRecord& record) {
     scenario::ReadScenarioFields(checker, root, "FILE.lua", s);
   } catch (const std::exception&) {  // a message file that cannot be read, ...: what was read is recorded
   }
+  (void)sim::CheckScenarioBounds(s, &bounds);
 }
 
 SchemaRecord WalkAll() {
   SchemaRecord record;
+  std::vector<sim::ModelBound> bounds;
   std::vector<fs::path> files;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(scenario::ShippedScenariosDir(), ec)) {
@@ -236,7 +286,7 @@ SchemaRecord WalkAll() {
       const Value merged =
           scenario::LoadMerged(util::ReadInputFile(f.string(), util::input::kScenario), f.string(), f.parent_path(), sources);
       if (merged.kind != Value::Kind::kTable) continue;
-      Walk(*merged.table, record);
+      Walk(*merged.table, record, bounds);
       if (base == nullptr) base = std::make_shared<Table>(*merged.table);
     } catch (const std::exception&) {  // a scenario that does not load documents nothing
     }
@@ -265,8 +315,18 @@ SchemaRecord WalkAll() {
   service->fields["polarization"] = TableValue(std::make_shared<Table>());
   synthetic->fields["service"] = TableValue(service);
   synthetic->fields["truth_orbit"] = TableValue(std::make_shared<Table>());
-  Walk(*synthetic, record);
-  Walk(Table{}, record);
+  Walk(*synthetic, record, bounds);
+  Walk(Table{}, record, bounds);
+  // Each field's model bound once (every walk and every station checks the same one).
+  std::vector<std::string> narrowed;
+  for (const sim::ModelBound& b : bounds) {
+    const std::string path = NormalPath(b.path);
+    if (std::find(narrowed.begin(), narrowed.end(), path) != narrowed.end()) continue;
+    narrowed.push_back(path);
+    for (FieldRecord& f : record.fields) {
+      if (f.path == path) Narrow(f, b);
+    }
+  }
   return record;
 }
 

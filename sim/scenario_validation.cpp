@@ -11,24 +11,33 @@
 namespace tiltops::sim {
 namespace {
 
+thread_local std::vector<ModelBound>* g_bounds = nullptr;  // CheckScenarioBounds' `bounds`, for one call
+
 // "PATH must be in [lo, hi] UNIT (why), got V" unless lo <= v <= hi.
 void InRange(std::vector<std::string>& out, const char* path, double v, double lo, double hi, const char* unit,
-             const char* why = "") {
+             const char* why = "", const char* hi_text = "") {
+  if (g_bounds != nullptr) g_bounds->push_back({path, lo, hi, hi_text});
   if (v >= lo && v <= hi) return;
   out.push_back(fmt::format("{} must be in [{}, {}] {}{}, got {}", path, lo, hi, unit, why, v));
 }
 
 }  // namespace
 
-std::vector<std::string> CheckScenarioBounds(const Scenario& s) {
+std::vector<std::string> CheckScenarioBounds(const Scenario& s, std::vector<ModelBound>* bounds) {
   std::vector<std::string> out = CheckOrbit(s.orbit);  // the checks every orbit route shares (sim/orbit_checks.hpp)
+  g_bounds = bounds;
+  if (bounds != nullptr) {  // CheckOrbit's own (sim/orbit_checks.hpp)
+    bounds->push_back({"orbit.a_km", kGeoRadius_km - kGeoBand_km, kGeoRadius_km + kGeoBand_km, ""});
+    bounds->push_back({"orbit.e", 0.0, kMaxEccentricity, ""});
+    bounds->push_back({"orbit.i_deg", 0.0, kMaxInclination_deg, ""});
+  }
   InRange(out, "sensors.telemetry_period_s", s.sensors.telemetry_period_s, 0.1, 600.0, "s");
   InRange(out, "control.pitch.update_s", s.control.pitch.update_s, 1.0, 3600.0, "s");
   InRange(out, "control.torquer.update_s", s.control.torquer.update_s, 1.0, 3600.0, "s");
   InRange(out, "control.torquer.delay_s", s.control.torquer.delay_s, 0.0, 3600.0, "s");
   InRange(out, "control.pivot.interval_s", s.control.pivot.interval_s, 60.0, 86400.0, "s");
   InRange(out, "control.pivot.lead_s", s.control.pivot.lead_s, 0.0, s.control.pivot.interval_s, "s",
-          " (at most one interval)");
+          " (at most one interval)", "control.pivot.interval_s");
   InRange(out, "control.uplink_delay_s", s.control.uplink_delay_s, 0.0, 600.0, "s");
   // issue 26: every number a bounded range, so that 1e300 or 1e-300 (finite, positive) is a
   // typo refused here, not minutes of work or an inf in a CSV. Ranges are generous: they
@@ -61,6 +70,7 @@ std::vector<std::string> CheckScenarioBounds(const Scenario& s) {
     InRange(out, (at + "step_threshold_dB").c_str(), st.step_threshold_dB, 0.0, 60.0, "dB");
     InRange(out, (at + "program_step_s").c_str(), st.program_step_s, 1.0, 86400.0, "s");
   }
+  g_bounds = nullptr;
   return out;
 }
 

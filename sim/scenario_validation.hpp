@@ -21,8 +21,15 @@
 
 namespace tiltops::sim {
 
+// One bound of the model's range, as checked (for the docs: `tiltops help scenario`).
+struct ModelBound {
+  std::string path;      // "orbit.e", "stations[1].frequency_GHz"
+  double lo, hi;         // closed: [lo, hi]
+  std::string hi_text;   // when hi comes from another field ("control.pivot.interval_s"), else ""
+};
 // One message per problem: "orbit.a_km must be in [41164, 43164] km (geosynchronous-class), got 1e+30".
-std::vector<std::string> CheckScenarioBounds(const Scenario& s);
+// bounds: when given, receives every bound checked (the orbit's too), problem or not.
+std::vector<std::string> CheckScenarioBounds(const Scenario& s, std::vector<ModelBound>* bounds = nullptr);
 // Throws std::invalid_argument with every problem, one "scenario FILE: ..." line each.
 void ValidateScenario(const Scenario& s, const std::string& file);
 

@@ -59,7 +59,7 @@ TEST(ScenarioSchemaDocs, TypesUnitsAndDefaultsComeFromTheReader) {
   EXPECT_EQ(ix->type, "number");
   EXPECT_EQ(ix->unit, "kg·m²");
   EXPECT_TRUE(ix->required);
-  EXPECT_EQ(ix->range, "> 0");
+  EXPECT_EQ(ix->range, "[1, 1e+06]");  // the reader's > 0, narrowed by the model's bound
   const ScenarioFieldDoc* h = Find("initial.h_Nms");
   ASSERT_NE(h, nullptr);
   EXPECT_FALSE(h->required);
@@ -77,13 +77,11 @@ TEST(ScenarioSchemaDocs, DocumentedBoundsAreTheLoadersBounds) {
   int bounds = 0;
   for (const char* path : {"spacecraft.torquer.skew_deg", "spacecraft.pivot.rate_max_deg_s", "environment.field_Bz_nT",
                            "orbit.dut1_s", "orbit.xp_arcsec", "service.beam.beamwidth_3dB_deg",
-                           "tolerances.settle_s", "control.torquer.threshold_deg", "sensors.earth_sensor_noise_var_rad2"}) {
+                           "tolerances.settle_s", "control.torquer.threshold_deg", "sensors.earth_sensor_noise_var_rad2",
+                           "sensors.telemetry_period_s", "integrator.rtol"}) {
+    // The reader's range narrowed by the model's (sim/scenario_validation.hpp): the loader's whole range.
     const ScenarioFieldDoc* d = Find(path);
     ASSERT_NE(d, nullptr) << path;
-    if (std::string(path) == "environment.field_Bz_nT") {  // any finite number: no range printed
-      EXPECT_EQ(d->range, "");
-      continue;
-    }
     ASSERT_TRUE(d->numeric_range) << path << ": " << d->range;
     for (const auto& [bound, closed, inward] : {std::tuple{d->lo, d->lo_closed, 1.0}, std::tuple{d->hi, d->hi_closed, -1.0}}) {
       if (!std::isfinite(bound)) continue;
@@ -94,7 +92,10 @@ TEST(ScenarioSchemaDocs, DocumentedBoundsAreTheLoadersBounds) {
       ++bounds;
     }
   }
-  EXPECT_GE(bounds, 10);
+  EXPECT_GE(bounds, 18);
+  // Both ranges in one: the reader's "> 0" and the model's [0, 10] deg/s.
+  EXPECT_EQ(Find("spacecraft.pivot.rate_max_deg_s")->range, "(0, 10]");
+  EXPECT_EQ(Find("environment.field_Bz_nT")->range, "[-1e+05, 1e+05]");
 }
 
 TEST(ScenarioSchemaDocs, PageShowsEveryFieldInBothForms) {
