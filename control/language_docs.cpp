@@ -35,7 +35,9 @@ std::string OperatorLanguageReference(bool markdown) {
       "TIME: seconds since the run start (`5400`), a duration since the start (`1.5h`, `90m`, `[Nd]HH:MM:SS`), "
       "or `+HH:MM:SS` / `+90m` relative to now. A line is text of at most 4096 bytes (TAB is a blank; other "
       "control characters are refused); `insert` takes one spacecraft command, never another insert. "
-      "`answer`'s VALUE is the rest of the line as typed; a KEY with blanks is written \"double quoted\".");
+      "`answer`'s VALUE is the rest of the line as typed; a KEY with blanks is written \"double quoted\". "
+      "`pivot_step`, `pivot_pair` and `pitch_bias` are one-word spellings of `pivot step`, `pivot pair` and "
+      "`pitch bias`.");
   w.Heading(2, "Operator files (`--operator FILE`)");
   w.Paragraph(
       "One line per command, each with a time tag: `TIME COMMAND...`. `#` starts a comment; blank lines are "

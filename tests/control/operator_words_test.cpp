@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -42,6 +44,26 @@ TEST(OperatorWords, EveryWordIsKnownToTheParserAndOthersAreNot) {
       EXPECT_NE(std::string(e.what()).find("unknown command"), std::string::npos) << e.what();
     }
   }
+}
+
+// Parse dispatches on the first word with `v == "WORD"` (operator_language.cpp): every such
+// word is a row of the table, so a command cannot be added to the parser undocumented.
+TEST(OperatorWords, EveryFirstWordTheParserTakesIsInTheTable) {
+  std::ifstream in(std::string(TILTOPS_SOURCE_DIR) + "/control/operator_language.cpp");
+  ASSERT_TRUE(in.good());
+  const std::string source((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<std::string> words = OperatorCommandWords();
+  // The one-word spellings of two-word commands, and the instructor's word (refused here).
+  const std::vector<std::string> not_rows = {"pivot_step", "pivot_pair", "pitch_bias", "fault"};
+  int found = 0;
+  for (std::size_t at = source.find("v == \""); at != std::string::npos; at = source.find("v == \"", at + 1)) {
+    const std::size_t start = at + 6;
+    const std::string word = source.substr(start, source.find('"', start) - start);
+    ++found;
+    if (std::find(not_rows.begin(), not_rows.end(), word) != not_rows.end()) continue;
+    EXPECT_NE(std::find(words.begin(), words.end(), word), words.end()) << "Parse takes '" << word << "' but the word table has no row";
+  }
+  EXPECT_GE(found, 15);
 }
 
 TEST(OperatorWords, HelpCompletionAndReferenceAreTheTables) {
