@@ -29,7 +29,7 @@ std::string OperatorLanguageReference(bool markdown) {
       "session's one command path and is recorded with its simulated time in the run's `operator.txt` "
       "(replayable) and logged with source `operator`.");
   std::vector<std::vector<std::string>> rows;
-  for (const OperatorSyntax& s : OperatorSyntaxTable()) rows.push_back({s.syntax, s.doc, s.example});
+  for (const OperatorSyntax& s : OperatorSyntaxTable()) rows.push_back({s.syntax, s.doc, (markdown ? "" : "e.g. ") + std::string(s.example)});
   w.Table({"command", "what it does", "example"}, rows);
   w.Paragraph(
       "TIME: seconds since the run start (`5400`), a duration since the start (`1.5h`, `90m`, `[Nd]HH:MM:SS`), "
@@ -57,7 +57,7 @@ std::string InstructorLanguageReference(bool markdown) {
       "never reach it (the operator language refuses `fault`); its lines are the instructor's record (the "
       "journal's faults tables), never the operator's log.");
   std::vector<std::vector<std::string>> rows;
-  for (const InstructorSyntax& s : InstructorSyntaxTable()) rows.push_back({s.syntax, s.doc, s.example});
+  for (const InstructorSyntax& s : InstructorSyntaxTable()) rows.push_back({s.syntax, s.doc, (markdown ? "" : "e.g. ") + std::string(s.example)});
   w.Table({"command", "what it does", "example"}, rows);
   w.Paragraph(
       "KIND is one of the kinds below, with blanks or underscores (`earth_sensor bias` = `earth_sensor_bias`); "

@@ -72,8 +72,10 @@ void DocWriter::Heading(int level, std::string_view text) {
     out_ += std::string(static_cast<std::size_t>(std::clamp(level, 1, 6)), '#') + " " + std::string(text) + "\n";
     return;
   }
-  out_ += std::string(text) + "\n";
-  if (level <= 2) out_ += std::string(DisplayWidth(text), level == 1 ? '=' : '-') + "\n";
+  std::string plain(text);  // no markup on a terminal
+  std::erase(plain, '`');
+  out_ += plain + "\n";
+  if (level <= 2) out_ += std::string(DisplayWidth(plain), level == 1 ? '=' : '-') + "\n";
 }
 
 void DocWriter::Paragraph(std::string_view text) {
