@@ -2,7 +2,7 @@
 // and the topics; with a topic its page. docs/procedures.md, docs/scenarios.md and
 // docs/commands.md are these pages with --markdown (scripts/gen-docs.sh writes them; a test
 // fails when they differ).
-#include "console/help_command.hpp"
+#include "cli/help_command.hpp"
 
 #include <fmt/format.h>
 
@@ -11,15 +11,15 @@
 #include <string>
 #include <vector>
 
-#include "console/cli.hpp"
-#include "console/subcommand.hpp"
+#include "cli/cli.hpp"
+#include "cli/subcommand.hpp"
 #include "control/language_docs.hpp"
 #include "scripting/api_docs.hpp"
 #include "scripting/scenario_schema_docs.hpp"
 #include "util/doc_text.hpp"
 #include "util/echo_value.hpp"
 
-namespace tiltops::console {
+namespace tiltops::cli {
 namespace {
 
 struct Topic {
@@ -85,4 +85,4 @@ int RunHelpCommand(int argc, char** argv) {
   throw std::invalid_argument("help: unknown topic " + util::EchoValue(topic) + " (topics: " + TopicNames() + ")");
 }
 
-}  // namespace tiltops::console
+}  // namespace tiltops::cli

@@ -1,6 +1,6 @@
-// console/help_command: `tiltops help` lists the sub-command table and the topics; a topic
+// cli/help_command: `tiltops help` lists the sub-command table and the topics; a topic
 // prints its page; an unknown topic is bad input naming the known ones.
-#include "console/help_command.hpp"
+#include "cli/help_command.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "console/cli.hpp"
+#include "cli/cli.hpp"
 
-namespace tiltops::console {
+namespace tiltops::cli {
 namespace {
 
 int Help(std::vector<std::string> args, std::string* out = nullptr) {
@@ -60,4 +60,4 @@ TEST(HelpCommand, UnknownTopicNamesTheKnownOnes) {
 }
 
 }  // namespace
-}  // namespace tiltops::console
+}  // namespace tiltops::cli
