@@ -14,6 +14,7 @@
 #include "cli/debrief_command.hpp"
 #include "cli/ephemeris_command.hpp"
 #include "cli/forecast_command.hpp"
+#include "cli/help_command.hpp"
 #include "cli/journal_command.hpp"
 #include "cli/plot_command.hpp"
 #include "cli/reference_command.hpp"
@@ -26,13 +27,7 @@
 namespace tiltops::cli {
 namespace {
 
-struct Subcommand {
-  const char* name;
-  int (*run)(int argc, char** argv);  // argv[1] is `name`
-  const char* summary;                // one line for `tiltops --help`
-};
-
-// One row a sub-command: the dispatch and the top-level help are both made from it.
+// One row a sub-command (cli.hpp).
 constexpr Subcommand kSubcommands[] = {
     {"console", RunConsoleCommand, "the operator console (the default: `tiltops [OPTIONS]`)"},
     {"run", RunRunCommand, "headless run into a run folder; exit 0 pass, 1 a check failed, 2 bad input"},
@@ -46,6 +41,7 @@ constexpr Subcommand kSubcommands[] = {
     {"debrief", RunDebriefCommand, "a rehearsal's report from a run's journal: faults, detection, response, impact"},
     {"campaign", RunCampaignCommand, "sweeps and Monte Carlo of runs, locally or on Slurm; status, report"},
     {"campaign-run", RunCampaignCommand, "one run of a campaign (what a Slurm array task executes)"},
+    {"help", RunHelpCommand, "reference pages from the code: api, scenario, commands, instructor"},
 };
 
 std::string Usage() {
@@ -63,10 +59,12 @@ std::string Usage() {
 
 }  // namespace
 
+std::span<const Subcommand> Subcommands() { return kSubcommands; }
+
 int RunCli(int argc, char** argv) {
   try {
     const std::string first = argc > 1 ? argv[1] : "";
-    if (first == "--help" || first == "-h" || first == "help") {
+    if (first == "--help" || first == "-h") {
       std::fputs(Usage().c_str(), stdout);
       return 0;
     }

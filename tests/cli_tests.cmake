@@ -56,3 +56,8 @@ set_tests_properties(physics_tables PROPERTIES LABELS cli TIMEOUT 300)
 # room with its tests in tests/<room>/, and the design's table is the one the includes draw.
 add_test(NAME floor_plan COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/floor-plan.py --check)
 set_tests_properties(floor_plan PROPERTIES LABELS cli TIMEOUT 60)
+
+# Docs that cannot drift (issue 30): docs/procedures.md, scenarios.md, commands.md are
+# `tiltops help TOPIC --markdown` now (scripts/gen-docs.sh regenerates them).
+add_test(NAME docs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/docs_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs PROPERTIES LABELS cli TIMEOUT 120)
