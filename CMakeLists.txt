@@ -131,6 +131,7 @@ if(TILTOPS_FUZZ)
 endif()
 add_subdirectory(plot)
 add_subdirectory(console)
+add_subdirectory(station)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

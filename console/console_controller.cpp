@@ -3,7 +3,6 @@
 #include "console/console_controller.hpp"
 
 #include <algorithm>
-#include <csignal>
 #include <cmath>
 
 #include "console/chart_view.hpp"
@@ -11,13 +10,6 @@
 #include "console/limits_view.hpp"
 #include "console/panel_view.hpp"
 #include "control/operator_language.hpp"
-#include "control/journal.hpp"
-#include "control/recorder.hpp"
-#include "control/run_verdict.hpp"
-#include "scripting/branch_point.hpp"
-#include "scripting/scenario_loader.hpp"
-#include "sim/orbit_checks.hpp"
-#include "sim/opm.hpp"
 
 namespace tiltops::console {
 namespace {
@@ -26,77 +18,26 @@ double Seconds(std::chrono::steady_clock::duration d) { return std::chrono::dura
 
 }  // namespace
 
-ConsoleController::ConsoleController(const ConsoleOptions& options) : options_(options), search_line_(U'/') {
-  ui_.warp = std::clamp(options.warp, 1.0, 100000.0);
-  ui_.instructor = options.instructor;
-  line_.set_instructor(options.instructor);  // Tab completes the instructor's `fault` lines
-  StartSession();
+ConsoleController::ConsoleController(const ConsoleOptions& options)
+    : own_(std::make_unique<ConsoleSession>(options)),
+      core_(own_.get()),
+      who_{{}, {}, options.instructor ? Role::kInstructor : Role::kSolo},
+      search_line_(U'/') {
+  ui_.instructor = who_.role == Role::kInstructor;
+  line_.set_instructor(ui_.instructor);  // Tab completes the instructor's `fault` lines
+  ResetView();
+  SyncSession();
 }
 
-// The session of options_ (a new one after a rewind: console_rewind.cpp).
-void ConsoleController::StartSession() {
-  const ConsoleOptions& options = options_;
-  const scripting::BranchPoint* branch = options.branch.get();  // issue 11
-  session_wall0_ = Clock::now();
-  sim::Scenario scenario = scripting::LoadScenarioFile(options.scenario_path);
-  // A branch runs with what else decided its parent (issue 11): its seed, and a headless
-  // parent's --opm orbit, --answer values and --instructor (for its procedure).
-  control::RunInputs inputs;
-  inputs.instructor = options.instructor;
-  if (branch != nullptr) {
-    scenario.seed = branch->parent.seed;
-    inputs.answers = branch->parent.answers;
-    inputs.opm_path = branch->parent.opm_path;
-    inputs.instructor = inputs.instructor || branch->parent.instructor;
-    if (!inputs.opm_path.empty()) {  // the scenario's orbit model and slot stay (sim/orbit_checks.hpp)
-      scenario.orbit = sim::AdoptMessageOrbit(scenario.orbit, sim::OpmToOrbitParams(sim::LoadOpmFile(inputs.opm_path)),
-                                              inputs.opm_path);
-    }
-  }
-  session_ = std::make_unique<control::Session>(std::move(scenario));
-  if (!options.out_dir.empty()) {
-    session_->AttachRecorder(std::make_unique<control::Recorder>(options.out_dir));
-    session_->AttachJournal(control::MakeRunJournal(*session_, options.out_dir, "console",
-                                                    options.no_procedure ? std::string() : options.procedure_path,
-                                                    branch != nullptr ? branch->parent.dir : std::string(),
-                                                    branch != nullptr ? branch->t_s : -1.0, inputs));
-  }
-  ui_.effective_warp = ui_.warp;
-  pacer_.Reset(ui_.warp);
-  if (!options.no_procedure && !options.procedure_path.empty()) {
-    scripting::EngineOptions eo;
-    eo.instructor = inputs.instructor;
-    eo.answers = inputs.answers;
-    eo.out_dir = options.out_dir;
-    eo.interactive = true;
-    if (branch != nullptr) ReplayEngineOptions(*branch, eo);  // prompts as the parent had them, up to the branch
-    engine_ = std::make_unique<scripting::ProcedureEngine>(*session_, eo);  // the session's procedure host
-    // As headless: the first telemetry frame, so that the procedure starts with
-    // something to read (the same order of work gives the same numbers).
-    (void)session_->AdvanceTo(0.0);
-    try {
-      engine_->Start(options.procedure_path);
-    } catch (const std::exception& e) {
-      // The console still opens: the operator sees why and flies the ground loop alone.
-      session_->Log(control::EventKind::kError, "console", std::string("procedure not started: ") + e.what());
-      Message(std::string("procedure not started: ") + e.what(), true);
-      engine_.reset();
-    }
-  }
-  events_seen_ = session_->events().size();
-  if (branch != nullptr) ReplayBranch(*branch);  // issue 11: console_rewind.cpp
-  if (message_.empty()) {
-    // The first screen says what is flown (the header keeps the scenario's name).
-    const sim::Scenario& sc = session_->scenario();
-    Message("scenario " + sc.name + (engine_ != nullptr ? ", procedure " + engine_->View().name : std::string()) +
-            ": ? for help, : for commands");
-  }
-  last_advance_ = next_frame_ = Clock::now();
+ConsoleController::ConsoleController(ConsoleSession& session, StationIdentity who)
+    : core_(&session), who_(std::move(who)), search_line_(U'/') {
+  ui_.instructor = who_.role == Role::kInstructor;
+  line_.set_instructor(ui_.instructor);
+  ResetView();
+  SyncSession();
 }
 
-ConsoleController::~ConsoleController() {
-  engine_.reset();  // before the session it is registered with
-}
+ConsoleController::~ConsoleController() = default;
 
 void ConsoleController::Message(const std::string& text, bool error) {
   message_ = text;
@@ -105,94 +46,51 @@ void ConsoleController::Message(const std::string& text, bool error) {
   dirty_ = true;
 }
 
-int ConsoleController::Finish(double wall_s, int signal) {
-  if (finished_) return finished_code_;
-  finished_ = true;
-  if (signal == 0 && quit_now_) signal = SIGINT;
-  nlohmann::ordered_json extra = engine_ != nullptr ? engine_->Summary() : nlohmann::ordered_json::object();
-  extra["console"] = {{"operator_inputs", session_->operator_inputs().size()}, {"warp_at_exit", ui_.warp}};
-  if (options_.branch != nullptr) extra["branch"] = scripting::BranchSummary(*options_.branch);  // issue 11
-  // The same verdict as a headless run's (issue 28): the signal, the checks, the procedure,
-  // the operational record; an operator's rejected line was answered on the screen.
-  control::RunFacts facts;
-  facts.simulated_s = session_->time();
-  facts.signal = signal;
-  facts.checks_failed = session_->failed_checks();
-  if (engine_ != nullptr) {
-    facts.procedure_state = std::string(scripting::ToString(engine_->state()));
-    facts.procedure_error = engine_->error();
-    facts.procedure_errored = engine_->errored();
-  }
-  if (signal != 0) {
-    session_->Log(control::EventKind::kInfo, "session",
-                  "interrupted by " + control::SignalName(signal) + "; the run folder is written");
-  }
-  const control::RunVerdict verdict = control::DecideVerdict(facts, *session_);
-  finished_code_ = verdict.exit_code;
-  session_->Finish(wall_s, extra, verdict, facts);
-  return finished_code_;
+void ConsoleController::Reply(const ConsoleSession::Reply& r) {
+  if (!r.text.empty()) Message(r.text, r.error);
 }
 
-ConsoleController::Clock::time_point ConsoleController::Tick(Clock::time_point now) {
-  if (running()) {
-    if (now >= next_frame_) {
-      AdvanceFrame(now);
-      CheckPrompt();
-      dirty_ = true;
-      next_frame_ = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kFramePeriod_s));
-    }
-  } else {
-    last_advance_ = now;  // no catch-up after a pause
-    next_frame_ = now;
-    if (engine_ != nullptr) CheckPrompt();
+void ConsoleController::SyncSession() {
+  if (generation_ != core_->generation()) {
+    ResetView();
+    dirty_ = true;
   }
+  const Notice& n = core_->notice();
+  if (n.seq > notice_seen_) {
+    notice_seen_ = n.seq;
+    Message(who_.role == Role::kInstructor ? n.instructor_text : n.text, n.error);
+  }
+  const ClockState& c = core_->clock();
+  ui_.mode = c.mode;
+  ui_.warp = c.warp;
+  ui_.effective_warp = c.effective_warp;
+  ui_.lagging = c.lagging;
+  ui_.run_to_s = c.run_to_s;
+  ui_.paused_by = c.paused_by;
+  if (frames_seen_ != core_->frames()) {
+    frames_seen_ = core_->frames();
+    dirty_ = true;
+  }
+}
+
+int ConsoleController::Finish(double wall_s, int signal) { return core_->Finish(wall_s, signal); }
+
+ConsoleController::Clock::time_point ConsoleController::Tick(Clock::time_point now) {
+  const Clock::time_point next = own_ != nullptr ? core_->Tick(now) : now;
+  const long frames = frames_seen_;
+  SyncSession();
+  if (frames != frames_seen_ || !running()) CheckPrompt();
   WatchEvents();
   if (!message_.empty() && Seconds(now - message_time_) > kMessageLife_s) {
     message_.clear();
     dirty_ = true;
   }
-  return next_frame_;
-}
-
-void ConsoleController::AdvanceFrame(Clock::time_point now) {
-  const double wall_gap = Seconds(now - last_advance_);
-  last_advance_ = now;
-  control::Session& s = *session_;
-  const double t0 = s.time();
-  double target = t0;
-  if (ui_.mode == RunMode::kRunning) target = pacer_.FrameTarget(t0, wall_gap, ui_.warp);
-  if (ui_.mode == RunMode::kToNextCommand) target = std::max(t0, ui_.run_to_s);
-  auto advance = [&](double t_end, double& reached) {
-    const control::AdvanceResult r = s.AdvanceTo(t_end);
-    reached = s.time();
-    if (r.status == control::AdvanceResult::Status::kHalted) {
-      ui_.mode = RunMode::kPaused;
-      Message("halted: " + r.message + " (Space resumes)", false);
-      return false;
-    }
-    if (r.status == control::AdvanceResult::Status::kFailed) {
-      ui_.mode = RunMode::kPaused;
-      Message("simulation failed: " + r.message, true);
-      return false;
-    }
-    return true;
-  };
-  const Pacer::Outcome out = pacer_.RunFrame(t0, target, advance, [] { return Seconds(Clock::now().time_since_epoch()); });
-  pacer_.FrameDone(out.t_reached - t0, wall_gap, ui_.warp, out.cut_short && ui_.mode == RunMode::kRunning);
-  ui_.effective_warp = pacer_.effective_warp();
-  ui_.lagging = pacer_.lagging();
-  if (ui_.mode == RunMode::kToNextCommand && s.time() >= ui_.run_to_s) {
-    ui_.mode = RunMode::kPaused;
-    ui_.run_to_s = kNoValue;
-    Message("paused after the command at " + FormatClock(s.time()) + " (n: the next one, Space: run)");
-  }
+  return next;
 }
 
 void ConsoleController::AdvanceTo(double t) {
-  while (session_->time() < t) {
-    const control::AdvanceResult r = session_->AdvanceTo(t);
-    if (r.status == control::AdvanceResult::Status::kFailed) break;
-  }
+  core_->AdvanceTo(t);
+  SyncSession();
   CheckPrompt();
   WatchEvents();
   dirty_ = true;
@@ -224,7 +122,7 @@ void ConsoleController::KeepScheduleRows() {
 void ConsoleController::WatchEvents() {
   // What happens later to an operator's command (rejected when armed) and every new alarm
   // reaches the status line, not only the log.
-  const control::EventLog& log = session_->events();
+  const control::EventLog& log = live_session().events();
   for (long seq = std::max(static_cast<long>(events_seen_) + 1, log.first_seq()); seq <= static_cast<long>(log.size()); ++seq) {
     const control::Event& e = *log.Find(seq);
     if (e.kind == control::EventKind::kAlarm) {
@@ -246,7 +144,8 @@ HandlerResult ConsoleController::HandleKey(int k) {
   if (ActionFor(k, false) == Action::kRepaint) return kResize;
   if (ActionFor(k, false) == Action::kQuitNow) {
     quit_ = true;
-    quit_now_ = true;  // Ctrl-C as a key (raw mode): the same verdict as SIGINT
+    // Ctrl-C as a key (raw mode): the same verdict as SIGINT; at a station it only detaches.
+    if (own_ != nullptr) core_->set_interrupted();
     return kQuit;
   }
   if (dialog_ != DialogKind::kNone) return HandleDialogKey(k);
@@ -256,17 +155,25 @@ HandlerResult ConsoleController::HandleKey(int k) {
   const KeyBinding* b = FindBinding(k, search_active());
   if (b == nullptr) return kIgnored;
   DispatchAction(b->action, k);
+  SyncSession();
   return quit_ ? kQuit : kRedraw;
 }
 
 void ConsoleController::DispatchAction(Action action, int k) {
   switch (action) {
-    case Action::kPauseResume: PauseResume(); break;
-    case Action::kFaster: Faster(); break;
-    case Action::kSlower: Slower(); break;
+    case Action::kPauseResume:
+      if (Permit(Request::kClock, running() ? "pause" : "run")) {
+        Reply(core_->PauseResume(who_.user.empty() ? std::string() : who_.user + " (" + std::string(RoleName(who_.role)) + ")"));
+      }
+      break;
+    case Action::kFaster:
+      if (Permit(Request::kClock, "faster")) Reply(core_->Faster());
+      break;
+    case Action::kSlower:
+      if (Permit(Request::kClock, "slower")) Reply(core_->Slower());
+      break;
     case Action::kRunToNext:
-      last_advance_ = Clock::now();
-      RunToNextCommand();
+      if (Permit(Request::kClock, "run to the next command")) Reply(core_->RunToNextCommand());
       break;
     case Action::kCommandLine: line_.Open(); break;
     case Action::kSearch: search_line_.Open(); break;
@@ -289,7 +196,7 @@ void ConsoleController::DispatchAction(Action action, int k) {
       if (!procedure_active()) {
         Message("no procedure is running", true);
       } else {
-        RunOperatorLine(engine_->procedure_paused() ? "proc resume" : "proc pause", false);
+        RunOperatorLine(core_->engine()->procedure_paused() ? "proc resume" : "proc pause", false);
       }
       break;
     case Action::kProcedureStep:
@@ -302,24 +209,20 @@ void ConsoleController::DispatchAction(Action action, int k) {
     case Action::kProcedureAbort: ConfirmAbort(); break;
     case Action::kAnswerPrompt:
       prompt_seen_.clear();
-      if (engine_ == nullptr || !engine_->View().prompt.active) {
+      if (core_->engine() == nullptr || !core_->engine()->View().prompt.active) {
         Message("the procedure is not asking anything", true);
       } else {
         CheckPrompt();
       }
       break;
     case Action::kToggleTruth:
-      if (!ui_.instructor) {
-        Message("truth is for instructors only (start with tiltops --instructor)", true);
-      } else {
+      if (Permit(Request::kInstruct, "the truth columns")) {
         ui_.show_truth = !ui_.show_truth;
         Message(ui_.show_truth ? "truth shown (instructor)" : "truth hidden");
       }
       break;
     case Action::kToggleInstructor:  // issue 11 (console/instructor_view.hpp)
-      if (!ui_.instructor) {
-        Message("the Instructor panel is for instructors only (start with tiltops --instructor)", true);
-      } else {
+      if (Permit(Request::kInstruct, "the Instructor panel")) {
         ui_.show_instructor = !ui_.show_instructor;
         Message(ui_.show_instructor ? "Instructor panel shown" : "strip charts shown");
       }
@@ -404,57 +307,9 @@ HandlerResult ConsoleController::HandleHelpKey(int k) {
   return kRedraw;
 }
 
-void ConsoleController::PauseResume() {
-  if (ui_.mode == RunMode::kPaused) {
-    ui_.mode = RunMode::kRunning;
-    last_advance_ = Clock::now();
-    pacer_.Reset(ui_.warp);
-    Message("running at " + FormatWarp(ui_.warp));
-  } else {
-    ui_.mode = RunMode::kPaused;
-    ui_.run_to_s = kNoValue;
-    Message("paused at " + FormatClock(session_->time()));
-  }
-}
-
 void ConsoleController::Focus(Panel p) {
   ui_.focus = p;
   if (ui_.focus != Panel::kSchedule) ui_.lower_tab = ui_.focus;
-}
-
-void ConsoleController::Faster() {
-  if (ui_.mode == RunMode::kToNextCommand) return;
-  const auto it = std::upper_bound(kWarpSteps.begin(), kWarpSteps.end(), ui_.warp);
-  if (it != kWarpSteps.end()) {
-    ui_.warp = *it;
-    Message("warp " + FormatWarp(ui_.warp) + (ui_.mode == RunMode::kPaused ? " (paused: Space runs)" : ""));
-  } else if (ui_.mode == RunMode::kRunning) {
-    RunToNextCommand();
-  }
-}
-
-void ConsoleController::Slower() {
-  if (ui_.mode == RunMode::kToNextCommand) {
-    ui_.mode = RunMode::kRunning;
-    ui_.run_to_s = kNoValue;
-    ui_.warp = kWarpSteps.back();
-    Message("warp " + FormatWarp(ui_.warp));
-    return;
-  }
-  const auto it = std::lower_bound(kWarpSteps.begin(), kWarpSteps.end(), ui_.warp);
-  if (it != kWarpSteps.begin()) ui_.warp = *(it - 1);
-  Message("warp " + FormatWarp(ui_.warp) + (ui_.mode == RunMode::kPaused ? " (paused: Space runs)" : ""));
-}
-
-void ConsoleController::RunToNextCommand() {
-  const double t = session_->NextCommandTime();
-  if (!std::isfinite(t) || t >= sim::kNever) {
-    Message("no command scheduled", true);
-    return;
-  }
-  ui_.run_to_s = std::max(t, session_->time());
-  ui_.mode = RunMode::kToNextCommand;
-  Message("running to the next command at " + FormatClock(ui_.run_to_s));
 }
 
 void ConsoleController::Scroll(int k) {
@@ -471,7 +326,7 @@ void ConsoleController::Scroll(int k) {
     case key::kPageUp: s -= dir * page; break;
     case key::kPageDown: s += dir * page; break;
     case 'g':
-    case key::kHome: s = p == Panel::kLog ? static_cast<int>(LogReach(*session_)) : 0; break;
+    case key::kHome: s = p == Panel::kLog ? static_cast<int>(LogReach(live_session())) : 0; break;
     case 'G':
     case key::kEnd: s = p == Panel::kLog ? 0 : rows; break;
     default: break;
@@ -481,7 +336,7 @@ void ConsoleController::Scroll(int k) {
   } else if (p == Panel::kLog) {
     // The log reaches back over the whole session with a journal (the view model grows with
     // the scroll), else over what memory keeps.
-    s = std::clamp(s, 0, std::max(0, static_cast<int>(LogReach(*session_)) - visible));
+    s = std::clamp(s, 0, std::max(0, static_cast<int>(LogReach(live_session())) - visible));
   } else {
     s = ClampScroll(s, rows, visible);
   }
@@ -490,6 +345,7 @@ void ConsoleController::Scroll(int k) {
 // --------------------------------------------------------------------------- the frame
 
 void ConsoleController::Render(Canvas& canvas) {
+  SyncSession();
   dirty_ = false;
   const int w = canvas.width(), h = canvas.height();
   if (w <= 0 || h <= 0) return;
@@ -504,14 +360,14 @@ void ConsoleController::Render(Canvas& canvas) {
   const size_t history_rows = static_cast<size_t>(ui_.scroll[history]) + 2 * static_cast<size_t>(h);
   bo.history_rows = 0;  // from the cache below
   scripting::ProcedureView pv;
-  if (engine_ != nullptr) pv = engine_->View();
-  last_vm_ = BuildViewModel(*session_, engine_ != nullptr ? &pv : nullptr, ui_, bo);
+  if (core_->engine() != nullptr) pv = core_->engine()->View();
+  last_vm_ = BuildViewModel(live_session(), core_->engine() != nullptr ? &pv : nullptr, ui_, bo);
   // The history changes only when a command closes, which is logged (routine pitch updates
   // that execute are neither logged nor shown): rebuilt only then.
-  const std::pair<size_t, size_t> key{session_->events().size(), history_rows};
+  const std::pair<size_t, size_t> key{live_session().events().size(), history_rows};
   if (key != history_key_) {
     const int newest_id = history_cache_.empty() ? 0 : history_cache_.front().id;
-    history_cache_ = BuildHistoryRows(*session_, history_rows);
+    history_cache_ = BuildHistoryRows(live_session(), history_rows);
     history_key_ = key;
     // Scrolled down the history (newest first), the view stays on its rows as commands close.
     int& down = ui_.scroll[history];

@@ -1,10 +1,13 @@
-// The console without its terminal: one Session (and the procedure engine) advanced by
-// wall time × warp between frames, the operator's keys dispatched through the action
-// table (key_bindings.hpp), operator lines through the one command path
-// (control/operator_language: recorded in operator.txt with their simulated time, so
-// `tiltops run --operator` replays the session), dialogs, the `/` search, and one frame
-// rendered into a Canvas. console_app.cpp runs it in a terminal; tests and the benchmark
-// drive it directly.
+// One terminal's console without the terminal: its view state (focus, scrolls, dialogs,
+// the : line, the `/` search, the status line) over a ConsoleSession (console_session.hpp:
+// the Session, its procedure and its clock), the keys dispatched through the action table
+// (key_bindings.hpp), operator lines through the one command path (control/operator_language:
+// recorded in operator.txt with their simulated time, so `tiltops run --operator` replays the
+// session), and one frame rendered into a Canvas. Every input that reaches the session is
+// first held against the terminal's role (station_role.hpp): refused, it is shown here and
+// logged with who asked. console_app.cpp runs one in a terminal, owning its session; the
+// station host (station/) runs one per attached station over one shared session; tests and
+// the benchmark drive it directly.
 #pragma once
 
 #include <array>
@@ -17,11 +20,12 @@
 #include "console/canvas.hpp"
 #include "console/command_line.hpp"
 #include "console/console_app.hpp"
+#include "console/console_session.hpp"
 #include "console/dialog_view.hpp"
 #include "console/key_bindings.hpp"
 #include "console/keys.hpp"
-#include "console/pacing.hpp"
 #include "console/screen_view.hpp"
+#include "console/station_role.hpp"
 #include "console/view_model.hpp"
 #include "control/session.hpp"
 #include "scripting/branch_point.hpp"
@@ -32,22 +36,26 @@ namespace tiltops::console {
 class ConsoleController {
  public:
   using Clock = std::chrono::steady_clock;
-  static constexpr double kFramePeriod_s = 1.0 / 20.0;  // 20 frames per second while running
+  static constexpr double kFramePeriod_s = ConsoleSession::kFramePeriod_s;
   static constexpr double kMessageLife_s = 8.0;
 
   enum class DialogKind { kNone, kConfirmCommand, kConfirmQuit, kConfirmAbort, kPrompt, kRecord };
 
-  // Loads the scenario, attaches the run folder (options.out_dir, none when empty) and
-  // starts the procedure (a procedure that does not start is reported, not fatal).
+  // The console alone at its terminal: it owns its session (ConsoleSession(options)) and
+  // drives its clock; the role is the instructor's with options.instructor, else kSolo.
   explicit ConsoleController(const ConsoleOptions& options);
+  // A station's view of a shared session that its host drives (Tick does not advance it);
+  // q detaches the station (quit()), the session goes on.
+  ConsoleController(ConsoleSession& session, StationIdentity who);
   ~ConsoleController();
   ConsoleController(const ConsoleController&) = delete;
   ConsoleController& operator=(const ConsoleController&) = delete;
 
   // One key (keys.hpp). kResize in the result: the terminal must be repainted in full.
   HandlerResult HandleKey(int key);
-  // Between keys: advances a running clock by one frame (when due), opens a procedure's
-  // prompt, expires the status message. Returns when the next frame is due.
+  // Between keys: advances a running clock by one frame (when due, and only the console that
+  // owns its session), opens a procedure's prompt, expires the status message. Returns when
+  // the next frame is due.
   Clock::time_point Tick(Clock::time_point now);
   // The whole screen for this frame (the canvas's size is the terminal's).
   void Render(Canvas& canvas);
@@ -57,14 +65,15 @@ class ConsoleController {
   int Finish(double wall_s, int signal = 0);
 
   bool quit() const { return quit_; }
-  bool running() const { return ui_.mode != RunMode::kPaused; }
+  bool running() const { return core_->running(); }
   bool dirty() const { return dirty_; }
   void set_utf8(bool utf8) { ui_.utf8 = utf8; }
 
   // --- what tests look at ---
   const UiState& ui() const { return ui_; }
-  const control::Session& session() const { return *session_; }
-  const scripting::ProcedureEngine* engine() const { return engine_.get(); }
+  const StationIdentity& identity() const { return who_; }
+  const control::Session& session() const { return core_->session(); }
+  const scripting::ProcedureEngine* engine() const { return core_->engine(); }
   const CommandLine& line() const { return line_; }
   const CommandLine& search_line() const { return search_line_; }
   const PanelMetrics& metrics() const { return metrics_; }
@@ -79,7 +88,7 @@ class ConsoleController {
   // Advances the simulated clock to t (tests, the benchmark), as frames would.
   void AdvanceTo(double t);
   // Issue 11: the run folder and options of the session now flown (a rewind changes them).
-  const ConsoleOptions& options() const { return options_; }
+  const ConsoleOptions& options() const { return core_->options(); }
 
  private:
   struct Search {
@@ -89,15 +98,17 @@ class ConsoleController {
     int history_id = 0;   // (history)
   };
 
-  void StartSession();
-  // Issue 11 (console_rewind.cpp): the replay of a branch's parent inputs, frame-free; the
-  // `rewind TIME|MARK` console word; what a rewind resets of the view.
-  static void ReplayEngineOptions(const scripting::BranchPoint& branch, scripting::EngineOptions& eo);
-  void ReplayBranch(const scripting::BranchPoint& branch);
-  void AdvanceSessionTo(double t);
+  control::Session& live_session() { return core_->session(); }
+  // Issue 11 (console_rewind.cpp): the `rewind TIME|MARK` console word; what a rewind resets
+  // of the view.
   void Rewind(const std::string& line, const std::string& at);
   void ResetView();
-  void AdvanceFrame(Clock::time_point now);
+  // Follows the session: a new one after a rewind (ResetView), its newest notice, its clock.
+  void SyncSession();
+  // True when this terminal's role allows r; else refuses `what` on the status line and logs
+  // the refusal with the user and the station (console_input.cpp).
+  bool Permit(Request r, const std::string& what);
+  void Reply(const ConsoleSession::Reply& r);
   void DispatchAction(Action action, int key);
   HandlerResult HandleDialogKey(int k);
   HandlerResult HandleHelpKey(int k);
@@ -105,10 +116,6 @@ class ConsoleController {
   void OpenLimits(const std::string& name = {});
   HandlerResult HandleLineKey(int k);
   void Scroll(int k);
-  void Faster();
-  void Slower();
-  void PauseResume();
-  void RunToNextCommand();
   void Focus(Panel p);
   // An operator line: console words (help, quit, warp, window) here; proc abort and
   // hazardous commands after a confirmation; everything else through the language.
@@ -129,13 +136,15 @@ class ConsoleController {
   void StepSearch(int direction, long from);
   void WatchEvents();              // alarms and late rejections onto the status line
   void Message(const std::string& text, bool error = false);
-  bool procedure_active() const { return engine_ != nullptr && engine_->active(); }
+  bool procedure_active() const { return core_->procedure_active(); }
 
-  ConsoleOptions options_;
-  std::unique_ptr<control::Session> session_;
-  std::unique_ptr<scripting::ProcedureEngine> engine_;
+  std::unique_ptr<ConsoleSession> own_;  // the lone console's session; null at a station
+  ConsoleSession* core_;
+  StationIdentity who_;
+  int generation_ = 0;    // the session's generation this view was built for
+  long notice_seen_ = 0;  // the session's notices shown
+  long frames_seen_ = -1; // the session's frames drawn
   UiState ui_;
-  Pacer pacer_;
   CommandLine line_;          // the : line
   CommandLine search_line_;   // the / prompt (its own history)
   Search search_;
@@ -153,11 +162,6 @@ class ConsoleController {
   Clock::time_point message_time_{};
   bool quit_ = false;
   bool dirty_ = true;
-  bool finished_ = false;
-  int finished_code_ = 0;  // the verdict's exit code (Finish)
-  bool quit_now_ = false;  // Ctrl-C read as a key: "interrupted" by SIGINT, as the signal would
-  Clock::time_point last_advance_{}, next_frame_{};
-  Clock::time_point session_wall0_{};  // when this session (or branch) started
   size_t events_seen_ = 0;
   // The last frame: rows per panel (scroll limits), the rows drawn (Enter shows one).
   PanelMetrics metrics_;

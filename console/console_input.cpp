@@ -97,9 +97,13 @@ bool ConsoleController::ConsoleCommand(const std::string& text) {
     return true;
   }
   if (verb == "warp") {
+    if (!Permit(Request::kClock, text)) {
+      done();
+      return true;
+    }
     if (arg == "next") {
       done();
-      RunToNextCommand();
+      Reply(core_->RunToNextCommand());
       return true;
     }
     char* end = nullptr;
@@ -108,10 +112,8 @@ bool ConsoleController::ConsoleCommand(const std::string& text) {
       LineError(text, "warp needs a number from 1 to 100000, or next");
       return true;
     }
-    ui_.warp = w;
-    if (ui_.mode == RunMode::kToNextCommand) ui_.mode = RunMode::kRunning;
     done();
-    Message("warp " + FormatWarp(w) + (ui_.mode == RunMode::kPaused ? " (paused: Space runs)" : ""));
+    Reply(core_->SetWarp(w));
     return true;
   }
   if (verb == "window") {
@@ -129,7 +131,44 @@ bool ConsoleController::ConsoleCommand(const std::string& text) {
   return false;
 }
 
+namespace {
+
+// Issue 29: what a line asks of the session: the instructor's lines, the clock's (a mark
+// names a point of the clock to rewind to) and the operator's.
+Request RequestOf(const std::string& line) {
+  if (control::IsInstructorLine(line)) return Request::kInstruct;
+  const std::vector<std::string> w = Words(line);
+  if (!w.empty() && w[0] == "mark") return Request::kClock;
+  return Request::kOperate;
+}
+
+}  // namespace
+
+bool ConsoleController::Permit(Request r, const std::string& what) {
+  if (Allows(who_.role, r)) return true;
+  const std::string role(RoleName(who_.role));
+  if (who_.role == Role::kSolo) {
+    Message(what + ": " + std::string(RequestName(r)) + " is for instructors only (start with tiltops --instructor)",
+            true);
+  } else {
+    Message(what + ": refused, " + std::string(RequestName(r)) + " is not an " + role + "'s", true);
+  }
+  // The journal's events keep who asked for what (and the operator's log shows it).
+  live_session().Log(control::EventKind::kInfo, "station",
+                "refused " + std::string(RequestName(r)) + " from " + (who_.user.empty() ? role : who_.user + " (" + role + ")") +
+                    (who_.station.empty() ? std::string() : " at station " + who_.station) + ": " + what);
+  dirty_ = true;
+  return false;
+}
+
 void ConsoleController::SubmitLine(const std::string& line, bool from_line) {
+  if (!Permit(RequestOf(line), line)) {
+    if (from_line) {
+      line_.AddHistory(line);
+      line_.Close();
+    }
+    return;
+  }
   const std::vector<std::string> w = Words(line);
   if (w.size() == 2 && w[0] == "proc" && w[1] == "abort") {
     // The same question as the x key asks.
@@ -142,7 +181,7 @@ void ConsoleController::SubmitLine(const std::string& line, bool from_line) {
   }
   // Empty when the line does not parse or the session would refuse it: it runs at once
   // and the reason is shown (never "send it?" first and "rejected" after).
-  const std::string confirm = control::ConfirmationNeeded(*session_, line, engine_.get());
+  const std::string confirm = control::ConfirmationNeeded(live_session(), line, core_->engine());
   if (!confirm.empty()) {
     pending_line_ = line;
     pending_from_line_ = from_line;
@@ -159,12 +198,12 @@ void ConsoleController::SubmitLine(const std::string& line, bool from_line) {
 
 void ConsoleController::RunOperatorLine(const std::string& line, bool from_line) {
   if (ui_.instructor && control::IsInstructorLine(line)) return RunInstructorLine(line, from_line);  // issue 11
-  const size_t inputs = session_->operator_inputs().size();
-  const control::OperatorResult r = control::ExecuteOperatorLine(*session_, line, engine_.get());
+  const size_t inputs = live_session().operator_inputs().size();
+  const control::OperatorResult r = control::ExecuteOperatorLine(live_session(), line, core_->engine());
   // Issue 28: every input the operator typed is in operator.txt and the journal's inputs; one
   // that did not run (it did not parse) as a comment, which a replay reads and skips.
-  if (!r.ok && session_->operator_inputs().size() == inputs) {
-    session_->RecordOperatorInput(control::NotRunComment(line, r.message));
+  if (!r.ok && live_session().operator_inputs().size() == inputs) {
+    live_session().RecordOperatorInput(control::NotRunComment(line, r.message));
   }
   if (r.ok) {
     if (from_line) {
@@ -174,7 +213,7 @@ void ConsoleController::RunOperatorLine(const std::string& line, bool from_line)
     Message(line + ": " + ScreenTimes(r.message));
   } else {
     // As a headless run records it, so events.csv tells the same story.
-    session_->Log(control::EventKind::kError, "operator", line + ": " + r.message);
+    live_session().Log(control::EventKind::kError, "operator", line + ": " + r.message);
     if (from_line) {
       LineError(line, r.message);
     } else {
@@ -193,18 +232,22 @@ void ConsoleController::ConfirmAbort() {
   dialog_ = DialogKind::kConfirmAbort;
   dialog_model_ = {};
   dialog_model_.title = "Abort the procedure?";
-  dialog_model_.text = "Abort " + engine_->View().name +
+  dialog_model_.text = "Abort " + core_->engine()->View().name +
                        "? It stops where it is; its commands already in the queue stay (cancel ID removes one).";
   dialog_model_.footer = "[y] abort   [n] keep it running";
   dialog_model_.style = Style::kAlarm;
 }
 
 void ConsoleController::RequestQuit() {
+  if (own_ == nullptr) {  // a station detaches; the session goes on
+    quit_ = true;
+    return;
+  }
   if (procedure_active()) {
     dialog_ = DialogKind::kConfirmQuit;
     dialog_model_ = {};
     dialog_model_.title = "Quit?";
-    dialog_model_.text = "The procedure " + engine_->View().name +
+    dialog_model_.text = "The procedure " + core_->engine()->View().name +
                          " is still running. Quit anyway? The run folder is written either way.";
     dialog_model_.footer = "[y] quit   [n] stay";
     return;
@@ -213,8 +256,13 @@ void ConsoleController::RequestQuit() {
 }
 
 void ConsoleController::CheckPrompt() {
-  if (engine_ == nullptr || dialog_ != DialogKind::kNone) return;
-  const scripting::ProcedureView v = engine_->View();
+  if (core_->engine() == nullptr || !Allows(who_.role, Request::kOperate)) return;  // an observer answers nothing
+  const scripting::ProcedureView v = core_->engine()->View();
+  if (dialog_ == DialogKind::kPrompt && (!v.prompt.active || v.prompt.key + "\n" + v.prompt.text != prompt_seen_)) {
+    dialog_ = DialogKind::kNone;  // answered at another station
+    dirty_ = true;
+  }
+  if (dialog_ != DialogKind::kNone) return;
   if (!v.prompt.active) {
     prompt_seen_.clear();
     return;
@@ -237,7 +285,7 @@ void ConsoleController::CheckPrompt() {
 }
 
 void ConsoleController::AnswerPrompt(const std::string& answer) {
-  const scripting::ProcedureView v = engine_->View();
+  const scripting::ProcedureView v = core_->engine()->View();
   // Through the operator language like every other input: `answer KEY VALUE` is recorded in
   // operator.txt at this simulated time, so the headless replay answers the prompt then.
   RunOperatorLine(control::AnswerLine(v.prompt.key, answer), false);
@@ -328,12 +376,12 @@ void ConsoleController::ShowRecord() {
   switch (p) {
     case Panel::kSchedule:
       if (i >= 0 && i < static_cast<int>(last_vm_.schedule.size())) {
-        text = CommandRecordText(*session_, last_vm_.schedule[static_cast<size_t>(i)].id);
+        text = CommandRecordText(live_session(), last_vm_.schedule[static_cast<size_t>(i)].id);
       }
       break;
     case Panel::kHistory:
       if (i >= 0 && i < static_cast<int>(last_vm_.history.size())) {
-        text = CommandRecordText(*session_, last_vm_.history[static_cast<size_t>(i)].id);
+        text = CommandRecordText(live_session(), last_vm_.history[static_cast<size_t>(i)].id);
       }
       break;
     case Panel::kLog:
@@ -364,7 +412,7 @@ void ConsoleController::StartSearch(const std::string& pattern) {
   const int visible = std::max(1, metrics_.visible[i]);
   long from = 0;
   if (search_.panel == Panel::kLog) {
-    from = static_cast<long>(LogReach(*session_)) - 1 - ui_.scroll[i];
+    from = static_cast<long>(LogReach(live_session())) - 1 - ui_.scroll[i];
   } else {
     from = ui_.scroll[i];
   }
@@ -384,7 +432,7 @@ void ConsoleController::StepSearch(int direction, long from) {
   long found = -1, current = -1;
   if (search_.panel == Panel::kLog) {
     // Oldest first: older is a smaller index.
-    const std::vector<LogRow> rows = BuildLogRows(*session_, LogReach(*session_));
+    const std::vector<LogRow> rows = BuildLogRows(live_session(), LogReach(live_session()));
     texts.reserve(rows.size());
     for (size_t k = 0; k < rows.size(); ++k) {
       texts.push_back(SearchText(rows[k]));
@@ -399,7 +447,7 @@ void ConsoleController::StepSearch(int direction, long from) {
     }
   } else {
     // Newest first: older is a larger index.
-    const std::vector<HistoryRow> rows = BuildHistoryRows(*session_, session_->queue().retained().size() + static_cast<size_t>(session_->queue().first_retained_id()));
+    const std::vector<HistoryRow> rows = BuildHistoryRows(live_session(), live_session().queue().retained().size() + static_cast<size_t>(live_session().queue().first_retained_id()));
     texts.reserve(rows.size());
     for (size_t k = 0; k < rows.size(); ++k) {
       texts.push_back(SearchText(rows[k]));

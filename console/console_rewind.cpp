@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "console/console_controller.hpp"
+#include "console/console_session.hpp"
 #include "control/instructor_language.hpp"
 #include "control/journal.hpp"
 #include "control/operator_language.hpp"
@@ -18,7 +19,7 @@
 
 namespace tiltops::console {
 
-void ConsoleController::ReplayEngineOptions(const scripting::BranchPoint& branch, scripting::EngineOptions& eo) {
+void ConsoleSession::ReplayEngineOptions(const scripting::BranchPoint& branch, scripting::EngineOptions& eo) {
   // A console parent's prompts waited for the operator; a headless parent's took their answer
   // from its operator file's `answer` lines (waiting for them) or the default at once.
   eo.interactive = branch.parent.mode == "console";
@@ -27,7 +28,7 @@ void ConsoleController::ReplayEngineOptions(const scripting::BranchPoint& branch
   }
 }
 
-void ConsoleController::AdvanceSessionTo(double t) {
+void ConsoleSession::AdvanceSessionTo(double t) {
   // A halt (a procedure's request) pauses a console frame; the replay goes on as the
   // operator's Space did. A failed integration ends the replay: the branch cannot be made.
   while (session_->time() < t) {
@@ -39,12 +40,9 @@ void ConsoleController::AdvanceSessionTo(double t) {
   }
 }
 
-void ConsoleController::ReplayBranch(const scripting::BranchPoint& branch) {
+void ConsoleSession::ReplayBranch(const scripting::BranchPoint& branch) {
   const Clock::time_point wall0 = Clock::now();
   int rejected = 0, instructor_lines = 0;
-  // Started with --from: the parent's lines become the : line's history (Up, Ctrl-R); a
-  // rewind inside a session has them already.
-  const bool fill_history = line_.history().empty();
   for (const control::TimedOperatorLine& l : branch.replay) {
     AdvanceSessionTo(l.t_s);
     if (l.instructor) {  // a live fault or its clearing: the instructor's record only
@@ -57,7 +55,7 @@ void ConsoleController::ReplayBranch(const scripting::BranchPoint& branch) {
       session_->Log(control::EventKind::kError, "operator", l.line + ": " + r.message);
       ++rejected;
     }
-    if (fill_history) line_.AddHistory(l.line);
+    replayed_lines_.push_back(l.line);  // the : line's history (Up, Ctrl-R) at every terminal
   }
   AdvanceSessionTo(branch.t_s);
   if (engine_ != nullptr) engine_->set_interactive(true);
@@ -69,23 +67,25 @@ void ConsoleController::ReplayBranch(const scripting::BranchPoint& branch) {
     diverged = scripting::CheckReplay(branch, j->path());
     if (!diverged.empty()) session_->Log(control::EventKind::kError, "console", diverged);
   }
-  // The replay's alarms are history, not news: the status line starts clean.
-  events_seen_ = session_->events().size();
-  ui_.mode = RunMode::kPaused;
-  ui_.run_to_s = kNoValue;
+  // The replay's alarms are history, not news: each terminal's status line starts clean.
+  clock_.mode = RunMode::kPaused;
+  clock_.run_to_s = kNoValue;
+  clock_.paused_by = "the rewind";
   last_advance_ = next_frame_ = Clock::now();
   if (!diverged.empty()) {
-    Message(diverged, true);
+    Notify(diverged, true);
     return;
   }
-  Message(fmt::format("rewound to {} of {} ({} input(s) replayed{}{}, {:.2f} s): new run {}; paused, Space runs",
-                      branch.label, branch.parent.dir, branch.replay.size() - static_cast<size_t>(instructor_lines),
-                      rejected > 0 ? fmt::format(", {} refused as before", rejected) : std::string(),
-                      instructor_lines > 0 && ui_.instructor
-                          ? fmt::format(", {} instructor line(s)", instructor_lines)
-                          : std::string(),
-                      wall_s,
-                      options_.out_dir.empty() ? std::string("(no folder)") : options_.out_dir));
+  // The instructor's lines are counted on the instructor's screen only.
+  const auto text = [&](bool instructor) {
+    return fmt::format("rewound to {} of {} ({} input(s) replayed{}{}, {:.2f} s): new run {}; paused, Space runs",
+                       branch.label, branch.parent.dir, branch.replay.size() - static_cast<size_t>(instructor_lines),
+                       rejected > 0 ? fmt::format(", {} refused as before", rejected) : std::string(),
+                       instructor_lines > 0 && instructor ? fmt::format(", {} instructor line(s)", instructor_lines)
+                                                          : std::string(),
+                       wall_s, options_.out_dir.empty() ? std::string("(no folder)") : options_.out_dir);
+  };
+  Notify(text(false), false, text(true));
 }
 
 void ConsoleController::ResetView() {
@@ -111,26 +111,38 @@ void ConsoleController::ResetView() {
   last_vm_ = {};
   history_cache_.clear();
   history_key_ = {SIZE_MAX, 0};
-  finished_ = false;
+  schedule_top_ids_.clear();
+  // The replay's alarms are history, not news: the status line starts clean.
+  events_seen_ = live_session().events().size();
+  generation_ = core_->generation();
+  // Started with --from: the parent's lines become the : line's history (Up, Ctrl-R); a
+  // rewind inside a session has them already.
+  if (line_.history().empty()) {
+    for (const std::string& l : core_->replayed_lines()) line_.AddHistory(l);
+  }
 }
 
 void ConsoleController::Rewind(const std::string& line, const std::string& at) {
-  if (options_.out_dir.empty() || session_->journal() == nullptr) {
-    LineError(line, "rewind needs the session's journal: start the console with a run folder (--out DIR)");
-    return;
-  }
-  // Everything up to now into session.db, then the branch point is planned on it: a bad time
-  // or an unknown mark leaves this session as it was.
-  session_->journal()->Flush(*session_);
-  scripting::BranchPoint branch;
+  if (!Permit(Request::kClock, line)) return;
   try {
-    branch = scripting::PlanBranch(options_.out_dir, at, "rewind");
+    core_->Rewind(at);
   } catch (const std::invalid_argument& e) {
     LineError(line, e.what());
     return;
   }
   line_.AddHistory(line);
   line_.Close();
+  SyncSession();
+}
+
+void ConsoleSession::Rewind(const std::string& at) {
+  if (options_.out_dir.empty() || session_->journal() == nullptr) {
+    throw std::invalid_argument("rewind needs the session's journal: start the console with a run folder (--out DIR)");
+  }
+  // Everything up to now into session.db, then the branch point is planned on it: a bad time
+  // or an unknown mark leaves this session as it was.
+  session_->journal()->Flush(*session_);
+  scripting::BranchPoint branch = scripting::PlanBranch(options_.out_dir, at, "rewind");
   const std::string branch_dir = scripting::NextBranchDir(options_.out_dir);
   session_->Log(control::EventKind::kInfo, "console",
                 fmt::format("rewound to {} ({}): the session goes on in {}", util::FormatClock(branch.t_s),
@@ -141,7 +153,7 @@ void ConsoleController::Rewind(const std::string& line, const std::string& at) {
   session_.reset();
   options_.out_dir = branch_dir;
   options_.branch = std::make_shared<const scripting::BranchPoint>(std::move(branch));
-  ResetView();
+  finished_ = false;
   StartSession();
 }
 

@@ -9,7 +9,10 @@ namespace tiltops::console {
 std::string RunStateText(const HeaderModel& h, const Glyphs& g) {
   std::string s;
   switch (h.mode) {
-    case RunMode::kPaused: s = std::string(g.pause) + " PAUSED (warp " + FormatWarp(h.warp) + ")"; break;
+    case RunMode::kPaused:
+      s = std::string(g.pause) + " PAUSED (warp " + FormatWarp(h.warp) + ")";
+      if (!h.paused_by.empty()) s += " by " + h.paused_by;  // issue 29: which station paused it
+      break;
     case RunMode::kRunning: s = std::string(g.run) + " RUN " + FormatWarp(h.warp); break;
     case RunMode::kToNextCommand: s = std::string(g.next) + " TO NEXT CMD " + FormatClock(h.run_to_s); break;
   }

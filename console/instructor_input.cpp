@@ -6,7 +6,8 @@
 namespace tiltops::console {
 
 void ConsoleController::RunInstructorLine(const std::string& line, bool from_line) {
-  const control::OperatorResult r = control::ExecuteInstructorLine(*session_, line);
+  const control::Session::InputOrigin origin(live_session(), {who_.station, who_.user, std::string(RoleName(who_.role))});
+  const control::OperatorResult r = control::ExecuteInstructorLine(live_session(), line);
   if (r.ok) {
     if (from_line) {
       line_.AddHistory(line);

@@ -71,6 +71,7 @@ void BuildHeader(const control::Session& s, const scripting::ProcedureView* proc
   h.effective_warp = ui.effective_warp;
   h.lagging = ui.lagging;
   h.run_to_s = ui.run_to_s;
+  h.paused_by = ui.paused_by;
   if (proc != nullptr && proc->state != scripting::ProcedureState::kNone) {
     h.procedure = proc->name;
     h.procedure_state = ProcedureStateName(proc->state);

@@ -47,6 +47,7 @@ struct UiState {
   double effective_warp = 60.0;   // achieved (lower when the machine cannot keep up)
   bool lagging = false;
   double run_to_s = kNoValue;     // kToNextCommand: where it stops
+  std::string paused_by;          // issue 29: who paused the clock ("alice (instructor)"), "" unknown
   Panel focus = Panel::kSchedule;
   Panel lower_tab = Panel::kLog;  // the narrow layout's second lower panel
   std::array<int, kPanelCount> scroll{};  // rows scrolled (log: back from the newest)
@@ -71,6 +72,7 @@ struct HeaderModel {
   double warp = 0.0, effective_warp = 0.0;
   bool lagging = false;
   double run_to_s = kNoValue;
+  std::string paused_by;          // issue 29
   std::string procedure;          // name, empty when none
   std::string procedure_state;    // "running", "waiting", "paused", ...
   std::string procedure_step;

@@ -30,7 +30,8 @@ constexpr Channel kJournalChannels[] = {
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE run(key TEXT PRIMARY KEY, value TEXT);
-CREATE TABLE inputs(seq INTEGER PRIMARY KEY, t_s REAL NOT NULL, line TEXT NOT NULL);
+CREATE TABLE inputs(seq INTEGER PRIMARY KEY, t_s REAL NOT NULL, line TEXT NOT NULL,
+                    station TEXT, user TEXT, role TEXT);
 CREATE TABLE events(seq INTEGER PRIMARY KEY, t_s REAL NOT NULL, kind TEXT NOT NULL,
                     source TEXT NOT NULL, text TEXT NOT NULL, command_id INTEGER);
 CREATE TABLE commands(id INTEGER PRIMARY KEY, kind TEXT, source TEXT, origin TEXT,
@@ -52,7 +53,7 @@ CREATE TABLE faults(id INTEGER PRIMARY KEY, kind TEXT NOT NULL, text TEXT NOT NU
 CREATE TABLE fault_events(seq INTEGER PRIMARY KEY, t_s REAL NOT NULL, fault_id INTEGER,
                           text TEXT NOT NULL);
 CREATE TABLE instructor_inputs(seq INTEGER PRIMARY KEY, t_s REAL NOT NULL, line TEXT NOT NULL,
-                               after_input INTEGER NOT NULL);
+                               after_input INTEGER NOT NULL, station TEXT, user TEXT, role TEXT);
 CREATE INDEX events_by_command ON events(command_id) WHERE command_id > 0;
 CREATE VIEW transitions AS
   SELECT seq, t_s, command_id, text FROM events WHERE kind = 'command' AND command_id > 0;
@@ -139,7 +140,7 @@ Journal::Journal(const std::string& path, const JournalRunInfo& info, bool threa
     Exec("PRAGMA synchronous = NORMAL");
     insert_event_ = Prepare(
         "INSERT INTO events(seq, t_s, kind, source, text, command_id) VALUES(?, ?, ?, ?, ?, ?)");
-    insert_input_ = Prepare("INSERT INTO inputs(seq, t_s, line) VALUES(?, ?, ?)");
+    insert_input_ = Prepare("INSERT INTO inputs(seq, t_s, line, station, user, role) VALUES(?, ?, ?, ?, ?, ?)");
     upsert_command_ = Prepare(
         "INSERT OR REPLACE INTO commands(id, kind, source, origin, t_tag, state, t_created, "
         "t_armed, t_sent, t_executed, t_closed, planned, final_value, args, why, reason, "
@@ -301,6 +302,8 @@ void Journal::Submit(const Session& session, bool last) {
       s.Int(1, static_cast<std::int64_t>(inputs_done_ + 1));
       s.Double(2, inputs[inputs_done_].first);
       s.Text(3, inputs[inputs_done_].second);
+      const Session::Origin& o = session.operator_input_origins()[inputs_done_];
+      OriginColumns(s, 4, o.station, o.user, o.role);
     }
     const auto& checks = session.checks();
     for (; checks_done_ < checks.size(); ++checks_done_) {

@@ -45,7 +45,8 @@ class Session;
 
 // 2: commands.verification, t_verified, verification_reason (issue 11).
 // 3: instructor_inputs, the instructor's lines, so that a rewind replays live faults.
-inline constexpr int kJournalSchemaVersion = 3;
+// 4: inputs and instructor_inputs: station, user, role (issue 29: who typed it).
+inline constexpr int kJournalSchemaVersion = 4;
 
 struct RunInputs {
   std::vector<std::pair<std::string, std::string>> answers;
@@ -170,6 +171,9 @@ class Journal {
   static void CommandRow(const Command& c, Row& row);  // the upsert's parameters
   static void BindRow(const Row& row, sqlite3_stmt* stmt);
   void WriteFaults(const Session& session);  // journal_faults.cpp (issue 11)
+  // Issue 29: who typed an input, from `index` on (journal_faults.cpp); NULLs without a user.
+  static void OriginColumns(Row& row, int index, const std::string& station, const std::string& user,
+                            const std::string& role);
 
   std::string path_;
   sqlite3* db_ = nullptr;

@@ -11,10 +11,21 @@
 
 namespace tiltops::control {
 
+// Issue 29: the station, user and role that typed an input; NULL at a lone console or headless.
+void Journal::OriginColumns(Row& row, int index, const std::string& station, const std::string& user,
+                            const std::string& role) {
+  for (const std::string* p : {&station, &user, &role}) {
+    if (user.empty()) row.Null(index);
+    else row.Text(index, *p);
+    ++index;
+  }
+}
+
 void Journal::WriteFaults(const Session& session) {
   const auto& lines = session.instructor_inputs();
   if (instructor_inputs_done_ < lines.size() && insert_instructor_input_ == nullptr) {
-    insert_instructor_input_ = Prepare("INSERT INTO instructor_inputs(seq, t_s, line, after_input) VALUES(?, ?, ?, ?)");
+    insert_instructor_input_ = Prepare("INSERT INTO instructor_inputs(seq, t_s, line, after_input, station, user, role) "
+                                       "VALUES(?, ?, ?, ?, ?, ?, ?)");
   }
   for (; instructor_inputs_done_ < lines.size(); ++instructor_inputs_done_) {
     const Session::InstructorInput& in = lines[instructor_inputs_done_];
@@ -23,6 +34,7 @@ void Journal::WriteFaults(const Session& session) {
     s.Double(2, in.t_s);
     s.Text(3, std::string(in.line));
     s.Int(4, static_cast<std::int64_t>(in.after_inputs));
+    OriginColumns(s, 5, in.origin.station, in.origin.user, in.origin.role);
   }
   const auto& events = session.fault_events();
   if (fault_events_done_ == events.size()) return;

@@ -129,6 +129,7 @@ void Session::ObserveEvents(std::function<void(const Event&)> observer) {
 
 void Session::RecordOperatorInput(const std::string& line) {
   operator_inputs_.emplace_back(t_, line);
+  operator_input_origins_.push_back(origin_);
   Log(EventKind::kOperator, "operator", line);
   if (recorder_) recorder_->WriteOperatorInput(t_, line);
 }

@@ -14,6 +14,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "control/alarms.hpp"
@@ -191,8 +192,25 @@ class Session {
   // (a test watching a long run for an event that has left memory by its end).
   void ObserveEvents(std::function<void(const Event&)> observer);
   void Log(EventKind kind, const std::string& source, const std::string& text, int command_id = 0);
+  // Issue 29: who typed an input (a station's number, its Unix user, its role; all empty at a
+  // lone console or headless), recorded beside it while an InputOrigin is alive.
+  struct Origin {
+    std::string station, user, role;
+  };
+  class InputOrigin {
+   public:
+    InputOrigin(Session& s, Origin o) : s_(s), saved_(std::exchange(s.origin_, std::move(o))) {}
+    ~InputOrigin() { s_.origin_ = std::move(saved_); }
+    InputOrigin(const InputOrigin&) = delete;
+    InputOrigin& operator=(const InputOrigin&) = delete;
+
+   private:
+    Session& s_;
+    Origin saved_;
+  };
   // An operator's input line, as typed, at the current time (replayable).
   void RecordOperatorInput(const std::string& line);
+  const std::vector<Origin>& operator_input_origins() const { return operator_input_origins_; }
   const std::vector<std::pair<double, std::string>>& operator_inputs() const { return operator_inputs_; }
   // An instructor's line that changed the truth (`fault ...`, `fault clear N`), at the current
   // time and after the operator inputs recorded so far: replayed by a rewind in that order.
@@ -200,9 +218,10 @@ class Session {
     double t_s = 0.0;
     std::string line;
     std::size_t after_inputs = 0;  // operator_inputs().size() when it was entered
+    Origin origin;
   };
   void RecordInstructorInput(const std::string& line) {
-    instructor_inputs_.push_back({t_, line, operator_inputs_.size()});
+    instructor_inputs_.push_back({t_, line, operator_inputs_.size(), origin_});
   }
   const std::vector<InstructorInput>& instructor_inputs() const { return instructor_inputs_; }
   void RecordCheck(const std::string& procedure, bool passed, const std::string& text, bool fatal);
@@ -326,6 +345,8 @@ class Session {
   std::vector<CheckRecord> checks_;
   std::vector<std::pair<double, std::string>> operator_inputs_;
   std::vector<InstructorInput> instructor_inputs_;
+  std::vector<Origin> operator_input_origins_;  // one per operator_inputs_
+  Origin origin_;
   std::unique_ptr<Recorder> recorder_;
   std::unique_ptr<Journal> journal_;
   ProcedureHost* host_ = nullptr;

@@ -6,7 +6,7 @@ include(GoogleTest)
 set(TILTOPS_TEST_EXCLUDE "" CACHE STRING "Regex of test files not to build")
 
 # One test executable per module; tests/<module>/ mirrors <module>/.
-foreach(module util sim control scripting plot console)
+foreach(module util sim control scripting plot console station)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
   if(TILTOPS_TEST_EXCLUDE)
     list(FILTER sources EXCLUDE REGEX "${TILTOPS_TEST_EXCLUDE}")

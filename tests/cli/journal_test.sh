@@ -25,7 +25,7 @@ log=$("$bin" journal r1 2>&1)
 grep -q "note start of shift" <<<"$log" && grep -q "^00:30:00 *operator" <<<"$log" \
   && ok "journal prints operator inputs with time and who" || bad "journal log" "$(head -5 <<<"$log")"
 [ "$(q r1 "SELECT count(*) FROM inputs")" = 3 ] && ok "three inputs journaled" || bad "inputs"
-[ "$(q r1 "PRAGMA user_version")" = 3 ] && ok "schema version 3" || bad "schema version"
+[ "$(q r1 "PRAGMA user_version")" = 4 ] && ok "schema version 4" || bad "schema version"
 n_csv=$(($(wc -l < r1/commands.csv) - 1))
 [ "$(q r1 "SELECT count(*) FROM commands")" = "$n_csv" ] && ok "every command of commands.csv" \
   || bad "commands" "journal $(q r1 "SELECT count(*) FROM commands"), csv $n_csv"

@@ -1,0 +1,72 @@
+#include "station/canvas_codec.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "station/protocol.hpp"
+
+namespace tiltops::station {
+namespace {
+
+bool SameRow(const console::Canvas& a, const console::Canvas& b, int y) {
+  for (int x = 0; x < a.width(); ++x) {
+    if (!(a.at(x, y) == b.at(x, y))) return false;
+  }
+  return true;
+}
+
+nlohmann::json RowRuns(const console::Canvas& c, int y) {
+  nlohmann::json runs = nlohmann::json::array();
+  int x = 0;
+  while (x < c.width()) {
+    const console::Style style = c.at(x, y).style;
+    std::string text;
+    for (; x < c.width() && c.at(x, y).style == style; ++x) console::AppendUtf8(text, c.at(x, y).ch);
+    runs.push_back(nlohmann::json::array({static_cast<int>(style), std::move(text)}));
+  }
+  return runs;
+}
+
+}  // namespace
+
+nlohmann::json EncodeFrame(const console::Canvas& now, const console::Canvas* before) {
+  const bool full = before == nullptr || before->width() != now.width() || before->height() != now.height();
+  nlohmann::json rows = nlohmann::json::array();
+  for (int y = 0; y < now.height(); ++y) {
+    if (full || !SameRow(now, *before, y)) rows.push_back(nlohmann::json::array({y, RowRuns(now, y)}));
+  }
+  return {{"type", "frame"}, {"width", now.width()}, {"height", now.height()}, {"full", full}, {"rows", std::move(rows)}};
+}
+
+void ApplyFrame(const nlohmann::json& frame, console::Canvas& canvas) {
+  const int w = IntField(frame, "width", 1, kMaxScreenWidth), h = IntField(frame, "height", 1, kMaxScreenHeight);
+  const auto full = frame.find("full");
+  const auto rows = frame.find("rows");
+  if (full == frame.end() || !full->is_boolean()) throw std::invalid_argument("station frame: \"full\" must be true or false");
+  if (rows == frame.end() || !rows->is_array()) throw std::invalid_argument("station frame: \"rows\" must be an array");
+  if (*full || canvas.width() != w || canvas.height() != h) canvas = console::Canvas(w, h);
+  for (const nlohmann::json& row : *rows) {
+    if (!row.is_array() || row.size() != 2 || !row[0].is_number_integer() || !row[1].is_array()) {
+      throw std::invalid_argument("station frame: a row must be [y, [[style, text], ...]]");
+    }
+    const auto y = row[0].get<long long>();
+    if (y < 0 || y >= h) throw std::invalid_argument(fmt::format("station frame: row {} is outside 0..{}", y, h - 1));
+    canvas.Fill({0, static_cast<int>(y), w, 1});
+    int x = 0;
+    for (const nlohmann::json& run : row[1]) {
+      if (!run.is_array() || run.size() != 2 || !run[0].is_number_integer() || !run[1].is_string()) {
+        throw std::invalid_argument("station frame: a run must be [style, text]");
+      }
+      const auto style = run[0].get<long long>();
+      if (style < 0 || style >= static_cast<long long>(console::Style::kCount)) {
+        throw std::invalid_argument(fmt::format("station frame: style {} is not one of 0..{}", style,
+                                                static_cast<int>(console::Style::kCount) - 1));
+      }
+      x += canvas.Put(x, static_cast<int>(y), run[1].get_ref<const std::string&>(), static_cast<console::Style>(style));
+    }
+  }
+}
+
+}  // namespace tiltops::station

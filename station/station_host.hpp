@@ -1,0 +1,75 @@
+// The host's side of the stations (issue 29): a Unix-domain socket in the run folder
+// (station.sock, mode 0660: the owner and its group only) and one ConsoleController per
+// attached station over the one ConsoleSession, with the role the host's AccessPolicy grants
+// the peer. Everything is non-blocking and polled (the simulation never waits for a
+// station): a station's keys go through its controller like the console's own; its screen is
+// rendered on the host at its size and sent as the rows that changed (canvas_codec.hpp),
+// only when the previous frame has left (a station that does not read skips frames, never
+// fills the host's memory). Garbage, an oversized length, a station that hangs up or is
+// killed: that station is closed, and only it.
+#pragma once
+
+#include <poll.h>
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "console/canvas.hpp"
+#include "console/console_controller.hpp"
+#include "station/access.hpp"
+#include "station/protocol.hpp"
+
+namespace tiltops::station {
+
+// The socket's path: RUN_DIR/station.sock.
+std::string SocketPathFor(const std::string& run_dir);
+
+class StationHost {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  // Listens on socket_path (a stale socket there is replaced; anything else is an error).
+  // Throws std::invalid_argument for a path too long for a Unix socket, std::runtime_error
+  // when the socket cannot be made.
+  StationHost(console::ConsoleSession& session, std::string socket_path, AccessPolicy policy);
+  // Stations are told the session ended; the socket is removed.
+  ~StationHost();
+  StationHost(const StationHost&) = delete;
+  StationHost& operator=(const StationHost&) = delete;
+
+  // Waits up to timeout_ms for a station's input (or `extra_fd` readable, -1 none), accepts,
+  // reads and writes what is ready, then lets every station's console follow the session and
+  // sends each changed screen. Returns true when extra_fd is readable.
+  bool Poll(int timeout_ms, int extra_fd = -1);
+  // Every station's console follows the session and gets its new screen (after a frame).
+  void Refresh(Clock::time_point now);
+  // Says goodbye to every station (the session is over) and closes them.
+  void CloseAll(const std::string& why);
+
+  size_t stations() const;  // attached (past the hello)
+  const std::string& socket_path() const { return path_; }
+
+  struct Station;  // station_host.cpp
+
+ private:
+  void Accept();
+  void Read(Station& s);
+  void Write(Station& s);
+  void Handle(Station& s, const nlohmann::json& m);
+  void Hello(Station& s, const nlohmann::json& m);
+  void Send(Station& s, const nlohmann::json& m);
+  void Close(Station& s, const std::string& why, bool tell);
+  void Frame(Station& s, Clock::time_point now);
+
+  console::ConsoleSession& session_;
+  std::string path_;
+  AccessPolicy policy_;
+  int listen_fd_ = -1;
+  int next_id_ = 1;
+  std::vector<std::unique_ptr<Station>> stations_;
+};
+
+}  // namespace tiltops::station
