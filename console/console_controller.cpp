@@ -61,6 +61,7 @@ void ConsoleController::SyncSession() {
     Message(who_.role == Role::kInstructor ? n.instructor_text : n.text, n.error);
   }
   const ClockState& c = core_->clock();
+  if (ui_.mode != c.mode || ui_.warp != c.warp || ui_.paused_by != c.paused_by) dirty_ = true;  // another station's
   ui_.mode = c.mode;
   ui_.warp = c.warp;
   ui_.effective_warp = c.effective_warp;

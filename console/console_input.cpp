@@ -197,7 +197,12 @@ void ConsoleController::SubmitLine(const std::string& line, bool from_line) {
 }
 
 void ConsoleController::RunOperatorLine(const std::string& line, bool from_line) {
-  if (ui_.instructor && control::IsInstructorLine(line)) return RunInstructorLine(line, from_line);  // issue 11
+  // Issue 29: the one gate every line that reaches the session passes (keys, the : line,
+  // answers, confirmations).
+  const Request request = RequestOf(line);
+  if (!Permit(request, line)) return;
+  if (request == Request::kInstruct) return RunInstructorLine(line, from_line);  // issue 11
+  const control::Session::InputOrigin origin(live_session(), {who_.station, who_.user, std::string(RoleName(who_.role))});
   const size_t inputs = live_session().operator_inputs().size();
   const control::OperatorResult r = control::ExecuteOperatorLine(live_session(), line, core_->engine());
   // Issue 28: every input the operator typed is in operator.txt and the journal's inputs; one

@@ -27,7 +27,7 @@ int Rank(console::Role r) {
   return 0;
 }
 
-std::optional<std::string> UserName(uid_t uid) {
+std::optional<std::string> FindUserName(uid_t uid) {
   std::vector<char> buf(16384);
   passwd pw{};
   passwd* out = nullptr;
@@ -36,6 +36,8 @@ std::optional<std::string> UserName(uid_t uid) {
 }
 
 }  // namespace
+
+std::string UserName(uid_t uid) { return FindUserName(uid).value_or(fmt::format("uid {}", uid)); }
 
 Peer PeerOf(int fd) {
   ucred cred{};
@@ -47,7 +49,7 @@ Peer PeerOf(int fd) {
   p.pid = cred.pid;
   p.uid = cred.uid;
   p.gid = cred.gid;
-  p.user = UserName(cred.uid).value_or(fmt::format("uid {}", cred.uid));
+  p.user = UserName(cred.uid);
   return p;
 }
 
@@ -95,7 +97,7 @@ bool AccessPolicy::Matches(const Names& names, const Peer& peer) {
   // The peer's primary group (from the kernel) and the user's supplementary groups.
   std::vector<gid_t> groups(64);
   int n = static_cast<int>(groups.size());
-  const std::optional<std::string> user = UserName(peer.uid);
+  const std::optional<std::string> user = FindUserName(peer.uid);
   if (!user || getgrouplist(user->c_str(), peer.gid, groups.data(), &n) < 0) {
     groups.resize(static_cast<size_t>(std::max(n, 1)));
     n = static_cast<int>(groups.size());

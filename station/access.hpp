@@ -26,6 +26,8 @@ struct Peer {
 // The peer of a connected Unix-domain socket. Throws std::runtime_error when the kernel
 // does not say.
 Peer PeerOf(int fd);
+// The name of a user ("uid N" when it has none).
+std::string UserName(uid_t uid);
 
 class AccessPolicy {
  public:
