@@ -6,5 +6,7 @@ add_library(tiltops::console ALIAS tiltops_console)
 target_link_libraries(tiltops_console PUBLIC tiltops::scripting tiltops::plot PkgConfig::NCURSESW PRIVATE tiltops_warnings)
 
 add_executable(tiltops main.cpp)
-target_link_libraries(tiltops PRIVATE tiltops::console tiltops_warnings)
+# Until cli/ is its own room above station/ (issue 29), the dispatcher in console/ names
+# station/'s commands: station follows console on the link line.
+target_link_libraries(tiltops PRIVATE tiltops::console tiltops::station tiltops_warnings)
 set_target_properties(tiltops PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

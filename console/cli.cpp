@@ -19,6 +19,7 @@
 #include "console/run_command.hpp"
 #include "console/test_command.hpp"
 #include "scripting/signal_guard.hpp"
+#include "station/station_commands.hpp"
 #include "tiltops_version.hpp"
 #include "util/echo_value.hpp"
 
@@ -44,6 +45,8 @@ constexpr Subcommand kSubcommands[] = {
     {"journal", RunJournalCommand, "a run's session journal (session.db) as an operator's log, or an SQL query"},
     {"campaign", RunCampaignCommand, "sweeps and Monte Carlo of runs, locally or on Slurm; status, report"},
     {"campaign-run", RunCampaignCommand, "one run of a campaign (what a Slurm array task executes)"},
+    {"serve", station::RunServeCommand, "host a session for stations on other terminals (instructor, operators, observers)"},
+    {"attach", station::RunAttachCommand, "attach this terminal to a served session as a station: --role ROLE"},
 };
 
 std::string Usage() {

@@ -17,17 +17,40 @@
 
 namespace tiltops::console {
 
+void AddSessionOptions(CLI::App& app, SessionOptionValues& v) {
+  app.add_option("--scenario", v.scenario, "a scenario file, or a name in procedures/scenarios/ (default koreasat_i2)")->type_name("FILE|NAME");
+  app.add_option("--procedure", v.procedure, "the procedure to load (default procedures/daily_plan.lua)")->type_name("FILE");
+  app.add_flag("--no-procedure", v.no_procedure, "no procedure: the ground loop alone");
+  app.add_option("--warp", v.warp, "simulated seconds per wall-clock second, 1 to 100000 (default 60)")->type_name("N");
+  app.add_option("--out", v.out, "the session's run folder (default runs/console-<unix time>)")->type_name("DIR");
+}
+
+ConsoleOptions MakeSessionOptions(const CLI::App& app, const SessionOptionValues& v) {
+  const std::string command = app.get_name().substr(std::string_view("tiltops ").size());  // "console", "serve"
+  ConsoleOptions o;
+  o.scenario_path = scripting::ResolveScenarioPath(app.count("--scenario") ? v.scenario : scripting::DefaultScenarioPath());
+  o.no_procedure = v.no_procedure;
+  if (o.no_procedure && app.count("--procedure")) {
+    throw std::invalid_argument(command + ": --procedure and --no-procedure exclude each other");
+  }
+  if (!o.no_procedure) {
+    o.procedure_path = app.count("--procedure") ? v.procedure : scripting::ProceduresDir() + "/daily_plan.lua";
+    util::CheckInputFile(o.procedure_path, "procedure");  // issue 26: missing, a FIFO, a folder, a device
+  }
+  if (app.count("--warp")) {
+    o.warp = util::ParseNumber(v.warp, {"--warp", "", 1.0, 100000.0, command});
+  }
+  o.out_dir = v.out.empty() ? "runs/console-" + std::to_string(static_cast<long>(std::time(nullptr))) : v.out;
+  return o;
+}
+
 int RunConsoleCommand(int argc, char** argv) {
   CLI::App app("The operator console (ncurses): KOREASAT at i = 2 deg with the daily plan loaded unless told\n"
                "otherwise. `tiltops` with options and no command is the same. Press ? inside for the keys.",
                "tiltops console");
-  std::string scenario, procedure, warp_text, out;
-  bool no_procedure = false, instructor = false;
-  app.add_option("--scenario", scenario, "a scenario file, or a name in procedures/scenarios/ (default koreasat_i2)")->type_name("FILE|NAME");
-  app.add_option("--procedure", procedure, "the procedure to load (default procedures/daily_plan.lua)")->type_name("FILE");
-  app.add_flag("--no-procedure", no_procedure, "no procedure: the ground loop alone");
-  app.add_option("--warp", warp_text, "simulated seconds per wall-clock second, 1 to 100000 (default 60)")->type_name("N");
-  app.add_option("--out", out, "the session's run folder (default runs/console-<unix time>)")->type_name("DIR");
+  SessionOptionValues values;
+  AddSessionOptions(app, values);
+  bool instructor = false;
   app.add_flag("--instructor", instructor, "instructor mode: the truth column may be shown");
   std::string from, at;  // issue 11
   app.add_option("--from", from, "rewind a run: replay DIR's journal up to --at, then fly on (new folder DIR-b1)")->type_name("DIR");
@@ -37,20 +60,7 @@ int RunConsoleCommand(int argc, char** argv) {
   if (help) return 0;
   if (!extra.empty()) throw std::invalid_argument("unknown command '" + extra[0] + "' (see tiltops --help)");
 
-  ConsoleOptions o;
-  o.scenario_path = scripting::ResolveScenarioPath(app.count("--scenario") ? scenario : scripting::DefaultScenarioPath());
-  o.no_procedure = no_procedure;
-  if (o.no_procedure && app.count("--procedure")) {
-    throw std::invalid_argument("console: --procedure and --no-procedure exclude each other");
-  }
-  if (!o.no_procedure) {
-    o.procedure_path = app.count("--procedure") ? procedure : scripting::ProceduresDir() + "/daily_plan.lua";
-    util::CheckInputFile(o.procedure_path, "procedure");  // issue 26: missing, a FIFO, a folder, a device
-  }
-  if (app.count("--warp")) {
-    o.warp = util::ParseNumber(warp_text, {"--warp", "", 1.0, 100000.0, "console"});
-  }
-  o.out_dir = out.empty() ? "runs/console-" + std::to_string(static_cast<long>(std::time(nullptr))) : out;
+  ConsoleOptions o = MakeSessionOptions(app, values);
   o.instructor = instructor;
   if (!from.empty() || !at.empty()) ApplyConsoleBranchOptions(app, from, at, o);  // issue 11
   scripting::CheckRunFolder(o.out_dir, o.scenario_path, o.procedure_path, "", "",

@@ -113,7 +113,9 @@ int RunAttach(const std::string& target, const std::string& role) {
   if (!console::ParseRole(role, asked)) {
     throw std::invalid_argument("attach: --role " + util::EchoValue(role) + ": expected instructor, operator or observer");
   }
-  console::Terminal::CheckAvailable();
+  if (::isatty(STDIN_FILENO) == 0 || ::isatty(STDOUT_FILENO) == 0) {
+    throw std::invalid_argument("attach: needs a terminal (from another machine: ssh -t HOST tiltops attach ...)");
+  }
   const std::string path = SocketPath(target);
   const Socket sock(Connect(path));
   int w = 0, h = 0;

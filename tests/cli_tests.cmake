@@ -42,3 +42,8 @@ set_tests_properties(hostile_numbers PROPERTIES LABELS cli TIMEOUT 600)
 # hostile Lua (finalizers, sub-frame waits, command floods) ends by itself (issue 26).
 add_test(NAME signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/signals_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
 set_tests_properties(signals PROPERTIES LABELS cli TIMEOUT 600)
+
+# Issue 29: stations. `tiltops serve` and three `tiltops attach` stations in tmux (skipped
+# without tmux); the second-user checks run as root only.
+add_test(NAME stations COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/stations_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(stations PROPERTIES LABELS "cli;station;e2e" TIMEOUT 120 RESOURCE_LOCK tmux)
