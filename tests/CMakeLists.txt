@@ -36,6 +36,10 @@ if(benchmark_FOUND)
   add_executable(tiltops_console_benchmarks benchmarks/console_benchmark.cpp)
   target_link_libraries(tiltops_console_benchmarks PRIVATE tiltops::console benchmark::benchmark tiltops_warnings)
   target_compile_definitions(tiltops_console_benchmarks PRIVATE TILTOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Issue 29: the host's frame with 0 and 8 stations: build/tests/tiltops_station_benchmarks.
+  add_executable(tiltops_station_benchmarks benchmarks/station_benchmark.cpp)
+  target_link_libraries(tiltops_station_benchmarks PRIVATE tiltops::station benchmark::benchmark tiltops_warnings)
+  target_compile_definitions(tiltops_station_benchmarks PRIVATE TILTOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # End-to-end tests of the executable (CLI, procedures, the console in tmux).
