@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <unistd.h>
+
 #include "console/console_controller.hpp"
 #include "console/terminal.hpp"
 #include "control/run_verdict.hpp"
@@ -33,8 +35,9 @@ void Draw(ConsoleController& console, Terminal& term) {
   term.Draw(canvas);
 }
 
-void Loop(ConsoleController& console, Terminal& term) {
+void Loop(ConsoleController& console, Terminal& term, LoopCompanion* companion) {
   Clock::time_point next_frame = Clock::now();
+  bool had_key = false;  // curses may hold more of what was typed than the descriptor shows
   while (!console.quit()) {
     if (scripting::SignalGuard::received() != 0) break;
     const Clock::time_point now = Clock::now();
@@ -44,7 +47,14 @@ void Loop(ConsoleController& console, Terminal& term) {
     } else if (console.dirty()) {
       wait_ms = 0;
     }
-    const int k = term.ReadKey(wait_ms);
+    int k = key::kNone;
+    if (companion != nullptr) {
+      companion->Wait(STDIN_FILENO, had_key ? 0 : wait_ms);
+      k = term.ReadKey(0);
+      had_key = k != key::kNone;
+    } else {
+      k = term.ReadKey(wait_ms);
+    }
     if (k != key::kNone) {
       const HandlerResult r = console.HandleKey(k);
       if ((r & kResize) != 0) term.Invalidate();
@@ -66,9 +76,14 @@ double ReplayDuration(double t) { return std::ceil(t * 1000.0 + 1.0) / 1000.0; }
 
 }  // namespace
 
-int RunConsole(const ConsoleOptions& options) {
+int RunConsole(const ConsoleOptions& options, const CompanionFactory& make_companion) {
   Terminal::CheckAvailable();  // before anything is created: no empty run folder without one
   ConsoleController console(options);
+  std::unique_ptr<LoopCompanion> companion;
+  if (make_companion) {
+    companion = make_companion(console.shared_session());
+    console.set_host(companion->host_user());
+  }
   scripting::SignalGuard signals;  // before curses, which then leaves SIGINT/SIGTERM alone
   const Clock::time_point start = Clock::now();
   int code = 0;
@@ -76,12 +91,13 @@ int RunConsole(const ConsoleOptions& options) {
   try {
     Terminal term;
     console.set_utf8(term.utf8());
-    Loop(console, term);
+    Loop(console, term, companion.get());
     term.Restore();
   } catch (const std::exception& e) {
     error = e.what();
     code = 2;
   }
+  companion.reset();  // stations are told the session ended
   // The terminal is restored: now the run folder, with the verdict summary.json states and
   // the exit code that says the same (130 for Ctrl-C: "interrupted", as a headless run's).
   const int sig = scripting::SignalGuard::received();

@@ -1,6 +1,7 @@
 // The operator console: `tiltops` with no subcommand.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -22,7 +23,22 @@ struct ConsoleOptions {
   std::shared_ptr<const scripting::BranchPoint> branch;
 };
 
+class ConsoleSession;
+
+// Issue 29: what else a console's frame loop serves while it waits for a key (the instructor's
+// console hosting stations: station/). Wait returns when terminal_fd has input or timeout_ms
+// has passed, having served its own sockets meanwhile.
+class LoopCompanion {
+ public:
+  virtual ~LoopCompanion() = default;
+  virtual void Wait(int terminal_fd, int timeout_ms) = 0;
+  // Who sits at the host's terminal (its Unix user): named in the journal and the header.
+  virtual std::string host_user() const = 0;
+};
+using CompanionFactory = std::function<std::unique_ptr<LoopCompanion>(ConsoleSession& session)>;
+
 // Runs until the operator quits; the run folder is always written. Returns the exit code.
-int RunConsole(const ConsoleOptions& options);
+// `companion` (optional) is made for the console's session before the terminal starts.
+int RunConsole(const ConsoleOptions& options, const CompanionFactory& companion = {});
 
 }  // namespace tiltops::console

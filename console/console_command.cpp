@@ -14,6 +14,9 @@
 #include "util/echo_value.hpp"
 #include "util/input_file.hpp"
 #include "util/number.hpp"
+// Issue 29: until this file moves to cli/ (above station/), station follows console on the link line.
+#include "station/console_host.hpp"
+#include "station/station_commands.hpp"
 
 namespace tiltops::console {
 
@@ -52,6 +55,10 @@ int RunConsoleCommand(int argc, char** argv) {
   AddSessionOptions(app, values);
   bool instructor = false;
   app.add_flag("--instructor", instructor, "instructor mode: the truth column may be shown");
+  bool stations = false;  // issue 29
+  app.add_flag("--stations", stations, "with --instructor: host stations (tiltops attach RUN_DIR --role ...)");
+  station::AccessOptionValues access;
+  station::AddAccessOptions(app, access);
   std::string from, at;  // issue 11
   app.add_option("--from", from, "rewind a run: replay DIR's journal up to --at, then fly on (new folder DIR-b1)")->type_name("DIR");
   app.add_option("--at", at, "with --from: the time to rewind to (12:00:00, 1.5h, ...) or a mark's name")->type_name("TIME|MARK");
@@ -60,11 +67,16 @@ int RunConsoleCommand(int argc, char** argv) {
   if (help) return 0;
   if (!extra.empty()) throw std::invalid_argument("unknown command '" + extra[0] + "' (see tiltops --help)");
 
+  if (stations && !instructor) {
+    throw std::invalid_argument("console: --stations needs --instructor (the host's terminal is the instructor's)");
+  }
+  if (!stations && access.any()) throw std::invalid_argument("console: --instructors, --operators, --observers need --stations");
   ConsoleOptions o = MakeSessionOptions(app, values);
   o.instructor = instructor;
   if (!from.empty() || !at.empty()) ApplyConsoleBranchOptions(app, from, at, o);  // issue 11
   scripting::CheckRunFolder(o.out_dir, o.scenario_path, o.procedure_path, "", "",
                             o.branch ? o.branch->parent.dir : std::string());  // issue 26
+  if (stations) return RunConsole(o, station::HostStations(station::MakeAccessPolicy(access)));
   return RunConsole(o);
 }
 

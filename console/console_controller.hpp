@@ -89,6 +89,13 @@ class ConsoleController {
   void AdvanceTo(double t);
   // Issue 11: the run folder and options of the session now flown (a rewind changes them).
   const ConsoleOptions& options() const { return core_->options(); }
+  // Issue 29: the session this console drives, for the stations its host attaches to it.
+  ConsoleSession& shared_session() { return *core_; }
+  // The console hosts stations: its user is named as theirs are (station "host").
+  void set_host(const std::string& user) {
+    who_.user = user;
+    who_.station = "host";
+  }
 
  private:
   struct Search {

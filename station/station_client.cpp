@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cerrno>
+#include <clocale>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -120,6 +121,7 @@ int RunAttach(const std::string& target, const std::string& role) {
   const Socket sock(Connect(path));
   int w = 0, h = 0;
   TerminalSize(w, h);
+  std::setlocale(LC_ALL, "");  // as the terminal will: LocaleIsUtf8 reads the C library's locale
   SendAll(sock.fd(), {{"type", "hello"}, {"version", kProtocolVersion}, {"role", role}, {"width", w}, {"height", h},
                       {"utf8", console::LocaleIsUtf8()}});
   // The host's answer, before the terminal is taken: a refusal is printed as a line.

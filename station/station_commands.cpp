@@ -1,5 +1,7 @@
 #include "station/station_commands.hpp"
 
+#include <unistd.h>
+
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -13,6 +15,16 @@
 
 namespace tiltops::station {
 
+void AddAccessOptions(CLI::App& app, AccessOptionValues& v) {
+  app.add_option("--instructors", v.instructors, "users or groups let in as instructors (and below)")->type_name("NAME,...");
+  app.add_option("--operators", v.operators, "users or groups let in as operators (or observers)")->type_name("NAME,...");
+  app.add_option("--observers", v.observers, "users or groups let in as observers")->type_name("NAME,...");
+}
+
+AccessPolicy MakeAccessPolicy(const AccessOptionValues& v) {
+  return AccessPolicy(::getuid(), SplitNames(v.instructors), SplitNames(v.operators), SplitNames(v.observers));
+}
+
 int RunServeCommand(int argc, char** argv) {
   CLI::App app("Hosts a console session for stations on other terminals, without a terminal of its own: they\n"
                "attach with `tiltops attach RUN_DIR --role instructor|operator|observer` (RUN_DIR/station.sock,\n"
@@ -22,19 +34,18 @@ int RunServeCommand(int argc, char** argv) {
                "tiltops serve");
   console::SessionOptionValues values;
   console::AddSessionOptions(app, values);
-  std::string instructors, operators, observers;
-  app.add_option("--instructors", instructors, "users or groups let in as instructors (and below)")->type_name("NAME,...");
-  app.add_option("--operators", operators, "users or groups let in as operators (or observers)")->type_name("NAME,...");
-  app.add_option("--observers", observers, "users or groups let in as observers")->type_name("NAME,...");
+  AccessOptionValues access;
+  AddAccessOptions(app, access);
   bool help = false;
   const std::vector<std::string> extra = console::ParseSubcommand(app, argc, argv, help);
   if (help) return 0;
   if (!extra.empty()) throw std::invalid_argument("serve: unexpected argument '" + extra[0] + "' (see tiltops serve --help)");
   ServeOptions o;
   o.console = console::MakeSessionOptions(app, values);
-  o.instructors = SplitNames(instructors);
-  o.operators = SplitNames(operators);
-  o.observers = SplitNames(observers);
+  (void)MakeAccessPolicy(access);  // the names checked before anything is made
+  o.instructors = SplitNames(access.instructors);
+  o.operators = SplitNames(access.operators);
+  o.observers = SplitNames(access.observers);
   scripting::CheckRunFolder(o.console.out_dir, o.console.scenario_path, o.console.procedure_path, "", "", "");
   return RunServe(o);
 }

@@ -27,6 +27,12 @@ foreach(module util sim control scripting plot console station)
   endif()
 endforeach()
 
+# Issue 29: until the command line is its own room (cli/), console/'s dispatcher names
+# station/'s commands.
+if(TARGET tiltops_console_tests)
+  target_link_libraries(tiltops_console_tests PRIVATE tiltops::station)
+endif()
+
 # Benchmarks (not tests): what a simulated day costs. Run build/tests/tiltops_benchmarks.
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

@@ -148,6 +148,18 @@ else
   echo "skip: the second-user checks need root (useradd, runuser)"
 fi
 
+# The instructor's console as the host: its Space runs the clock on the operator's station;
+# its q ends the session and the station is told.
+r3="$work/console-host"
+tmx new-session -d -s host -x 120 -y 40 "$bin --instructor --stations --no-procedure --out $r3; sleep 30"
+for _ in $(seq 50); do [ -S "$r3/station.sock" ] && break; sleep 0.1; done
+tmx new-session -d -s op3 -x 100 -y 30 "$bin attach $r3 --role operator; echo exit=\$?; sleep 30"
+wait_for op3 "RUN 60x" 8 && tmx send-keys -t host Space && wait_for op3 "PAUSED (warp 60x) by $me (instructor)" 8 &&
+  ok "the instructor's console hosts a station that follows its clock" || bad "the instructor's console hosts a station" "$(cap op3 | head -3)"
+tmx send-keys -t host q
+wait_for op3 "exit=0" 8 && cap op3 | grep -q "the session ended" && ok "the console's q ends the session; the station is told" ||
+  bad "the station is told the session ended" "$(cap op3 | grep -v '^ *$' | tail -3)"
+
 # The host ends: stations are told, the run folder is written, the journal names who typed.
 kill -TERM "$host_pid"; wait "$host_pid" 2>/dev/null; host_pid=
 [ -f "$run/summary.json" ] && ok "the host's run folder is written on SIGTERM" || bad "the run folder is written" "$(cat "$work/serve.out")"
