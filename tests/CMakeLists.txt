@@ -6,7 +6,7 @@ include(GoogleTest)
 set(TILTOPS_TEST_EXCLUDE "" CACHE STRING "Regex of test files not to build")
 
 # One test executable per module; tests/<module>/ mirrors <module>/.
-foreach(module util sim control scripting plot console station)
+foreach(module util sim service control persistence scripting campaign plot console station cli)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
   if(TILTOPS_TEST_EXCLUDE)
     list(FILTER sources EXCLUDE REGEX "${TILTOPS_TEST_EXCLUDE}")
@@ -26,12 +26,6 @@ foreach(module util sim control scripting plot console station)
     gtest_discover_tests(tiltops_${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
   endif()
 endforeach()
-
-# Issue 29: until the command line is its own room (cli/), console/'s dispatcher names
-# station/'s commands.
-if(TARGET tiltops_console_tests)
-  target_link_libraries(tiltops_console_tests PRIVATE tiltops::station)
-endif()
 
 # Benchmarks (not tests): what a simulated day costs. Run build/tests/tiltops_benchmarks.
 find_package(benchmark QUIET)
