@@ -121,11 +121,11 @@ if [ "$(id -u)" = 0 ] && command -v useradd >/dev/null && command -v runuser >/d
     host2=$!
     for _ in $(seq 50); do [ -S "$r2/station.sock" ] && break; sleep 0.1; done
     tmx new-session -d -s u2 -x 100 -y 30 "runuser -u $user -- $bin attach $r2 --role instructor 2> $r2.attach; echo exit=\$? >> $r2.attach; sleep 30"
-    sleep 1.5
+    for _ in $(seq 40); do grep -q exit= "$r2.attach" 2>/dev/null && break; sleep 0.1; done
     tmx kill-session -t u2 2>/dev/null
     tmx new-session -d -s u3 -x 100 -y 30 "runuser -u $user -- $bin attach $r2 --role operator 2> $r2.attach2; echo exit=\$? >> $r2.attach2; sleep 30"
     if [ -z "$opts" ]; then
-      sleep 1.5
+      for _ in $(seq 40); do grep -q exit= "$r2.attach2" 2>/dev/null && break; sleep 0.1; done
       grep -q "refused: $user may not attach" "$r2.attach" && grep -q 'exit=3' "$r2.attach" &&
         grep -q 'exit=3' "$r2.attach2" && ok "another user is refused when no list names it (exit 3)" ||
         bad "another user is refused" "$(cat "$r2.attach" "$r2.attach2")"
