@@ -136,6 +136,7 @@ if(TILTOPS_FUZZ)
   return()
 endif()
 add_subdirectory(console)
+add_subdirectory(station)
 add_subdirectory(cli)
 
 if(BUILD_TESTING)

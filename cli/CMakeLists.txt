@@ -5,7 +5,7 @@ file(GLOB TILTOPS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 list(REMOVE_ITEM TILTOPS_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(tiltops_cli STATIC ${TILTOPS_CLI_SOURCES})
 add_library(tiltops::cli ALIAS tiltops_cli)
-target_link_libraries(tiltops_cli PUBLIC tiltops::console tiltops::campaign tiltops::plot tiltops::debrief PRIVATE tiltops_warnings)
+target_link_libraries(tiltops_cli PUBLIC tiltops::station tiltops::console tiltops::campaign tiltops::plot tiltops::debrief PRIVATE tiltops_warnings)
 
 add_executable(tiltops main.cpp)
 target_link_libraries(tiltops PRIVATE tiltops::cli tiltops_warnings)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/attach_command.hpp"
 #include "cli/campaign_command.hpp"
 #include "cli/check_command.hpp"
 #include "cli/console_command.hpp"
@@ -19,6 +20,7 @@
 #include "cli/plot_command.hpp"
 #include "cli/reference_command.hpp"
 #include "cli/run_command.hpp"
+#include "cli/serve_command.hpp"
 #include "cli/test_command.hpp"
 #include "scripting/signal_guard.hpp"
 #include "tiltops_version.hpp"
@@ -41,6 +43,8 @@ constexpr Subcommand kSubcommands[] = {
     {"debrief", RunDebriefCommand, "a rehearsal's report from a run's journal: faults, detection, response, impact"},
     {"campaign", RunCampaignCommand, "sweeps and Monte Carlo of runs, locally or on Slurm; status, report"},
     {"campaign-run", RunCampaignCommand, "one run of a campaign (what a Slurm array task executes)"},
+    {"serve", RunServeCommand, "host a session for stations on other terminals (instructor, operators, observers)"},
+    {"attach", RunAttachCommand, "attach this terminal to a served session as a station: --role ROLE"},
     {"help", RunHelpCommand, "reference pages from the code: api, scenario, commands, instructor"},
 };
 

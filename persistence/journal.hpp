@@ -49,7 +49,8 @@ using control::Alarm;
 
 // 2: commands.verification, t_verified, verification_reason (issue 11).
 // 3: instructor_inputs, the instructor's lines, so that a rewind replays live faults.
-// 4: telemetry.eirp_loss_est_dB and stations_down, the service a debrief reports (issue 29).
+// 4: telemetry.eirp_loss_est_dB and stations_down, the service a debrief reports; inputs and
+//    instructor_inputs: station, user, role, who typed it (issue 29).
 inline constexpr int kJournalSchemaVersion = 4;
 
 struct RunInputs {
@@ -172,6 +173,9 @@ class Journal final : public control::SessionJournal {
   static void CommandRow(const Command& c, Row& row);  // the upsert's parameters
   static void BindRow(const Row& row, sqlite3_stmt* stmt);
   void WriteFaults(const Session& session);  // journal_faults.cpp (issue 11)
+  // Issue 29: who typed an input, from `index` on (journal_faults.cpp); NULLs without a user.
+  static void OriginColumns(Row& row, int index, const std::string& station, const std::string& user,
+                            const std::string& role);
 
   std::string path_;
   sqlite3* db_ = nullptr;

@@ -61,3 +61,8 @@ set_tests_properties(floor_plan PROPERTIES LABELS cli TIMEOUT 60)
 # `tiltops help TOPIC --markdown` now (scripts/gen-docs.sh regenerates them).
 add_test(NAME docs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/docs_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs PROPERTIES LABELS cli TIMEOUT 120)
+
+# Issue 29: stations. `tiltops serve` and three `tiltops attach` stations in tmux (skipped
+# without tmux); the second-user checks run as root only.
+add_test(NAME stations COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/stations_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(stations PROPERTIES LABELS "cli;station;e2e" TIMEOUT 120 RESOURCE_LOCK tmux)
