@@ -96,3 +96,18 @@ double CommandQueue::NextEventTime(double uplink_delay_s) const {
 }
 
 }  // namespace tiltops::control
+
+namespace tiltops::control {
+
+std::string CommandQueue::Suspension(const Command& c) const {
+  if (c.source == CommandSource::kOperator) return {};
+  const Axis axis = AxisOf(c.kind);
+  if (held(axis)) return "suspended: " + std::string(ToString(axis)) + " held by the operator";
+  const std::string& owner = claimant(axis);
+  if (!owner.empty() && c.origin != owner) {
+    return "suspended: " + std::string(ToString(axis)) + " claimed by procedure " + owner;
+  }
+  return {};
+}
+
+}  // namespace tiltops::control

@@ -55,6 +55,13 @@ class CommandQueue {
 
   void Hold(Axis a, bool on) { held_[static_cast<size_t>(a)] = on; }
   bool held(Axis a) const { return held_[static_cast<size_t>(a)]; }
+  // Issue 29: the procedure that owns an axis (empty: none). While it does, the axis'
+  // automatic commands from anyone else (the ground loop, another procedure) are cancelled
+  // when due, as on a held axis; the operator's still go.
+  void Claim(Axis a, std::string holder) { claimant_[static_cast<size_t>(a)] = std::move(holder); }
+  const std::string& claimant(Axis a) const { return claimant_[static_cast<size_t>(a)]; }
+  // Why an automatic command `c` is not sent now (a hold or another's claim), empty: it is.
+  std::string Suspension(const Command& c) const;
 
  private:
   std::deque<Command> commands_;  // ids first_id_, first_id_ + 1, ...
@@ -67,6 +74,7 @@ class CommandQueue {
   mutable double next_event_t_ = 0.0, next_event_delay_s_ = -1.0;
   mutable bool next_event_valid_ = false;
   std::array<bool, kAxisCount> held_{};
+  std::array<std::string, kAxisCount> claimant_{};
 };
 
 void AddTo(CommandQueue::Tally& tally, const Command& c);

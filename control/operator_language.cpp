@@ -74,7 +74,7 @@ int ParseCommandId(const std::string& word) {
 
 // A parsed line: what it does, without doing it.
 struct Parsed {
-  enum class Verb { kHold, kRelease, kCommand, kTorquerMode, kCancel, kSchedule, kAck, kProc, kNote, kAnswer, kOrbitUpdate, kLimit, kLimitList, kMark, kComment } verb;
+  enum class Verb { kHold, kRelease, kCommand, kTorquerMode, kCancel, kSchedule, kAck, kProc, kProcRun, kProcList, kNote, kAnswer, kOrbitUpdate, kLimit, kLimitList, kMark, kComment } verb;
   std::vector<Axis> axes;
   CommandRequest request;
   bool torquer_auto = false;
@@ -85,6 +85,7 @@ struct Parsed {
   LimitId limit = kLimRollErr;            // limit: which, at which level, to what
   AlarmLevel limit_level = AlarmLevel::kYellow;
   double limit_value = 0.0;
+  std::vector<std::string> args;  // proc run: KEY=VALUE
 };
 
 constexpr const char* kBlanks = " \t\r\n";
@@ -243,11 +244,32 @@ Parsed Parse(const std::string& line, double now) {
     p.verb = Parsed::Verb::kAck;
     if (w.size() == 2) p.cancel_id = ParseCommandId(w[1]);
   } else if (v == "proc") {
-    if (w.size() != 2 || (w[1] != "pause" && w[1] != "resume" && w[1] != "step" && w[1] != "abort")) {
-      throw std::invalid_argument("proc needs pause, resume, step or abort");
+    // issue 29: proc run NAME [KEY=VALUE...] | proc list | proc pause|resume|step|abort [NAME]
+    const std::string usage = "proc needs run NAME [KEY=VALUE...], list, or pause|resume|step|abort [NAME]";
+    const std::string what = w.size() > 1 ? w[1] : "";
+    if (what == "run") {
+      if (w.size() < 3) throw std::invalid_argument("proc run needs a procedure, e.g. proc run pivot_anomaly");
+      p.verb = Parsed::Verb::kProcRun;
+      p.text = w[2];
+      for (size_t i = 3; i < w.size(); ++i) {
+        const size_t eq = w[i].find('=');
+        if (eq == std::string::npos || eq == 0 || eq + 1 == w[i].size()) {
+          throw std::invalid_argument("proc run " + w[2] + ": argument " + util::EchoValue(w[i]) +
+                                      " must be KEY=VALUE (a param() of the procedure)");
+        }
+        p.args.push_back(w[i]);
+      }
+    } else if (what == "list") {
+      if (w.size() != 2) throw std::invalid_argument("proc list takes nothing after it");
+      p.verb = Parsed::Verb::kProcList;
+    } else if (what == "pause" || what == "resume" || what == "step" || what == "abort") {
+      if (w.size() > 3) throw std::invalid_argument("proc " + what + " takes at most a procedure's name");
+      p.verb = Parsed::Verb::kProc;
+      p.text = what;
+      if (w.size() == 3) p.key = w[2];
+    } else {
+      throw std::invalid_argument(what.empty() ? usage : usage + ", got " + util::EchoValue(what));
     }
-    p.verb = Parsed::Verb::kProc;
-    p.text = w[1];
   } else if (v == "answer") {
     const size_t b = line.find_first_not_of(kBlanks);
     auto [key, value] = ParseAnswerRest(line.substr(b + v.size()));
@@ -332,7 +354,8 @@ OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, Pr
   Parsed p;
   try {
     p = Parse(line, session.time());
-    if ((p.verb == Parsed::Verb::kProc || p.verb == Parsed::Verb::kAnswer) && procedures == nullptr) {
+    if ((p.verb == Parsed::Verb::kProc || p.verb == Parsed::Verb::kAnswer || p.verb == Parsed::Verb::kProcList ||
+         p.verb == Parsed::Verb::kProcRun) && procedures == nullptr) {
       throw std::invalid_argument("no procedure is running");
     }
   } catch (const std::invalid_argument& e) {
@@ -382,9 +405,22 @@ OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, Pr
     }
     case Parsed::Verb::kProc:
       try {
-        return {true, procedures->ControlProcedure(p.text)};
+        return {true, p.key.empty() ? procedures->ControlProcedure(p.text) : procedures->ControlNamedProcedure(p.text, p.key)};
       } catch (const std::invalid_argument& e) {
         session.Log(EventKind::kError, "operator", std::string("proc ") + p.text + ": " + e.what());
+        return {false, e.what()};
+      }
+    case Parsed::Verb::kProcRun:  // issue 29
+      try {
+        return {true, procedures->RunProcedure(p.text, p.args)};
+      } catch (const std::invalid_argument& e) {
+        session.Log(EventKind::kError, "operator", "proc run " + p.text + ": " + e.what());
+        return {false, e.what()};
+      }
+    case Parsed::Verb::kProcList:
+      try {
+        return {true, procedures->ListProcedures()};
+      } catch (const std::invalid_argument& e) {
         return {false, e.what()};
       }
     case Parsed::Verb::kOrbitUpdate:  // issue 13
@@ -486,7 +522,9 @@ std::string OperatorLanguageHelp() {
          "insert TIME COMMAND              a time-tagged command (TIME: +HH:MM:SS, 5400, 1.5h)\n"
          "schedule pivot auto|off          the ground loop's own pivot schedule\n"
          "ack [ID]                         acknowledge every alarm, or alarm ID\n"
-         "proc pause|resume|step|abort     control the running procedure\n"
+         "proc run NAME [KEY=VALUE...]     start procedures/NAME.lua (or a path) beside the plan; KEY=VALUE: its params\n"
+         "proc list                        the procedures started: state, current step\n"
+         "proc pause|resume|step|abort [NAME]  control the procedure NAME (default: the live one started last)\n"
          "answer KEY [VALUE...]            answer the procedure's ask/confirm prompt KEY (no VALUE: its default)\n"
          "note TEXT                        write a note into the log\n"
          "mark NAME                        a named point of the session (rewind NAME comes back to it)\n"
@@ -495,6 +533,14 @@ std::string OperatorLanguageHelp() {
          "limit [list|NAME]                every limit: levels, watched from, state, value\n"
          "limit NAME yellow|red VALUE|off  change an alarm limit (roll_err, pitch_err, yaw_err deg; pivot deg;\n"
          "                                 wheel N·m·s margin; nis; tlm_age s; schedule s left)\n";
+}
+
+std::string ProcedureControl::RunProcedure(const std::string& name, const std::vector<std::string>&) {
+  throw std::invalid_argument("cannot start " + util::EchoValue(name) + ": live procedures are not available here");
+}
+std::string ProcedureControl::ListProcedures() { throw std::invalid_argument("no procedure is running"); }
+std::string ProcedureControl::ControlNamedProcedure(const std::string& verb, const std::string&) {
+  return ControlProcedure(verb);
 }
 
 std::vector<TimedOperatorLine> LoadOperatorFile(const std::string& path) {

@@ -7,7 +7,8 @@
 //   torquer auto|manual                   pitch bias DEG [at TIME]
 //   cancel ID                             insert TIME COMMAND...   (= COMMAND ... at TIME)
 //   schedule pivot auto|off               ack
-//   proc pause|resume|step|abort          note TEXT
+//   proc pause|resume|step|abort [NAME]   note TEXT
+//   proc run NAME [KEY=VALUE...]          proc list   (issue 29: live procedures)
 //   answer KEY [VALUE...]                 (the running procedure's ask/confirm prompt KEY)
 //   limit NAME yellow|red VALUE|off       (an alarm limit, control/limits.hpp)
 //   mark NAME                             (a named point: `rewind NAME`, `--at NAME`; issue 11)
@@ -38,6 +39,12 @@ class ProcedureControl {
   // message; throws std::invalid_argument when it cannot be done ("no prompt 'KEY' is
   // open", an answer that is not one of the choices).
   virtual std::string AnswerPrompt(const std::string& key, const std::string& value) = 0;
+  // Issue 29: `proc run NAME [KEY=VALUE...]` starts a procedure beside the running ones;
+  // `proc list` lists them; `proc VERB NAME` controls the one called NAME. Throw
+  // std::invalid_argument when it cannot be done (this default: no live procedures here).
+  virtual std::string RunProcedure(const std::string& name, const std::vector<std::string>& args);
+  virtual std::string ListProcedures();
+  virtual std::string ControlNamedProcedure(const std::string& verb, const std::string& name);
 };
 
 struct OperatorResult {

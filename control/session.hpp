@@ -177,6 +177,14 @@ class Session {
   void Hold(Axis axis, CommandSource source, const std::string& origin);
   void Release(Axis axis, CommandSource source, const std::string& origin);
   bool held(Axis axis) const { return queue_.held(axis); }
+  // Issue 29 (control/axis_claims.cpp): a procedure takes an axis for itself; the automatic
+  // commands of everyone else on it (the plan's pairs, the ground loop's) are cancelled when
+  // due, with the reason, until it gives the axis back. Returns the refusal, empty when
+  // claimed (or already its own): another procedure's claim or an operator hold, named.
+  std::string ClaimAxis(Axis axis, const std::string& procedure);
+  // Gives the axis back (false when `procedure` did not hold it); `why` for the log.
+  bool ReleaseAxisClaim(Axis axis, const std::string& procedure, const std::string& why);
+  const std::string& axis_claimant(Axis axis) const { return queue_.claimant(axis); }
   // The ground loop's own rolling schedule of pivot pairs (off when a plan schedules them).
   void SetPivotAutoschedule(bool on, CommandSource source, const std::string& origin);
   bool pivot_autoschedule() const { return pivot_autoschedule_; }

@@ -84,7 +84,7 @@ std::string Session::ValidatePredicted(const Command& c) const {
   double pivot = ProjectedPivot();
   for (const Command* o : queue_.Upcoming()) {
     if (AxisOf(o->kind) != Axis::kPivot || o->state == CommandState::kSent || o->t_tag > c.t_tag) continue;
-    if (queue_.held(Axis::kPivot) && o->source != CommandSource::kOperator) continue;
+    if (!queue_.Suspension(*o).empty()) continue;
     pivot += o->pivot_delta();
   }
   const double end = pivot + c.pivot_delta();
@@ -282,10 +282,8 @@ void Session::ProcessDueCommands() {
     for (const Command* view : queue_.Upcoming()) {
       Command& c = *queue_.Find(view->id);
       if ((c.state == CommandState::kPlanned || c.state == CommandState::kArmed) && c.t_tag <= t_) {
-        const Axis axis = AxisOf(c.kind);
-        if (queue_.held(axis) && c.source != CommandSource::kOperator) {
-          Transition(c, CommandState::kCancelled,
-                     fmt::format("suspended: {} held by the operator", ToString(axis)));
+        if (std::string why = queue_.Suspension(c); !why.empty()) {  // a hold, another's claim (issue 29)
+          Transition(c, CommandState::kCancelled, why);
           again = true;
           continue;
         }

@@ -3,14 +3,18 @@
 -- verification both name this procedure. A stuck or drifting mechanism, or commands that
 -- never reached the spacecraft, look the same from the ground: the pivot does not do what
 -- it is told. So:
---   1. take the automatic pivot pairs off (pairs computed against a pivot that does not
---      move would pile up an error the moment it frees; a hold would cancel the tests too);
+--   1. take the pivot (axis.claim, in recovery.wait_for_alarm: the daily plan's pairs beside
+--      it are suspended) and the ground loop's automatic pairs off (pairs computed against a
+--      pivot that does not move would pile up an error the moment it frees; a hold would
+--      cancel the tests too);
 --   2. measure the pivot's own drift over drift_window_s;
 --   3. test it with a small nutation-free pair (Eq. 27-28: two pulses half a nutation
 --      period apart) and wait for its verification; repeat every retest_s until one is
 --      verified and the drift is within drift_ok_deg_s (the mechanism answers again);
---   4. realign the expected pivot on the telemetered one, restore the automatic pairs and
---      check that the roll comes back within the scenario's tolerance.
+--   4. realign the expected pivot on the telemetered one, restore the automatic pairs, give
+--      the pivot back (the plan's pairs resume) and check that the roll comes back within the
+--      scenario's tolerance.
+-- Started beside the daily plan: `proc run pivot_anomaly` (console `:` line or --operator file).
 --
 -- Parameters (--answer NAME=VALUE): alarm_wait_s = 86400, test_deg = 0.02,
 -- drift_window_s = 300, drift_ok_deg_s = 2e-5, retest_s = 900, recover_timeout_s = 43200,
@@ -56,9 +60,14 @@ step("Test the pivot", function()
     end
     log("test %d: pair #%d %s, verification %s (%s); drift %+.6f deg/s", attempts, c.id, state, c.verification,
         c.verification_reason, drift)
-    if verified and math.abs(drift) <= drift_ok then return end
-    require_that(now() + retest_s < deadline, "pivot answers again within %s (%d tests)", fmt_time(recover_timeout_s),
-                 attempts)
+    if verified and math.abs(drift) <= drift_ok then
+      check(true, "pivot answers again: test %d verified, drift %+.6f deg/s", attempts, drift)
+      return
+    end
+    -- The deadline is a guard, not a check: nothing is logged as passed after a failed test.
+    if now() + retest_s >= deadline then
+      require_that(false, "pivot answers again within %s: it did not in %d tests", fmt_time(recover_timeout_s), attempts)
+    end
     wait(retest_s)
   end
 end)
@@ -67,6 +76,7 @@ step("Realign and restore the pivot schedule", function()
   detection.realign_pivot()
   wait(2 * scenario.telemetry_period_s)
   cmd.pivot_schedule(previous_schedule)
+  axis.release("pivot")  -- the plan's pairs resume; the roll check below needs them
 end)
 
 step("Roll back within tolerance", function()

@@ -30,6 +30,9 @@ if not confirm("trim", string.format("pivot pair of %+.3f deg (rate %+.5f deg/s 
 end
 
 step("Suspend the automatic pivot pairs", function()
+  -- Issue 29: the pivot is this procedure's until it ends (the daily plan's pairs beside it wait).
+  local ok, why = axis.claim("pivot")
+  require_that(ok, "pivot taken for the trim%s", ok and "" or (": " .. tostring(why)))
   cmd.pivot_schedule("off")
   local busy = wait_for(function() return tlm("pivot_rate_deg_s") == 0 end, 600, "pivot at rest")
   require_that(busy, "pivot at rest before the trim")

@@ -77,6 +77,7 @@ end
 
 step("Hand the torquer back to the ground loop", function()
   cmd.torquer_mode("auto")
+  axis.release("torquer")  -- the plan's and the ground loop's torquer commands resume
 end)
 
 step("Yaw within tolerance", function()

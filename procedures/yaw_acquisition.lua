@@ -55,6 +55,9 @@ local previous_mode = status.torquer_auto() and "auto" or "manual"
 local t_start = now()
 
 step("Take the torquer", function()
+  -- Issue 29: the torquer is this procedure's until it ends (a plan's torquer commands wait).
+  local ok, why = axis.claim("torquer")
+  require_that(ok, "torquer taken for the acquisition%s", ok and "" or (": " .. tostring(why)))
   cmd.torquer_mode("manual")
   if status.torquer_polarity() ~= 0 then assert(cmd.torquer{polarity = 0, why = "yaw acquisition starts"}) end
 end)

@@ -16,6 +16,10 @@ void RecordCheck(lua_State* L, bool passed, const char* text, bool fatal) {
       e->CountCreated(Created::kEvent);
       e->session.RecordCheck(e->name, passed, text, fatal);
       ++(passed ? e->checks_passed : e->checks_failed);
+      // Issue 29: a step in which a check failed is a failed step (✗), whatever its body did.
+      if (!passed) {
+        for (int i : e->open_steps) ++e->steps[static_cast<size_t>(i)].checks_failed;
+      }
     } catch (const std::exception& ex) {
       err.From(ex);
     }

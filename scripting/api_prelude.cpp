@@ -100,7 +100,7 @@ int P_step_begin(lua_State* L) {
   return StepBeginCont(L, LUA_OK, index);
 }
 
-// P.step_end(index, ok [, message [, as_check]])
+// P.step_end(index, ok [, message [, as_check]]) -> whether the step passed (no failed check in it)
 int P_step_end(lua_State* L) {
   const lua_Integer index = luaL_checkinteger(L, 1);
   const bool ok = lua_toboolean(L, 2) != 0;
@@ -109,21 +109,28 @@ int P_step_end(lua_State* L) {
   EngineState* e = EngineOf(L);
   if (index < 0 || index >= static_cast<lua_Integer>(e->steps.size())) return luaL_error(L, "step: bad index");
   ErrorText err;
+  bool passed = false;
   {
     try {
       StepStatus& s = e->steps[static_cast<size_t>(index)];
-      s.state = ok ? StepStatus::State::kPassed : StepStatus::State::kFailed;
+      // Issue 29: a body that returned after a failed check did not pass: ✗, with the count.
+      const bool failed_checks = ok && s.checks_failed > 0;
+      s.state = ok && !failed_checks ? StepStatus::State::kPassed : StepStatus::State::kFailed;
       s.t_end_s = e->session.time();
-      s.message = message;
+      s.message = failed_checks ? std::to_string(s.checks_failed) + " check(s) failed" : std::string(message);
+      passed = s.state == StepStatus::State::kPassed;
       std::erase(e->open_steps, static_cast<int>(index));
       e->current_step = e->open_steps.empty() ? "" : e->steps[static_cast<size_t>(e->open_steps.back())].name;
-      if (ok) {
+      if (passed) {
         e->Log("step '" + s.name + "' done");
+      } else if (failed_checks) {
+        e->LogError("step '" + s.name + "' done with " + s.message);
       } else {
         e->LogError("step '" + s.name + "' failed: " + message);
         if (as_check) {
           e->session.RecordCheck(e->name, false, "step '" + s.name + "': " + message, false);
           ++e->checks_failed;
+          for (int i : e->open_steps) ++e->steps[static_cast<size_t>(i)].checks_failed;  // the enclosing steps
         }
       }
     } catch (const std::exception& ex) {
@@ -131,7 +138,8 @@ int P_step_end(lua_State* L) {
     }
   }
   if (err.set) return luaL_error(L, "step: %s", err.text);
-  return 0;
+  lua_pushboolean(L, passed ? 1 : 0);
+  return 1;
 }
 
 // P.raise(err): re-raises a step's error as the procedure's, keeping step()'s traceback.

@@ -47,6 +47,7 @@ const ApiLibrary& RequireGlobals();    // api_require.cpp: require, test
 const ApiLibrary& StatusLibrary();     // api_status.cpp: status.*
 const ApiLibrary& EkfLibrary();        // api_detection.cpp: ekf.* (Earth-sensor mask, issue 11)
 const ApiLibrary& DetectionLibrary();  // api_detection.cpp: detection.* (issue 11)
+const ApiLibrary& AxisLibrary();       // api_axis.cpp: axis.claim/release/holder (issue 29)
 
 // The Command userdata's metatable (api_command.cpp). stack: unchanged.
 void RegisterCommandMeta(lua_State* L);

@@ -30,7 +30,7 @@ const std::vector<const ApiLibrary*>& Libraries() {
       &TimeGlobals(),     &TlmGlobals(),     &TlmLibrary(),      &WaitGlobals(),    &CheckGlobals(),
       &PromptGlobals(),   &CommandGlobals(), &RequireGlobals(),  &OrbitLibrary(),   &PivotLibrary(),
       &CmdLibrary(),      &ScheduleLibrary(), &WatchdogLibrary(), &OutputLibrary(), &StatusLibrary(),
-      &EkfLibrary(),      &DetectionLibrary()};
+      &EkfLibrary(),      &DetectionLibrary(), &AxisLibrary()};
   return libs;
 }
 

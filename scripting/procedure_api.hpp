@@ -124,6 +124,7 @@ struct RunState {
   std::vector<std::string> prompts_log;    // "key: answer (source)" for the summary
   std::size_t output_bytes = 0;            // written to the run folder by output.*
   std::vector<std::pair<std::string, std::size_t>> output_files;  // name -> size written
+  std::vector<control::Axis> claims;       // axes it holds (axis.claim): given back by Stop
 };
 
 // The engine: what lives as long as the session's Lua state, plus the current run.
@@ -176,6 +177,11 @@ struct EngineState : RunState {
   void Release();  // unanchors the coroutine, the predicate and the watchdogs
   void Stop(ProcedureState final_state, StopKind kind, const std::string& message, const std::string& tb);
   std::string Location(lua_State* co_or_L) const;  // "file:line" of the innermost procedure frame
+};
+
+// ProcedureEngine's state (procedure_engine.cpp, live_procedures.cpp).
+struct ProcedureEngine::Impl : EngineState {
+  using EngineState::EngineState;
 };
 
 // The engine of a lua_State (stored in its extra space; coroutines inherit it).

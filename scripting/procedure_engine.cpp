@@ -79,6 +79,11 @@ std::pair<std::string, std::string> SplitTraceback(const std::string& text) {
 
 }  // namespace
 
+std::string ProcedureOutcome(ProcedureState state, int checks_failed) {
+  if (state == ProcedureState::kFinished && checks_failed > 0) return fmt::format("finished, {} check(s) failed", checks_failed);
+  return std::string(ToString(state));
+}
+
 std::string_view ToString(ProcedureState state) {
   switch (state) {
     case ProcedureState::kNone: return "none";
@@ -169,6 +174,9 @@ void EngineState::Stop(ProcedureState final_state, StopKind kind, const std::str
   open_steps.clear();
   current_step.clear();
   state = final_state;
+  // Issue 29: the axes it held go back whatever the end (finished, failed, aborted).
+  for (control::Axis a : claims) session.ReleaseAxisClaim(a, name, name + " " + std::string(ToString(final_state)));
+  claims.clear();
   stop_kind = kind;
   error = CutLine(message);
   // The traceback repeats the message on its first line: keep that line as short.
@@ -183,8 +191,13 @@ void EngineState::Stop(ProcedureState final_state, StopKind kind, const std::str
   next_wake = kNeverWake;
   switch (final_state) {
     case ProcedureState::kFinished:
-      Log(fmt::format("procedure finished: {} check(s) passed, {} failed, {} command(s)", checks_passed, checks_failed,
-              commands_sent));
+      if (checks_failed > 0) {
+        LogError(fmt::format("procedure {}: {} check(s) passed, {} command(s)", ProcedureOutcome(final_state, checks_failed),
+                             checks_passed, commands_sent));
+      } else {
+        Log(fmt::format("procedure finished: {} check(s) passed, {} failed, {} command(s)", checks_passed, checks_failed,
+                        commands_sent));
+      }
       break;
     case ProcedureState::kAborted: LogError("procedure aborted: " + error); break;
     default: LogError("procedure failed: " + error); break;
@@ -408,9 +421,6 @@ std::string WaitText(const EngineState& e) {
 
 // --------------------------------------------------------------------------- ProcedureEngine
 
-struct ProcedureEngine::Impl : EngineState {
-  using EngineState::EngineState;
-};
 
 ProcedureEngine::ProcedureEngine(control::Session& session, EngineOptions options)
     : impl_(std::make_unique<Impl>(session, std::move(options))) {
@@ -425,13 +435,18 @@ ProcedureEngine::ProcedureEngine(control::Session& session, EngineOptions option
     const std::string msg = ToMessage(L, -1);
     throw std::runtime_error("procedure engine: cannot build the procedure API: " + msg);
   }
-  // The engine is the session's procedure host for as long as it lives.
-  session.SetProcedureHost(this);
+  // The engine is the session's procedure host for as long as it lives (a live
+  // procedure's engine is driven by the host that started it: issue 29).
+  if (e.options.session_host) session.SetProcedureHost(this);
 }
 
 ProcedureEngine::~ProcedureEngine() {
-  impl_->session.SetProcedureHost(nullptr);
-  impl_->Release();
+  live_.clear();
+  Impl& e = *impl_;
+  if (e.options.session_host) e.session.SetProcedureHost(nullptr);
+  for (control::Axis a : e.claims) e.session.ReleaseAxisClaim(a, e.name, "its engine closed");
+  e.claims.clear();
+  e.Release();
 }
 
 void ProcedureEngine::Start(const std::string& path) {
@@ -499,16 +514,13 @@ void ProcedureEngine::Start(const std::string& path) {
 
 ProcedureState ProcedureEngine::state() const { return impl_->state; }
 bool ProcedureEngine::active() const { return impl_->active(); }
-bool ProcedureEngine::procedure_paused() const { return impl_->paused; }
 void ProcedureEngine::set_interactive(bool interactive) { impl_->options.interactive = interactive; }
 bool ProcedureEngine::errored() const { return impl_->stop_kind == StopKind::kError; }
 std::string ProcedureEngine::error() const { return impl_->error; }
 std::string ProcedureEngine::traceback() const { return impl_->traceback; }
 std::string ProcedureEngine::name() const { return impl_->name; }
 
-double ProcedureEngine::NextWakeTime() const { return impl_->next_wake; }
-
-void ProcedureEngine::Wake(double t) {
+void ProcedureEngine::WakeOwn(double t) {
   Impl& e = *impl_;
   if (e.next_wake > t || !e.active() || e.paused) return;
   switch (e.wait) {
@@ -528,7 +540,7 @@ void ProcedureEngine::Wake(double t) {
   Resume(e);
 }
 
-void ProcedureEngine::OnFrame(const control::FrameRecord& frame) {
+void ProcedureEngine::OnFrameOwn(const control::FrameRecord& frame) {
   Impl& e = *impl_;
   if (!e.active()) return;  // the hot path when nothing runs
   const double t = frame[control::kChT];
@@ -547,7 +559,7 @@ void ProcedureEngine::OnFrame(const control::FrameRecord& frame) {
   }
 }
 
-std::string ProcedureEngine::ControlProcedure(const std::string& verb) {
+std::string ProcedureEngine::ControlOwn(const std::string& verb) {
   Impl& e = *impl_;
   if (!e.active()) {
     throw std::invalid_argument(e.started ? "procedure " + e.name + " is not running (" +
@@ -610,18 +622,24 @@ void ProcedureEngine::AnswerPrompt(const std::string& answer) {
 }
 
 std::string ProcedureEngine::AnswerPrompt(const std::string& key, const std::string& value) {
-  Impl& e = *impl_;
-  // The operator line for this key has run: a later prompt of the key no longer waits for it.
-  for (size_t i = 0; i < e.options.scheduled_answers.size(); ++i) {
-    if (!e.scheduled_answer_done[i] && e.options.scheduled_answers[i].second == key) {
-      e.scheduled_answer_done[i] = true;
-      break;
+  // The operator line for this key has run: a later prompt of the key no longer waits for
+  // it, in whichever procedure (each engine keeps its own copy of the scheduled answers).
+  ProcedureEngine* target = nullptr;
+  std::vector<ProcedureEngine*> all{this};
+  for (const auto& l : live_) all.push_back(l.get());
+  for (ProcedureEngine* engine : all) {
+    Impl& e = *engine->impl_;
+    for (size_t i = 0; i < e.options.scheduled_answers.size(); ++i) {
+      if (!e.scheduled_answer_done[i] && e.options.scheduled_answers[i].second == key) {
+        e.scheduled_answer_done[i] = true;
+        break;
+      }
     }
+    if (target == nullptr && e.active() && e.wait == WaitKind::kPrompt && !e.ready && e.prompt.key == key) target = engine;
   }
-  if (!e.active() || e.wait != WaitKind::kPrompt || e.ready || e.prompt.key != key) {
-    throw std::invalid_argument("no prompt " + util::EchoValue(key) + " is open");
-  }
-  AnswerPrompt(value);
+  if (target == nullptr) throw std::invalid_argument("no prompt " + util::EchoValue(key) + " is open");
+  target->AnswerPrompt(value);
+  const Impl& e = *target->impl_;
   return e.prompt.kind + " " + key + ": answered " + e.prompt_answer;
 }
 
@@ -637,7 +655,7 @@ ProcedureView ProcedureEngine::View() const {
     case ProcedureState::kWaiting:
     case ProcedureState::kPrompting: v.state_text = WaitText(e); break;
     case ProcedureState::kPaused: v.state_text = "paused (" + WaitText(e) + ")"; break;
-    case ProcedureState::kFinished: v.state_text = "finished"; break;
+    case ProcedureState::kFinished: v.state_text = ProcedureOutcome(e.state, e.checks_failed); break;
     case ProcedureState::kFailed: v.state_text = "failed: " + e.error; break;
     case ProcedureState::kAborted: v.state_text = e.error; break;
   }
@@ -649,9 +667,20 @@ ProcedureView ProcedureEngine::View() const {
   v.prompt.active = e.wait == WaitKind::kPrompt && !e.ready && e.active();
   v.error = e.error;
   v.wake_time_s = std::isfinite(e.next_wake) ? e.next_wake : 0.0;
+  v.outcome = ProcedureOutcome(e.state, e.checks_failed);
+  v.checks_passed = e.checks_passed;
+  v.checks_failed = e.checks_failed;
   return v;
 }
 
-nlohmann::ordered_json ProcedureEngine::Summary() const { return {{"procedure", ProcedureSummaryOf(*impl_)}}; }
+nlohmann::ordered_json ProcedureEngine::Summary() const {
+  nlohmann::ordered_json out = {{"procedure", ProcedureSummaryOf(*impl_)}};
+  if (!live_.empty()) {  // issue 29: the live procedures, in the order they started
+    nlohmann::ordered_json live = nlohmann::ordered_json::array();
+    for (const auto& l : live_) live.push_back(ProcedureSummaryOf(*l->impl_));
+    out["procedures"] = std::move(live);
+  }
+  return out;
+}
 
 }  // namespace tiltops::scripting

@@ -38,6 +38,9 @@ struct EngineOptions {
   // the console (the clock runs on; the timeout and the default as there), instead of
   // taking the --answer or the default at once. Each executed line uses up one.
   std::vector<std::pair<double, std::string>> scheduled_answers;
+  // Issue 29: false for a live procedure's engine, which the session's host (the engine
+  // that started it) drives: it does not register itself with the session.
+  bool session_host = true;
 };
 
 enum class ProcedureState { kNone, kRunning, kWaiting, kPaused, kPrompting, kFinished, kFailed, kAborted };
@@ -49,6 +52,7 @@ struct StepStatus {
   State state = State::kPending;
   double t_start_s = 0.0, t_end_s = 0.0;
   std::string message;
+  int checks_failed = 0;       // checks that failed while it ran: a step with one is failed (✗)
 };
 
 struct Prompt {
@@ -72,7 +76,14 @@ struct ProcedureView {
   Prompt prompt;
   std::string error;           // "file:line: message" when failed
   double wake_time_s = 0.0;
+  // Issue 29: the state as the operator reads it: "finished, 2 check(s) failed" when it
+  // finished with failed checks (ProcedureOutcome), otherwise ToString(state).
+  std::string outcome;
+  int checks_passed = 0, checks_failed = 0;
 };
+
+// "finished, N check(s) failed" for a finished procedure with failed checks, else the state.
+std::string ProcedureOutcome(ProcedureState state, int checks_failed);
 
 class ProcedureEngine final : public control::ProcedureHost, public control::ProcedureControl {
  public:
@@ -103,6 +114,8 @@ class ProcedureEngine final : public control::ProcedureHost, public control::Pro
   void Wake(double t) override;
   void OnFrame(const control::FrameRecord& frame) override;
   // control::ProcedureControl
+  // verb on the focused procedure: the live one started last that is still active, else
+  // the one started by Start (scripting/live_procedures.cpp).
   std::string ControlProcedure(const std::string& verb) override;
   bool procedure_paused() const override;
   // Whether prompts opened from now on wait for the operator (EngineOptions::interactive): a
@@ -120,9 +133,32 @@ class ProcedureEngine final : public control::ProcedureHost, public control::Pro
   std::string traceback() const;   // of the error, when there is one
   std::string name() const;        // the running (or last) procedure's name, "" before Start
 
+  // Issue 29 (scripting/live_procedures.cpp): live procedures, started beside the one of
+  // Start (the daily plan) by the operator's `proc run NAME [KEY=VALUE...]`, each in its
+  // own engine (its own Lua state, budget and record) driven by this one's clock. NAME is
+  // procedures/NAME.lua or a path; KEY=VALUE are its param() values (after --answer's).
+  std::string RunProcedure(const std::string& name, const std::vector<std::string>& args) override;
+  std::string ListProcedures() override;  // one line per procedure: name, outcome, step
+  // verb ("pause", "resume", "step", "abort") on the procedure called `name`.
+  std::string ControlNamedProcedure(const std::string& verb, const std::string& name) override;
+  // Every procedure started, Start's first, then the live ones in the order they started.
+  std::vector<ProcedureView> Views() const;
+  bool any_active() const;   // Start's or a live one
+  bool any_started() const;  // Start was called, or a live procedure started
+  // The first live procedure that stopped on a Lua error: "NAME: file:line: message"; empty: none.
+  std::string live_error() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  std::vector<std::unique_ptr<ProcedureEngine>> live_;  // issue 29, in the order started
+  // The engine a verb without a name is for (see ControlProcedure).
+  ProcedureEngine& Focused();
+  // The engine whose procedure is called `name` (the last one started of that name), or null.
+  ProcedureEngine* Named(const std::string& name);
+  std::string ControlOwn(const std::string& verb);  // verb on this engine's own procedure
+  void WakeOwn(double t);
+  void OnFrameOwn(const control::FrameRecord& frame);
 };
 
 // `tiltops check`: syntax, and every command name and argument that can be checked

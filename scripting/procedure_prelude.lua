@@ -47,8 +47,8 @@ api.step = function(name, fn, opts)
   while true do
     local r = pack(raw_xpcall(fn, traceback))
     if r[1] then
-      P.step_end(index, true)
-      return true, unpack(r, 2, r.n)
+      -- false when a check failed inside it (the step is ✗ then, issue 29)
+      return P.step_end(index, true), unpack(r, 2, r.n)
     end
     local err = r[2]
     rethrow()  -- a stop is not a step failure to recover from

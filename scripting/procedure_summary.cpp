@@ -55,6 +55,7 @@ Json ProcedureSummaryOf(const EngineState& e) {
   return Json{{"name", e.name},
               {"path", e.path},
               {"state", ToString(e.state)},
+              {"verdict", ProcedureOutcome(e.state, e.checks_failed)},  // issue 29: "finished, 1 check(s) failed"
               {"stop", ToString(e.stop_kind)},
               {"error", TextOrNull(e.error)},
               {"traceback", TextOrNull(e.traceback)},

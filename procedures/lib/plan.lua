@@ -169,8 +169,8 @@ function M.schedule(p, day)
   return handles
 end
 
--- Runs the day: follows each pair to its outcome (a pair suspended by an operator hold or
--- rejected is reported), until t_end. Returns the counts.
+-- Runs the day: follows each pair to its outcome (a pair suspended by an operator hold or a
+-- recovery procedure's claim of the pivot, or rejected, is reported), until t_end. Returns the counts.
 function M.run(p, day, t_end)
   t_end = t_end or p.t1
   local n = { executed = 0, suspended = 0, rejected = 0, cancelled = 0 }
@@ -192,7 +192,7 @@ function M.run(p, day, t_end)
     end
   end
   wait_until(t_end)
-  log("day %d: %d pairs executed, %d suspended by an operator hold, %d rejected, %d cancelled",
+  log("day %d: %d pairs executed, %d suspended (an operator hold or a procedure's claim), %d rejected, %d cancelled",
       day, n.executed, n.suspended, n.rejected, n.cancelled)
   p.outcome = n
   return n
