@@ -63,14 +63,16 @@ void ConsoleController::StartSession() {
   }
   ui_.effective_warp = ui_.warp;
   pacer_.Reset(ui_.warp);
+  // The session's procedure host, with or without a procedure of its own: `:proc run NAME`
+  // starts live ones beside it (issue 29).
+  scripting::EngineOptions eo;
+  eo.instructor = inputs.instructor;
+  eo.answers = inputs.answers;
+  eo.out_dir = options.out_dir;
+  eo.interactive = true;
+  if (branch != nullptr) ReplayEngineOptions(*branch, eo);  // prompts as the parent had them, up to the branch
+  engine_ = std::make_unique<scripting::ProcedureEngine>(*session_, eo);
   if (!options.no_procedure && !options.procedure_path.empty()) {
-    scripting::EngineOptions eo;
-    eo.instructor = inputs.instructor;
-    eo.answers = inputs.answers;
-    eo.out_dir = options.out_dir;
-    eo.interactive = true;
-    if (branch != nullptr) ReplayEngineOptions(*branch, eo);  // prompts as the parent had them, up to the branch
-    engine_ = std::make_unique<scripting::ProcedureEngine>(*session_, eo);  // the session's procedure host
     // As headless: the first telemetry frame, so that the procedure starts with
     // something to read (the same order of work gives the same numbers).
     (void)session_->AdvanceTo(0.0);
@@ -80,7 +82,8 @@ void ConsoleController::StartSession() {
       // The console still opens: the operator sees why and flies the ground loop alone.
       session_->Log(control::EventKind::kError, "console", std::string("procedure not started: ") + e.what());
       Message(std::string("procedure not started: ") + e.what(), true);
-      engine_.reset();
+      engine_.reset();  // a fresh host, without the failed start
+      engine_ = std::make_unique<scripting::ProcedureEngine>(*session_, eo);
     }
   }
   events_seen_ = session_->events().size();
@@ -88,7 +91,7 @@ void ConsoleController::StartSession() {
   if (message_.empty()) {
     // The first screen says what is flown (the header keeps the scenario's name).
     const sim::Scenario& sc = session_->scenario();
-    Message("scenario " + sc.name + (engine_ != nullptr ? ", procedure " + engine_->View().name : std::string()) +
+    Message("scenario " + sc.name + (engine_->any_started() ? ", procedure " + engine_->View().name : std::string()) +
             ": ? for help, : for commands");
   }
   last_advance_ = next_frame_ = Clock::now();
@@ -109,7 +112,7 @@ int ConsoleController::Finish(double wall_s, int signal) {
   if (finished_) return finished_code_;
   finished_ = true;
   if (signal == 0 && quit_now_) signal = SIGINT;
-  nlohmann::ordered_json extra = engine_ != nullptr ? engine_->Summary() : nlohmann::ordered_json::object();
+  nlohmann::ordered_json extra = engine_->any_started() ? engine_->Summary() : nlohmann::ordered_json::object();
   extra["console"] = {{"operator_inputs", session_->operator_inputs().size()}, {"warp_at_exit", ui_.warp}};
   if (options_.branch != nullptr) extra["branch"] = scripting::BranchSummary(*options_.branch);  // issue 11
   // The same verdict as a headless run's (issue 28): the signal, the checks, the procedure,
@@ -118,10 +121,14 @@ int ConsoleController::Finish(double wall_s, int signal) {
   facts.simulated_s = session_->time();
   facts.signal = signal;
   facts.checks_failed = session_->failed_checks();
-  if (engine_ != nullptr) {
+  if (engine_->state() != scripting::ProcedureState::kNone) {
     facts.procedure_state = std::string(scripting::ToString(engine_->state()));
     facts.procedure_error = engine_->error();
     facts.procedure_errored = engine_->errored();
+  }
+  if (const std::string live_error = engine_->live_error(); !live_error.empty()) {  // issue 29
+    facts.procedure_errored = true;
+    if (facts.procedure_error.empty()) facts.procedure_error = live_error;
   }
   if (signal != 0) {
     session_->Log(control::EventKind::kInfo, "session",
@@ -144,7 +151,7 @@ ConsoleController::Clock::time_point ConsoleController::Tick(Clock::time_point n
   } else {
     last_advance_ = now;  // no catch-up after a pause
     next_frame_ = now;
-    if (engine_ != nullptr) CheckPrompt();
+    CheckPrompt();
   }
   WatchEvents();
   if (!message_.empty() && Seconds(now - message_time_) > kMessageLife_s) {
@@ -289,7 +296,7 @@ void ConsoleController::DispatchAction(Action action, int k) {
       if (!procedure_active()) {
         Message("no procedure is running", true);
       } else {
-        RunOperatorLine(engine_->procedure_paused() ? "proc resume" : "proc pause", false);
+        RunOperatorLine(engine_->FocusedView().state == scripting::ProcedureState::kPaused ? "proc resume" : "proc pause", false);
       }
       break;
     case Action::kProcedureStep:
@@ -302,7 +309,7 @@ void ConsoleController::DispatchAction(Action action, int k) {
     case Action::kProcedureAbort: ConfirmAbort(); break;
     case Action::kAnswerPrompt:
       prompt_seen_.clear();
-      if (engine_ == nullptr || !engine_->View().prompt.active) {
+      if (!PromptingView()) {
         Message("the procedure is not asking anything", true);
       } else {
         CheckPrompt();
@@ -375,6 +382,13 @@ HandlerResult ConsoleController::HandleLimitsKey(int k) {
           RunOperatorLine("ack " + std::to_string(r.alarm_id), false);
         } else {
           Message("no alarm to acknowledge on that row");
+        }
+        // Issue 29: an alarm that names its recovery procedure offers it (procedure_offer.cpp).
+        for (const control::Alarm& a : session_->alarms()) {
+          if (r.alarm_id != 0 && a.id == r.alarm_id && !a.procedure.empty()) {
+            limits_open_ = false;
+            OfferProcedure(a.procedure, a.text);
+          }
         }
       }
       break;
@@ -504,8 +518,9 @@ void ConsoleController::Render(Canvas& canvas) {
   const size_t history_rows = static_cast<size_t>(ui_.scroll[history]) + 2 * static_cast<size_t>(h);
   bo.history_rows = 0;  // from the cache below
   scripting::ProcedureView pv;
-  if (engine_ != nullptr) pv = engine_->View();
-  last_vm_ = BuildViewModel(*session_, engine_ != nullptr ? &pv : nullptr, ui_, bo);
+  pv = engine_->FocusedView();  // issue 29: the header's; the panel lists every procedure
+  last_vm_ = BuildViewModel(*session_, &pv, ui_, bo);
+  for (const scripting::ProcedureView& v : engine_->Views()) last_vm_.procedure.all.push_back(v);
   // The history changes only when a command closes, which is logged (routine pitch updates
   // that execute are neither logged nor shown): rebuilt only then.
   const std::pair<size_t, size_t> key{session_->events().size(), history_rows};

@@ -10,6 +10,7 @@
 #include <array>
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,13 +30,16 @@
 
 namespace tiltops::console {
 
+// The NAME of "→ procedure NAME" in an alarm's text, or "" (console/procedure_offer.cpp).
+std::string SuggestedProcedureIn(const std::string& text);
+
 class ConsoleController {
  public:
   using Clock = std::chrono::steady_clock;
   static constexpr double kFramePeriod_s = 1.0 / 20.0;  // 20 frames per second while running
   static constexpr double kMessageLife_s = 8.0;
 
-  enum class DialogKind { kNone, kConfirmCommand, kConfirmQuit, kConfirmAbort, kPrompt, kRecord };
+  enum class DialogKind { kNone, kConfirmCommand, kConfirmQuit, kConfirmAbort, kPrompt, kRecord, kOfferProcedure };
 
   // Loads the scenario, attaches the run folder (options.out_dir, none when empty) and
   // starts the procedure (a procedure that does not start is reported, not fatal).
@@ -129,7 +133,12 @@ class ConsoleController {
   void StepSearch(int direction, long from);
   void WatchEvents();              // alarms and late rejections onto the status line
   void Message(const std::string& text, bool error = false);
-  bool procedure_active() const { return engine_ != nullptr && engine_->active(); }
+  bool procedure_active() const { return engine_ != nullptr && engine_->any_active(); }
+  // Issue 29 (console/procedure_offer.cpp): the procedure with an open prompt, if any; the
+  // alarm's suggested procedure offered ("start pivot_anomaly? y/n"; y runs `proc run NAME`).
+  std::optional<scripting::ProcedureView> PromptingView() const;
+  void OfferProcedure(const std::string& name, const std::string& alarm_text);
+  std::string offered_procedure_;
 
   ConsoleOptions options_;
   std::unique_ptr<control::Session> session_;

@@ -193,7 +193,7 @@ void ConsoleController::ConfirmAbort() {
   dialog_ = DialogKind::kConfirmAbort;
   dialog_model_ = {};
   dialog_model_.title = "Abort the procedure?";
-  dialog_model_.text = "Abort " + engine_->View().name +
+  dialog_model_.text = "Abort " + engine_->FocusedView().name +
                        "? It stops where it is; its commands already in the queue stay (cancel ID removes one).";
   dialog_model_.footer = "[y] abort   [n] keep it running";
   dialog_model_.style = Style::kAlarm;
@@ -204,7 +204,7 @@ void ConsoleController::RequestQuit() {
     dialog_ = DialogKind::kConfirmQuit;
     dialog_model_ = {};
     dialog_model_.title = "Quit?";
-    dialog_model_.text = "The procedure " + engine_->View().name +
+    dialog_model_.text = "The procedure " + engine_->FocusedView().name +
                          " is still running. Quit anyway? The run folder is written either way.";
     dialog_model_.footer = "[y] quit   [n] stay";
     return;
@@ -213,12 +213,13 @@ void ConsoleController::RequestQuit() {
 }
 
 void ConsoleController::CheckPrompt() {
-  if (engine_ == nullptr || dialog_ != DialogKind::kNone) return;
-  const scripting::ProcedureView v = engine_->View();
-  if (!v.prompt.active) {
+  if (dialog_ != DialogKind::kNone) return;
+  const std::optional<scripting::ProcedureView> open = PromptingView();  // issue 29: any procedure's
+  if (!open) {
     prompt_seen_.clear();
     return;
   }
+  const scripting::ProcedureView& v = *open;
   const std::string id = v.prompt.key + "\n" + v.prompt.text;
   if (id == prompt_seen_) return;  // put aside with Esc: r brings it back
   dialog_ = DialogKind::kPrompt;
@@ -237,7 +238,9 @@ void ConsoleController::CheckPrompt() {
 }
 
 void ConsoleController::AnswerPrompt(const std::string& answer) {
-  const scripting::ProcedureView v = engine_->View();
+  const std::optional<scripting::ProcedureView> open = PromptingView();
+  if (!open) return;
+  const scripting::ProcedureView& v = *open;
   // Through the operator language like every other input: `answer KEY VALUE` is recorded in
   // operator.txt at this simulated time, so the headless replay answers the prompt then.
   RunOperatorLine(control::AnswerLine(v.prompt.key, answer), false);
@@ -314,6 +317,13 @@ HandlerResult ConsoleController::HandleDialogKey(int k) {
         Message("the procedure keeps running");
       }
       break;
+    case DialogKind::kOfferProcedure:  // issue 29 (procedure_offer.cpp)
+      if (yes) {
+        RunOperatorLine("proc run " + offered_procedure_, false);
+      } else {
+        Message(offered_procedure_ + " not started (: proc run " + offered_procedure_ + " starts it)");
+      }
+      break;
     default: break;
   }
   return quit_ ? kQuit : kRedraw;
@@ -337,7 +347,15 @@ void ConsoleController::ShowRecord() {
       }
       break;
     case Panel::kLog:
-      if (i >= 0 && i < static_cast<int>(last_vm_.log.size())) text = LogRecordText(last_vm_.log[static_cast<size_t>(i)]);
+      if (i >= 0 && i < static_cast<int>(last_vm_.log.size())) {
+        const LogRow& row = last_vm_.log[static_cast<size_t>(i)];
+        // Issue 29: an alarm that names its recovery procedure offers it.
+        if (const std::string name = SuggestedProcedureIn(row.text); !name.empty()) {
+          OfferProcedure(name, row.time + "  " + row.text);
+          return;
+        }
+        text = LogRecordText(row);
+      }
       break;
     case Panel::kProcedure: text = ProcedureRecordText(last_vm_.procedure); break;
     case Panel::kService: text = ServiceRecordText(last_vm_.service); break;  // issue 14

@@ -94,10 +94,27 @@ void DrawProcedure(Canvas& canvas, const Rect& r, const ProcedureModel& m, int s
   Rect body = r.Below(1);
   if (body.empty()) return;
   if (!m.loaded) {
-    canvas.Put(body.x + 1, body.y, "no procedure (started with --no-procedure); the ground loop runs alone", Style::kDim,
+    canvas.Put(body.x + 1, body.y, "no procedure (:proc run NAME starts one); the ground loop runs alone", Style::kDim,
                body.w - 1);
     if (!m.checks.empty()) DrawChecks(canvas, body.Below(1), m, g);
     return;
+  }
+  // Issue 29: with live procedures beside the plan, one row each (name, state, current step);
+  // the rest of the panel is the focused one's (▸).
+  if (m.all.size() > 1) {
+    for (const scripting::ProcedureView& v : m.all) {
+      if (body.empty()) return;
+      const bool here = v.name == m.view.name && v.path == m.view.path && v.state == m.view.state;
+      const bool bad = v.state == scripting::ProcedureState::kFailed || v.state == scripting::ProcedureState::kAborted ||
+                       v.checks_failed > 0;
+      std::string row = std::string(here ? g.current : " ") + " " + v.name + ": " +
+                        (v.state == scripting::ProcedureState::kFinished ? v.outcome : v.state_text);
+      if (!v.current_step.empty()) row += ", step " + v.current_step;
+      canvas.Put(body.x + 1, body.y, Fit(row, body.w - 1, g.utf8), bad ? Style::kError : here ? Style::kSelected : Style::kNormal,
+                 body.w - 1);
+      body = body.Below(1);
+    }
+    if (body.empty()) return;
   }
   // Status line: what it waits for, or its error, or its question.
   std::string status = m.view.state_text;

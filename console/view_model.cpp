@@ -73,7 +73,10 @@ void BuildHeader(const control::Session& s, const scripting::ProcedureView* proc
   h.run_to_s = ui.run_to_s;
   if (proc != nullptr && proc->state != scripting::ProcedureState::kNone) {
     h.procedure = proc->name;
-    h.procedure_state = ProcedureStateName(proc->state);
+    // issue 29: "finished, 1 check(s) failed" when it finished with failed checks
+    h.procedure_state = proc->state == scripting::ProcedureState::kFinished && !proc->outcome.empty()
+                            ? proc->outcome
+                            : ProcedureStateName(proc->state);
     h.procedure_step = proc->current_step;
   }
   for (const control::Alarm& a : s.alarms()) {
@@ -504,7 +507,9 @@ ViewModel BuildViewModel(const control::Session& session, const scripting::Proce
   if (procedure != nullptr && procedure->state != scripting::ProcedureState::kNone) {
     vm.procedure.loaded = true;
     vm.procedure.view = *procedure;
-    vm.procedure.state = ProcedureStateName(procedure->state);
+    vm.procedure.state = procedure->state == scripting::ProcedureState::kFinished && !procedure->outcome.empty()
+                             ? procedure->outcome  // issue 29: "finished, 1 check(s) failed"
+                             : ProcedureStateName(procedure->state);
   }
   for (const control::CheckRecord& c : session.checks()) {
     vm.procedure.checks.push_back(c);

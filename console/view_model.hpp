@@ -187,6 +187,7 @@ Style LevelStyle(control::AlarmLevel level, Style normal = Style::kNormal);
 struct ProcedureModel {
   bool loaded = false;
   scripting::ProcedureView view;
+  std::vector<scripting::ProcedureView> all;  // issue 29: every procedure started (plan first, then live ones)
   std::string state;              // ProcedureState as text
   std::vector<control::CheckRecord> checks;
   int passed = 0, failed = 0;

@@ -506,6 +506,14 @@ std::string AnswerLine(const std::string& key, const std::string& value) {
   return line;
 }
 
+bool StartsProcedure(const std::string& line) {
+  try {
+    return Parse(line, 0.0).verb == Parsed::Verb::kProcRun;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+
 std::vector<std::string> OperatorCommandWords() {
   return {"hold", "release", "pivot", "torquer", "pitch", "cancel", "insert", "schedule", "ack", "proc", "answer", "note", "orbit", "limit", "mark"};
 }

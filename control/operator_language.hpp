@@ -75,6 +75,9 @@ std::optional<std::pair<std::string, std::string>> ParseAnswerLine(const std::st
 // ParseAnswerLine(AnswerLine(k, v)) == {k, trimmed v}.
 std::string AnswerLine(const std::string& key, const std::string& value);
 
+// Issue 29: whether `line` is `proc run ...` (a headless run then hosts live procedures).
+bool StartsProcedure(const std::string& line);
+
 std::vector<std::string> OperatorCommandWords();  // first words, for completion
 std::string OperatorLanguageHelp();
 

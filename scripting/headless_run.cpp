@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -95,7 +96,11 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
                                                        control::RunInputs{o.answers, o.opm_path, o.instructor}));
       }
     }
-    if (!o.procedure_path.empty()) {
+    // Issue 29: an operator file's `proc run NAME` starts a live procedure: the run hosts
+    // procedures then even without one of its own.
+    const bool live = std::any_of(operator_lines.begin(), operator_lines.end(),
+                                  [](const control::TimedOperatorLine& l) { return control::StartsProcedure(l.line); });
+    if (!o.procedure_path.empty() || live) {
       EngineOptions eo;
       eo.instructor = o.instructor;
       eo.out_dir = o.out_dir;
@@ -128,7 +133,8 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
   // From the procedure's first resume on, a signal ends the run with the interrupted verdict
   // (the sandbox's hook stops whatever Lua runs; the session's stop check the stepping).
   const SignalGuard signals;
-  if (engine) {
+  const bool own_procedure = engine && !o.procedure_path.empty();
+  if (own_procedure) {
     // The first telemetry frame, so that the procedure starts with something to read.
     result = session->AdvanceTo(0.0);
     try {
@@ -141,7 +147,7 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
       log << "tiltops run: " << e.what() << "\n";
     }
   }
-  auto procedure_done = [&] { return engine && !engine->active(); };
+  auto procedure_done = [&] { return own_procedure && !engine->active(); };
 
   const bool progress = o.progress && isatty(fileno(stderr));
   size_t next_line = 0;
@@ -204,8 +210,9 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
   out.sim_s = session->time();
   out.checks_failed = session->failed_checks();
   out.checks_passed = static_cast<int>(session->checks().size()) - out.checks_failed;
-  if (engine) {
+  if (own_procedure) {
     out.procedure_state = std::string(ToString(engine->state()));
+    out.procedure_outcome = engine->View().outcome;  // issue 29: "finished, 1 check(s) failed"
     out.procedure_error = engine->error();
     out.procedure_traceback = engine->traceback();
     if (!out.procedure_error.empty() && !start_failed) {
@@ -218,7 +225,14 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
   facts.checks_failed = out.checks_failed;
   facts.procedure_state = out.procedure_state;
   facts.procedure_error = start_failed ? out.message : out.procedure_error;
-  facts.procedure_errored = start_failed || (engine && engine->errored());
+  facts.procedure_errored = start_failed || (own_procedure && engine->errored());
+  if (engine && !start_failed) {  // issue 29: a live procedure's Lua error is the run's too
+    if (const std::string live_error = engine->live_error(); !live_error.empty()) {
+      facts.procedure_errored = true;
+      if (facts.procedure_error.empty()) facts.procedure_error = live_error;
+      log << "procedure " << live_error << "\n";
+    }
+  }
   if (result.status == control::AdvanceResult::Status::kFailed) facts.simulation_error = result.message;
   facts.write_failure = control::WriteFailureOf(session->recorder());
   if (facts.signal != 0) {
@@ -228,7 +242,8 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
   facts.fail_on = o.fail_on;  // issue 28: the operational record beside the checks
   control::RunVerdict verdict = control::DecideVerdict(facts, *session);
   try {
-    nlohmann::ordered_json extra = engine ? engine->Summary() : nlohmann::ordered_json::object();
+    nlohmann::ordered_json extra =
+        own_procedure || (engine && engine->any_started()) ? engine->Summary() : nlohmann::ordered_json::object();
     if (o.branch) extra["branch"] = BranchSummary(*o.branch);  // issue 11
     session->Finish(out.wall_s, extra, verdict, facts);
   } catch (const std::exception& e) {
@@ -246,9 +261,10 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
   out.operator_rejected = facts.operator_rejected;
   if (verdict.result == "pass") {
     out.message = "ok";
-    if (engine) out.message += ", procedure " + out.procedure_state;
+    if (own_procedure) out.message += ", procedure " + out.procedure_outcome;
   } else if (!start_failed) {
     out.message = verdict.reason;
+    if (own_procedure && out.procedure_outcome != out.procedure_state) out.message += ", procedure " + out.procedure_outcome;
     if (verdict.result == "fail" && !out.procedure_error.empty()) out.message += " (" + out.procedure_error + ")";
   }
   if (o.inspect) o.inspect(*session, engine.get());

@@ -67,6 +67,7 @@ struct RunOutcome {
   int checks_passed = 0, checks_failed = 0;
   // Added: how the procedure ended ("" without one).
   std::string procedure_state;  // "finished", "failed", "aborted", "waiting", ...
+  std::string procedure_outcome;  // issue 29: the state, or "finished, N check(s) failed"
   std::string procedure_error;  // "file:line: message"
   std::string procedure_traceback;
   std::string result;           // summary.json's "result": pass, fail, aborted, interrupted, error

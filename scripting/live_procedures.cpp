@@ -125,6 +125,13 @@ std::string ProcedureEngine::RunProcedure(const std::string& name, const std::ve
                      v.current_step.empty() ? "" : ", step " + v.current_step);
 }
 
+ProcedureView ProcedureEngine::FocusedView() const {
+  for (auto it = live_.rbegin(); it != live_.rend(); ++it) {
+    if ((*it)->active()) return (*it)->View();
+  }
+  return View();
+}
+
 std::vector<ProcedureView> ProcedureEngine::Views() const {
   std::vector<ProcedureView> out;
   if (impl_->started) out.push_back(View());

@@ -143,6 +143,8 @@ class ProcedureEngine final : public control::ProcedureHost, public control::Pro
   std::string ControlNamedProcedure(const std::string& verb, const std::string& name) override;
   // Every procedure started, Start's first, then the live ones in the order they started.
   std::vector<ProcedureView> Views() const;
+  // The view of the procedure a verb without a name is for (see ControlProcedure).
+  ProcedureView FocusedView() const;
   bool any_active() const;   // Start's or a live one
   bool any_started() const;  // Start was called, or a live procedure started
   // The first live procedure that stopped on a Lua error: "NAME: file:line: message"; empty: none.
