@@ -42,3 +42,8 @@ set_tests_properties(hostile_numbers PROPERTIES LABELS cli TIMEOUT 600)
 # hostile Lua (finalizers, sub-frame waits, command floods) ends by itself (issue 26).
 add_test(NAME signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/signals_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
 set_tests_properties(signals PROPERTIES LABELS cli TIMEOUT 600)
+
+# Issue 29: a recovery procedure started from an operator file beside the daily plan holds
+# the pivot (the plan's pairs suspended, then resumed), passes, and replays; truthful outcomes.
+add_test(NAME live_procedures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/live_procedures_test.sh $<TARGET_FILE:tiltops> ${PROJECT_SOURCE_DIR})
+set_tests_properties(live_procedures PROPERTIES LABELS cli TIMEOUT 120)

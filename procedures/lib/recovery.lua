@@ -17,18 +17,7 @@ end
 -- held by the operator, and returns it. `what` names the anomaly in the checks ("pivot").
 function M.wait_for_alarm(limit_key, procedure, what, axis, default_wait_s)
   precondition(string.format("%s anomaly alarm (%s or a failed %s verification) raised", what, limit_key, what),
-               function() -- Axis ownership (issue 29): takes `name` ("pivot", "torquer") for the procedure, so that the
--- daily plan's and the ground loop's automatic commands on it are suspended (cancelled when
--- due, with the reason) while it works beside the plan. A precondition: refused (another
--- procedure holds it, or the operator), the procedure stops before it commands anything.
--- The engine gives the axis back when the procedure ends; axis.release gives it back sooner.
-function M.take(name)
-  local ok, why = axis.claim(name)
-  precondition(ok and string.format("%s taken for the recovery", name)
-               or string.format("%s taken for the recovery: %s", name, why), ok)
-end
-
-return M.alarm(limit_key, procedure) ~= nil end, param("alarm_wait_s", default_wait_s))
+               function() return M.alarm(limit_key, procedure) ~= nil end, param("alarm_wait_s", default_wait_s))
   precondition(string.format("%s commanding not held by the operator", axis), not held(axis))
   M.take(axis)
   return M.alarm(limit_key, procedure)
@@ -53,6 +42,17 @@ function M.check_back(limit_key, channel, tol_deg, settle_s, what, mechanism, si
   end, settle_s, what .. " within tolerance")
   check(back, "%s error %.3f deg within %.2f deg and the %s agreeing with its commands within %s of the %s", what,
         tlm.max_abs(channel, 1800), tol_deg, mechanism, fmt_time(settle_s), since)
+end
+
+-- Axis ownership (issue 29): takes `name` ("pivot", "torquer") for the procedure, so that the
+-- daily plan's and the ground loop's automatic commands on it are suspended (cancelled when
+-- due, with the reason) while it works beside the plan. A precondition: refused (another
+-- procedure holds it, or the operator), the procedure stops before it commands anything.
+-- The engine gives the axis back when the procedure ends; axis.release gives it back sooner.
+function M.take(name)
+  local ok, why = axis.claim(name)
+  precondition(ok and string.format("%s taken for the recovery", name)
+               or string.format("%s taken for the recovery: %s", name, why), ok)
 end
 
 return M
