@@ -169,6 +169,23 @@ TEST(LiveProcedures, TheHoldersAxisSuspendsThePlansCommandsThenTheyResume) {
   EXPECT_EQ(Count(*s, "pair b executed"), 1) << "given back: the plan's pairs resume";
 }
 
+TEST(LiveProcedures, TheOperatorLanguageHasProcRunAndProcList) {
+  EXPECT_NO_THROW(control::ValidateOperatorLine("proc run pivot_anomaly"));
+  EXPECT_NO_THROW(control::ValidateOperatorLine("proc run procedures/pivot_anomaly.lua alarm_wait_s=600 test_deg=0.01"));
+  EXPECT_NO_THROW(control::ValidateOperatorLine("proc list"));
+  EXPECT_NO_THROW(control::ValidateOperatorLine("proc abort pivot_anomaly"));
+  EXPECT_THROW(control::ValidateOperatorLine("proc run"), std::invalid_argument);
+  EXPECT_THROW(control::ValidateOperatorLine("proc run x =1"), std::invalid_argument);
+  EXPECT_THROW(control::ValidateOperatorLine("proc run x k="), std::invalid_argument);
+  EXPECT_THROW(control::ValidateOperatorLine("proc list all"), std::invalid_argument);
+  EXPECT_THROW(control::ValidateOperatorLine("proc abort a b"), std::invalid_argument);
+  EXPECT_TRUE(control::StartsProcedure("proc run pivot_anomaly"));
+  EXPECT_FALSE(control::StartsProcedure("proc list"));
+  EXPECT_FALSE(control::StartsProcedure("proc run"));
+  auto s = NewSession();
+  EXPECT_FALSE(control::ExecuteOperatorLine(*s, "proc run pivot_anomaly", nullptr).ok) << "no host: refused";
+}
+
 TEST(ProceduresTellTheTruth, AFailedCheckFailsItsStepAndTheFinishSaysSo) {
   auto s = NewSession();
   ProcedureEngine e(*s, Options());
