@@ -142,7 +142,7 @@ void ConsoleController::SubmitLine(const std::string& line, bool from_line) {
   }
   // Empty when the line does not parse or the session would refuse it: it runs at once
   // and the reason is shown (never "send it?" first and "rejected" after).
-  const std::string confirm = control::ConfirmationNeeded(*session_, line, engine_.get());
+  const std::string confirm = control::ConfirmationNeeded(*session_, line, engine_->ControlFor(line));
   if (!confirm.empty()) {
     pending_line_ = line;
     pending_from_line_ = from_line;
@@ -160,7 +160,7 @@ void ConsoleController::SubmitLine(const std::string& line, bool from_line) {
 void ConsoleController::RunOperatorLine(const std::string& line, bool from_line) {
   if (ui_.instructor && control::IsInstructorLine(line)) return RunInstructorLine(line, from_line);  // issue 11
   const size_t inputs = session_->operator_inputs().size();
-  const control::OperatorResult r = control::ExecuteOperatorLine(*session_, line, engine_.get());
+  const control::OperatorResult r = control::ExecuteOperatorLine(*session_, line, engine_->ControlFor(line));
   // Issue 28: every input the operator typed is in operator.txt and the journal's inputs; one
   // that did not run (it did not parse) as a comment, which a replay reads and skips.
   if (!r.ok && session_->operator_inputs().size() == inputs) {

@@ -51,7 +51,7 @@ void ConsoleController::ReplayBranch(const scripting::BranchPoint& branch) {
       if (control::ExecuteInstructorLine(*session_, l.line).ok) ++instructor_lines;
       continue;
     }
-    const control::OperatorResult r = control::ExecuteOperatorLine(*session_, l.line, engine_.get());
+    const control::OperatorResult r = control::ExecuteOperatorLine(*session_, l.line, engine_->ControlFor(l.line));
     if (!r.ok) {
       // As RunOperatorLine and a headless run record it: events.csv tells the same story.
       session_->Log(control::EventKind::kError, "operator", l.line + ": " + r.message);

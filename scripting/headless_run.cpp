@@ -187,7 +187,7 @@ RunOutcome RunHeadless(const RunOptions& given, std::ostream& log) {
     while (next_line < operator_lines.size() && operator_lines[next_line].t_s <= session->time()) {
       const control::TimedOperatorLine& line = operator_lines[next_line++];
       const control::OperatorResult r = line.instructor ? control::ExecuteInstructorLine(*session, line.line)
-                                                        : control::ExecuteOperatorLine(*session, line.line, engine.get());
+                                                        : control::ExecuteOperatorLine(*session, line.line, engine ? engine->ControlFor(line.line) : nullptr);
       if (r.ok) continue;
       session->Log(control::EventKind::kError, "operator", line.line + ": " + r.message);
       const bool replayed = o.branch && next_line <= o.branch->replay.size();  // issue 11: the parent's input

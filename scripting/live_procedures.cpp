@@ -63,6 +63,10 @@ bool ProcedureEngine::any_active() const {
 
 bool ProcedureEngine::any_started() const { return impl_->started || !live_.empty(); }
 
+control::ProcedureControl* ProcedureEngine::ControlFor(const std::string& line) {
+  return any_started() || control::StartsProcedure(line) ? this : nullptr;
+}
+
 ProcedureEngine& ProcedureEngine::Focused() {
   for (auto it = live_.rbegin(); it != live_.rend(); ++it) {
     if ((*it)->active()) return **it;

@@ -514,7 +514,10 @@ void ProcedureEngine::Start(const std::string& path) {
 
 ProcedureState ProcedureEngine::state() const { return impl_->state; }
 bool ProcedureEngine::active() const { return impl_->active(); }
-void ProcedureEngine::set_interactive(bool interactive) { impl_->options.interactive = interactive; }
+void ProcedureEngine::set_interactive(bool interactive) {
+  impl_->options.interactive = interactive;
+  for (const auto& l : live_) l->set_interactive(interactive);  // issue 29: and the live ones
+}
 bool ProcedureEngine::errored() const { return impl_->stop_kind == StopKind::kError; }
 std::string ProcedureEngine::error() const { return impl_->error; }
 std::string ProcedureEngine::traceback() const { return impl_->traceback; }

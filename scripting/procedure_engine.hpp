@@ -147,6 +147,10 @@ class ProcedureEngine final : public control::ProcedureHost, public control::Pro
   ProcedureView FocusedView() const;
   bool any_active() const;   // Start's or a live one
   bool any_started() const;  // Start was called, or a live procedure started
+  // What the operator language gets for `line`: this engine once a procedure has started or
+  // when the line starts one, else null ("no procedure is running", as without an engine), so
+  // that the console (always a host) and a headless replay treat every line alike.
+  control::ProcedureControl* ControlFor(const std::string& line);
   // The first live procedure that stopped on a Lua error: "NAME: file:line: message"; empty: none.
   std::string live_error() const;
 

@@ -55,13 +55,13 @@ Json ProcedureSummaryOf(const EngineState& e) {
   return Json{{"name", e.name},
               {"path", e.path},
               {"state", ToString(e.state)},
-              {"verdict", ProcedureOutcome(e.state, e.checks_failed)},  // issue 29: "finished, 1 check(s) failed"
               {"stop", ToString(e.stop_kind)},
               {"error", TextOrNull(e.error)},
               {"traceback", TextOrNull(e.traceback)},
               {"line", e.current_line},
               {"commands_sent", e.commands_sent},
               {"checks", Json{{"passed", e.checks_passed}, {"failed", e.checks_failed}}},
+              {"verdict", ProcedureOutcome(e.state, e.checks_failed)},  // issue 29: "finished, 1 check(s) failed"
               {"steps", steps},
               {"prompts", e.prompts_log}};
 }

@@ -63,6 +63,18 @@ TEST(ConsoleLiveProcedures, ProcRunStartsOneBesideThePlanAndProcListNamesBoth) {
   EXPECT_TRUE(Contains(c.message(), "already")) << c.message();
 }
 
+TEST(ConsoleLiveProcedures, TheHeaderAndPanelSayFinishedWithFailedChecks) {
+  ConsoleOptions o = Options(false);
+  o.no_procedure = false;
+  o.procedure_path = std::string(TILTOPS_SOURCE_DIR) + "/procedures/tests/check_fails.lua";
+  ConsoleController c(o);
+  c.AdvanceTo(60.0);
+  c.HandleKey('4');
+  const std::string screen = Screen(c);
+  EXPECT_TRUE(Contains(screen, "proc check_fails: finished, 1 check(s) failed")) << screen;
+  EXPECT_TRUE(Contains(screen, "check_fails: finished, 1 check(s) failed, checks 2 passed 1 failed")) << screen;
+}
+
 // An ekf_divergence alarm (a NIS limit set below any NIS) suggests sensor_intrusion.
 void RaiseSuggestingAlarm(ConsoleController& c) {
   c.AdvanceTo(300.0);
