@@ -197,7 +197,7 @@ void ConsoleController::DispatchAction(Action action, int k) {
       if (!procedure_active()) {
         Message("no procedure is running", true);
       } else {
-        RunOperatorLine(core_->engine()->procedure_paused() ? "proc resume" : "proc pause", false);
+        RunOperatorLine(core_->engine()->FocusedView().state == scripting::ProcedureState::kPaused ? "proc resume" : "proc pause", false);
       }
       break;
     case Action::kProcedureStep:
@@ -210,7 +210,7 @@ void ConsoleController::DispatchAction(Action action, int k) {
     case Action::kProcedureAbort: ConfirmAbort(); break;
     case Action::kAnswerPrompt:
       prompt_seen_.clear();
-      if (core_->engine() == nullptr || !core_->engine()->View().prompt.active) {
+      if (!PromptingView()) {
         Message("the procedure is not asking anything", true);
       } else {
         CheckPrompt();
@@ -279,6 +279,13 @@ HandlerResult ConsoleController::HandleLimitsKey(int k) {
           RunOperatorLine("ack " + std::to_string(r.alarm_id), false);
         } else {
           Message("no alarm to acknowledge on that row");
+        }
+        // Issue 29: an alarm that names its recovery procedure offers it (procedure_offer.cpp).
+        for (const control::Alarm& a : live_session().alarms()) {
+          if (r.alarm_id != 0 && a.id == r.alarm_id && !a.procedure.empty()) {
+            limits_open_ = false;
+            OfferProcedure(a.procedure, a.text);
+          }
         }
       }
       break;
@@ -361,8 +368,9 @@ void ConsoleController::Render(Canvas& canvas) {
   const size_t history_rows = static_cast<size_t>(ui_.scroll[history]) + 2 * static_cast<size_t>(h);
   bo.history_rows = 0;  // from the cache below
   scripting::ProcedureView pv;
-  if (core_->engine() != nullptr) pv = core_->engine()->View();
-  last_vm_ = BuildViewModel(live_session(), core_->engine() != nullptr ? &pv : nullptr, ui_, bo);
+  pv = core_->engine()->FocusedView();  // issue 29: the header's; the panel lists every procedure
+  last_vm_ = BuildViewModel(live_session(), &pv, ui_, bo);
+  for (const scripting::ProcedureView& v : core_->engine()->Views()) last_vm_.procedure.all.push_back(v);
   // The history changes only when a command closes, which is logged (routine pitch updates
   // that execute are neither logged nor shown): rebuilt only then.
   const std::pair<size_t, size_t> key{live_session().events().size(), history_rows};

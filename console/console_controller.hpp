@@ -13,6 +13,7 @@
 #include <array>
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,13 +34,16 @@
 
 namespace tiltops::console {
 
+// The NAME of "→ procedure NAME" in an alarm's text, or "" (console/procedure_offer.cpp).
+std::string SuggestedProcedureIn(const std::string& text);
+
 class ConsoleController {
  public:
   using Clock = std::chrono::steady_clock;
   static constexpr double kFramePeriod_s = ConsoleSession::kFramePeriod_s;
   static constexpr double kMessageLife_s = 8.0;
 
-  enum class DialogKind { kNone, kConfirmCommand, kConfirmQuit, kConfirmAbort, kPrompt, kRecord };
+  enum class DialogKind { kNone, kConfirmCommand, kConfirmQuit, kConfirmAbort, kPrompt, kRecord, kOfferProcedure };
 
   // The console alone at its terminal: it owns its session (ConsoleSession(options)) and
   // drives its clock; the role is the instructor's with options.instructor, else kSolo.
@@ -144,6 +148,11 @@ class ConsoleController {
   void WatchEvents();              // alarms and late rejections onto the status line
   void Message(const std::string& text, bool error = false);
   bool procedure_active() const { return core_->procedure_active(); }
+  // Issue 29 (console/procedure_offer.cpp): the procedure with an open prompt, if any; the
+  // alarm's suggested procedure offered ("start pivot_anomaly? y/n"; y runs `proc run NAME`).
+  std::optional<scripting::ProcedureView> PromptingView() const;
+  void OfferProcedure(const std::string& name, const std::string& alarm_text);
+  std::string offered_procedure_;
 
   std::unique_ptr<ConsoleSession> own_;  // the lone console's session; null at a station
   ConsoleSession* core_;

@@ -181,7 +181,7 @@ void ConsoleController::SubmitLine(const std::string& line, bool from_line) {
   }
   // Empty when the line does not parse or the session would refuse it: it runs at once
   // and the reason is shown (never "send it?" first and "rejected" after).
-  const std::string confirm = control::ConfirmationNeeded(live_session(), line, core_->engine());
+  const std::string confirm = control::ConfirmationNeeded(live_session(), line, core_->engine()->ControlFor(line));
   if (!confirm.empty()) {
     pending_line_ = line;
     pending_from_line_ = from_line;
@@ -204,7 +204,7 @@ void ConsoleController::RunOperatorLine(const std::string& line, bool from_line)
   if (request == Request::kInstruct) return RunInstructorLine(line, from_line);  // issue 11
   const control::Session::InputOrigin origin(live_session(), {who_.station, who_.user, std::string(RoleName(who_.role))});
   const size_t inputs = live_session().operator_inputs().size();
-  const control::OperatorResult r = control::ExecuteOperatorLine(live_session(), line, core_->engine());
+  const control::OperatorResult r = control::ExecuteOperatorLine(live_session(), line, core_->engine()->ControlFor(line));
   // Issue 28: every input the operator typed is in operator.txt and the journal's inputs; one
   // that did not run (it did not parse) as a comment, which a replay reads and skips.
   if (!r.ok && live_session().operator_inputs().size() == inputs) {
@@ -237,7 +237,7 @@ void ConsoleController::ConfirmAbort() {
   dialog_ = DialogKind::kConfirmAbort;
   dialog_model_ = {};
   dialog_model_.title = "Abort the procedure?";
-  dialog_model_.text = "Abort " + core_->engine()->View().name +
+  dialog_model_.text = "Abort " + core_->engine()->FocusedView().name +
                        "? It stops where it is; its commands already in the queue stay (cancel ID removes one).";
   dialog_model_.footer = "[y] abort   [n] keep it running";
   dialog_model_.style = Style::kAlarm;
@@ -252,7 +252,7 @@ void ConsoleController::RequestQuit() {
     dialog_ = DialogKind::kConfirmQuit;
     dialog_model_ = {};
     dialog_model_.title = "Quit?";
-    dialog_model_.text = "The procedure " + core_->engine()->View().name +
+    dialog_model_.text = "The procedure " + core_->engine()->FocusedView().name +
                          " is still running. Quit anyway? The run folder is written either way.";
     dialog_model_.footer = "[y] quit   [n] stay";
     return;
@@ -261,17 +261,18 @@ void ConsoleController::RequestQuit() {
 }
 
 void ConsoleController::CheckPrompt() {
-  if (core_->engine() == nullptr || !Allows(who_.role, Request::kOperate)) return;  // an observer answers nothing
-  const scripting::ProcedureView v = core_->engine()->View();
-  if (dialog_ == DialogKind::kPrompt && (!v.prompt.active || v.prompt.key + "\n" + v.prompt.text != prompt_seen_)) {
+  if (!Allows(who_.role, Request::kOperate)) return;  // an observer answers nothing
+  const std::optional<scripting::ProcedureView> open = PromptingView();  // issue 29: any procedure's
+  if (dialog_ == DialogKind::kPrompt && (!open || open->prompt.key + "\n" + open->prompt.text != prompt_seen_)) {
     dialog_ = DialogKind::kNone;  // answered at another station
     dirty_ = true;
   }
   if (dialog_ != DialogKind::kNone) return;
-  if (!v.prompt.active) {
+  if (!open) {
     prompt_seen_.clear();
     return;
   }
+  const scripting::ProcedureView& v = *open;
   const std::string id = v.prompt.key + "\n" + v.prompt.text;
   if (id == prompt_seen_) return;  // put aside with Esc: r brings it back
   dialog_ = DialogKind::kPrompt;
@@ -290,7 +291,9 @@ void ConsoleController::CheckPrompt() {
 }
 
 void ConsoleController::AnswerPrompt(const std::string& answer) {
-  const scripting::ProcedureView v = core_->engine()->View();
+  const std::optional<scripting::ProcedureView> open = PromptingView();
+  if (!open) return;
+  const scripting::ProcedureView& v = *open;
   // Through the operator language like every other input: `answer KEY VALUE` is recorded in
   // operator.txt at this simulated time, so the headless replay answers the prompt then.
   RunOperatorLine(control::AnswerLine(v.prompt.key, answer), false);
@@ -367,6 +370,13 @@ HandlerResult ConsoleController::HandleDialogKey(int k) {
         Message("the procedure keeps running");
       }
       break;
+    case DialogKind::kOfferProcedure:  // issue 29 (procedure_offer.cpp)
+      if (yes) {
+        RunOperatorLine("proc run " + offered_procedure_, false);
+      } else {
+        Message(offered_procedure_ + " not started (: proc run " + offered_procedure_ + " starts it)");
+      }
+      break;
     default: break;
   }
   return quit_ ? kQuit : kRedraw;
@@ -390,7 +400,15 @@ void ConsoleController::ShowRecord() {
       }
       break;
     case Panel::kLog:
-      if (i >= 0 && i < static_cast<int>(last_vm_.log.size())) text = LogRecordText(last_vm_.log[static_cast<size_t>(i)]);
+      if (i >= 0 && i < static_cast<int>(last_vm_.log.size())) {
+        const LogRow& row = last_vm_.log[static_cast<size_t>(i)];
+        // Issue 29: an alarm that names its recovery procedure offers it.
+        if (const std::string name = SuggestedProcedureIn(row.text); !name.empty()) {
+          OfferProcedure(name, row.time + "  " + row.text);
+          return;
+        }
+        text = LogRecordText(row);
+      }
       break;
     case Panel::kProcedure: text = ProcedureRecordText(last_vm_.procedure); break;
     case Panel::kService: text = ServiceRecordText(last_vm_.service); break;  // issue 14

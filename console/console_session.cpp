@@ -69,14 +69,16 @@ void ConsoleSession::StartSession() {
   clock_.effective_warp = clock_.warp;
   pacer_.Reset(clock_.warp);
   bool noticed = false;
+  // The session's procedure host, with or without a procedure of its own: `:proc run NAME`
+  // starts live ones beside it (issue 29).
+  scripting::EngineOptions eo;
+  eo.instructor = inputs.instructor;
+  eo.answers = inputs.answers;
+  eo.out_dir = options.out_dir;
+  eo.interactive = true;
+  if (branch != nullptr) ReplayEngineOptions(*branch, eo);  // prompts as the parent had them, up to the branch
+  engine_ = std::make_unique<scripting::ProcedureEngine>(*session_, eo);
   if (!options.no_procedure && !options.procedure_path.empty()) {
-    scripting::EngineOptions eo;
-    eo.instructor = inputs.instructor;
-    eo.answers = inputs.answers;
-    eo.out_dir = options.out_dir;
-    eo.interactive = true;
-    if (branch != nullptr) ReplayEngineOptions(*branch, eo);  // prompts as the parent had them, up to the branch
-    engine_ = std::make_unique<scripting::ProcedureEngine>(*session_, eo);  // the session's procedure host
     // As headless: the first telemetry frame, so that the procedure starts with
     // something to read (the same order of work gives the same numbers).
     (void)session_->AdvanceTo(0.0);
@@ -87,7 +89,8 @@ void ConsoleSession::StartSession() {
       session_->Log(control::EventKind::kError, "console", std::string("procedure not started: ") + e.what());
       Notify(std::string("procedure not started: ") + e.what(), true);
       noticed = true;
-      engine_.reset();
+      engine_.reset();  // a fresh host, without the failed start
+      engine_ = std::make_unique<scripting::ProcedureEngine>(*session_, eo);
     }
   }
   if (branch != nullptr) {
@@ -97,7 +100,7 @@ void ConsoleSession::StartSession() {
   if (!noticed) {
     // The first screen says what is flown (the header keeps the scenario's name).
     const sim::Scenario& sc = session_->scenario();
-    Notify("scenario " + sc.name + (engine_ != nullptr ? ", procedure " + engine_->View().name : std::string()) +
+    Notify("scenario " + sc.name + (engine_->any_started() ? ", procedure " + engine_->View().name : std::string()) +
                ": ? for help, : for commands",
            false);
   }
@@ -108,7 +111,7 @@ int ConsoleSession::Finish(double wall_s, int signal) {
   if (finished_) return finished_code_;
   finished_ = true;
   if (signal == 0 && interrupted_) signal = SIGINT;
-  nlohmann::ordered_json extra = engine_ != nullptr ? engine_->Summary() : nlohmann::ordered_json::object();
+  nlohmann::ordered_json extra = engine_->any_started() ? engine_->Summary() : nlohmann::ordered_json::object();
   extra["console"] = {{"operator_inputs", session_->operator_inputs().size()}, {"warp_at_exit", clock_.warp}};
   if (options_.branch != nullptr) extra["branch"] = scripting::BranchSummary(*options_.branch);  // issue 11
   // The same verdict as a headless run's (issue 28): the signal, the checks, the procedure,
@@ -117,10 +120,14 @@ int ConsoleSession::Finish(double wall_s, int signal) {
   facts.simulated_s = session_->time();
   facts.signal = signal;
   facts.checks_failed = session_->failed_checks();
-  if (engine_ != nullptr) {
+  if (engine_->state() != scripting::ProcedureState::kNone) {
     facts.procedure_state = std::string(scripting::ToString(engine_->state()));
     facts.procedure_error = engine_->error();
     facts.procedure_errored = engine_->errored();
+  }
+  if (const std::string live_error = engine_->live_error(); !live_error.empty()) {  // issue 29
+    facts.procedure_errored = true;
+    if (facts.procedure_error.empty()) facts.procedure_error = live_error;
   }
   if (signal != 0) {
     session_->Log(control::EventKind::kInfo, "session",

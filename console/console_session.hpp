@@ -81,7 +81,7 @@ class ConsoleSession {
   const control::Session& session() const { return *session_; }
   scripting::ProcedureEngine* engine() { return engine_.get(); }
   const scripting::ProcedureEngine* engine() const { return engine_.get(); }
-  bool procedure_active() const { return engine_ != nullptr && engine_->active(); }
+  bool procedure_active() const { return engine_ != nullptr && engine_->any_active(); }
   // Issue 11: the run folder and options of the session now flown (a rewind changes them).
   const ConsoleOptions& options() const { return options_; }
   // A new number for every session started (a rewind): terminals reset their view on it.

@@ -75,7 +75,7 @@ int ParseCommandId(const std::string& word) {
 
 // A parsed line: what it does, without doing it.
 struct Parsed {
-  enum class Verb { kHold, kRelease, kCommand, kTorquerMode, kCancel, kSchedule, kAck, kProc, kNote, kAnswer, kOrbitUpdate, kLimit, kLimitList, kMark, kComment } verb;
+  enum class Verb { kHold, kRelease, kCommand, kTorquerMode, kCancel, kSchedule, kAck, kProc, kProcRun, kProcList, kNote, kAnswer, kOrbitUpdate, kLimit, kLimitList, kMark, kComment } verb;
   std::vector<Axis> axes;
   CommandRequest request;
   bool torquer_auto = false;
@@ -86,6 +86,7 @@ struct Parsed {
   LimitId limit = kLimRollErr;            // limit: which, at which level, to what
   AlarmLevel limit_level = AlarmLevel::kYellow;
   double limit_value = 0.0;
+  std::vector<std::string> args;  // proc run: KEY=VALUE
 };
 
 constexpr const char* kBlanks = " \t\r\n";
@@ -244,11 +245,32 @@ Parsed Parse(const std::string& line, double now) {
     p.verb = Parsed::Verb::kAck;
     if (w.size() == 2) p.cancel_id = ParseCommandId(w[1]);
   } else if (v == "proc") {
-    if (w.size() != 2 || (w[1] != "pause" && w[1] != "resume" && w[1] != "step" && w[1] != "abort")) {
-      throw std::invalid_argument("proc needs pause, resume, step or abort");
+    // issue 29: proc run NAME [KEY=VALUE...] | proc list | proc pause|resume|step|abort [NAME]
+    const std::string usage = "proc needs run NAME [KEY=VALUE...], list, or pause|resume|step|abort [NAME]";
+    const std::string what = w.size() > 1 ? w[1] : "";
+    if (what == "run") {
+      if (w.size() < 3) throw std::invalid_argument("proc run needs a procedure, e.g. proc run pivot_anomaly");
+      p.verb = Parsed::Verb::kProcRun;
+      p.text = w[2];
+      for (size_t i = 3; i < w.size(); ++i) {
+        const size_t eq = w[i].find('=');
+        if (eq == std::string::npos || eq == 0 || eq + 1 == w[i].size()) {
+          throw std::invalid_argument("proc run " + w[2] + ": argument " + util::EchoValue(w[i]) +
+                                      " must be KEY=VALUE (a param() of the procedure)");
+        }
+        p.args.push_back(w[i]);
+      }
+    } else if (what == "list") {
+      if (w.size() != 2) throw std::invalid_argument("proc list takes nothing after it");
+      p.verb = Parsed::Verb::kProcList;
+    } else if (what == "pause" || what == "resume" || what == "step" || what == "abort") {
+      if (w.size() > 3) throw std::invalid_argument("proc " + what + " takes at most a procedure's name");
+      p.verb = Parsed::Verb::kProc;
+      p.text = what;
+      if (w.size() == 3) p.key = w[2];
+    } else {
+      throw std::invalid_argument(what.empty() ? usage : usage + ", got " + util::EchoValue(what));
     }
-    p.verb = Parsed::Verb::kProc;
-    p.text = w[1];
   } else if (v == "answer") {
     const size_t b = line.find_first_not_of(kBlanks);
     auto [key, value] = ParseAnswerRest(line.substr(b + v.size()));
@@ -333,7 +355,8 @@ OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, Pr
   Parsed p;
   try {
     p = Parse(line, session.time());
-    if ((p.verb == Parsed::Verb::kProc || p.verb == Parsed::Verb::kAnswer) && procedures == nullptr) {
+    if ((p.verb == Parsed::Verb::kProc || p.verb == Parsed::Verb::kAnswer || p.verb == Parsed::Verb::kProcList ||
+         p.verb == Parsed::Verb::kProcRun) && procedures == nullptr) {
       throw std::invalid_argument("no procedure is running");
     }
   } catch (const std::invalid_argument& e) {
@@ -383,9 +406,22 @@ OperatorResult ExecuteOperatorLine(Session& session, const std::string& line, Pr
     }
     case Parsed::Verb::kProc:
       try {
-        return {true, procedures->ControlProcedure(p.text)};
+        return {true, p.key.empty() ? procedures->ControlProcedure(p.text) : procedures->ControlNamedProcedure(p.text, p.key)};
       } catch (const std::invalid_argument& e) {
         session.Log(EventKind::kError, "operator", std::string("proc ") + p.text + ": " + e.what());
+        return {false, e.what()};
+      }
+    case Parsed::Verb::kProcRun:  // issue 29
+      try {
+        return {true, procedures->RunProcedure(p.text, p.args)};
+      } catch (const std::invalid_argument& e) {
+        session.Log(EventKind::kError, "operator", "proc run " + p.text + ": " + e.what());
+        return {false, e.what()};
+      }
+    case Parsed::Verb::kProcList:
+      try {
+        return {true, procedures->ListProcedures()};
+      } catch (const std::invalid_argument& e) {
         return {false, e.what()};
       }
     case Parsed::Verb::kOrbitUpdate:  // issue 13
@@ -469,6 +505,22 @@ std::string AnswerLine(const std::string& key, const std::string& value) {
   const size_t b = value.find_first_not_of(kBlanks);
   if (b != std::string::npos) line += " " + value.substr(b, value.find_last_not_of(kBlanks) + 1 - b);
   return line;
+}
+
+bool StartsProcedure(const std::string& line) {
+  try {
+    return Parse(line, 0.0).verb == Parsed::Verb::kProcRun;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+
+std::string ProcedureControl::RunProcedure(const std::string& name, const std::vector<std::string>&) {
+  throw std::invalid_argument("cannot start " + util::EchoValue(name) + ": live procedures are not available here");
+}
+std::string ProcedureControl::ListProcedures() { throw std::invalid_argument("no procedure is running"); }
+std::string ProcedureControl::ControlNamedProcedure(const std::string& verb, const std::string&) {
+  return ControlProcedure(verb);
 }
 
 // OperatorCommandWords and OperatorLanguageHelp: operator_words.cpp, from the word table.

@@ -63,6 +63,7 @@ const ApiLibrary& RequireGlobals();    // api_require.cpp: require, test
 const ApiLibrary& StatusLibrary();     // api_status.cpp: status.*
 const ApiLibrary& EkfLibrary();        // api_detection.cpp: ekf.* (Earth-sensor mask, issue 11)
 const ApiLibrary& DetectionLibrary();  // api_detection.cpp: detection.* (issue 11)
+const ApiLibrary& AxisLibrary();       // api_axis.cpp: axis.claim/release/holder (issue 29)
 
 // A command handle's methods (c:wait, c:cancel) and fields (c.state, ...), for the docs.
 struct ApiField {

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -46,14 +47,15 @@ struct Inputs {
 // The session and what flies with it, handed from step to step.
 struct Flight {
   std::unique_ptr<control::Session> session;
-  std::unique_ptr<ProcedureEngine> engine;  // null without a procedure
+  std::unique_ptr<ProcedureEngine> engine;  // null without a procedure (or an operator `proc run`)
+  bool own_procedure = false;     // the run's own (--procedure), not only live ones (issue 29)
   std::vector<control::TimedOperatorLine> operator_lines;
   double duration_s = 0.0;
   control::AdvanceResult result;  // the last AdvanceTo's
   bool start_failed = false;      // the procedure did not start (exit 2)
   std::string start_error;
   control::RunFacts facts;        // what the verdict is decided on
-  bool procedure_done() const { return engine && !engine->active(); }
+  bool procedure_done() const { return own_procedure && !engine->active(); }
 };
 
 // 1. A branch runs with its parent's --answer, --opm and --instructor (issue 11), as its
@@ -152,13 +154,18 @@ void AttachOutputs(const RunOptions& o, control::Session& session) {
 }
 
 // 5. The procedure engine, the session's procedure host (loaded and started by Fly).
+// Issue 29: an operator file's `proc run NAME` starts a live procedure: the run hosts
+// procedures then even without one of its own.
 void AttachProcedure(const RunOptions& o, Flight& f) {
-  if (!o.procedure_path.empty()) f.engine = std::make_unique<ProcedureEngine>(*f.session, EngineOptionsFor(o, f));
+  f.own_procedure = !o.procedure_path.empty();
+  const bool live = std::any_of(f.operator_lines.begin(), f.operator_lines.end(),
+                                [](const control::TimedOperatorLine& l) { return control::StartsProcedure(l.line); });
+  if (f.own_procedure || live) f.engine = std::make_unique<ProcedureEngine>(*f.session, EngineOptionsFor(o, f));
 }
 
 // The procedure starts after the first telemetry frame, so that it has something to read.
 void StartProcedure(const RunOptions& o, Flight& f, std::ostream& log) {
-  if (!f.engine) return;
+  if (!f.own_procedure) return;
   f.result = f.session->AdvanceTo(0.0);
   try {
     f.engine->Start(o.procedure_path);
@@ -192,7 +199,7 @@ void RunDueLines(const RunOptions& o, Flight& f, size_t& next_line, std::ostream
   while (next_line < f.operator_lines.size() && f.operator_lines[next_line].t_s <= f.session->time()) {
     const control::TimedOperatorLine& line = f.operator_lines[next_line++];
     const control::OperatorResult r = line.instructor ? control::ExecuteInstructorLine(*f.session, line.line)
-                                                      : control::ExecuteOperatorLine(*f.session, line.line, f.engine.get());
+                                                      : control::ExecuteOperatorLine(*f.session, line.line, f.engine ? f.engine->ControlFor(line.line) : nullptr);
     if (r.ok) continue;
     // An instructor's refused line stays out of the operator's log, as in the console.
     if (!line.instructor) f.session->Log(control::EventKind::kError, "operator", line.line + ": " + r.message);
@@ -251,7 +258,13 @@ void CollectFacts(const RunOptions& o, Flight& f, const RunOutcome& out) {
   facts.checks_failed = out.checks_failed;
   facts.procedure_state = out.procedure_state;
   facts.procedure_error = f.start_failed ? f.start_error : out.procedure_error;
-  facts.procedure_errored = f.start_failed || (f.engine && f.engine->errored());
+  facts.procedure_errored = f.start_failed || (f.own_procedure && f.engine->errored());
+  if (f.engine && !f.start_failed) {  // issue 29: a live procedure's Lua error is the run's too
+    if (const std::string live_error = f.engine->live_error(); !live_error.empty()) {
+      facts.procedure_errored = true;
+      if (facts.procedure_error.empty()) facts.procedure_error = live_error;
+    }
+  }
   if (f.result.status == control::AdvanceResult::Status::kFailed) facts.simulation_error = f.result.message;
   facts.write_failure = control::WriteFailureOf(f.session->recorder());
   facts.fail_on = o.fail_on;  // issue 28: the operational record beside the checks
@@ -268,7 +281,9 @@ control::RunVerdict WriteRunFolder(const RunOptions& o, Flight& f, double wall_s
   }
   control::RunVerdict verdict = control::DecideVerdict(facts, session);
   try {
-    nlohmann::ordered_json extra = f.engine ? f.engine->Summary() : nlohmann::ordered_json::object();
+    nlohmann::ordered_json extra = f.own_procedure || (f.engine && f.engine->any_started())
+                                       ? f.engine->Summary()
+                                       : nlohmann::ordered_json::object();
     if (o.branch) extra["branch"] = BranchSummary(*o.branch);  // issue 11
     session.Finish(wall_s, extra, verdict, facts);
   } catch (const std::exception& e) {
@@ -290,14 +305,18 @@ RunOutcome Report(const RunOptions& o, Flight& f, std::ostream& log, double wall
   out.sim_s = f.session->time();
   out.checks_failed = f.session->failed_checks();
   out.checks_passed = static_cast<int>(f.session->checks().size()) - out.checks_failed;
-  if (f.engine) {
+  if (f.own_procedure) {
     out.procedure_state = std::string(ToString(f.engine->state()));
+    out.procedure_outcome = f.engine->View().outcome;  // issue 29: "finished, 1 check(s) failed"
     out.procedure_error = f.engine->error();
     out.procedure_traceback = f.engine->traceback();
     if (!out.procedure_error.empty() && !f.start_failed) {
       log << "procedure " << f.engine->name() << " " << out.procedure_state << ": " << out.procedure_error << "\n";
       if (!out.procedure_traceback.empty() && f.engine->errored()) log << out.procedure_traceback << "\n";
     }
+  }
+  if (f.engine) {
+    if (const std::string live_error = f.engine->live_error(); !live_error.empty()) log << "procedure " << live_error << "\n";
   }
   CollectFacts(o, f, out);
   const control::RunVerdict verdict = WriteRunFolder(o, f, wall_s);
@@ -310,9 +329,10 @@ RunOutcome Report(const RunOptions& o, Flight& f, std::ostream& log, double wall
     out.message = f.start_error;
   } else if (verdict.result == "pass") {
     out.message = "ok";
-    if (f.engine) out.message += ", procedure " + out.procedure_state;
+    if (f.own_procedure) out.message += ", procedure " + out.procedure_outcome;
   } else {
     out.message = verdict.reason;
+    if (f.own_procedure && out.procedure_outcome != out.procedure_state) out.message += ", procedure " + out.procedure_outcome;
     if (verdict.result == "fail" && !out.procedure_error.empty()) out.message += " (" + out.procedure_error + ")";
   }
   return out;

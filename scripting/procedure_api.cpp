@@ -39,7 +39,7 @@ const std::vector<const ApiLibrary*>& Libraries() {
       &TimeGlobals(),   &OrbitLibrary(),    &PivotLibrary(),    &TlmLibrary(),    &TlmGlobals(),
       &CmdLibrary(),    &CommandGlobals(),  &ScheduleLibrary(), &WaitGlobals(),   &CheckGlobals(),
       &PromptGlobals(), &WatchdogLibrary(), &OutputLibrary(),   &RequireGlobals(), &StatusLibrary(),
-      &EkfLibrary(),    &DetectionLibrary()};
+      &EkfLibrary(),    &DetectionLibrary(), &AxisLibrary()};
   return libs;
 }
 

@@ -61,6 +61,7 @@ Json ProcedureSummaryOf(const EngineState& e) {
               {"line", e.current_line},
               {"commands_sent", e.commands_sent},
               {"checks", Json{{"passed", e.checks_passed}, {"failed", e.checks_failed}}},
+              {"verdict", ProcedureOutcome(e.state, e.checks_failed)},  // issue 29: "finished, 1 check(s) failed"
               {"steps", steps},
               {"prompts", e.prompts_log}};
 }
