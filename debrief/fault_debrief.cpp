@@ -138,19 +138,6 @@ std::vector<FaultDebrief> DebriefFaults(const SessionRecord& record) {
         break;
       }
     }
-    for (const TimedLine& in : record.operator_inputs) {
-      if (in.t_s < onset) continue;
-      const std::vector<std::string> axes = InputAxes(in.text, record.commands);
-      const bool on_axis = std::any_of(axes.begin(), axes.end(), [&](const std::string& a) {
-        return a == "any" || d.axes.front() == "any" || std::find(d.axes.begin(), d.axes.end(), a) != d.axes.end();
-      });
-      if (on_axis) {
-        d.response = &in;
-        d.response_s = in.t_s - onset;
-        if (d.alarm != nullptr) d.response_after_alarm_s = in.t_s - d.alarm->t_s;
-        break;
-      }
-    }
     if (d.alarm != nullptr) {
       // The first alarm at or after the onset that names a procedure calls for the recovery.
       const TimedLine* calling = nullptr;
@@ -182,6 +169,24 @@ std::vector<FaultDebrief> DebriefFaults(const SessionRecord& record) {
             }
           }
         }
+      }
+    }
+    for (const TimedLine& in : record.operator_inputs) {
+      if (in.t_s < onset) continue;
+      const std::vector<std::string> axes = InputAxes(in.text, record.commands);
+      const bool on_axis = std::any_of(axes.begin(), axes.end(), [&](const std::string& a) {
+        return a == "any" || d.axes.front() == "any" || std::find(d.axes.begin(), d.axes.end(), a) != d.axes.end();
+      });
+      // Starting the recovery the alarm called for (`proc run NAME`) is a response too.
+      const std::vector<std::string> w = Words(in.text);
+      const bool starts_recovery = !d.procedure.empty() && w.size() >= 3 && w[0] == "proc" && w[1] == "run" &&
+                                   (w[2] == d.procedure || w[2].ends_with("/" + d.procedure + ".lua") ||
+                                    w[2] == d.procedure + ".lua");
+      if (on_axis || starts_recovery) {
+        d.response = &in;
+        d.response_s = in.t_s - onset;
+        if (d.alarm != nullptr) d.response_after_alarm_s = in.t_s - d.alarm->t_s;
+        break;
       }
     }
     d.during = ImpactOver(record.telemetry, onset, d.end_s);

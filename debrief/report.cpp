@@ -56,7 +56,7 @@ void WriteFault(std::ostream& md, const FaultDebrief& d, const SessionRecord& r,
        << (std::isfinite(d.response_after_alarm_s) ? ", " + Span(d.response_after_alarm_s) + " after the alarm" : "")
        << "\n";
   } else {
-    md << "- **Operator response** no operator input on its axes after the onset\n";
+    md << "- **Operator response** no operator input on its axes, and no start of its recovery, after the onset\n";
   }
   if (!d.procedure.empty() && std::isfinite(d.recovery_start_s)) {
     md << "- **Recovery** procedure " << Md(d.procedure) << " from " << Clock(d.recovery_start_s) << " to "
@@ -214,7 +214,8 @@ DebriefResult WriteDebrief(const std::string& run_dir, const std::string& out_gi
          << " |\n";
     }
     md << "\nDetection: the first alarm at or after the onset. Operator response: the operator's first input at or "
-          "after the onset on the fault's axes (pivot, torquer, pitch; `hold all` and a link fault: any). "
+          "after the onset on the fault's axes (pivot, torquer, pitch; `hold all` and a link fault: any), or "
+          "starting the recovery procedure the alarm called for (`proc run NAME`). "
           "Times from the onset.\n";
     for (std::size_t i = 0; i < faults.size(); ++i) WriteFault(md, faults[i], r, fig.fault_pngs[i], figures);
   }

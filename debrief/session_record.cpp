@@ -105,7 +105,10 @@ SessionRecord ReadSessionRecord(const std::string& run_dir) {
     r.operator_inputs.push_back({Real(s, 0), "operator", Text(s, 1)});
   });
   Rows(db, "events").Each(
-      "SELECT t_s, kind, source, text FROM events WHERE kind IN ('alarm', 'procedure') ORDER BY seq",
+      // A procedure's own errors too ("procedure finished, 1 check(s) failed", a failed step):
+      // the events of kind 'error' from a source that logged procedure events.
+      "SELECT t_s, kind, source, text FROM events WHERE kind IN ('alarm', 'procedure') OR (kind = 'error' AND "
+      "source IN (SELECT source FROM events WHERE kind = 'procedure')) ORDER BY seq",
       [&](sqlite3_stmt* s) {
         (Text(s, 1) == "alarm" ? r.alarms : r.procedure_events).push_back({Real(s, 0), Text(s, 2), Text(s, 3)});
       });

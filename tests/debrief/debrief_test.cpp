@@ -185,6 +185,30 @@ TEST(Debrief, InputAxesFollowTheOperatorLanguage) {
   EXPECT_EQ(FaultAxes("uplink_loss"), V{"any"});
 }
 
+TEST(Debrief, StartingTheRecoveryTheAlarmCalledForIsTheOperatorsResponse) {
+  SessionRecord r;
+  r.end_s = 7200.0;
+  FaultRecord f;
+  f.id = 1;
+  f.kind = "pivot_stuck";
+  f.origin = "instructor";
+  f.start_s = 600.0;
+  f.end_s = 4200.0;
+  r.faults = {f};
+  r.alarms = {{1900.0, "session", "#16 pivot_pair failed verification → procedure pivot_anomaly"}};
+  r.operator_inputs = {{1000.0, "operator", "note looking"}, {2000.0, "operator", "proc run sensor_intrusion"},
+                       {2100.0, "operator", "proc run pivot_anomaly"}, {2500.0, "operator", "hold pivot"}};
+  r.procedure_events = {{2100.0, "pivot_anomaly", "procedure started"},
+                        {3000.0, "pivot_anomaly", "procedure finished: 3 check(s) passed"}};
+  const std::vector<FaultDebrief> d = DebriefFaults(r);
+  ASSERT_EQ(d.size(), 1u);
+  ASSERT_NE(d[0].response, nullptr);
+  EXPECT_EQ(d[0].response->text, "proc run pivot_anomaly") << "not another procedure, nor the later hold";
+  EXPECT_DOUBLE_EQ(d[0].response_s, 1500.0);
+  EXPECT_DOUBLE_EQ(d[0].response_after_alarm_s, 200.0);
+  EXPECT_EQ(d[0].procedure, "pivot_anomaly");
+}
+
 TEST(Debrief, TheReportNamesEachFaultAndItsFigures) {
   const fs::path out = Scratch() / "report" / "drill.md";
   const DebriefResult res = WriteDebrief(DrillRun().string(), out.string());
