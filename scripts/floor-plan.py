@@ -67,8 +67,11 @@ def plan():
         rows.append((name, purpose, count, edges))
     # Every top-level folder with C++ in it is a room.
     for entry in sorted(os.listdir(ROOT)):
-        if entry in NOT_ROOMS or entry.startswith(".") or not os.path.isdir(os.path.join(ROOT, entry)):
+        path = os.path.join(ROOT, entry)
+        if entry in NOT_ROOMS or entry.startswith((".", "build")) or not os.path.isdir(path):
             continue
+        if os.path.exists(os.path.join(path, "CMakeCache.txt")):
+            continue  # a build tree (build-sanitize/, build-fuzz/, one of the user's)
         if entry not in order and any(True for _ in sources(entry)):
             problems.append(f"{entry}/ holds C++ sources but is not a room in scripts/floor-plan.py")
     # tests/<room>/ mirrors the rooms: a unit test sits beside the room it tests.
