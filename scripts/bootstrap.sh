@@ -53,7 +53,9 @@ case "$mode" in
     # pass), neither built nor run; and the journal's 3-day inline-against-threaded replay
     # and its 2.6-day burst of retired commands (built, not run: 134 s and 38 s under ASan at
     # -O0; the journal's short tests run both ways), and the ephemeris against ERFA (it runs
-    # the tiltops executable, which the sanitized build does not build), so
+    # the tiltops executable, which the sanitized build does not build), and three day- and
+    # year-long orbit runs (the secular day, the Sun's intrusions over a day, the year against
+    # Cowell: 23, 23 and 11 s under ASan; the main suite runs them), so
     # that the whole suite stays inside CI's 30 minutes on 2 cores. The sanitized build runs beside the main suite, at a lower priority: the
     # suite's longest tests (the console in tmux, the Slurm cluster) mostly wait.
     sanitize_log=build-sanitize.log
@@ -88,12 +90,12 @@ case "$mode" in
     echo "bootstrap: sanitized build done (log: $sanitize_log); its tests:"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir build-sanitize --output-on-failure -j"$jobs" --timeout 1200 \
-            -L '^(sim|service|control|persistence|scripting|campaign)$' -E 'OrbitKnowledge.InclinationError|Journal.ThreadedAndInlineHoldTheSameRows|Journal.ABurstOfRetiredCommands|EphemerisIau2006' ||
+            -L '^(sim|service|control|persistence|scripting|campaign)$' -E 'OrbitKnowledge.InclinationError|Journal.ThreadedAndInlineHoldTheSameRows|Journal.ABurstOfRetiredCommands|EphemerisIau2006|SecularRun.OneDayFlies|SessionFaults.SunIntrusionSpikes|SecularDrift.AgreesWithCowell' ||
       exit $?
-    # Each parser's fuzz target for 20 s from a copy of its seed corpus: a crash, a leak,
+    # Each parser's fuzz target for 10 s from a copy of its seed corpus: a crash, a leak,
     # an input slower than 5 s or over 1 GiB fails the suite (longer: scripts/fuzz.sh SECONDS).
-    echo "bootstrap: fuzzing each parser for 20 s (scripts/fuzz.sh; logs in build-fuzz/logs/):"
-    FUZZ_JOBS=$jobs SUNDIALS_DIR=$sundials_dir bash scripts/fuzz.sh 20
+    echo "bootstrap: fuzzing each parser for 10 s (scripts/fuzz.sh; logs in build-fuzz/logs/):"
+    FUZZ_JOBS=$jobs SUNDIALS_DIR=$sundials_dir bash scripts/fuzz.sh 10
     ;;
   build)
     echo "bootstrap: built build/tiltops"

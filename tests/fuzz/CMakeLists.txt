@@ -1,6 +1,6 @@
 # libFuzzer targets, one per parser (issue 26): tests/fuzz/<target>_fuzz.cpp with its seed
 # corpus in tests/fuzz/corpus/<target>/. Built only with -DTILTOPS_FUZZ=ON under clang
-# (scripts/fuzz.sh; CI runs each for 20 s from scripts/bootstrap.sh test).
+# (scripts/fuzz.sh; CI runs each for 10 s from scripts/bootstrap.sh test).
 # Each links the lowest library that holds its parser (the default: tiltops::scripting).
 set(fuzz_library_time_grammar tiltops::util)
 set(fuzz_library_opm_kvn tiltops::sim)
