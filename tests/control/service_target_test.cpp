@@ -10,6 +10,7 @@
 #include "service/service.hpp"
 #include "sim/earth.hpp"
 #include "sim/units.hpp"
+#include "service_orbits.hpp"
 #include "test_helpers.hpp"
 
 namespace tiltops::control {
@@ -18,18 +19,8 @@ namespace {
 using service::BeamSample;
 using service::ServiceModel;
 
-const double kSyncRadius_m = std::cbrt(kMuEarth_m3_s2 / (kEarthRate_rad_s * kEarthRate_rad_s));
-
-// The paper's orbit (i = 2°) at the epoch that puts it at 116° E.
-sim::Scenario PaperOrbit() {
-  sim::Scenario s;
-  s.orbit.epoch_utc = "2026-03-19T22:59:41Z";
-  s.orbit.epoch_unix_s = sim::ParseIsoUtc(s.orbit.epoch_utc);
-  s.orbit.elements = {42166.9e3, 0.00007, rad(2.0), rad(235.28), rad(23.05), rad(20.094)};
-  s.orbit.slot_lon_rad = rad(116.0);
-  s.service.beamwidth_3dB_rad = rad(3.0);
-  return s;
-}
+using testing::kSyncRadius_m;
+using testing::PaperOrbit;
 
 // A truly geostationary satellite (i = 0, e = 0, synchronous radius) over 116° E.
 sim::Scenario IdealGeo() {
