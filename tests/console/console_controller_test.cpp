@@ -12,6 +12,7 @@
 
 #include "console/key_bindings.hpp"
 #include "console/keys.hpp"
+#include "console_driver.hpp"
 #include "console/log_view.hpp"
 #include "console/schedule_view.hpp"
 #include "control/command.hpp"
@@ -19,25 +20,10 @@
 namespace tiltops::console {
 namespace {
 
-bool Contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
-
-ConsoleOptions Options(bool procedure) {
-  ConsoleOptions o;
-  o.scenario_path = std::string(TILTOPS_SOURCE_DIR) + "/procedures/scenarios/koreasat_i2.lua";
-  o.no_procedure = !procedure;
-  if (procedure) o.procedure_path = std::string(TILTOPS_SOURCE_DIR) + "/procedures/daily_plan.lua";
-  return o;
-}
-
-void Type(ConsoleController& c, const std::string& text) {
-  for (const char ch : text) c.HandleKey(ch == '\n' ? key::kEnter : static_cast<unsigned char>(ch));
-}
-
-std::string Screen(ConsoleController& c, int w = 100, int h = 30) {
-  Canvas canvas(w, h);
-  c.Render(canvas);
-  return canvas.Text();
-}
+using testing_driver::Contains;
+using testing_driver::Options;
+using testing_driver::Type;
+using testing_driver::Screen;
 
 size_t Errors(const control::Session& s, const std::string& text) {
   size_t n = 0;

@@ -10,29 +10,16 @@
 #include <string>
 
 #include "console/keys.hpp"
+#include "console_driver.hpp"
 
 namespace tiltops::console {
 namespace {
 
-bool Contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+using testing_driver::Contains;
+using testing_driver::Options;
+using testing_driver::Type;
 
-ConsoleOptions Options(bool procedure) {
-  ConsoleOptions o;
-  o.scenario_path = std::string(TILTOPS_SOURCE_DIR) + "/procedures/scenarios/koreasat_i2.lua";
-  o.no_procedure = !procedure;
-  if (procedure) o.procedure_path = std::string(TILTOPS_SOURCE_DIR) + "/procedures/daily_plan.lua";
-  return o;
-}
-
-void Type(ConsoleController& c, const std::string& text) {
-  for (const char ch : text) c.HandleKey(ch == '\n' ? key::kEnter : static_cast<unsigned char>(ch));
-}
-
-std::string Screen(ConsoleController& c, int w = 120, int h = 40) {
-  Canvas canvas(w, h);
-  c.Render(canvas);
-  return canvas.Text();
-}
+std::string Screen(ConsoleController& c) { return testing_driver::Screen(c, 120, 40); }
 
 bool Started(const ConsoleController& c, const std::string& name) {
   for (const scripting::ProcedureView& v : c.engine()->Views()) {
