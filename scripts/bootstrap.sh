@@ -28,6 +28,9 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
+# Each phase's start on the log, seconds since the script began (CI's 30 minutes are spent here).
+phase() { echo "bootstrap: [${SECONDS} s] $*"; }
+phase "packages ready; CVODE, then the build"
 # Warnings are errors in every mode (Debian 12's g++ 12 builds it clean), and the same
 # flags in every mode, so `test` after `console` only builds what is missing.
 # CVODE from Debian's source package, compiled at the project's -O2 (scripts/sundials.sh;
@@ -36,6 +39,7 @@ sundials_dir=$(bash scripts/sundials.sh build/sundials) ||
   { echo "bootstrap: scripts/sundials.sh failed; linking Debian's libsundials" >&2; sundials_dir=; }
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_WERROR=ON \
       ${sundials_dir:+-DSUNDIALS_DIR="$sundials_dir"} >/dev/null
+phase "configured; building build/"
 if [ "$mode" = console ]; then
   cmake --build build -j"$jobs" --target tiltops   # the console first; tests when asked
 else
@@ -59,6 +63,7 @@ case "$mode" in
     # that the whole suite stays inside CI's 30 minutes on 2 cores. The sanitized build runs beside the main suite, at a lower priority: the
     # suite's longest tests (the console in tmux, the Slurm cluster) mostly wait.
     sanitize_log=build-sanitize.log
+    phase "built; the suite, beside it the sanitized build and the fuzz build"
     # After it, as low, the libFuzzer targets (clang, build-fuzz/, scripts/fuzz.sh): only
     # the four libraries below the console and one small executable per parser.
     (
@@ -69,13 +74,17 @@ case "$mode" in
         nice -n 10 cmake --build build-sanitize -j"$jobs" --target tiltops_sim_tests tiltops_service_tests tiltops_control_tests \
           tiltops_persistence_tests tiltops_scripting_tests tiltops_campaign_tests
       ) > "$sanitize_log" 2>&1 || exit 1
+      phase "sanitized build done; the fuzz build" >> "$sanitize_log"
       SUNDIALS_DIR=$sundials_dir nice -n 10 bash scripts/fuzz.sh 0 > build-fuzz.log 2>&1 || exit 3
+      phase "fuzz build done" >> "$sanitize_log"
     ) &
     sanitize_build=$!
     suite=0
     ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900 || suite=$?
+    phase "the suite done; waiting for the sanitized and fuzz builds"
     built=0
     wait "$sanitize_build" || built=$?
+    grep -h '^bootstrap: \[' "$sanitize_log" || true
     if [ "$built" -eq 1 ]; then
       echo "bootstrap: the sanitized build failed ($sanitize_log):" >&2
       tail -n 60 "$sanitize_log" >&2
@@ -87,15 +96,16 @@ case "$mode" in
       exit 1
     fi
     [ "$suite" -eq 0 ] || exit "$suite"
-    echo "bootstrap: sanitized build done (log: $sanitize_log); its tests:"
+    phase "the sanitized tests (build log: $sanitize_log):"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir build-sanitize --output-on-failure -j"$jobs" --timeout 1200 \
             -L '^(sim|service|control|persistence|scripting|campaign)$' -E 'OrbitKnowledge.InclinationError|Journal.ThreadedAndInlineHoldTheSameRows|Journal.ABurstOfRetiredCommands|EphemerisIau2006|SecularRun.OneDayFlies|SessionFaults.SunIntrusionSpikes|SecularDrift.AgreesWithCowell' ||
       exit $?
     # Each parser's fuzz target for 10 s from a copy of its seed corpus: a crash, a leak,
     # an input slower than 5 s or over 1 GiB fails the suite (longer: scripts/fuzz.sh SECONDS).
-    echo "bootstrap: fuzzing each parser for 10 s (scripts/fuzz.sh; logs in build-fuzz/logs/):"
+    phase "fuzzing each parser for 10 s (scripts/fuzz.sh; logs in build-fuzz/logs/):"
     FUZZ_JOBS=$jobs SUNDIALS_DIR=$sundials_dir bash scripts/fuzz.sh 10
+    phase "done"
     ;;
   build)
     echo "bootstrap: built build/tiltops"
