@@ -17,8 +17,9 @@ void Canvas::PutChar(int x, int y, char32_t ch, Style style) {
 
 int Canvas::Put(int x, int y, std::string_view utf8, Style style, int max_width) {
   int n = 0;
-  for (char32_t c : DecodeUtf8(utf8)) {
+  for (size_t i = 0; i < utf8.size();) {  // decoded as it goes: no string per Put
     if (n >= max_width) break;
+    char32_t c = NextUtf8(utf8, i);
     if (c == U'\t' || c == U'\n' || c < 0x20) c = U' ';
     PutChar(x + n, y, c, style);
     ++n;
@@ -57,27 +58,30 @@ std::string Canvas::Text() const {
   return s;
 }
 
+char32_t NextUtf8(std::string_view s, size_t& i) {
+  const auto b = static_cast<unsigned char>(s[i]);
+  const int len = b < 0x80 ? 1 : (b >> 5) == 0x6 ? 2 : (b >> 4) == 0xe ? 3 : (b >> 3) == 0x1e ? 4 : 0;
+  if (len == 0 || i + static_cast<size_t>(len) > s.size()) {
+    ++i;
+    return U'?';  // invalid byte: show it, do not stop
+  }
+  char32_t c = len == 1 ? b : len == 2 ? (b & 0x1f) : len == 3 ? (b & 0x0f) : (b & 0x07);
+  for (int k = 1; k < len; ++k) {
+    const auto cb = static_cast<unsigned char>(s[i + static_cast<size_t>(k)]);
+    if ((cb & 0xc0) != 0x80) {
+      ++i;
+      return U'?';
+    }
+    c = (c << 6) | (cb & 0x3f);
+  }
+  i += static_cast<size_t>(len);
+  return c;
+}
+
 std::u32string DecodeUtf8(std::string_view s) {
   std::u32string out;
   out.reserve(s.size());
-  for (size_t i = 0; i < s.size();) {
-    const auto b = static_cast<unsigned char>(s[i]);
-    int len = b < 0x80 ? 1 : (b >> 5) == 0x6 ? 2 : (b >> 4) == 0xe ? 3 : (b >> 3) == 0x1e ? 4 : 0;
-    if (len == 0 || i + static_cast<size_t>(len) > s.size()) {
-      out += U'?';  // invalid byte: show it, do not stop
-      ++i;
-      continue;
-    }
-    char32_t c = len == 1 ? b : len == 2 ? (b & 0x1f) : len == 3 ? (b & 0x0f) : (b & 0x07);
-    bool ok = true;
-    for (int k = 1; k < len; ++k) {
-      const auto cb = static_cast<unsigned char>(s[i + static_cast<size_t>(k)]);
-      if ((cb & 0xc0) != 0x80) ok = false;
-      c = (c << 6) | (cb & 0x3f);
-    }
-    out += ok ? c : U'?';
-    i += ok ? static_cast<size_t>(len) : 1;
-  }
+  for (size_t i = 0; i < s.size();) out += NextUtf8(s, i);
   return out;
 }
 

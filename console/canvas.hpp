@@ -72,6 +72,8 @@ class Canvas {
 };
 
 std::u32string DecodeUtf8(std::string_view s);
+// The code point at s[i] (i < s.size()), i moved past it; an invalid byte is '?', one byte.
+char32_t NextUtf8(std::string_view s, size_t& i);
 void AppendUtf8(std::string& out, char32_t c);
 // Columns a UTF-8 string takes (one per code point: the views use single-width glyphs).
 int Columns(std::string_view s);

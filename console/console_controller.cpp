@@ -367,6 +367,7 @@ void ConsoleController::Render(Canvas& canvas) {
   bo.log_rows = static_cast<size_t>(ui_.scroll[log]) + 2 * static_cast<size_t>(h);
   const size_t history_rows = static_cast<size_t>(ui_.scroll[history]) + 2 * static_cast<size_t>(h);
   bo.history_rows = 0;  // from the cache below
+  bo.cache = &core_->view_cache();  // the log's rows and the charts, shared by every terminal
   scripting::ProcedureView pv;
   pv = core_->engine()->FocusedView();  // issue 29: the header's; the panel lists every procedure
   last_vm_ = BuildViewModel(live_session(), &pv, ui_, bo);

@@ -41,6 +41,7 @@ void ConsoleSession::StartSession() {
   const ConsoleOptions& options = options_;
   const scripting::BranchPoint* branch = options.branch.get();  // issue 11
   ++generation_;
+  view_cache_.Clear();  // the rows and charts of the session before (a rewind's parent)
   session_wall0_ = Clock::now();
   replayed_lines_.clear();
   sim::Scenario scenario = scripting::LoadScenarioFile(options.scenario_path);

@@ -91,6 +91,8 @@ class ConsoleSession {
   const Notice& notice() const { return notice_; }
   // Frames advanced so far (a terminal redraws when it changes).
   long frames() const { return frames_; }
+  // What every terminal's view model shares (issue 29: many stations, one session).
+  ViewCache& view_cache() const { return view_cache_; }
 
  private:
   void StartSession();
@@ -109,6 +111,7 @@ class ConsoleSession {
   Notice notice_;
   int generation_ = 0;
   long frames_ = 0;
+  mutable ViewCache view_cache_;  // a cache: filling it changes nothing a caller sees
   std::vector<std::string> replayed_lines_;
   bool finished_ = false;
   int finished_code_ = 0;

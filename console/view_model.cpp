@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <ctime>
-#include <regex>
+#include <array>
+#include <string_view>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -184,15 +185,15 @@ void BuildAttitude(const control::Session& s, const UiState& ui, AttitudeModel& 
   }
 }
 
-void BuildCharts(const control::Session& s, const UiState& ui, const BuildOptions& o, std::vector<ChartModel>& out) {
-  const double window = kChartWindows_s[static_cast<size_t>(std::clamp(ui.chart_window, 0, static_cast<int>(kChartWindows_s.size()) - 1))];
-  const bool truth = ui.instructor && ui.show_truth;
+void MakeCharts(const control::Session& s, const ViewCache::ChartKey& key, std::vector<ChartModel>& out) {
+  const double window = kChartWindows_s[static_cast<size_t>(key.window)];
+  const bool truth = key.truth;
   const control::TelemetryHistory& hist = s.history();
-  const double t_last = hist.empty() ? s.time() : hist.latest()[control::kChT];
+  const double t_last = key.t_last;
   // A strip chart that starts filling from the left and scrolls once the window is full.
   const double t_start = std::max(0.0, t_last - window);
   const double t_end = t_start + window;
-  const int n = std::max(1, o.chart_columns);
+  const int n = key.columns;
 
   struct SeriesSpec {
     const char* name;
@@ -241,6 +242,26 @@ void BuildCharts(const control::Session& s, const UiState& ui, const BuildOption
     }
     out.push_back(std::move(c));
   }
+}
+
+void BuildCharts(const control::Session& s, const UiState& ui, const BuildOptions& o, std::vector<ChartModel>& out) {
+  const control::TelemetryHistory& hist = s.history();
+  ViewCache::ChartKey key;
+  key.samples = hist.size();
+  key.t_last = hist.empty() ? s.time() : hist.latest()[control::kChT];
+  key.window = std::clamp(ui.chart_window, 0, static_cast<int>(kChartWindows_s.size()) - 1);
+  key.columns = std::max(1, o.chart_columns);
+  key.truth = ui.instructor && ui.show_truth;
+  if (o.cache == nullptr) {
+    MakeCharts(s, key, out);
+    return;
+  }
+  if (const std::vector<ChartModel>* made = o.cache->Charts(key)) {
+    out = *made;
+    return;
+  }
+  MakeCharts(s, key, out);
+  o.cache->KeepCharts(key, out);
 }
 
 void BuildSchedule(const control::Session& s, std::vector<ScheduleRow>& out) {
@@ -358,7 +379,8 @@ LogRow LogRowOf(const control::Event& e) {
   return r;
 }
 
-void BuildLog(const control::Session& s, size_t limit, std::vector<LogRow>& log, std::vector<AlarmRow>& alarms) {
+void BuildLog(const control::Session& s, size_t limit, ViewCache* cache, std::vector<LogRow>& log,
+              std::vector<AlarmRow>& alarms) {
   const std::deque<control::Event>& ev = s.events().retained();
   // Older than memory keeps (EventLog::kRetained): from the journal, when it has one.
   if (limit > ev.size() && s.events().first_seq() > 1 && s.journal() != nullptr) {
@@ -372,7 +394,7 @@ void BuildLog(const control::Session& s, size_t limit, std::vector<LogRow>& log,
     }
   }
   const size_t first = ev.size() > limit ? ev.size() - limit : 0;
-  for (size_t i = first; i < ev.size(); ++i) log.push_back(LogRowOf(ev[i]));
+  for (size_t i = first; i < ev.size(); ++i) log.push_back(cache != nullptr ? cache->LogRowFor(ev[i]) : LogRowOf(ev[i]));
   for (const control::Alarm& a : s.alarms()) {
     if (a.acknowledged && !a.active) continue;
     alarms.push_back({a.t_raised, FormatClock(a.t_raised), a.key, ScreenTimes(a.text), a.active, a.acknowledged, a.id,
@@ -381,6 +403,47 @@ void BuildLog(const control::Session& s, size_t limit, std::vector<LogRow>& log,
 }
 
 }  // namespace
+
+const LogRow& ViewCache::LogRowFor(const control::Event& e) {
+  // Rows for a contiguous run of seqs; anything else (a new session, rows memory no longer
+  // keeps) starts the run again at e.
+  if (rows_.empty() || e.seq < first_seq_ || e.seq > first_seq_ + static_cast<long>(rows_.size())) {
+    rows_.clear();
+    first_seq_ = e.seq;
+  }
+  const auto at = static_cast<size_t>(e.seq - first_seq_);
+  if (at == rows_.size()) {
+    rows_.push_back(LogRowOf(e));
+    // Memory keeps at most EventLog::kRetained events; the cache as many.
+    while (rows_.size() > control::EventLog::kRetained) {
+      rows_.pop_front();
+      ++first_seq_;
+    }
+    return rows_.back();
+  }
+  return rows_[at];
+}
+
+const std::vector<ChartModel>* ViewCache::Charts(const ChartKey& key) const {
+  for (const auto& [k, charts] : charts_) {
+    if (k == key) return &charts;
+  }
+  return nullptr;
+}
+
+void ViewCache::KeepCharts(const ChartKey& key, std::vector<ChartModel> charts) {
+  // Only the newest frame's: a new sample (or a new session) drops the others.
+  if (!charts_.empty() && (charts_.front().first.samples != key.samples || charts_.front().first.t_last != key.t_last)) {
+    charts_.clear();
+  }
+  charts_.emplace_back(key, std::move(charts));
+}
+
+void ViewCache::Clear() {
+  rows_.clear();
+  first_seq_ = 0;
+  charts_.clear();
+}
 
 std::vector<HistoryRow> BuildHistoryRows(const control::Session& session, size_t limit) {
   std::vector<HistoryRow> rows;
@@ -395,22 +458,64 @@ size_t LogReach(const control::Session& session) {
 std::vector<LogRow> BuildLogRows(const control::Session& session, size_t limit) {
   std::vector<LogRow> rows;
   std::vector<AlarmRow> alarms;
-  BuildLog(session, limit, rows, alarms);
+  BuildLog(session, limit, nullptr, rows, alarms);
   return rows;
 }
 
-std::string ScreenTimes(const std::string& message) {
-  static const std::regex kTime(R"((t=|time tag |now |until |from |at )(-?[0-9]+(\.[0-9]+)?) s\b)");
-  std::string out;
-  auto last = message.cbegin();
-  for (std::sregex_iterator it(message.begin(), message.end(), kTime), end; it != end; ++it) {
-    const std::smatch& m = *it;
-    out.append(last, m[0].first);
-    const std::string prefix = m[1].str();
-    out += (prefix == "t=" ? std::string() : prefix) + FormatClock(std::stod(m[2].str()));
-    last = m[0].second;
+namespace {
+
+bool IsDigit(char c) { return c >= '0' && c <= '9'; }
+bool IsWordChar(char c) { return IsDigit(c) || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
+
+// The length of `-?[0-9]+(\.[0-9]+)? s\b` at message[at], 0 when it is not there.
+size_t SessionSecondsAt(std::string_view m, size_t at) {
+  size_t i = at;
+  if (i < m.size() && m[i] == '-') ++i;
+  const size_t digits = i;
+  while (i < m.size() && IsDigit(m[i])) ++i;
+  if (i == digits) return 0;
+  if (i + 1 < m.size() && m[i] == '.' && IsDigit(m[i + 1])) {
+    ++i;
+    while (i < m.size() && IsDigit(m[i])) ++i;
   }
-  out.append(last, message.cend());
+  if (i + 1 >= m.size() || m[i] != ' ' || m[i + 1] != 's') return 0;
+  i += 2;
+  if (i < m.size() && IsWordChar(m[i])) return 0;
+  return i - at;
+}
+
+}  // namespace
+
+// A scanner, not std::regex: every station's log goes through it every frame (issue 29's
+// eight stations), and libstdc++'s regex cost more than the rest of the frame. The same
+// language as `(t=|time tag |now |until |from |at )(-?[0-9]+(\.[0-9]+)?) s\b`, leftmost
+// first (tests/console/console_controller_test.cpp holds it to that regex).
+std::string ScreenTimes(const std::string& message) {
+  static constexpr std::array<std::string_view, 6> kPrefixes{"t=", "time tag ", "now ", "until ", "from ", "at "};
+  const std::string_view m(message);
+  std::string out;
+  size_t copied = 0;
+  for (size_t at = 0; at < m.size();) {
+    size_t prefix = 0, number = 0;
+    for (const std::string_view p : kPrefixes) {
+      if (m.substr(at, p.size()) != p) continue;
+      number = SessionSecondsAt(m, at + p.size());
+      if (number > 0) {
+        prefix = p.size();
+        break;
+      }
+    }
+    if (number == 0) {
+      ++at;
+      continue;
+    }
+    out.append(m.substr(copied, at - copied));
+    if (m.substr(at, prefix) != "t=") out.append(m.substr(at, prefix));  // "t=" goes; "at ", "until " ... stay
+    out += FormatClock(std::stod(std::string(m.substr(at + prefix, number - 2))));
+    at += prefix + number;
+    copied = at;
+  }
+  out.append(m.substr(copied));
   return out;
 }
 
@@ -501,7 +606,7 @@ ViewModel BuildViewModel(const control::Session& session, const scripting::Proce
   BuildCharts(session, ui, options, vm.charts);
   BuildSchedule(session, vm.schedule);
   BuildHistory(session, options.history_rows, vm.history);
-  BuildLog(session, options.log_rows, vm.log, vm.alarms);
+  BuildLog(session, options.log_rows, options.cache, vm.log, vm.alarms);
   vm.service = BuildServicePanel(session, ui.instructor && ui.show_truth);  // issue 14
   vm.limits = control::LimitTable(session);  // issue 28
   if (ui.instructor && ui.show_instructor) vm.instructor = BuildInstructorModel(session);  // issue 11

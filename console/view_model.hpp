@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <string>
 #include <vector>
@@ -209,10 +210,37 @@ struct ViewModel {
   std::vector<control::LimitRow> limits;  // issue 28: every limit (the Limits view)
 };
 
+// What every terminal of one session would otherwise compute alike, frame after frame
+// (issue 29: eight stations over one session): each event's log row, made once (events do
+// not change), and the charts of the newest frame for each window, width and truth. Owned by
+// the ConsoleSession, shared by its terminals; Clear() when a new session starts (a rewind).
+class ViewCache {
+ public:
+  // The row of event e (the session's log, seq first_seq... in order).
+  const LogRow& LogRowFor(const control::Event& e);
+  // The charts for `key` at the history's newest sample; nullptr when not made yet.
+  struct ChartKey {
+    size_t samples = 0;
+    double t_last = 0.0;
+    int window = 0, columns = 0;
+    bool truth = false;
+    bool operator==(const ChartKey&) const = default;
+  };
+  const std::vector<ChartModel>* Charts(const ChartKey& key) const;
+  void KeepCharts(const ChartKey& key, std::vector<ChartModel> charts);
+  void Clear();
+
+ private:
+  long first_seq_ = 0;            // seq of rows_.front()
+  std::deque<LogRow> rows_;
+  std::vector<std::pair<ChartKey, std::vector<ChartModel>>> charts_;  // the newest frame's
+};
+
 struct BuildOptions {
   int chart_columns = 64;         // data columns of a chart (braille: 2 per cell)
   size_t history_rows = 300;
   size_t log_rows = 600;
+  ViewCache* cache = nullptr;     // the session's, shared by its terminals (none: made here)
 };
 
 // The newest `limit` closed commands (newest first) and events (oldest first), as the

@@ -17,27 +17,57 @@ bool SameRow(const console::Canvas& a, const console::Canvas& b, int y) {
   return true;
 }
 
-nlohmann::json RowRuns(const console::Canvas& c, int y) {
-  nlohmann::json runs = nlohmann::json::array();
+// A code point as JSON string text: UTF-8 except the quote, the backslash and control
+// characters; what is not a Unicode scalar value (a surrogate, past U+10FFFF) is U+FFFD.
+void AppendJsonChar(std::string& out, char32_t c) {
+  if (c == U'"' || c == U'\\') {
+    out += '\\';
+    out += static_cast<char>(c);
+  } else if (c < 0x20 || c == 0x7f) {
+    out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
+  } else if ((c >= 0xd800 && c <= 0xdfff) || c > 0x10ffff) {
+    console::AppendUtf8(out, U'\ufffd');
+  } else {
+    console::AppendUtf8(out, c);
+  }
+}
+
+// [y,[[style,"text"],...]]: a row as runs of one style.
+void AppendRow(std::string& out, const console::Canvas& c, int y) {
+  out += fmt::format("[{},[", y);
   int x = 0;
   while (x < c.width()) {
     const console::Style style = c.at(x, y).style;
-    std::string text;
-    for (; x < c.width() && c.at(x, y).style == style; ++x) console::AppendUtf8(text, c.at(x, y).ch);
-    runs.push_back(nlohmann::json::array({static_cast<int>(style), std::move(text)}));
+    if (x > 0) out += ',';
+    out += fmt::format("[{},\"", static_cast<int>(style));
+    for (; x < c.width() && c.at(x, y).style == style; ++x) AppendJsonChar(out, c.at(x, y).ch);
+    out += "\"]";
   }
-  return runs;
+  out += "]]";
 }
 
 }  // namespace
 
-nlohmann::json EncodeFrame(const console::Canvas& now, const console::Canvas* before) {
+// Written as text, not built as a JSON value and dumped: every station's screen goes through
+// it (issue 29's eight stations), and the value's allocations were a third of a station's
+// frame. tests/station/protocol_test.cpp reads it back with the JSON parser.
+std::string EncodeFrameText(const console::Canvas& now, const console::Canvas* before, int* rows) {
   const bool full = before == nullptr || before->width() != now.width() || before->height() != now.height();
-  nlohmann::json rows = nlohmann::json::array();
+  std::string out = fmt::format(R"({{"type":"frame","width":{},"height":{},"full":{},"rows":[)", now.width(), now.height(),
+                                full ? "true" : "false");
+  int n = 0;
   for (int y = 0; y < now.height(); ++y) {
-    if (full || !SameRow(now, *before, y)) rows.push_back(nlohmann::json::array({y, RowRuns(now, y)}));
+    if (!full && SameRow(now, *before, y)) continue;
+    if (n++ > 0) out += ',';
+    AppendRow(out, now, y);
   }
-  return {{"type", "frame"}, {"width", now.width()}, {"height", now.height()}, {"full", full}, {"rows", std::move(rows)}};
+  out += "]}";
+  if (rows != nullptr) *rows = n;
+  return out;
+}
+
+nlohmann::json EncodeFrame(const console::Canvas& now, const console::Canvas* before) {
+  return nlohmann::json::parse(EncodeFrameText(now, before));
 }
 
 void ApplyFrame(const nlohmann::json& frame, console::Canvas& canvas) {

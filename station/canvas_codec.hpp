@@ -4,6 +4,8 @@
 //   {"type":"frame","width":W,"height":H,"full":true|false,"rows":[[y,[[style,"text"],...]],...]}
 #pragma once
 
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "console/canvas.hpp"
@@ -14,7 +16,9 @@ namespace tiltops::station {
 // the message bound.
 inline constexpr int kMaxScreenWidth = 400, kMaxScreenHeight = 200;
 
-// The frame that turns `before` into `now` (before null or of another size: every row).
+// The frame that turns `before` into `now` (before null or of another size: every row), as
+// the message's JSON text (what the host sends; `rows` set to how many it holds) and as a value.
+std::string EncodeFrameText(const console::Canvas& now, const console::Canvas* before, int* rows = nullptr);
 nlohmann::json EncodeFrame(const console::Canvas& now, const console::Canvas* before);
 // Applies a frame to `canvas` (resized, cleared, for a full frame or a new size). Throws
 // std::invalid_argument naming the field for a frame that does not fit the format.

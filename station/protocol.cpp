@@ -6,8 +6,9 @@
 
 namespace tiltops::station {
 
-std::string EncodeMessage(const nlohmann::json& message) {
-  const std::string body = message.dump();
+std::string EncodeMessage(const nlohmann::json& message) { return EncodeMessageText(message.dump()); }
+
+std::string EncodeMessageText(std::string_view body) {
   if (body.size() > kMaxMessageBytes) {
     throw std::length_error(fmt::format("a station message of {} bytes is beyond the {}-byte bound", body.size(),
                                         kMaxMessageBytes));

@@ -28,6 +28,8 @@ inline constexpr std::size_t kHeaderBytes = 4;
 
 // The bytes of one message. Throws std::length_error when the JSON text exceeds the bound.
 std::string EncodeMessage(const nlohmann::json& message);
+// The same for a message already written as JSON text (a frame: canvas_codec.hpp).
+std::string EncodeMessageText(std::string_view body);
 
 // Reassembles messages from a byte stream read in pieces of any size.
 class MessageReader {

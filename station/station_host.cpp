@@ -39,7 +39,8 @@ struct StationHost::Station {
   int width = 80, height = 24;
   std::optional<console::Canvas> sent;  // what the station shows
   bool closed = false;
-  Clock::time_point connected{};
+  bool typed = false;  // a key (or a new size) since its last screen: the next one at once
+  Clock::time_point connected{}, last_screen{};
   std::string who() const {
     return fmt::format("station {} ({}{})", id, peer.user, ui ? ", " + std::string(console::RoleName(ui->identity().role)) : "");
   }
@@ -47,8 +48,9 @@ struct StationHost::Station {
 
 std::string SocketPathFor(const std::string& run_dir) { return run_dir + "/station.sock"; }
 
-StationHost::StationHost(console::ConsoleSession& session, std::string socket_path, AccessPolicy policy)
-    : session_(session), path_(std::move(socket_path)), policy_(std::move(policy)) {
+StationHost::StationHost(console::ConsoleSession& session, std::string socket_path, AccessPolicy policy,
+                         std::function<Clock::time_point()> clock)
+    : session_(session), path_(std::move(socket_path)), policy_(std::move(policy)), clock_(std::move(clock)) {
   sockaddr_un addr{};
   addr.sun_family = AF_UNIX;
   if (path_.size() >= sizeof addr.sun_path) {
@@ -110,7 +112,7 @@ bool StationHost::Poll(int timeout_ms, int extra_fd) {
     if ((fds[0].revents & POLLIN) != 0) Accept();
     extra = extra_fd >= 0 && (fds.back().revents & (POLLIN | POLLHUP)) != 0;
   }
-  Refresh(Clock::now());
+  Refresh(clock_());
   return extra;
 }
 
@@ -133,7 +135,7 @@ void StationHost::Accept() {
     auto s = std::make_unique<Station>();
     s->fd = fd;
     s->id = std::to_string(next_id_++);
-    s->connected = Clock::now();
+    s->connected = clock_();
     try {
       s->peer = PeerOf(fd);
     } catch (const std::runtime_error&) {
@@ -186,9 +188,11 @@ void StationHost::Write(Station& s) {
   s.out_at = 0;
 }
 
-void StationHost::Send(Station& s, const nlohmann::json& m) {
+void StationHost::Send(Station& s, const nlohmann::json& m) { SendText(s, m.dump()); }
+
+void StationHost::SendText(Station& s, std::string_view body) {
   if (s.closed) return;
-  s.out += EncodeMessage(m);
+  s.out += EncodeMessageText(body);
   if (s.out.size() - s.out_at > kMaxQueuedBytes) {
     Close(s, "does not read what the host sends", false);
     return;
@@ -226,11 +230,13 @@ void StationHost::Handle(Station& s, const nlohmann::json& m) {
   if (type == "key") {
     const int k = IntField(m, "key", 0, console::key::kNamed + 64);
     (void)s.ui->HandleKey(k);
+    s.typed = true;
     if (s.ui->quit()) Close(s, "detached", true);
   } else if (type == "size") {
     s.width = IntField(m, "width", 1, kMaxScreenWidth);
     s.height = IntField(m, "height", 1, kMaxScreenHeight);
     s.sent.reset();  // a full frame at the new size
+    s.typed = true;
   } else {
     throw std::invalid_argument("unknown station message type " + util::EchoValue(type));
   }
@@ -272,10 +278,14 @@ void StationHost::Frame(Station& s, Clock::time_point now) {
   s.ui->Tick(now);
   if (s.out_at < s.out.size()) return;  // the last frame has not left: this one is skipped
   if (s.sent && !s.ui->dirty()) return;
+  if (s.sent && !s.typed && now - s.last_screen < kScreenPeriod) return;  // the next one, then
+  s.typed = false;
+  s.last_screen = now;
   console::Canvas canvas(s.width, s.height);
   s.ui->Render(canvas);
-  nlohmann::json frame = EncodeFrame(canvas, s.sent ? &*s.sent : nullptr);
-  if (!frame["rows"].empty()) Send(s, frame);
+  int rows = 0;
+  std::string frame = EncodeFrameText(canvas, s.sent ? &*s.sent : nullptr, &rows);
+  if (rows > 0) SendText(s, frame);
   s.sent = std::move(canvas);
 }
 

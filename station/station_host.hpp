@@ -12,9 +12,11 @@
 #include <poll.h>
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "console/canvas.hpp"
@@ -31,10 +33,16 @@ class StationHost {
  public:
   using Clock = std::chrono::steady_clock;
 
+  // A station's screen goes out at most this often (10 a second; the session's frames come
+  // 20 a second): a screen is for a person, and eight of them rendered every frame would
+  // cost the host more than its simulation. A station's own key is answered at once.
+  static constexpr std::chrono::milliseconds kScreenPeriod{100};
+
   // Listens on socket_path (a stale socket there is replaced; anything else is an error).
   // Throws std::invalid_argument for a path too long for a Unix socket, std::runtime_error
-  // when the socket cannot be made.
-  StationHost(console::ConsoleSession& session, std::string socket_path, AccessPolicy policy);
+  // when the socket cannot be made. `clock` is the wall clock (the benchmark's is simulated).
+  StationHost(console::ConsoleSession& session, std::string socket_path, AccessPolicy policy,
+              std::function<Clock::time_point()> clock = [] { return Clock::now(); });
   // Stations are told the session ended; the socket is removed.
   ~StationHost();
   StationHost(const StationHost&) = delete;
@@ -61,12 +69,14 @@ class StationHost {
   void Handle(Station& s, const nlohmann::json& m);
   void Hello(Station& s, const nlohmann::json& m);
   void Send(Station& s, const nlohmann::json& m);
+  void SendText(Station& s, std::string_view body);  // a message's JSON text
   void Close(Station& s, const std::string& why, bool tell);
   void Frame(Station& s, Clock::time_point now);
 
   console::ConsoleSession& session_;
   std::string path_;
   AccessPolicy policy_;
+  std::function<Clock::time_point()> clock_;
   int listen_fd_ = -1;
   int next_id_ = 1;
   std::vector<std::unique_ptr<Station>> stations_;

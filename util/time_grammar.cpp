@@ -6,6 +6,7 @@
 #include <erfa.h>
 #include <fmt/format.h>
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
@@ -170,8 +171,15 @@ std::string FormatClock(double seconds) {
   if (seconds < 0.0) return "-" + FormatClock(-seconds);
   const auto s = static_cast<long long>(std::floor(seconds));
   const long long d = s / 86400, h = (s / 3600) % 24, m = (s / 60) % 60, sec = s % 60;
-  if (d > 0) return fmt::format("{}d{:02}:{:02}:{:02}", d, h, m, sec);
-  return fmt::format("{:02}:{:02}:{:02}", h, m, sec);
+  // By hand, not fmt: every row of every screen shows a clock (issue 29's stations).
+  std::string out = d > 0 ? std::to_string(d) + "d" : std::string();
+  const std::array<long long, 3> parts{h, m, sec};
+  for (size_t i = 0; i < parts.size(); ++i) {
+    if (i > 0) out += ':';
+    out += static_cast<char>('0' + parts[i] / 10);
+    out += static_cast<char>('0' + parts[i] % 10);
+  }
+  return out;
 }
 
 std::string FormatDurationShort(double s) {

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -50,8 +51,13 @@ void HostFrame(benchmark::State& state) {
   o.out_dir = (dir / "run").string();
   {
     console::ConsoleSession session(o);
-    station::StationHost host(session, station::SocketPathFor(o.out_dir),
-                              station::AccessPolicy(::getuid(), {}, {}, {}));
+    // The host's wall clock, simulated: each iteration is one frame, 50 ms after the last
+    // (20 frames a second, as the console and `serve` run), however fast it computes: the
+    // stations' screens go out at their rate (StationHost::kScreenPeriod), not once per
+    // iteration of a loop that runs faster than a person could read.
+    station::StationHost::Clock::time_point now = station::StationHost::Clock::now();
+    station::StationHost host(session, station::SocketPathFor(o.out_dir), station::AccessPolicy(::getuid(), {}, {}, {}),
+                              [&now] { return now; });
     std::vector<int> clients;
     for (int i = 0; i < state.range(0); ++i) {
       clients.push_back(Connect(host.socket_path()));
@@ -62,10 +68,14 @@ void HostFrame(benchmark::State& state) {
                                                         {"height", 40}});
       (void)::send(clients.back(), hello.data(), hello.size(), MSG_NOSIGNAL);
     }
-    for (int i = 0; i < 5; ++i) host.Poll(5);
+    for (int i = 0; i < 5; ++i) {
+      now += std::chrono::milliseconds(50);
+      host.Poll(5);
+    }
     session.AdvanceTo(3600.0);
     size_t bytes = 0;
     for (auto _ : state) {
+      now += std::chrono::milliseconds(50);
       session.AdvanceTo(session.session().time() + 60.0);
       host.Poll(0);
       state.PauseTiming();

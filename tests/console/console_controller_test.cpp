@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <regex>
 #include <string>
+#include <vector>
 
 #include "console/key_bindings.hpp"
 #include "console/keys.hpp"
@@ -202,6 +204,43 @@ TEST(ConsoleConsistency, ScreenTimesRewritesSessionSecondsAsTheScreenShowsThem) 
             "time tag 00:01:30 is in the past (now 00:01:40)");
   EXPECT_EQ(ScreenTimes("pivot busy until t=90000.0 s (a pulse)"), "pivot busy until 1d01:00:00 (a pulse)");
   EXPECT_EQ(ScreenTimes("rate 0.1 s-1, 3 samples"), "rate 0.1 s-1, 3 samples");
+}
+
+// ScreenTimes is a hand scanner (it runs on every log row of every station, every frame);
+// the regex it replaced is the reference, on every string built from the pieces that
+// matter: each prefix, near misses of it, signs, digits, fractions, " s" and what follows.
+std::string ScreenTimesByRegex(const std::string& message) {
+  static const std::regex kTime(R"((t=|time tag |now |until |from |at )(-?[0-9]+(\.[0-9]+)?) s\b)");
+  std::string out;
+  auto last = message.cbegin();
+  for (std::sregex_iterator it(message.begin(), message.end(), kTime), end; it != end; ++it) {
+    const std::smatch& m = *it;
+    out.append(last, m[0].first);
+    out += (m[1].str() == "t=" ? std::string() : m[1].str()) + util::FormatClock(std::stod(m[2].str()));
+    last = m[0].second;
+  }
+  out.append(last, message.cend());
+  return out;
+}
+
+TEST(ConsoleConsistency, ScreenTimesIsTheRegexItReplaced) {
+  const std::vector<std::string> lead{"", "x ", "that ", "t=", "time tag ", "time tag", "now ", "until ", "from ",
+                                      "at ", "at", "T=", "fromat ", "t=t="};
+  const std::vector<std::string> number{"", "5", "-5", "--5", "12.5", "12.", ".5", "0", "-0.25", "3600.000", "1e3"};
+  const std::vector<std::string> tail{"", " s", " s ", " s.", " s-1", " sec", " s_", "s", "  s", " s, at 60 s", " sx at 7 s"};
+  size_t rewritten = 0;
+  for (const auto& a : lead) {
+    for (const auto& n : number) {
+      for (const auto& t : tail) {
+        for (const std::string& m : {a + n + t, "(" + a + n + t + ")", a + n + t + a + n + t}) {
+          const std::string want = ScreenTimesByRegex(m);
+          EXPECT_EQ(ScreenTimes(m), want) << "'" << m << "'";
+          rewritten += want != m ? 1 : 0;
+        }
+      }
+    }
+  }
+  EXPECT_GT(rewritten, 200u);  // the set exercises the rewrite, not only the misses
 }
 
 }  // namespace

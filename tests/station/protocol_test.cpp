@@ -101,6 +101,35 @@ TEST(StationCanvasCodec, AFrameCarriesTheChangedRowsAndRedrawsTheSameScreen) {
   EXPECT_EQ(EncodeFrame(b, &b)["rows"].size(), 0u) << "nothing changed: nothing sent";
 }
 
+// The host writes a frame's JSON by hand (canvas_codec.cpp): what JSON must escape (the
+// quote, the backslash, every control character) and what is not a character at all (a
+// surrogate, a code point past U+10FFFF) still parse back as the screen the station draws
+// (which makes a control character a blank, as the host's own canvas does).
+TEST(StationCanvasCodec, EveryCellSurvivesTheHandWrittenJson) {
+  console::Canvas a(48, 2);
+  for (int x = 0; x < 32; ++x) a.PutChar(x, 0, static_cast<char32_t>(x), static_cast<console::Style>(x % 3));
+  const std::u32string odd = U"\"\\/\x7f\u00e9\u2016\U0001F6F0";
+  for (size_t i = 0; i < odd.size(); ++i) a.PutChar(static_cast<int>(i), 1, odd[i], console::Style::kWarn);
+  a.PutChar(20, 1, static_cast<char32_t>(0xd800));
+  a.PutChar(21, 1, static_cast<char32_t>(0x110000));
+  int rows = -1;
+  const std::string text = EncodeFrameText(a, nullptr, &rows);
+  EXPECT_EQ(rows, 2);
+  for (const char c : text) EXPECT_GE(static_cast<unsigned char>(c), 0x20u) << "a raw control character on the wire";
+  const nlohmann::json frame = nlohmann::json::parse(text);  // throws on anything that is not JSON
+  console::Canvas shown(1, 1);
+  ApplyFrame(frame, shown);
+  for (int y = 0; y < 2; ++y) {
+    for (int x = 0; x < 48; ++x) {
+      const bool not_a_char = y == 1 && (x == 20 || x == 21);
+      char32_t want = not_a_char ? U'\ufffd' : a.at(x, y).ch;
+      if (want < 0x20) want = U' ';  // the station's canvas never holds a control character
+      EXPECT_EQ(shown.at(x, y).ch, want) << x << "," << y;
+      EXPECT_EQ(shown.at(x, y).style, a.at(x, y).style) << x << "," << y;
+    }
+  }
+}
+
 TEST(StationCanvasCodec, AMalformedFrameIsRefusedWithTheField) {
   console::Canvas c(1, 1);
   const nlohmann::json bad[] = {

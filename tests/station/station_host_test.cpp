@@ -14,7 +14,9 @@
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -27,6 +29,13 @@ namespace tiltops::station {
 namespace {
 
 bool Contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+
+// The hosts' wall clock here: each poll of Pump is 50 ms after the last (a frame at 20 a
+// second), so that screens go out at their rate however fast the test runs.
+StationHost::Clock::time_point g_now = StationHost::Clock::now();
+std::function<StationHost::Clock::time_point()> TestClock() {
+  return [] { return g_now; };
+}
 
 std::string Dir(const std::string& name) {
   const auto d = testing::ProcessScratch("st") / name;
@@ -102,6 +111,7 @@ class Client {
 template <typename... C>
 void Pump(StationHost& host, C&... clients) {
   for (int i = 0; i < 6; ++i) {
+    g_now += std::chrono::milliseconds(50);
     host.Poll(5);
     (clients.Drain(), ...);
   }
@@ -118,7 +128,7 @@ TEST(StationHost, TheRoleIsTheHostsMappingOfThePeerNotTheHellosClaim) {
   console::ConsoleSession session(Options(dir));
   const std::string me = UserName(::getuid());
   // We are not the owner here, only a listed observer.
-  StationHost host(session, SocketPathFor(dir), AccessPolicy(::getuid() + 4242, {}, {}, {me}));
+  StationHost host(session, SocketPathFor(dir), AccessPolicy(::getuid() + 4242, {}, {}, {me}), TestClock());
   Client claims(host.socket_path()), asks_operator(host.socket_path()), observer(host.socket_path());
   claims.Hello("instructor");
   asks_operator.Hello("operator");
@@ -149,7 +159,7 @@ TEST(StationHost, RolesAreHeldByTheHostAndWhoPausedIsOnEveryScreen) {
   const std::string dir = Dir("clock");
   console::ConsoleSession session(Options(dir));
   session.Pause("the host");
-  StationHost host(session, SocketPathFor(dir), AccessPolicy(::getuid(), {}, {}, {}));
+  StationHost host(session, SocketPathFor(dir), AccessPolicy(::getuid(), {}, {}, {}), TestClock());
   Client ins(host.socket_path()), op(host.socket_path()), obs(host.socket_path());
   ins.Hello("instructor");
   op.Hello("operator");
@@ -203,7 +213,7 @@ TEST(StationHost, RolesAreHeldByTheHostAndWhoPausedIsOnEveryScreen) {
 TEST(StationHost, AnOperatorsStationNeverReceivesTruthOrAFault) {
   const std::string dir = Dir("truth");
   console::ConsoleSession session(Options(dir));
-  StationHost host(session, SocketPathFor(dir), AccessPolicy(::getuid(), {}, {}, {}));
+  StationHost host(session, SocketPathFor(dir), AccessPolicy(::getuid(), {}, {}, {}), TestClock());
   Client ins(host.socket_path()), op(host.socket_path());
   ins.Hello("instructor");
   op.Hello("operator");
@@ -231,7 +241,7 @@ TEST(StationHost, AnOperatorsStationNeverReceivesTruthOrAFault) {
 TEST(StationHost, ABrokenStationIsClosedAloneAndTheOthersGoOn) {
   const std::string dir = Dir("broken");
   console::ConsoleSession session(Options(dir));
-  StationHost host(session, SocketPathFor(dir), AccessPolicy(::getuid(), {}, {}, {}));
+  StationHost host(session, SocketPathFor(dir), AccessPolicy(::getuid(), {}, {}, {}), TestClock());
   Client good(host.socket_path()), garbage(host.socket_path()), huge(host.socket_path()), cut(host.socket_path()),
       killed(host.socket_path()), bad_hello(host.socket_path());
   good.Hello("operator");
@@ -256,6 +266,40 @@ TEST(StationHost, ABrokenStationIsClosedAloneAndTheOthersGoOn) {
   Pump(host, good);
   EXPECT_GT(good.frames, before) << "the good station goes on";
   EXPECT_FALSE(good.closed);
+}
+
+
+// A station's screen goes out at most once per StationHost::kScreenPeriod while the session
+// runs (every frame would cost the host more than its simulation with eight stations), and
+// at once after that station's own key: its typing is echoed in the same poll.
+TEST(StationHost, ScreensGoOutAtTheScreenRateAndAKeyAtOnce) {
+  const std::string dir = Dir("rate");
+  console::ConsoleSession session(Options(dir));
+  StationHost host(session, SocketPathFor(dir), AccessPolicy(::getuid(), {}, {}, {}), TestClock());
+  Client op(host.socket_path());
+  op.Hello("operator");
+  Pump(host, op);
+  ASSERT_GE(op.frames, 1);
+  // Twenty frames of the session, 50 ms apart: ten screens, not twenty.
+  const int f0 = op.frames;
+  for (int i = 0; i < 20; ++i) {
+    g_now += std::chrono::milliseconds(50);
+    session.AdvanceTo(session.session().time() + 60.0);
+    host.Poll(0);
+    op.Drain();
+  }
+  EXPECT_GE(op.frames - f0, 9);
+  EXPECT_LE(op.frames - f0, 11);
+  // A key: its screen in the same poll, whatever the clock.
+  op.Drain();
+  const int f1 = op.frames;
+  op.Type(":");
+  for (int i = 0; i < 20 && op.frames == f1; ++i) {
+    host.Poll(5);  // the clock does not move: only the key can make a screen
+    op.Drain();
+  }
+  EXPECT_EQ(op.frames, f1 + 1);
+  EXPECT_TRUE(Contains(op.screen.Text(), ":")) << op.screen.Text();
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -80,6 +82,15 @@ TEST(Clock, FormatReadsBack) {
   EXPECT_EQ(FormatClock(86400.0 + 3723.0), "1d01:02:03");
   EXPECT_EQ(FormatClock(-300.0), "-00:05:00");
   EXPECT_EQ(FormatClock(NAN), "--:--:--");
+  EXPECT_EQ(FormatClock(3661.0), "01:01:01");  // equal fields keep their colons
+  // Written by hand (it is on every screen row): fmt's format is the reference.
+  for (double t = -90000.0; t < 45 * 86400.0; t += 997.25) {
+    const auto s = static_cast<long long>(std::floor(std::abs(t)));
+    const long long d = s / 86400, h = (s / 3600) % 24, m = (s / 60) % 60, sec = s % 60;
+    const std::string want = (t < 0 ? "-" : "") + (d > 0 ? fmt::format("{}d{:02}:{:02}:{:02}", d, h, m, sec)
+                                                         : fmt::format("{:02}:{:02}:{:02}", h, m, sec));
+    ASSERT_EQ(FormatClock(t), want) << t;
+  }
   for (double t : {0.0, 59.0, 5400.0, 86399.0, 2 * 86400.0 + 61.0, 3649 * 86400.0 + 86399.0}) {
     EXPECT_EQ(ParseTimeTag(FormatClock(t), 0.0), t) << FormatClock(t);
   }
