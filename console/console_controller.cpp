@@ -100,9 +100,8 @@ void ConsoleController::AdvanceTo(double t) {
 // A schedule scrolled down stays on the commands the operator left it at (as the log and the
 // history do): as the earlier ones execute and leave it, the scroll moves up by as many rows,
 // until Home (scroll 0) follows the next command again.
-void ConsoleController::KeepScheduleRows() {
+void ConsoleController::KeepScheduleRows(const std::vector<ScheduleRow>& rows) {
   int& scroll = ui_.scroll[static_cast<size_t>(Panel::kSchedule)];
-  const std::vector<ScheduleRow>& rows = last_vm_.schedule;
   if (scroll > 0 && scroll == schedule_top_scroll_) {
     for (const int id : schedule_top_ids_) {
       const auto at = std::find_if(rows.begin(), rows.end(),
@@ -255,7 +254,7 @@ void ConsoleController::OpenLimits(const std::string& name) {
 }
 
 HandlerResult ConsoleController::HandleLimitsKey(int k) {
-  const std::vector<LimitsViewRow> rows = LimitsViewRows(last_vm_);
+  const std::vector<LimitsViewRow> rows = LimitsViewRows(*last_vm_);
   const int n = static_cast<int>(rows.size());
   switch (k) {
     case key::kEscape:
@@ -353,32 +352,45 @@ void ConsoleController::Scroll(int k) {
 // --------------------------------------------------------------------------- the frame
 
 void ConsoleController::Render(Canvas& canvas) {
+  const PreparedFrame frame = PrepareFrame(canvas.width(), canvas.height());
+  if (frame.vm == nullptr) return;
+  FrameShown(frame, DrawFrame(frame, canvas));
+}
+
+namespace {
+
+// Rows of the log and the history a frame holds: enough for where the operator has scrolled
+// to (a search match far back) and no more, as a frame's cost must not grow with the session
+// (the history is found by walking back over every routine pitch update); in steps of 128,
+// so that terminals of different heights share one model.
+size_t RowsFor(int scroll, int height) {
+  const size_t need = static_cast<size_t>(std::max(scroll, 0)) + 2 * static_cast<size_t>(std::max(height, 1));
+  return (need + 127) / 128 * 128;
+}
+
+}  // namespace
+
+ConsoleController::PreparedFrame ConsoleController::PrepareFrame(int w, int h) {
   SyncSession();
   dirty_ = false;
-  const int w = canvas.width(), h = canvas.height();
-  if (w <= 0 || h <= 0) return;
-  const Layout layout = ComputeLayout(w, h, ui_.instructor && ui_.show_truth, ui_.instructor && ui_.show_instructor);
-  BuildOptions bo;
-  bo.chart_columns = ChartDataColumns(layout.charts, ui_.utf8);
-  // Rows enough for where the operator has scrolled to (a search match far back), and no
-  // more: a frame's cost must not grow with the session (the history is found by walking
-  // back over every routine pitch update).
+  PreparedFrame f;
+  f.width = w;
+  f.height = h;
+  if (w <= 0 || h <= 0) return f;
+  f.layout = ComputeLayout(w, h, ui_.instructor && ui_.show_truth, ui_.instructor && ui_.show_instructor);
   const auto log = static_cast<size_t>(Panel::kLog), history = static_cast<size_t>(Panel::kHistory);
-  bo.log_rows = static_cast<size_t>(ui_.scroll[log]) + 2 * static_cast<size_t>(h);
-  const size_t history_rows = static_cast<size_t>(ui_.scroll[history]) + 2 * static_cast<size_t>(h);
-  bo.history_rows = 0;  // from the cache below
-  bo.cache = &core_->view_cache();  // the log's rows and the charts, shared by every terminal
-  scripting::ProcedureView pv;
-  pv = core_->engine()->FocusedView();  // issue 29: the header's; the panel lists every procedure
-  last_vm_ = BuildViewModel(live_session(), &pv, ui_, bo);
-  for (const scripting::ProcedureView& v : core_->engine()->Views()) last_vm_.procedure.all.push_back(v);
+  ViewCache::ModelKey key;
+  key.chart_columns = ChartDataColumns(f.layout.charts, ui_.utf8);
+  key.log_rows = RowsFor(ui_.scroll[log], h);
+  key.history_rows = RowsFor(ui_.scroll[history], h);
+  key.SetView(ui_);
   // The history changes only when a command closes, which is logged (routine pitch updates
   // that execute are neither logged nor shown): rebuilt only then.
-  const std::pair<size_t, size_t> key{live_session().events().size(), history_rows};
-  if (key != history_key_) {
+  const std::pair<size_t, size_t> hkey{live_session().events().size(), key.history_rows};
+  if (hkey != history_key_) {
     const int newest_id = history_cache_.empty() ? 0 : history_cache_.front().id;
-    history_cache_ = BuildHistoryRows(live_session(), history_rows);
-    history_key_ = key;
+    history_cache_ = core_->view_cache().History(live_session(), hkey.first, key.history_rows);
+    history_key_ = hkey;
     // Scrolled down the history (newest first), the view stays on its rows as commands close.
     int& down = ui_.scroll[history];
     if (down > 0 && newest_id != 0) {
@@ -387,18 +399,46 @@ void ConsoleController::Render(Canvas& canvas) {
       if (at != history_cache_.end()) down += static_cast<int>(at - history_cache_.begin());
     }
   }
-  last_vm_.history = history_cache_;
-  KeepScheduleRows();
-  ScreenOverlay overlay;
-  overlay.line = search_line_.open() ? &search_line_ : &line_;
-  overlay.help = help_open_;
-  overlay.help_scroll = help_scroll_;
-  overlay.limits = limits_open_;
-  overlay.limits_selected = limits_selected_;
-  overlay.dialog = dialog_ != DialogKind::kNone ? &dialog_model_ : nullptr;
-  overlay.message = message_;
-  overlay.message_error = message_error_;
-  metrics_ = DrawScreen(canvas, layout, last_vm_, ui_, overlay);
+  ViewCache& cache = core_->view_cache();
+  f.vm = cache.Model(key);  // another terminal's, made in this pass of the host's
+  if (f.vm == nullptr) {
+    BuildOptions bo;
+    bo.chart_columns = key.chart_columns;
+    bo.log_rows = key.log_rows;
+    bo.history_rows = 0;  // from the cache above
+    bo.cache = &cache;    // the log's rows and the charts, shared by every terminal
+    const scripting::ProcedureView pv = core_->engine()->FocusedView();  // the header's; the panel lists every procedure
+    auto vm = std::make_shared<ViewModel>(BuildViewModel(live_session(), &pv, ui_, bo));
+    for (const scripting::ProcedureView& v : core_->engine()->Views()) vm->procedure.all.push_back(v);
+    vm->history = history_cache_;
+    f.vm = vm;
+    cache.KeepModel(key, f.vm);
+  }
+  KeepScheduleRows(f.vm->schedule);
+  f.ui = ui_;
+  f.line = search_line_.open() ? search_line_ : line_;
+  if (dialog_ != DialogKind::kNone) f.dialog = dialog_model_;
+  f.overlay.help = help_open_;
+  f.overlay.help_scroll = help_scroll_;
+  f.overlay.limits = limits_open_;
+  f.overlay.limits_selected = limits_selected_;
+  f.overlay.message = message_;
+  f.overlay.message_error = message_error_;
+  return f;
+}
+
+PanelMetrics ConsoleController::DrawFrame(const PreparedFrame& f, Canvas& canvas) {
+  if (f.vm == nullptr || canvas.width() != f.width || canvas.height() != f.height) return {};
+  ScreenOverlay overlay = f.overlay;
+  overlay.line = &f.line;
+  overlay.dialog = f.dialog ? &*f.dialog : nullptr;
+  return DrawScreen(canvas, f.layout, *f.vm, f.ui, overlay);
+}
+
+void ConsoleController::FrameShown(const PreparedFrame& f, const PanelMetrics& metrics) {
+  if (f.vm == nullptr) return;
+  last_vm_ = f.vm;
+  metrics_ = metrics;
   if (help_open_) help_scroll_ = metrics_.help_scroll;
 }
 

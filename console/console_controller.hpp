@@ -25,6 +25,7 @@
 #include "console/dialog_view.hpp"
 #include "console/key_bindings.hpp"
 #include "console/keys.hpp"
+#include "console/layout.hpp"
 #include "console/screen_view.hpp"
 #include "console/station_role.hpp"
 #include "console/view_model.hpp"
@@ -61,8 +62,26 @@ class ConsoleController {
   // owns its session), opens a procedure's prompt, expires the status message. Returns when
   // the next frame is due.
   Clock::time_point Tick(Clock::time_point now);
-  // The whole screen for this frame (the canvas's size is the terminal's).
+  // The whole screen for this frame (the canvas's size is the terminal's): PrepareFrame,
+  // DrawFrame and FrameShown in one.
   void Render(Canvas& canvas);
+
+  // A frame in two halves (issue 29: a station host draws its stations' screens on a thread
+  // of their own). PrepareFrame reads the session, on the session's thread; what it returns
+  // holds everything the frame shows, so DrawFrame can draw it on any thread; FrameShown
+  // tells this view that its terminal now shows that frame (Enter picks from its rows).
+  struct PreparedFrame {
+    int width = 0, height = 0;
+    Layout layout;
+    std::shared_ptr<const ViewModel> vm;
+    UiState ui;
+    CommandLine line;                   // the : line or the / prompt, as typed so far
+    std::optional<DialogModel> dialog;  // the open dialog's
+    ScreenOverlay overlay;              // pointers to line and dialog set by DrawFrame
+  };
+  PreparedFrame PrepareFrame(int width, int height);
+  static PanelMetrics DrawFrame(const PreparedFrame& frame, Canvas& canvas);
+  void FrameShown(const PreparedFrame& frame, const PanelMetrics& metrics);
   // Writes the run folder (once), with the verdict of a console session: `signal` (SIGINT,
   // SIGTERM, SIGHUP; 0 none) makes it "interrupted", as in a headless run. Returns the exit
   // code that summary.json's "exit_code" says (control/run_verdict.hpp); later calls return it again.
@@ -181,14 +200,14 @@ class ConsoleController {
   size_t events_seen_ = 0;
   // The last frame: rows per panel (scroll limits), the rows drawn (Enter shows one).
   PanelMetrics metrics_;
-  ViewModel last_vm_;
+  std::shared_ptr<const ViewModel> last_vm_ = std::make_shared<ViewModel>();  // the frame shown
   std::vector<HistoryRow> history_cache_;
   std::pair<size_t, size_t> history_key_{SIZE_MAX, 0};  // events logged, rows
   // A scrolled schedule stays on its commands as earlier ones execute: the ids shown from
   // its top row down at the last frame (KeepScheduleRows).
   std::vector<int> schedule_top_ids_;
   int schedule_top_scroll_ = 0;  // the scroll they were taken at (a key that scrolls changes it)
-  void KeepScheduleRows();
+  void KeepScheduleRows(const std::vector<ScheduleRow>& rows);
 };
 
 }  // namespace tiltops::console

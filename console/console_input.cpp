@@ -390,18 +390,18 @@ void ConsoleController::ShowRecord() {
   std::string text;
   switch (p) {
     case Panel::kSchedule:
-      if (i >= 0 && i < static_cast<int>(last_vm_.schedule.size())) {
-        text = CommandRecordText(live_session(), last_vm_.schedule[static_cast<size_t>(i)].id);
+      if (i >= 0 && i < static_cast<int>(last_vm_->schedule.size())) {
+        text = CommandRecordText(live_session(), last_vm_->schedule[static_cast<size_t>(i)].id);
       }
       break;
     case Panel::kHistory:
-      if (i >= 0 && i < static_cast<int>(last_vm_.history.size())) {
-        text = CommandRecordText(live_session(), last_vm_.history[static_cast<size_t>(i)].id);
+      if (i >= 0 && i < static_cast<int>(last_vm_->history.size())) {
+        text = CommandRecordText(live_session(), last_vm_->history[static_cast<size_t>(i)].id);
       }
       break;
     case Panel::kLog:
-      if (i >= 0 && i < static_cast<int>(last_vm_.log.size())) {
-        const LogRow& row = last_vm_.log[static_cast<size_t>(i)];
+      if (i >= 0 && i < static_cast<int>(last_vm_->log.size())) {
+        const LogRow& row = last_vm_->log[static_cast<size_t>(i)];
         // Issue 29: an alarm that names its recovery procedure offers it.
         if (const std::string name = SuggestedProcedureIn(row.text); !name.empty()) {
           OfferProcedure(name, row.time + "  " + row.text);
@@ -410,8 +410,8 @@ void ConsoleController::ShowRecord() {
         text = LogRecordText(row);
       }
       break;
-    case Panel::kProcedure: text = ProcedureRecordText(last_vm_.procedure); break;
-    case Panel::kService: text = ServiceRecordText(last_vm_.service); break;  // issue 14
+    case Panel::kProcedure: text = ProcedureRecordText(last_vm_->procedure); break;
+    case Panel::kService: text = ServiceRecordText(last_vm_->service); break;  // issue 14
   }
   if (text.empty()) {
     Message(std::string("no row to show in the ") + PanelName(p) + " panel", true);

@@ -108,7 +108,7 @@ void ConsoleController::ResetView() {
   pending_line_.clear();
   prompt_seen_.clear();
   metrics_ = {};
-  last_vm_ = {};
+  last_vm_ = std::make_shared<ViewModel>();
   history_cache_.clear();
   history_key_ = {SIZE_MAX, 0};
   schedule_top_ids_.clear();

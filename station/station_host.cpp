@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -40,6 +41,7 @@ struct StationHost::Station {
   std::optional<console::Canvas> sent;  // what the station shows
   bool closed = false;
   bool typed = false;  // a key (or a new size) since its last screen: the next one at once
+  bool drawing = false;  // a screen of it is with the worker
   Clock::time_point connected{}, last_screen{};
   std::string who() const {
     return fmt::format("station {} ({}{})", id, peer.user, ui ? ", " + std::string(console::RoleName(ui->identity().role)) : "");
@@ -99,6 +101,7 @@ bool StationHost::Poll(int timeout_ms, int extra_fd) {
     const auto events = static_cast<short>(POLLIN | (s->out_at < s->out.size() ? POLLOUT : 0));
     fds.push_back({s->fd, events, 0});
   }
+  fds.push_back({worker_.wake_fd(), POLLIN, 0});
   if (extra_fd >= 0) fds.push_back({extra_fd, POLLIN, 0});
   const int ready = ::poll(fds.data(), fds.size(), timeout_ms);
   bool extra = false;
@@ -117,14 +120,20 @@ bool StationHost::Poll(int timeout_ms, int extra_fd) {
 }
 
 void StationHost::Refresh(Clock::time_point now) {
+  Deliver();
+  // One pass: the session does not change until it ends, so stations that would make the
+  // same view model share one.
+  const console::ViewCache::Pass pass(session_.view_cache());
+  std::vector<ScreenWorker::Job> jobs;
   for (const auto& s : stations_) {
     if (s->closed) continue;
     if (s->ui == nullptr) {
       if (now - s->connected > kHelloWithin) Close(*s, "no hello within 10 s", true);
       continue;
     }
-    Frame(*s, now);
+    Frame(*s, now, jobs);
   }
+  worker_.Submit(std::move(jobs));
   std::erase_if(stations_, [](const auto& s) { return s->closed; });
 }
 
@@ -215,6 +224,28 @@ void StationHost::Close(Station& s, const std::string& why, bool tell) {
   s.ui.reset();
 }
 
+void StationHost::Flush() {
+  worker_.WaitIdle();
+  Deliver();
+}
+
+void StationHost::Deliver() {
+  for (ScreenWorker::Done& d : worker_.Collect()) {
+    const auto at = std::find_if(stations_.begin(), stations_.end(),
+                                 [&](const auto& s) { return s->id == d.station && !s->closed; });
+    if (at == stations_.end()) continue;  // it left while its screen was drawn
+    Station& s = **at;
+    s.drawing = false;
+    if (s.ui == nullptr || d.canvas.width() != s.width || d.canvas.height() != s.height) {
+      s.sent.reset();  // resized meanwhile: a full frame next
+      continue;
+    }
+    s.ui->FrameShown(d.frame, d.metrics);
+    if (d.rows > 0) SendText(s, d.message);
+    if (!s.closed) s.sent = std::move(d.canvas);
+  }
+}
+
 void StationHost::CloseAll(const std::string& why) {
   for (const auto& s : stations_) Close(*s, why, true);
   stations_.clear();
@@ -274,19 +305,17 @@ void StationHost::Hello(Station& s, const nlohmann::json& m) {
   session_.session().Log(control::EventKind::kInfo, "station", s.who() + " attached");
 }
 
-void StationHost::Frame(Station& s, Clock::time_point now) {
+void StationHost::Frame(Station& s, Clock::time_point now, std::vector<ScreenWorker::Job>& jobs) {
   s.ui->Tick(now);
+  if (s.drawing) return;                // its last screen is still being drawn: this one is skipped
   if (s.out_at < s.out.size()) return;  // the last frame has not left: this one is skipped
   if (s.sent && !s.ui->dirty()) return;
   if (s.sent && !s.typed && now - s.last_screen < kScreenPeriod) return;  // the next one, then
   s.typed = false;
   s.last_screen = now;
-  console::Canvas canvas(s.width, s.height);
-  s.ui->Render(canvas);
-  int rows = 0;
-  std::string frame = EncodeFrameText(canvas, s.sent ? &*s.sent : nullptr, &rows);
-  if (rows > 0) SendText(s, frame);
-  s.sent = std::move(canvas);
+  s.drawing = true;
+  // What it shows goes with the job (the frame is what changed since) and comes back drawn.
+  jobs.push_back({s.id, s.ui->PrepareFrame(s.width, s.height), std::exchange(s.sent, std::nullopt)});
 }
 
 }  // namespace tiltops::station

@@ -3,9 +3,10 @@
 // attached station over the one ConsoleSession, with the role the host's AccessPolicy grants
 // the peer. Everything is non-blocking and polled (the simulation never waits for a
 // station): a station's keys go through its controller like the console's own; its screen is
-// rendered on the host at its size and sent as the rows that changed (canvas_codec.hpp),
-// only when the previous frame has left (a station that does not read skips frames, never
-// fills the host's memory). Garbage, an oversized length, a station that hangs up or is
+// prepared on the host's thread (one view model for the stations that would make the same
+// one), drawn on the screen worker's (screen_worker.hpp) at its size and sent as the rows
+// that changed (canvas_codec.hpp), only when the previous frame has left (a station that
+// does not read skips frames, never fills the host's memory). Garbage, an oversized length, a station that hangs up or is
 // killed: that station is closed, and only it.
 #pragma once
 
@@ -23,6 +24,7 @@
 #include "console/console_controller.hpp"
 #include "station/access.hpp"
 #include "station/protocol.hpp"
+#include "station/screen_worker.hpp"
 
 namespace tiltops::station {
 
@@ -54,6 +56,10 @@ class StationHost {
   bool Poll(int timeout_ms, int extra_fd = -1);
   // Every station's console follows the session and gets its new screen (after a frame).
   void Refresh(Clock::time_point now);
+  // Waits for the screens being drawn and sends them (tests, the benchmark).
+  void Flush();
+  // Seconds of CPU the screen worker's thread has spent drawing (the benchmark).
+  double drawing_cpu_seconds() const { return worker_.cpu_seconds(); }
   // Says goodbye to every station (the session is over) and closes them.
   void CloseAll(const std::string& why);
 
@@ -71,7 +77,8 @@ class StationHost {
   void Send(Station& s, const nlohmann::json& m);
   void SendText(Station& s, std::string_view body);  // a message's JSON text
   void Close(Station& s, const std::string& why, bool tell);
-  void Frame(Station& s, Clock::time_point now);
+  void Frame(Station& s, Clock::time_point now, std::vector<ScreenWorker::Job>& jobs);
+  void Deliver();  // the screens the worker has drawn, to their stations
 
   console::ConsoleSession& session_;
   std::string path_;
@@ -80,6 +87,7 @@ class StationHost {
   int listen_fd_ = -1;
   int next_id_ = 1;
   std::vector<std::unique_ptr<Station>> stations_;
+  ScreenWorker worker_;  // last member: its thread stops before the stations go
 };
 
 }  // namespace tiltops::station

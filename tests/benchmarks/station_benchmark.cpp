@@ -10,6 +10,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstring>
@@ -74,15 +75,22 @@ void HostFrame(benchmark::State& state) {
     }
     session.AdvanceTo(3600.0);
     size_t bytes = 0;
+    host.Flush();
+    const double drawn0 = host.drawing_cpu_seconds();
     for (auto _ : state) {
       now += std::chrono::milliseconds(50);
       session.AdvanceTo(session.session().time() + 60.0);
       host.Poll(0);
       state.PauseTiming();
+      // The screens are drawn on the host's screen worker, beside the session's thread: its
+      // time is not the frame's (drawing_ms_per_frame says how much it is).
+      host.Flush();
       for (const int fd : clients) bytes += Drain(fd);
       state.ResumeTiming();
     }
     state.counters["stations"] = static_cast<double>(host.stations());
+    state.counters["drawing_ms_per_frame"] =
+        1e3 * (host.drawing_cpu_seconds() - drawn0) / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
     state.counters["bytes_per_station_frame"] =
         clients.empty() ? 0.0 : static_cast<double>(bytes) / static_cast<double>(state.iterations() * clients.size());
     for (const int fd : clients) ::close(fd);

@@ -234,7 +234,19 @@ TEST_F(ViewModelTest, ChartsHoldTheWindowsMinAndMaxPerColumnAndNoTruthForOperato
   EXPECT_EQ(vm.charts[2].title, "pivot");
   EXPECT_DOUBLE_EQ(vm.charts[2].limit, 4.0);
   EXPECT_DOUBLE_EQ(vm.charts[0].t_end - vm.charts[0].t_start, 3600.0);
-  const control::TelemetryHistory::WindowStats est = session.history().Stats(control::kChRollEst, 3600.0);
+  // The columns are 72-s cells from t = 0; the newest sample's is the last column.
+  const control::TelemetryHistory& hist = session.history();
+  const double t_last = hist.latest()[control::kChT];
+  EXPECT_DOUBLE_EQ(vm.charts[0].t_start, (std::floor(t_last / 72.0) - 49) * 72.0);
+  EXPECT_GT(vm.charts[0].t_end, t_last);
+  // The reference: every sample from the chart's start on, read here.
+  control::TelemetryHistory::WindowStats est;
+  est.min = INFINITY;
+  est.max = -INFINITY;
+  for (size_t i = hist.LowerBound(vm.charts[0].t_start); i < hist.size(); ++i) {
+    est.min = std::min(est.min, hist[i][control::kChRollEst]);
+    est.max = std::max(est.max, hist[i][control::kChRollEst]);
+  }
   for (const ChartModel& c : vm.charts) {
     for (const SeriesModel& s : c.series) {
       EXPECT_NE(s.style, Style::kTruth);
@@ -253,6 +265,52 @@ TEST_F(ViewModelTest, ChartsHoldTheWindowsMinAndMaxPerColumnAndNoTruthForOperato
   ui.instructor = ui.show_truth = true;
   const ViewModel with_truth = Build(50);
   EXPECT_EQ(with_truth.charts[0].series.back().style, Style::kTruth);
+}
+
+// The charts a ViewCache keeps are moved on by each frame's new samples (issue 29: every
+// station's screen shows them): at every frame they are the charts made afresh from the
+// whole history, column by column, for each window, width and truth, while the window
+// fills and after it scrolls, across steps shorter and longer than a column.
+TEST_F(ViewModelTest, ChartsMovedOnFrameByFrameAreTheChartsMadeAfresh) {
+  ViewCache cache;
+  double t = 0.0;
+  int frames = 0;
+  for (const double step : {30.0, 61.0, 400.0, 5.0, 3000.0, 90.0}) {
+    for (int k = 0; k < 12; ++k) {
+      t += step;
+      ASSERT_TRUE(session.AdvanceTo(t).ok());
+      ++frames;
+      for (const int window : {0, 1}) {
+        for (const bool truth : {false, true}) {
+          ui.chart_window = window;
+          ui.instructor = ui.show_truth = truth;
+          BuildOptions o;
+          o.chart_columns = window == 0 ? 50 : 37;
+          const ViewModel fresh = BuildViewModel(session, nullptr, ui, o);
+          o.cache = &cache;
+          const ViewModel kept = BuildViewModel(session, nullptr, ui, o);
+          ASSERT_EQ(kept.charts.size(), fresh.charts.size());
+          for (size_t c = 0; c < fresh.charts.size(); ++c) {
+            EXPECT_EQ(kept.charts[c].t_start, fresh.charts[c].t_start);
+            ASSERT_EQ(kept.charts[c].series.size(), fresh.charts[c].series.size());
+            for (size_t j = 0; j < fresh.charts[c].series.size(); ++j) {
+              const SeriesModel &a = kept.charts[c].series[j], &b = fresh.charts[c].series[j];
+              ASSERT_EQ(a.lo.size(), b.lo.size());
+              for (size_t i = 0; i < a.lo.size(); ++i) {
+                // Bit for bit (NaN where a column has no sample yet).
+                ASSERT_TRUE(a.lo[i] == b.lo[i] || (std::isnan(a.lo[i]) && std::isnan(b.lo[i])))
+                    << "t=" << t << " window " << window << " " << fresh.charts[c].title << "/" << b.name << " column " << i;
+                ASSERT_TRUE(a.hi[i] == b.hi[i] || (std::isnan(a.hi[i]) && std::isnan(b.hi[i])));
+              }
+              EXPECT_TRUE(a.last == b.last || (std::isnan(a.last) && std::isnan(b.last)));
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(frames, 72);
+  EXPECT_GT(t, 3 * 3600.0 + 3600.0);  // past the 3-h window: it scrolled
 }
 
 TEST_F(ViewModelTest, LogKeepsTheTailInOrderAndAlarmsStayUntilAcknowledged) {

@@ -115,6 +115,8 @@ void Pump(StationHost& host, C&... clients) {
     host.Poll(5);
     (clients.Drain(), ...);
   }
+  host.Flush();  // the screens still being drawn
+  (clients.Drain(), ...);
 }
 
 std::string Events(const console::ConsoleSession& s) {
@@ -286,6 +288,7 @@ TEST(StationHost, ScreensGoOutAtTheScreenRateAndAKeyAtOnce) {
     g_now += std::chrono::milliseconds(50);
     session.AdvanceTo(session.session().time() + 60.0);
     host.Poll(0);
+    host.Flush();
     op.Drain();
   }
   EXPECT_GE(op.frames - f0, 9);
@@ -298,6 +301,8 @@ TEST(StationHost, ScreensGoOutAtTheScreenRateAndAKeyAtOnce) {
     host.Poll(5);  // the clock does not move: only the key can make a screen
     op.Drain();
   }
+  host.Flush();
+  op.Drain();
   EXPECT_EQ(op.frames, f1 + 1);
   EXPECT_TRUE(Contains(op.screen.Text(), ":")) << op.screen.Text();
 }
