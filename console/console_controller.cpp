@@ -3,6 +3,7 @@
 #include "console/console_controller.hpp"
 
 #include <algorithm>
+#include <utility>
 #include <cmath>
 
 #include "console/chart_view.hpp"
@@ -388,15 +389,15 @@ ConsoleController::PreparedFrame ConsoleController::PrepareFrame(int w, int h) {
   // that execute are neither logged nor shown): rebuilt only then.
   const std::pair<size_t, size_t> hkey{live_session().events().size(), key.history_rows};
   if (hkey != history_key_) {
-    const int newest_id = history_cache_.empty() ? 0 : history_cache_.front().id;
-    history_cache_ = core_->view_cache().History(live_session(), hkey.first, key.history_rows);
+    const std::vector<HistoryRow>& rows = core_->view_cache().History(live_session(), hkey.first, key.history_rows);
+    const int newest_id = history_newest_id_;
+    history_newest_id_ = rows.empty() ? 0 : rows.front().id;
     history_key_ = hkey;
     // Scrolled down the history (newest first), the view stays on its rows as commands close.
     int& down = ui_.scroll[history];
     if (down > 0 && newest_id != 0) {
-      const auto at = std::find_if(history_cache_.begin(), history_cache_.end(),
-                                   [&](const HistoryRow& r) { return r.id == newest_id; });
-      if (at != history_cache_.end()) down += static_cast<int>(at - history_cache_.begin());
+      const auto at = std::find_if(rows.begin(), rows.end(), [&](const HistoryRow& r) { return r.id == newest_id; });
+      if (at != rows.end()) down += static_cast<int>(at - rows.begin());
     }
   }
   ViewCache& cache = core_->view_cache();
@@ -410,13 +411,14 @@ ConsoleController::PreparedFrame ConsoleController::PrepareFrame(int w, int h) {
     const scripting::ProcedureView pv = core_->engine()->FocusedView();  // the header's; the panel lists every procedure
     auto vm = std::make_shared<ViewModel>(BuildViewModel(live_session(), &pv, ui_, bo));
     for (const scripting::ProcedureView& v : core_->engine()->Views()) vm->procedure.all.push_back(v);
-    vm->history = history_cache_;
+    vm->history = cache.History(live_session(), hkey.first, key.history_rows);
     f.vm = vm;
     cache.KeepModel(key, f.vm);
   }
   KeepScheduleRows(f.vm->schedule);
   f.ui = ui_;
-  f.line = search_line_.open() ? search_line_ : line_;
+  const CommandLine& line = search_line_.open() ? search_line_ : line_;
+  if (line.open()) f.line = line;  // drawn only when open (a closed one: not copied, its history with it)
   if (dialog_ != DialogKind::kNone) f.dialog = dialog_model_;
   f.overlay.help = help_open_;
   f.overlay.help_scroll = help_scroll_;

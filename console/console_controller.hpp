@@ -201,7 +201,7 @@ class ConsoleController {
   // The last frame: rows per panel (scroll limits), the rows drawn (Enter shows one).
   PanelMetrics metrics_;
   std::shared_ptr<const ViewModel> last_vm_ = std::make_shared<ViewModel>();  // the frame shown
-  std::vector<HistoryRow> history_cache_;
+  int history_newest_id_ = 0;  // the newest closed command the history showed (0 none)
   std::pair<size_t, size_t> history_key_{SIZE_MAX, 0};  // events logged, rows
   // A scrolled schedule stays on its commands as earlier ones execute: the ids shown from
   // its top row down at the last frame (KeepScheduleRows).

@@ -109,7 +109,7 @@ void ConsoleController::ResetView() {
   prompt_seen_.clear();
   metrics_ = {};
   last_vm_ = std::make_shared<ViewModel>();
-  history_cache_.clear();
+  history_newest_id_ = 0;
   history_key_ = {SIZE_MAX, 0};
   schedule_top_ids_.clear();
   // The replay's alarms are history, not news: the status line starts clean.

@@ -20,6 +20,7 @@ std::string SuggestedProcedureIn(const std::string& text) {
 }
 
 std::optional<scripting::ProcedureView> ConsoleController::PromptingView() const {
+  if (!core_->engine()->prompt_open()) return std::nullopt;  // every station asks every frame: no copies
   for (scripting::ProcedureView& v : core_->engine()->Views()) {
     if (v.prompt.active) return std::move(v);
   }

@@ -90,7 +90,13 @@ void BuildHeader(const control::Session& s, const scripting::ProcedureView* proc
   }
 }
 
-void BuildAttitude(const control::Session& s, const UiState& ui, AttitudeModel& m) {
+double TorquerDutyOver(const control::TelemetryHistory& hist, size_t first) {
+  long on = 0;
+  for (size_t i = first; i < hist.size(); ++i) on += hist[i][control::kChTorquer] != 0.0 ? 1 : 0;
+  return static_cast<double>(on) / static_cast<double>(std::max<size_t>(1, hist.size() - first));
+}
+
+void BuildAttitude(const control::Session& s, const UiState& ui, ViewCache* cache, AttitudeModel& m) {
   const sim::Scenario& sc = s.scenario();
   m.show_truth = ui.instructor && ui.show_truth;
   m.h_min = sc.spacecraft.h_min_Nms;
@@ -162,10 +168,8 @@ void BuildAttitude(const control::Session& s, const UiState& ui, AttitudeModel& 
 
   const control::TelemetryHistory& hist = s.history();
   m.duty_window_s = kChartWindows_s[static_cast<size_t>(std::clamp(ui.chart_window, 0, static_cast<int>(kChartWindows_s.size()) - 1))];
-  const size_t first = hist.LowerBound(r[control::kChT] - m.duty_window_s);
-  long on = 0;
-  for (size_t i = first; i < hist.size(); ++i) on += hist[i][control::kChTorquer] != 0.0 ? 1 : 0;
-  m.torquer_duty = static_cast<double>(on) / static_cast<double>(std::max<size_t>(1, hist.size() - first));
+  m.torquer_duty = cache != nullptr ? cache->TorquerDuty(hist, m.duty_window_s)
+                                    : TorquerDutyOver(hist, hist.LowerBound(r[control::kChT] - m.duty_window_s));
   m.pivot_level = level(control::kLimPivot, std::abs(m.pivot_deg));
   m.wheel_level = level(control::kLimWheel, std::min(m.h_max - m.h_meas, m.h_meas - m.h_min));
   if (!sc.estimator.enabled) return;
@@ -464,6 +468,30 @@ const std::vector<ChartModel>& ViewCache::Charts(const control::Session& session
   return at->charts;
 }
 
+double ViewCache::TorquerDuty(const control::TelemetryHistory& hist, double window_s) {
+  if (hist.empty()) return 0.0;
+  const size_t first = hist.LowerBound(hist.latest()[control::kChT] - window_s);
+  auto at = std::find_if(duty_.begin(), duty_.end(), [&](const DutyState& d) { return d.window_s == window_s; });
+  if (at == duty_.end()) {
+    duty_.push_back({window_s, 0, 0, 0});
+    at = duty_.end() - 1;
+  }
+  DutyState& d = *at;
+  const auto on = [&](size_t i) { return hist[i][control::kChTorquer] != 0.0 ? 1L : 0L; };
+  // Slid on when what leaves is still there to subtract; counted afresh otherwise.
+  bool slide = d.next > 0 && d.first <= first && d.next <= hist.size() && first <= d.next;
+  for (size_t i = d.first; slide && i < first; ++i) slide = hist.retained(i);
+  if (!slide) {
+    d = {window_s, first, first, 0};
+  } else {
+    for (size_t i = d.first; i < first; ++i) d.on -= on(i);
+    d.first = first;
+  }
+  for (size_t i = d.next; i < hist.size(); ++i) d.on += on(i);
+  d.next = hist.size();
+  return static_cast<double>(d.on) / static_cast<double>(std::max<size_t>(1, hist.size() - first));
+}
+
 void ViewCache::ModelKey::SetView(const UiState& ui) {
   mode = ui.mode;
   warp = ui.warp;
@@ -510,6 +538,7 @@ const std::vector<HistoryRow>& ViewCache::History(const control::Session& sessio
 
 void ViewCache::Clear() {
   history_.clear();
+  duty_.clear();
   rows_.clear();
   first_seq_ = 0;
   charts_.clear();
@@ -673,7 +702,7 @@ ViewModel BuildViewModel(const control::Session& session, const scripting::Proce
                          const UiState& ui, const BuildOptions& options) {
   ViewModel vm;
   BuildHeader(session, procedure, ui, vm.header);
-  BuildAttitude(session, ui, vm.attitude);
+  BuildAttitude(session, ui, options.cache, vm.attitude);
   BuildCharts(session, ui, options, vm.charts);
   BuildSchedule(session, vm.schedule);
   BuildHistory(session, options.history_rows, vm.history);

@@ -239,6 +239,10 @@ class ViewCache {
     std::vector<ChartModel> charts;
   };
 
+  // The share of frames with the torquer on among those of the last `window_s` up to the
+  // newest (the attitude panel's duty), slid on by each frame's samples.
+  double TorquerDuty(const control::TelemetryHistory& hist, double window_s);
+
   // A whole view model, shared by the terminals that would make the same one, only inside a
   // pass (a station host's round of screens: the session does not change during one). The
   // key is everything BuildViewModel reads besides the session and its procedures (keep it
@@ -278,6 +282,12 @@ class ViewCache {
   long first_seq_ = 0;            // seq of rows_.front()
   std::deque<LogRow> rows_;
   std::vector<ChartState> charts_;
+  struct DutyState {
+    double window_s = 0.0;
+    size_t first = 0, next = 0;  // the samples [first, next) are counted
+    long on = 0;
+  };
+  std::vector<DutyState> duty_;
   bool in_pass_ = false;
   std::vector<std::pair<std::pair<size_t, size_t>, std::vector<HistoryRow>>> history_;  // (events, rows)
   std::vector<std::pair<ModelKey, std::shared_ptr<const ViewModel>>> models_;  // this pass's

@@ -143,6 +143,12 @@ std::vector<ProcedureView> ProcedureEngine::Views() const {
   return out;
 }
 
+bool ProcedureEngine::prompt_open() const {
+  const Impl& e = *impl_;
+  if (e.started && e.wait == WaitKind::kPrompt && !e.ready && e.active()) return true;
+  return std::any_of(live_.begin(), live_.end(), [](const auto& l) { return l->prompt_open(); });
+}
+
 std::string ProcedureEngine::ListProcedures() {
   const std::vector<ProcedureView> views = Views();
   if (views.empty()) return "no procedure started (proc run NAME starts one)";

@@ -143,6 +143,8 @@ class ProcedureEngine final : public control::ProcedureHost, public control::Pro
   std::string ControlNamedProcedure(const std::string& verb, const std::string& name) override;
   // Every procedure started, Start's first, then the live ones in the order they started.
   std::vector<ProcedureView> Views() const;
+  // Whether any of them has a prompt open (what Views would say, without copying them).
+  bool prompt_open() const;
   // The view of the procedure a verb without a name is for (see ControlProcedure).
   ProcedureView FocusedView() const;
   bool any_active() const;   // Start's or a live one

@@ -1,5 +1,7 @@
 #include "station/canvas_codec.hpp"
 
+#include <array>
+#include <charconv>
 #include <stdexcept>
 #include <string>
 
@@ -33,13 +35,23 @@ void AppendJsonChar(std::string& out, char32_t c) {
 }
 
 // [y,[[style,"text"],...]]: a row as runs of one style.
+void AppendInt(std::string& out, int v) {
+  std::array<char, 16> buf{};
+  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  out.append(buf.data(), r.ptr);
+}
+
 void AppendRow(std::string& out, const console::Canvas& c, int y) {
-  out += fmt::format("[{},[", y);
+  out += '[';
+  AppendInt(out, y);
+  out += ",[";
   int x = 0;
   while (x < c.width()) {
     const console::Style style = c.at(x, y).style;
     if (x > 0) out += ',';
-    out += fmt::format("[{},\"", static_cast<int>(style));
+    out += '[';
+    AppendInt(out, static_cast<int>(style));
+    out += ",\"";
     for (; x < c.width() && c.at(x, y).style == style; ++x) AppendJsonChar(out, c.at(x, y).ch);
     out += "\"]";
   }

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "station/canvas_codec.hpp"
+#include "station/protocol.hpp"
 
 namespace tiltops::station {
 namespace {
@@ -50,10 +51,13 @@ void ScreenWorker::Submit(std::vector<Job> jobs) {
 }
 
 std::vector<ScreenWorker::Done> ScreenWorker::Collect() {
-  std::uint64_t n = 0;
-  (void)!::read(wake_fd_, &n, sizeof n);  // EAGAIN when nothing was signalled: fine
   const std::lock_guard<std::mutex> lock(mutex_);
   return std::exchange(done_, {});
+}
+
+void ScreenWorker::ClearWake() {
+  std::uint64_t n = 0;
+  (void)!::read(wake_fd_, &n, sizeof n);  // EAGAIN when another read took it: fine
 }
 
 void ScreenWorker::WaitIdle() {
@@ -80,9 +84,14 @@ void ScreenWorker::Run() {
     const double t0 = ThreadCpuSeconds();
     Done d;
     d.station = std::move(job.station);
-    d.canvas = console::Canvas(job.frame.width, job.frame.height);
-    d.metrics = console::ConsoleController::DrawFrame(job.frame, d.canvas);
-    d.message = EncodeFrameText(d.canvas, job.before ? &*job.before : nullptr, &d.rows);
+    try {
+      d.canvas = console::Canvas(job.frame.width, job.frame.height);
+      d.metrics = console::ConsoleController::DrawFrame(job.frame, d.canvas);
+      d.message = EncodeMessageText(EncodeFrameText(d.canvas, job.before ? &*job.before : nullptr, &d.rows));
+    } catch (const std::exception& e) {  // a frame beyond the message bound, memory: that station only
+      d.error = std::string("its screen: ") + e.what();
+      d.rows = 0;
+    }
     d.frame = std::move(job.frame);
     const double spent = ThreadCpuSeconds() - t0;
     bool idle = false;

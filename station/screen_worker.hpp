@@ -32,8 +32,9 @@ class ScreenWorker {
     console::ConsoleController::PreparedFrame frame;
     console::PanelMetrics metrics;
     console::Canvas canvas{1, 1};
-    std::string message;  // the frame's JSON text (canvas_codec.hpp)
+    std::string message;  // the frame message, framed for the socket (protocol.hpp)
     int rows = 0;         // rows in it (0: nothing changed)
+    std::string error;    // the screen could not be drawn or sent (the station is closed)
   };
 
   // Throws std::runtime_error when the eventfd cannot be made.
@@ -43,8 +44,10 @@ class ScreenWorker {
   ScreenWorker& operator=(const ScreenWorker&) = delete;
 
   void Submit(std::vector<Job> jobs);  // one wake-up for a pass's jobs
-  // The screens drawn so far (and the eventfd read down).
+  // The screens drawn so far.
   std::vector<Done> Collect();
+  // Reads the eventfd down (when the host's poll found it readable).
+  void ClearWake();
   // Waits until every job submitted is drawn (tests, the benchmark, the host's goodbye).
   void WaitIdle();
   // Readable when a screen is ready (for the host's poll).

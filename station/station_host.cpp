@@ -113,6 +113,7 @@ bool StationHost::Poll(int timeout_ms, int extra_fd) {
       if (!s.closed && (r & POLLOUT) != 0) Write(s);
     }
     if ((fds[0].revents & POLLIN) != 0) Accept();
+    if ((fds[n + 1].revents & POLLIN) != 0) worker_.ClearWake();
     extra = extra_fd >= 0 && (fds.back().revents & (POLLIN | POLLHUP)) != 0;
   }
   Refresh(clock_());
@@ -199,9 +200,15 @@ void StationHost::Write(Station& s) {
 
 void StationHost::Send(Station& s, const nlohmann::json& m) { SendText(s, m.dump()); }
 
-void StationHost::SendText(Station& s, std::string_view body) {
+void StationHost::SendText(Station& s, std::string_view body) { SendFramed(s, EncodeMessageText(body)); }
+
+void StationHost::SendFramed(Station& s, std::string message) {
   if (s.closed) return;
-  s.out += EncodeMessageText(body);
+  if (s.out.empty()) {
+    s.out = std::move(message);
+  } else {
+    s.out += message;
+  }
   if (s.out.size() - s.out_at > kMaxQueuedBytes) {
     Close(s, "does not read what the host sends", false);
     return;
@@ -236,12 +243,16 @@ void StationHost::Deliver() {
     if (at == stations_.end()) continue;  // it left while its screen was drawn
     Station& s = **at;
     s.drawing = false;
+    if (!d.error.empty()) {
+      Close(s, d.error, true);
+      continue;
+    }
     if (s.ui == nullptr || d.canvas.width() != s.width || d.canvas.height() != s.height) {
       s.sent.reset();  // resized meanwhile: a full frame next
       continue;
     }
     s.ui->FrameShown(d.frame, d.metrics);
-    if (d.rows > 0) SendText(s, d.message);
+    if (d.rows > 0) SendFramed(s, std::move(d.message));
     if (!s.closed) s.sent = std::move(d.canvas);
   }
 }

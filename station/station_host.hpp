@@ -76,6 +76,7 @@ class StationHost {
   void Hello(Station& s, const nlohmann::json& m);
   void Send(Station& s, const nlohmann::json& m);
   void SendText(Station& s, std::string_view body);  // a message's JSON text
+  void SendFramed(Station& s, std::string message);  // a message framed (EncodeMessageText)
   void Close(Station& s, const std::string& why, bool tell);
   void Frame(Station& s, Clock::time_point now, std::vector<ScreenWorker::Job>& jobs);
   void Deliver();  // the screens the worker has drawn, to their stations

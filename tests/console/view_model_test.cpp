@@ -267,10 +267,10 @@ TEST_F(ViewModelTest, ChartsHoldTheWindowsMinAndMaxPerColumnAndNoTruthForOperato
   EXPECT_EQ(with_truth.charts[0].series.back().style, Style::kTruth);
 }
 
-// The charts a ViewCache keeps are moved on by each frame's new samples (issue 29: every
-// station's screen shows them): at every frame they are the charts made afresh from the
-// whole history, column by column, for each window, width and truth, while the window
-// fills and after it scrolls, across steps shorter and longer than a column.
+// The charts (and the torquer's duty) a ViewCache keeps are moved on by each frame's new
+// samples (issue 29: every station's screen shows them): at every frame they are the charts
+// made afresh from the whole history, column by column, for each window, width and truth,
+// while the window fills and after it scrolls, across steps shorter and longer than a column.
 TEST_F(ViewModelTest, ChartsMovedOnFrameByFrameAreTheChartsMadeAfresh) {
   ViewCache cache;
   double t = 0.0;
@@ -289,6 +289,7 @@ TEST_F(ViewModelTest, ChartsMovedOnFrameByFrameAreTheChartsMadeAfresh) {
           const ViewModel fresh = BuildViewModel(session, nullptr, ui, o);
           o.cache = &cache;
           const ViewModel kept = BuildViewModel(session, nullptr, ui, o);
+          EXPECT_EQ(kept.attitude.torquer_duty, fresh.attitude.torquer_duty) << "t=" << t;  // slid on, the same
           ASSERT_EQ(kept.charts.size(), fresh.charts.size());
           for (size_t c = 0; c < fresh.charts.size(); ++c) {
             EXPECT_EQ(kept.charts[c].t_start, fresh.charts[c].t_start);
