@@ -14,9 +14,9 @@ option(TILTOPS_WERROR "Treat warnings as errors" OFF)
 # The test executables parse GoogleTest, Eigen and nlohmann-json once each instead of once
 # per file (docs/design.md, "Build").
 option(TILTOPS_PCH "Precompile the heavy third-party headers" ON)
-# The libFuzzer targets of tests/fuzz/ (clang only; a build of its own: scripts/fuzz.sh).
-# The libraries they need are built with -fsanitize=fuzzer-no-link,address,undefined, the
-# targets with -fsanitize=fuzzer,address,undefined; nothing else is built in that tree.
+# The libFuzzer targets of tests/fuzz/ (clang only: scripts/fuzz.sh). The libraries they
+# need are built with -fsanitize=fuzzer-no-link,address,undefined, the targets with
+# -fsanitize=fuzzer,address,undefined; with BUILD_TESTING=OFF nothing else is configured.
 option(TILTOPS_FUZZ "Build only the libFuzzer targets (tests/fuzz) and the libraries they need" OFF)
 # RelWithDebInfo keeps line tables only (-g1): enough for perf, gdb backtraces and sanitizer
 # reports, and full -g made the build 40 % slower. Set CMAKE_CXX_FLAGS_RELWITHDEBINFO to
@@ -110,7 +110,9 @@ set(TILTOPS_PCH_COMMON <algorithm> <cmath> <functional> <map> <memory> <optional
 function(tiltops_precompile target)
   if(TILTOPS_PCH)
     target_precompile_headers(${target} PRIVATE ${TILTOPS_PCH_COMMON} ${ARGN})
-    target_compile_options(${target} PRIVATE -Wno-array-bounds -Wno-stringop-overflow -Wno-stringop-overread)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # clang (the fuzz and sanitized tree) has no such false positives
+      target_compile_options(${target} PRIVATE -Wno-array-bounds -Wno-stringop-overflow -Wno-stringop-overread)
+    endif()
   endif()
 endfunction()
 
@@ -131,7 +133,12 @@ add_subdirectory(scripting)
 add_subdirectory(campaign)
 if(TILTOPS_FUZZ)
   add_subdirectory(tests/fuzz)
-  return()
+  # scripts/fuzz.sh's own tree: the fuzz targets and what they need, nothing more. With
+  # BUILD_TESTING the rest is configured too, so that one clang tree holds the fuzz targets
+  # and the sanitized unit tests (scripts/bootstrap.sh test builds both from it).
+  if(NOT BUILD_TESTING)
+    return()
+  endif()
 endif()
 add_subdirectory(plot)  # gnuplot figures: only util below it (built after the fuzz targets' return)
 add_subdirectory(debrief)

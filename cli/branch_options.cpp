@@ -16,7 +16,9 @@ void RefuseConflicts(const CLI::App& app, const std::string& command, std::initi
   for (const char* opt : options) {
     if (app.count(opt) > 0) {
       throw std::invalid_argument(fmt::format(
-          "{}: {} cannot be given with --from (a branch runs its parent's scenario, seed and procedure)", command, opt));
+          "{}: {} cannot be given with --from (a branch runs its parent's scenario, seed and procedure; a "
+          "procedure given with --from starts beside the parent's at the branch point)",
+          command, opt));
     }
   }
 }
@@ -34,10 +36,16 @@ scripting::BranchPoint Plan(const std::string& command, const std::string& from,
 }  // namespace
 
 void ApplyBranchOptions(const CLI::App& app, const std::string& from, const std::string& at, scripting::RunOptions& o) {
-  RefuseConflicts(app, "run", {"procedure", "--scenario", "--seed", "--opm"});
+  RefuseConflicts(app, "run", {"--scenario", "--seed", "--opm"});
   scripting::BranchPoint b = Plan("run", from, at);
   o.scenario_path = b.scenario_file;
   o.seed = b.parent.seed;
+  // Issue 29: a procedure named here (a recovery to rehearse from the branch point) starts
+  // beside the parent's, which the replay needs as it ran.
+  if (app.count("procedure") > 0) {
+    o.branch_procedure = o.procedure_path;
+    (void)scripting::BranchProcedureLine(o.branch_procedure);  // refused now, not after the replay
+  }
   o.procedure_path = b.parent.procedure;
   if (app.count("--duration") == 0) o.duration_s = b.parent.end_t_s;  // as long as the parent ran
   if (!(o.duration_s >= b.t_s)) {
@@ -48,9 +56,13 @@ void ApplyBranchOptions(const CLI::App& app, const std::string& from, const std:
 }
 
 void ApplyConsoleBranchOptions(const CLI::App& app, const std::string& from, const std::string& at, ConsoleOptions& o) {
-  RefuseConflicts(app, "console", {"--scenario", "--procedure", "--no-procedure"});
+  RefuseConflicts(app, "console", {"--scenario", "--no-procedure"});
   scripting::BranchPoint b = Plan("console", from, at);
   o.scenario_path = b.scenario_file;
+  if (app.count("--procedure") > 0) {  // issue 29: beside the parent's, from the branch point
+    o.branch_procedure = o.procedure_path;
+    (void)scripting::BranchProcedureLine(o.branch_procedure);
+  }
   o.procedure_path = b.parent.procedure;
   o.no_procedure = b.parent.procedure.empty();
   if (app.count("--out") == 0) o.out_dir = scripting::NextBranchDir(from);

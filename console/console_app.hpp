@@ -21,6 +21,9 @@ struct ConsoleOptions {
   // Issue 11: a branch (--from DIR --at T): the parent's inputs are replayed up to T, then
   // the operator has the session (console/console_rewind.cpp).
   std::shared_ptr<const scripting::BranchPoint> branch;
+  // Issue 29: with a branch, a procedure started at the branch point beside the parent's
+  // (`proc run PATH`, an operator input: the branch's own replay starts it again).
+  std::string branch_procedure;
 };
 
 class ConsoleSession;

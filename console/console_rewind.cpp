@@ -59,6 +59,11 @@ void ConsoleSession::ReplayBranch(const scripting::BranchPoint& branch) {
   }
   AdvanceSessionTo(branch.t_s);
   if (engine_ != nullptr) engine_->set_interactive(true);
+  if (!options_.branch_procedure.empty()) {  // issue 29: --procedure with --from, beside the parent's
+    const std::string line = scripting::BranchProcedureLine(options_.branch_procedure);
+    const control::OperatorResult r = control::ExecuteOperatorLine(*session_, line, engine_->ControlFor(line));
+    session_->Log(r.ok ? control::EventKind::kInfo : control::EventKind::kError, "operator", line + ": " + r.message);
+  }
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   session_->Log(control::EventKind::kInfo, "console", scripting::BranchEventText(branch));
   std::string diverged;
@@ -153,6 +158,7 @@ void ConsoleSession::Rewind(const std::string& at) {
   session_.reset();
   options_.out_dir = branch_dir;
   options_.branch = std::make_shared<const scripting::BranchPoint>(std::move(branch));
+  options_.branch_procedure.clear();  // started at the first branch point: its journal replays it
   finished_ = false;
   StartSession();
 }

@@ -20,6 +20,7 @@
 #include "persistence/journal.hpp"
 #include "persistence/journal_reader.hpp"
 #include "scripting/scenario_loader.hpp"
+#include "util/echo_value.hpp"
 #include "util/input_file.hpp"
 #include "util/time_grammar.hpp"
 
@@ -300,6 +301,15 @@ std::vector<control::TimedOperatorLine> BranchOperatorLines(const BranchPoint& b
   std::vector<control::TimedOperatorLine> lines = branch.replay;
   lines.insert(lines.end(), std::make_move_iterator(own.begin()), std::make_move_iterator(own.end()));
   return lines;
+}
+
+std::string BranchProcedureLine(const std::string& path) {
+  if (path.empty() || path.find_first_of(" \t\r\n") != std::string::npos) {
+    throw std::invalid_argument("--procedure " + util::EchoPath(path) +
+                                " with --from: the path is started by the operator line `proc run PATH`, which "
+                                "cannot hold a blank; move or link the file to a path without one");
+  }
+  return "proc run " + path;
 }
 
 std::string NextBranchDir(const std::string& dir) {

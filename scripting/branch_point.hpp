@@ -95,6 +95,10 @@ std::vector<control::TimedOperatorLine> BranchOperatorLines(const BranchPoint& b
                                                             std::vector<control::TimedOperatorLine> own);
 
 // The first free folder DIR-b1, DIR-b2, ... beside DIR.
+// Issue 29: the operator line that starts `path` at a branch point (`proc run PATH`).
+// Throws std::invalid_argument for a path the operator language cannot carry (blank in it).
+std::string BranchProcedureLine(const std::string& path);
+
 std::string NextBranchDir(const std::string& dir);
 
 // summary.json's "branch" member: {"parent": DIR, "parent_scenario_hash": H, "t_s": T,

@@ -99,7 +99,13 @@ Inputs LoadInputs(const RunOptions& o) {
   if (!(in.duration_s > 0.0)) throw std::invalid_argument("duration must be > 0");
   if (!o.operator_path.empty()) in.operator_lines = control::LoadOperatorFile(o.operator_path);
   if (!o.inputs_path.empty()) in.operator_lines = control::LoadInputsFile(o.inputs_path);  // issue 29
-  if (o.branch) in.operator_lines = BranchOperatorLines(*o.branch, LinesPath(o), std::move(in.operator_lines));
+  if (o.branch) {
+    in.operator_lines = BranchOperatorLines(*o.branch, LinesPath(o), std::move(in.operator_lines));
+    if (!o.branch_procedure.empty()) {  // issue 29: first of the branch's own lines
+      const auto at = in.operator_lines.begin() + static_cast<std::ptrdiff_t>(o.branch->replay.size());
+      in.operator_lines.insert(at, {o.branch->t_s, BranchProcedureLine(o.branch_procedure), 0, false});
+    }
+  }
   return in;
 }
 

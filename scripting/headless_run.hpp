@@ -57,6 +57,10 @@ struct RunOptions {
   // did up to T, and the journal and summary.json name the parent and the branch time.
   // scenario_path, seed and procedure_path must be the parent's (the caller sets them).
   std::optional<BranchPoint> branch;
+  // Issue 29: with a branch, a procedure started at the branch point beside the parent's:
+  // the operator line `proc run PATH` at the branch time (an input like any other: the
+  // branch's inputs.txt replays it).
+  std::string branch_procedure;
   // Called before the session is destroyed (tests inspect events, commands, checks).
   std::function<void(const control::Session&, const ProcedureEngine*)> inspect;
   // Sees every event of the run as it is logged (memory keeps only the newest: EventLog).

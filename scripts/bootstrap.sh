@@ -48,51 +48,50 @@ fi
 
 case "$mode" in
   test)
-    # Then the sim, control and scripting tests again under AddressSanitizer + UBSan
-    # (-O0 -g1: the quickest to build, line numbers in a report; docs/design.md "Build"). Left out:
-    # the long-run memory test (it measures the Release binary's peak RSS, which ASan's
-    # shadow memory changes) and the multi-day physics replays (paper figures, service
+    # Then the rooms below the console again, in one clang tree (build-sanitize/, -O0 with
+    # line tables: the quickest to build, line numbers in a report; docs/design.md "Build"):
+    # their unit tests under AddressSanitizer + UBSan (clang's, which also catches a float
+    # cast out of range), and the parsers' libFuzzer targets (scripts/fuzz.sh), which need
+    # clang and the same instrumented libraries. One tree instead of a gcc sanitized tree and
+    # a clang fuzz tree: 5.5 min to build both on 2 cores, against about 15 min for the two.
+    # Left out: the long-run memory test (it measures the Release binary's peak RSS, which
+    # ASan's shadow memory changes) and the multi-day physics replays (paper figures, service
     # figures, plan service, the orbit-knowledge days, the disturbed filter, fault detection:
     # the code they run is run by the shorter tests, and under ASan they would take half the
     # pass), neither built nor run; and the journal's 3-day inline-against-threaded replay
-    # and its 2.6-day burst of retired commands (built, not run: 134 s and 38 s under ASan at
-    # -O0; the journal's short tests run both ways), and the ephemeris against ERFA (it runs
-    # the tiltops executable, which the sanitized build does not build), and three day- and
-    # year-long orbit runs (the secular day, the Sun's intrusions over a day, the year against
-    # Cowell: 23, 23 and 11 s under ASan; the main suite runs them), so
-    # that the whole suite stays inside CI's 30 minutes on 2 cores. The sanitized build runs beside the main suite, at a lower priority: the
-    # suite's longest tests (the console in tmux, the Slurm cluster) mostly wait.
+    # and its 2.6-day burst of retired commands (built, not run: the journal's short tests
+    # run both ways), the ephemeris against ERFA (it runs the tiltops executable, which this
+    # tree does not build), and three day- and year-long orbit runs (the secular day, the
+    # Sun's intrusions over a day, the year against Cowell; the main suite runs them), so
+    # that the whole suite stays inside CI's 30 minutes on 2 cores. Warnings are the gcc
+    # build's to fail on (-Werror there). The sanitized build runs beside the main suite, at a
+    # lower priority: the suite's longest tests (the console in tmux, the Slurm cluster)
+    # mostly wait.
     sanitize_log=build-sanitize.log
-    phase "built; the suite, beside it the sanitized build and the fuzz build"
-    # After it, as low, the libFuzzer targets (clang, build-fuzz/, scripts/fuzz.sh): only
-    # the four libraries below the console and one small executable per parser.
+    phase "built; the suite, beside it the sanitized and fuzz build (clang, build-sanitize/)"
+    fuzz_targets=()
+    for f in tests/fuzz/*_fuzz.cpp; do fuzz_targets+=("tiltops_fuzz_$(basename "$f" _fuzz.cpp)"); done
     (
       (
-        cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_WERROR=ON -DTILTOPS_SANITIZE=ON \
-              -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O0 -g1 -DNDEBUG" \
+        CXX=clang++ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_WERROR=OFF -DTILTOPS_FUZZ=ON \
+              -DBUILD_TESTING=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O0 -gline-tables-only" \
+              ${sundials_dir:+-DSUNDIALS_DIR="$sundials_dir"} \
               -DTILTOPS_TEST_EXCLUDE="(long_run_memory|paper_figures|service_figures|plan_service|disturbed_filter|fault_detection)_test" &&
         nice -n 10 cmake --build build-sanitize -j"$jobs" --target tiltops_sim_tests tiltops_service_tests tiltops_control_tests \
-          tiltops_persistence_tests tiltops_scripting_tests tiltops_campaign_tests
+          tiltops_persistence_tests tiltops_scripting_tests tiltops_campaign_tests "${fuzz_targets[@]}"
       ) > "$sanitize_log" 2>&1 || exit 1
-      phase "sanitized build done; the fuzz build" >> "$sanitize_log"
-      SUNDIALS_DIR=$sundials_dir nice -n 10 bash scripts/fuzz.sh 0 > build-fuzz.log 2>&1 || exit 3
-      phase "fuzz build done" >> "$sanitize_log"
+      phase "sanitized and fuzz build done" >> "$sanitize_log"
     ) &
     sanitize_build=$!
     suite=0
     ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900 || suite=$?
-    phase "the suite done; waiting for the sanitized and fuzz builds"
+    phase "the suite done; waiting for the sanitized and fuzz build"
     built=0
     wait "$sanitize_build" || built=$?
     grep -h '^bootstrap: \[' "$sanitize_log" || true
-    if [ "$built" -eq 1 ]; then
-      echo "bootstrap: the sanitized build failed ($sanitize_log):" >&2
-      tail -n 60 "$sanitize_log" >&2
-      exit 1
-    fi
     if [ "$built" -ne 0 ]; then
-      echo "bootstrap: the fuzz targets' build failed (build-fuzz.log):" >&2
-      tail -n 60 build-fuzz.log >&2
+      echo "bootstrap: the sanitized and fuzz build failed ($sanitize_log):" >&2
+      tail -n 60 "$sanitize_log" >&2
       exit 1
     fi
     [ "$suite" -eq 0 ] || exit "$suite"
@@ -102,9 +101,10 @@ case "$mode" in
             -L '^(sim|service|control|persistence|scripting|campaign)$' -E 'OrbitKnowledge.InclinationError|Journal.ThreadedAndInlineHoldTheSameRows|Journal.ABurstOfRetiredCommands|EphemerisIau2006|SecularRun.OneDayFlies|SessionFaults.SunIntrusionSpikes|SecularDrift.AgreesWithCowell' ||
       exit $?
     # Each parser's fuzz target for 10 s from a copy of its seed corpus: a crash, a leak,
-    # an input slower than 5 s or over 1 GiB fails the suite (longer: scripts/fuzz.sh SECONDS).
-    phase "fuzzing each parser for 10 s (scripts/fuzz.sh; logs in build-fuzz/logs/):"
-    FUZZ_JOBS=$jobs SUNDIALS_DIR=$sundials_dir bash scripts/fuzz.sh 10
+    # an input slower than 5 s or over 1 GiB fails the suite. A smoke test at -O0; to fuzz
+    # for real, scripts/fuzz.sh SECONDS (its own -O1 tree, build-fuzz/).
+    phase "fuzzing each parser for 10 s (scripts/fuzz.sh; logs in build-sanitize/logs/):"
+    FUZZ_BUILD=build-sanitize FUZZ_JOBS=$jobs SUNDIALS_DIR=$sundials_dir bash scripts/fuzz.sh 10
     phase "done"
     ;;
   build)

@@ -9,7 +9,7 @@
 # build-fuzz/findings/<target>/ and `build-fuzz/tests/fuzz/tiltops_fuzz_<target> FILE`
 # replays it. One line per target says what happened; the exit status is 1 if any failed.
 # SECONDS = 0 only builds. FUZZ_JOBS=N runs N targets at a time (default 1); SUNDIALS_DIR
-# as for the main build.
+# as for the main build; FUZZ_BUILD as below.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-300}
@@ -26,7 +26,9 @@ for t in "${targets[@]}"; do
   [ -f "tests/fuzz/${t}_fuzz.cpp" ] || { echo "fuzz: no target $t (targets: ${all[*]})" >&2; exit 2; }
 done
 
-build=build-fuzz
+# FUZZ_BUILD=DIR: an existing tree with the fuzz targets (scripts/bootstrap.sh test's
+# build-sanitize/, which holds them beside the sanitized unit tests) instead of build-fuzz/.
+build=${FUZZ_BUILD:-build-fuzz}
 if [ ! -f "$build/CMakeCache.txt" ]; then
   CXX=${FUZZ_CXX:-clang++} cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTILTOPS_FUZZ=ON \
     -DTILTOPS_WERROR=OFF -DBUILD_TESTING=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \

@@ -98,6 +98,9 @@ const char* InertialFrameName(InertialFrame frame) {
 
 double TaiMinusUtc_s(double unix_utc_s) {
   const double days = std::floor(unix_utc_s / kDay_s);
+  // A time that is no day of any calendar (NaN, ±inf, past ±10^12 days): NaN, for the caller
+  // to refuse, never a day number cast from it (undefined behaviour; clang's UBSan caught it).
+  if (!(std::abs(days) < 1e12)) return std::nan("");
   const util::CivilDate c = util::CivilFromDays(static_cast<long long>(days));
   return DeltaAt(c.year, c.month, c.day, unix_utc_s / kDay_s - days);
 }

@@ -48,7 +48,8 @@ std::optional<InertialFrame> ParseInertialFrame(std::string_view name);
 const char* InertialFrameName(InertialFrame frame);
 
 // --- time scales --------------------------------------------------------------------------
-// TAI − UTC (ΔAT, s) on the UTC date of a Unix time (eraDat; 1960 onwards).
+// TAI − UTC (ΔAT, s) on the UTC date of a Unix time (eraDat; 1960 onwards); NaN for a time
+// that is no date (NaN, infinite, beyond 10^12 days).
 double TaiMinusUtc_s(double unix_utc_s);
 // TT seconds since J2000.0 (2000-01-01T12:00:00 TT) of a Unix UTC time.
 double TtSecondsSinceJ2000(double unix_utc_s);

@@ -74,5 +74,49 @@ assert s["result"] == "fail", s["result"]
 assert p["verdict"] == "finished, 1 check(s) failed", p["verdict"]
 assert p["steps"][0]["state"] == "failed" and p["steps"][0]["message"] == "1 check(s) failed", p["steps"]
 PY
+# The recovery rehearsed from a branch point: `run RECOVERY --from PARENT --at T` replays the
+# parent (the plan alone, the pivot stuck) up to T, then starts the recovery beside the plan
+# there, as the operator line `proc run PATH` that the branch's operator.txt keeps.
+"$bin" run "$TILTOPS_PROCEDURES/daily_plan.lua" --scenario "$work/stuck.lua" --duration 6h --out "$work/p" >"$work/p.out" 2>&1 || true
+[ -f "$work/p/session.db" ] || bad "the parent (the plan alone) has its journal" "$(tail -3 "$work/p.out")"
+if "$bin" run "$TILTOPS_PROCEDURES/pivot_anomaly.lua" --from "$work/p" --at 03:05:00 --duration 10h --out "$work/br" \
+     >"$work/br.out" 2>&1; then
+  ok "run RECOVERY --from PARENT --at 03:05:00 exits 0"
+else
+  bad "run RECOVERY --from PARENT --at 03:05:00 exits 0" "$(tail -3 "$work/br.out")"
+fi
+before() { awk -F, -v t="$2" 'NR == 1 || $1 + 0 <= t' "$1"; }
+if cmp -s <(before "$work/p/telemetry.csv" 11100) <(before "$work/br/telemetry.csv" 11100); then
+  ok "the branch's telemetry up to 03:05:00 is the parent's"
+else
+  bad "the branch's telemetry up to 03:05:00 is the parent's"
+fi
+if grep -q "^11100 proc run $TILTOPS_PROCEDURES/pivot_anomaly.lua\$" "$work/br/operator.txt" &&
+   grep -q 'pivot_anomaly,0,pivot claimed' "$work/br/events.csv"; then
+  ok "the recovery starts at the branch point, beside the plan, and operator.txt keeps it"
+else
+  bad "the recovery starts at the branch point, beside the plan, and operator.txt keeps it" "$(head -5 "$work/br/operator.txt")"
+fi
+if python3 - "$work/br/summary.json" <<'PY'; then ok "summary.json: the parent's plan and the recovery beside it"; else bad "summary.json: the parent's plan and the recovery beside it"; fi
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["procedure"]["name"] == "daily_plan", s["procedure"]["name"]
+assert [p["name"] for p in s["procedures"]] == ["pivot_anomaly"], s["procedures"]
+PY
+# The branch replayed from its own operator.txt: the same commands.
+if "$bin" run "$TILTOPS_PROCEDURES/daily_plan.lua" --scenario "$work/stuck.lua" --operator "$work/br/operator.txt" \
+     --duration 10h --out "$work/br2" >"$work/br2.out" 2>&1 && cmp -s "$work/br/commands.csv" "$work/br2/commands.csv"; then
+  ok "the branch's operator.txt replays to the same commands"
+else
+  bad "the branch's operator.txt replays to the same commands" "$(diff "$work/br/commands.csv" "$work/br2/commands.csv" | head -5)"
+fi
+cp "$TILTOPS_PROCEDURES/pivot_anomaly.lua" "$work/my recovery.lua"
+code=0
+"$bin" run "$work/my recovery.lua" --from "$work/p" --at 03:05:00 --out "$work/bad" >"$work/bad.out" 2>&1 || code=$?
+if [ "$code" -eq 2 ] && grep -q 'cannot hold a blank' "$work/bad.out" && [ ! -e "$work/bad" ]; then
+  ok "a recovery whose path has a blank is refused before anything runs (exit 2)"
+else
+  bad "a recovery whose path has a blank is refused before anything runs (exit 2)" "exit $code: $(cat "$work/bad.out")"
+fi
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

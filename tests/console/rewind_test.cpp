@@ -225,6 +225,38 @@ TEST(ConsoleRewind, FromAtReplaysAProceduresAnswerAndGivesBackAPromptOpenAtTheBr
   EXPECT_NE(Rows(before.out_dir + "/telemetry.csv", 3600.0, true), Rows(dir / "telemetry.csv", 3600.0, true));
 }
 
+// Issue 29: `--procedure` with `--from` starts that procedure at the branch point beside
+// the parent's, as the operator line `proc run PATH` (recorded: the branch's replay starts
+// it again); the replay before it is the parent's.
+TEST(ConsoleRewind, AProcedureGivenWithFromStartsBesideTheParentsAtTheBranchPoint) {
+  const std::string plan = std::string(TILTOPS_SOURCE_DIR) + "/procedures/daily_plan.lua";
+  const std::string trim = std::string(TILTOPS_SOURCE_DIR) + "/procedures/pivot_trim.lua";
+  const fs::path dir = TempDir("beside");
+  {
+    ConsoleController c(Options(dir, plan));
+    c.AdvanceTo(2 * 3600.0);
+    c.Finish(1.0);
+  }
+  ConsoleOptions o = Options(TempDir("beside-b"), plan);
+  o.branch = std::make_shared<scripting::BranchPoint>(scripting::PlanBranch(dir.string(), "01:00:00"));
+  o.branch_procedure = trim;
+  {
+    ConsoleController c(o);
+    std::vector<std::string> names;
+    for (const scripting::ProcedureView& v : c.engine()->Views()) names.push_back(v.name);
+    ASSERT_EQ(names.size(), 2u) << "the parent's plan and the one given";
+    EXPECT_EQ(names[0], "daily_plan");
+    EXPECT_EQ(names[1], "pivot_trim");
+    const auto& inputs = c.session().operator_inputs();
+    ASSERT_FALSE(inputs.empty());
+    EXPECT_EQ(inputs.back().first, 3600.0);
+    EXPECT_EQ(inputs.back().second, "proc run " + trim);
+    c.AdvanceTo(1.5 * 3600.0);
+    c.Finish(1.0);
+  }
+  EXPECT_EQ(Rows(o.out_dir + "/telemetry.csv", 3600.0, false), Rows(dir / "telemetry.csv", 3600.0, false));
+}
+
 TEST(ConsoleRewind, CtrlRFindsTheParentsLinesAfterARewind) {
   const fs::path dir = TempDir("ctrl-r");
   ConsoleController c(Options(dir));
