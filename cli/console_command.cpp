@@ -23,7 +23,7 @@ using namespace console;  // the console this front end starts
 
 void AddSessionOptions(CLI::App& app, SessionOptionValues& v) {
   app.add_option("--scenario", v.scenario, "a scenario file, or a name in procedures/scenarios/ (default koreasat_i2)")->type_name("FILE|NAME");
-  app.add_option("--procedure", v.procedure, "the procedure to load (default procedures/daily_plan.lua)")->type_name("FILE");
+  app.add_option("--procedure", v.procedure, "the procedure to load (default procedures/daily_plan.lua); with --from: started at the branch point beside the parent's")->type_name("FILE");
   app.add_flag("--no-procedure", v.no_procedure, "no procedure: the ground loop alone");
   app.add_option("--warp", v.warp, "simulated seconds per wall-clock second, 1 to 100000 (default 60)")->type_name("N");
   app.add_option("--out", v.out, "the session's run folder (default runs/console-<unix time>)")->type_name("DIR");

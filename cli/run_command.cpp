@@ -31,7 +31,7 @@ int RunRunCommand(int argc, char** argv) {
   std::string procedure, scenario, duration, seed, operator_path, out, opm, telemetry_every;
   std::vector<std::string> answers;
   bool instructor = false, quiet = false, strict_operator = false, no_journal = false;
-  app.add_option("procedure", procedure, "the procedure to run; none: the ground loop alone")->type_name("PROCEDURE.lua");
+  app.add_option("procedure", procedure, "the procedure to run; none: the ground loop alone; with --from: started at the branch point beside the parent's")->type_name("PROCEDURE.lua");
   app.add_option("--scenario", scenario, "a scenario file, or a name in procedures/scenarios/ (default koreasat_i2)")->type_name("FILE|NAME");
   app.add_option("--duration", duration, "how long to simulate: 90, 90s, 15m, 1.5h, 3d, 01:30:00, 1d01:00:00")->type_name("DURATION");
   app.add_option("--seed", seed, "the noise seed, a whole number (default: the scenario's)")->type_name("N");
