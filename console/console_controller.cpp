@@ -362,11 +362,11 @@ namespace {
 
 // Rows of the log and the history a frame holds: enough for where the operator has scrolled
 // to (a search match far back) and no more, as a frame's cost must not grow with the session
-// (the history is found by walking back over every routine pitch update); in steps of 128,
+// (the history is found by walking back over every routine pitch update); in steps of 32,
 // so that terminals of different heights share one model.
 size_t RowsFor(int scroll, int height) {
   const size_t need = static_cast<size_t>(std::max(scroll, 0)) + 2 * static_cast<size_t>(std::max(height, 1));
-  return (need + 127) / 128 * 128;
+  return (need + 31) / 32 * 32;
 }
 
 }  // namespace
