@@ -12,6 +12,7 @@
 
 #include "console/console_app.hpp"
 #include "console/pacing.hpp"
+#include "console/view_cache.hpp"
 #include "console/view_model.hpp"
 #include "control/session.hpp"
 #include "scripting/branch_point.hpp"

@@ -15,6 +15,7 @@
 
 #include <fmt/format.h>
 
+#include "console/view_cache.hpp"
 #include "console/keys.hpp"
 #include "station/canvas_codec.hpp"
 #include "util/echo_value.hpp"

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <string>
 
+#include "console/view_cache.hpp"
 #include "control/operator_language.hpp"
 #include "control/session.hpp"
 #include "scripting/scenario_loader.hpp"
