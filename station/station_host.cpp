@@ -199,9 +199,7 @@ void StationHost::Write(Station& s) {
   s.out_at = 0;
 }
 
-void StationHost::Send(Station& s, const nlohmann::json& m) { SendText(s, m.dump()); }
-
-void StationHost::SendText(Station& s, std::string_view body) { SendFramed(s, EncodeMessageText(body)); }
+void StationHost::Send(Station& s, const nlohmann::json& m) { SendFramed(s, EncodeMessage(m)); }
 
 void StationHost::SendFramed(Station& s, std::string message) {
   if (s.closed) return;

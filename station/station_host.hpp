@@ -17,7 +17,6 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "console/canvas.hpp"
@@ -75,7 +74,6 @@ class StationHost {
   void Handle(Station& s, const nlohmann::json& m);
   void Hello(Station& s, const nlohmann::json& m);
   void Send(Station& s, const nlohmann::json& m);
-  void SendText(Station& s, std::string_view body);  // a message's JSON text
   void SendFramed(Station& s, std::string message);  // a message framed (EncodeMessageText)
   void Close(Station& s, const std::string& why, bool tell);
   void Frame(Station& s, Clock::time_point now, std::vector<ScreenWorker::Job>& jobs);
